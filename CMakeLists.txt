@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.20)
+# C is enabled because Debian's VTK config looks for MPI::MPI_C.
+project(gtstudio VERSION 0.1.0 LANGUAGES C CXX)
+
+option(GTS_BUILD_GUI "Build the Qt/VTK user interface (gts_ui, gtstudio)" ON)
+option(GTS_BUILD_TESTS "Build the test suite" ON)
+option(GTS_BUILD_BENCHMARKS "Build the benchmarks (CTest label bench)" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GtsWarnings)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(embree 3 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+# Only the PCL modules the core uses; io pulls in VTK libraries underneath, which is fine: the
+# project's own core code includes no VTK header.
+find_package(PCL 1.12 REQUIRED COMPONENTS common io filters)
+
+add_subdirectory(core)
+add_subdirectory(app)
+if(GTS_BUILD_GUI)
+  add_subdirectory(ui)
+endif()
+
+if(GTS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

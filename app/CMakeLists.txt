@@ -1,0 +1,12 @@
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(gtstudio-cli ${cli_sources})
+gts_warnings(gtstudio-cli)
+target_link_libraries(gtstudio-cli PRIVATE gts_core CLI11::CLI11)
+install(TARGETS gtstudio-cli RUNTIME DESTINATION bin)
+
+if(GTS_BUILD_GUI)
+  add_executable(gtstudio gui/main.cpp)
+  gts_warnings(gtstudio)
+  target_link_libraries(gtstudio PRIVATE gts_ui)
+  install(TARGETS gtstudio RUNTIME DESTINATION bin)
+endif()

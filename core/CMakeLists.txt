@@ -1,0 +1,33 @@
+# The Qt-free, VTK-free core: one static library per module (folder), public headers in
+# include/gts/<module>/. gts_core is all of them.
+function(gts_core_module name)
+  cmake_parse_arguments(M "" "" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(sources)
+    add_library(gts_${name} STATIC ${sources})
+    gts_warnings(gts_${name})
+    target_include_directories(gts_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(gts_${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  else()
+    add_library(gts_${name} INTERFACE)
+    target_include_directories(gts_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(gts_${name} INTERFACE ${M_PUBLIC_DEPS})
+  endif()
+endfunction()
+
+# PCL is a private dependency of io only, so its heavy headers stay in io's .cpp files.
+add_library(gts_pcl INTERFACE)
+target_include_directories(gts_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(gts_pcl INTERFACE ${PCL_DEFINITIONS})
+target_link_libraries(gts_pcl INTERFACE ${PCL_LIBRARIES})
+
+gts_core_module(common PUBLIC_DEPS Threads::Threads)
+gts_core_module(dataset PUBLIC_DEPS gts_common Eigen3::Eigen opencv_core)
+gts_core_module(io PUBLIC_DEPS gts_dataset
+  PRIVATE_DEPS gts_pcl opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
+gts_core_module(render PUBLIC_DEPS gts_dataset PRIVATE_DEPS embree opencv_imgproc)
+gts_core_module(synth PUBLIC_DEPS gts_io gts_render
+  PRIVATE_DEPS gts_pcl opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
+
+add_library(gts_core INTERFACE)
+target_link_libraries(gts_core INTERFACE gts_common gts_dataset gts_io gts_render gts_synth)

@@ -1,0 +1,40 @@
+#pragma once
+// Deterministic generator of Willow-like datasets with exact ground-truth visibility.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "gts/common/progress.h"
+#include "gts/io/dataset_writer.h"
+
+namespace gts {
+
+struct SynthOptions {
+  std::uint64_t seed = 1;
+  int objects = 35;         // training objects
+  int imposters = 5;        // objects that appear in scenes but are not training objects
+  int scenes = 24;
+  int viewsPerScene = 20;   // upper bound; scenes draw between 60 % and 100 % of it
+  int minObjectsPerScene = 3, maxObjectsPerScene = 10;
+  int trainingViews = 37;
+  int trainWidth = 640, trainHeight = 480;
+  int testWidth = 640, testHeight = 480;
+  std::filesystem::path texturesDir;  // optional photos for extra textures
+  DatasetFormat format = DatasetFormat::Willow;
+  bool force = false;
+
+  // The "small" preset for tests: 6 objects, 3 scenes x 4 views, 320x240 training views.
+  static SynthOptions small();
+  // A preset by name ("default", "small", "demo"); throws gts::Error on an unknown name.
+  static SynthOptions preset(const std::string& name);
+};
+
+struct SynthSummary {
+  int objects = 0, scenes = 0, views = 0, instances = 0;
+  int fullyOccluded = 0;  // instance-views with visible fraction < 1 %
+};
+
+SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesystem::path& out,
+                               ProgressSink& progress);
+
+}  // namespace gts

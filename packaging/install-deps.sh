@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Installs, from Debian 12's archive, everything GT Studio needs to build, test and run.
+# Idempotent: when every package is already present it does nothing (not even apt-get update).
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build ccache pkg-config git
+  qtbase5-dev libqt5opengl5-dev libqt5svg5-dev libqt5charts5-dev qttools5-dev-tools
+  libvtk9-dev libvtk9-qt-dev
+  libpcl-dev
+  libopencv-dev
+  libeigen3-dev
+  libembree-dev
+  nlohmann-json3-dev
+  libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libtbb-dev
+  xvfb xauth imagemagick
+  fonts-dejavu-core
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present" >&2
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then SUDO=sudo; else
+    echo "install-deps: missing packages (${missing[*]}); run this script as root" >&2
+    exit 1
+  fi
+fi
+
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Data the tests read: the shared PCL clouds and textures beside the checkout.
+get_filename_component(GTS_SHARED_DIR_DEFAULT ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
+set(GTS_SHARED_DIR ${GTS_SHARED_DIR_DEFAULT} CACHE PATH "The shared/ folder with data/pcl and data/textures")
+
+# One GoogleTest executable per core module: tests/core/<module>/*.cpp -> gts_<module>_tests.
+function(gts_core_tests module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/${module}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(gts_${module}_tests ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/core/test_support.cpp)
+  gts_warnings(gts_${module}_tests)
+  target_include_directories(gts_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
+  target_link_libraries(gts_${module}_tests PRIVATE gts_core GTest::gtest GTest::gtest_main
+    opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json ${ARGN})
+  target_compile_definitions(gts_${module}_tests PRIVATE GTS_SHARED_DIR="${GTS_SHARED_DIR}"
+    GTS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  gtest_discover_tests(gts_${module}_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(m dataset io render synth)
+  gts_core_tests(${m})
+endforeach()
+
+add_subdirectory(e2e)
+if(GTS_BUILD_GUI)
+  add_subdirectory(ui)
+endif()
+if(GTS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
