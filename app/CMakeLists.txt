@@ -1,7 +1,7 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(gtstudio-cli ${cli_sources})
 gts_warnings(gtstudio-cli)
-target_link_libraries(gtstudio-cli PRIVATE gts_core CLI11::CLI11)
+target_link_libraries(gtstudio-cli PRIVATE gts_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS gtstudio-cli RUNTIME DESTINATION bin)
 
 if(GTS_BUILD_GUI)

@@ -1,0 +1,50 @@
+// gtstudio: the GUI. `gtstudio PATH` opens PATH; with no argument it opens the demo dataset that
+// the Quick-start command generates (~/.local/share/gtstudio/demo).
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QStandardPaths>
+#include <QSurfaceFormat>
+#include <QStatusBar>
+#include <QTimer>
+#include <QVTKOpenGLNativeWidget.h>
+
+#include "gts/ui/main_window.h"
+
+int main(int argc, char** argv) {
+  // VTK needs its OpenGL format set before the application creates any context.
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("gtstudio");
+  QApplication::setOrganizationName("gtstudio");
+  QApplication::setApplicationVersion("0.1.0");
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription("GT Studio: inspect and correct RGB-D dataset ground truth");
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addPositionalArgument("dataset", "Dataset folder to open (default: the demo dataset)");
+  QCommandLineOption quitAfter("quit-after-ms", "Quit after N milliseconds (for smoke tests)", "N");
+  parser.addOption(quitAfter);
+  parser.process(app);
+
+  QString path;
+  if (!parser.positionalArguments().isEmpty()) {
+    path = parser.positionalArguments().front();
+  } else {
+    path = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) +
+           "/gtstudio/demo";
+  }
+
+  gts::ui::MainWindow window;
+  window.show();
+  if (QDir(path).exists())
+    window.openDataset(path);
+  else
+    window.statusBar()->showMessage("No dataset at " + path +
+                                    " — use File → Open dataset, or make the demo with "
+                                    "`gtstudio-cli synth --preset demo --out " + path + "`");
+  if (parser.isSet(quitAfter))
+    QTimer::singleShot(parser.value(quitAfter).toInt(), &app, &QApplication::quit);
+  return app.exec();
+}

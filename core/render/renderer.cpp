@@ -1,0 +1,179 @@
+// Renderer: the device and the registered meshes, and per render() call the top-level scene of
+// instances and the worker threads over the image tiles.
+#include "gts/render/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <string>
+#include <system_error>
+#include <thread>
+
+#include "gts/common/error.h"
+#include "render_impl.h"
+
+namespace gts {
+
+using render_detail::Frame;
+using render_detail::MeshEntry;
+
+struct Renderer::Impl {
+  RTCDevice device = nullptr;
+  int packetSize = 8;
+  // Guards the vector only: entries are immutable once built and live as long as the renderer,
+  // so render() can use them after copying the pointers out under the lock.
+  mutable std::mutex mutex;
+  std::vector<std::unique_ptr<MeshEntry>> meshes;
+
+  ~Impl() {
+    meshes.clear();  // scenes before the device that made them
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+namespace {
+
+// Widest packet the Embree build has native kernels for; narrower ones would be emulated.
+int nativePacketSize(RTCDevice device) {
+  if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) return 16;
+  if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) return 8;
+  return 4;
+}
+
+struct SceneDeleter {
+  void operator()(RTCSceneTy* scene) const { rtcReleaseScene(scene); }
+};
+using ScenePtr = std::unique_ptr<RTCSceneTy, SceneDeleter>;
+
+void validateCamera(const CameraIntrinsics& c) {
+  const bool ok = std::isfinite(c.fx) && std::isfinite(c.fy) && std::isfinite(c.cx) &&
+                  std::isfinite(c.cy) && c.fx > 0 && c.fy > 0 && c.width > 0 && c.height > 0;
+  if (!ok) {
+    throw Error("render: invalid camera (fx " + std::to_string(c.fx) + ", fy " +
+                std::to_string(c.fy) + ", " + std::to_string(c.width) + "x" +
+                std::to_string(c.height) + ")");
+  }
+}
+
+void allocateOutput(const RenderOptions& options, int width, int height, RenderOutput& out) {
+  if (options.depth) out.depth = cv::Mat(height, width, CV_32F, cv::Scalar(0));
+  if (options.instanceId) out.instanceId = cv::Mat(height, width, CV_32S, cv::Scalar(-1));
+  if (options.normals) out.normals = cv::Mat(height, width, CV_32FC3, cv::Scalar::all(0));
+  if (options.color) out.color = cv::Mat(height, width, CV_8UC3, cv::Scalar::all(0));
+}
+
+}  // namespace
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
+  impl_->device = rtcNewDevice(nullptr);
+  if (!impl_->device) {
+    throw Error("render: could not create the Embree device (error " +
+                std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+  }
+  impl_->packetSize = nativePacketSize(impl_->device);
+}
+
+Renderer::~Renderer() = default;
+
+int Renderer::addMesh(std::shared_ptr<const Mesh> mesh) {
+  // Building the BVH is the slow part; do it outside the lock so renders keep going.
+  int handle;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    handle = int(impl_->meshes.size());
+  }
+  auto entry = render_detail::buildMeshEntry(impl_->device, std::move(mesh), handle);
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  // A concurrent addMesh may have taken the handle we named the errors after; the handle
+  // returned is the slot actually used.
+  handle = int(impl_->meshes.size());
+  impl_->meshes.push_back(std::move(entry));
+  return handle;
+}
+
+std::size_t Renderer::meshCount() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->meshes.size();
+}
+
+RenderOutput Renderer::render(const CameraIntrinsics& camera,
+                              const std::vector<RenderInstance>& instances,
+                              const RenderOptions& options) const {
+  validateCamera(camera);
+  Frame frame;
+  frame.width = camera.width;
+  frame.height = camera.height;
+  frame.options = options;
+  frame.packetSize = impl_->packetSize;
+  frame.instances.resize(instances.size());
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    for (std::size_t i = 0; i < instances.size(); ++i) {
+      const int handle = instances[i].mesh;
+      if (handle < 0 || std::size_t(handle) >= impl_->meshes.size()) {
+        throw Error("render: instance " + std::to_string(i) + " refers to mesh handle " +
+                    std::to_string(handle) + ", but " + std::to_string(impl_->meshes.size()) +
+                    " meshes are registered");
+      }
+      frame.instances[i].entry = impl_->meshes[std::size_t(handle)].get();
+    }
+  }
+
+  // The top-level scene is local to this call, which is what makes render() thread-safe: the
+  // shared per-mesh scenes are only read.
+  ScenePtr top(rtcNewScene(impl_->device));
+  rtcSetSceneBuildQuality(top.get(), RTC_BUILD_QUALITY_LOW);
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    const Eigen::Isometry3d& pose = instances[i].pose;
+    if (!pose.matrix().allFinite())
+      throw Error("render: instance " + std::to_string(i) + " has a non-finite pose");
+    frame.instances[i].rotation = pose.linear().cast<float>();
+    const MeshEntry* entry = frame.instances[i].entry;
+    if (!entry->scene) continue;  // no triangles: never hit
+
+    const Eigen::Matrix<float, 3, 4> xfm = pose.matrix().topRows<3>().cast<float>();
+    RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(geometry, entry->scene);
+    rtcSetGeometryTimeStepCount(geometry, 1);
+    rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm.data());
+    rtcCommitGeometry(geometry);
+    // Attaching by the instance's index makes Embree's instID[0] the index the caller expects.
+    rtcAttachGeometryByID(top.get(), geometry, unsigned(i));
+    rtcReleaseGeometry(geometry);
+  }
+  rtcCommitScene(top.get());
+  const RTCError error = rtcGetDeviceError(impl_->device);
+  if (error != RTC_ERROR_NONE)
+    throw Error("render: Embree error " + std::to_string(int(error)) + " building the scene");
+  frame.scene = top.get();
+
+  // Directions in double then rounded once, so a padded camera casts bit-identical rays.
+  frame.dirX.resize(std::size_t(camera.width));
+  frame.dirY.resize(std::size_t(camera.height));
+  for (int u = 0; u < camera.width; ++u) frame.dirX[std::size_t(u)] = float((u - camera.cx) / camera.fx);
+  for (int v = 0; v < camera.height; ++v) frame.dirY[std::size_t(v)] = float((v - camera.cy) / camera.fy);
+
+  RenderOutput out;
+  allocateOutput(options, camera.width, camera.height, out);
+  frame.out = &out;
+  const bool anything = options.depth || options.instanceId || options.normals || options.color;
+  if (instances.empty() || !anything) return out;
+
+  int threads = options.threads > 0 ? options.threads : int(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, frame.tileCount());
+  std::atomic<int> nextTile{0};
+  std::vector<std::thread> workers;
+  workers.reserve(std::size_t(threads - 1));
+  for (int t = 1; t < threads; ++t) {
+    try {
+      workers.emplace_back([&frame, &nextTile] { render_detail::traceTiles(frame, nextTile); });
+    } catch (const std::system_error&) {
+      break;  // out of threads: the ones already running (and this one) take all the tiles
+    }
+  }
+  render_detail::traceTiles(frame, nextTile);  // the calling thread works too
+  for (auto& w : workers) w.join();
+  return out;
+}
+
+}  // namespace gts

@@ -1,0 +1,14 @@
+# GUI tests: real widgets (QtTest) under Xvfb (packaging/test.sh wraps ctest in xvfb-run).
+find_package(Qt5 5.15 REQUIRED COMPONENTS Test)
+set(CMAKE_AUTOMOC ON)
+function(gts_ui_test name)
+  add_executable(${name} ${name}.cpp)
+  gts_warnings(${name})
+  target_link_libraries(${name} PRIVATE gts_ui Qt5::Test)
+  target_compile_definitions(${name} PRIVATE GTS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    GTS_SHARED_DIR="${GTS_SHARED_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS ui TIMEOUT 300
+    ENVIRONMENT "QT_QPA_PLATFORM=xcb;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
+endfunction()
+gts_ui_test(test_main_window)
