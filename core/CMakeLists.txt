@@ -23,11 +23,16 @@ target_link_libraries(gts_pcl INTERFACE ${PCL_LIBRARIES})
 
 gts_core_module(common PUBLIC_DEPS Threads::Threads)
 gts_core_module(dataset PUBLIC_DEPS gts_common Eigen3::Eigen opencv_core)
-gts_core_module(io PUBLIC_DEPS gts_dataset
+gts_core_module(io PUBLIC_DEPS gts_dataset gts_detect
   PRIVATE_DEPS gts_pcl opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 gts_core_module(render PUBLIC_DEPS gts_dataset PRIVATE_DEPS embree opencv_imgproc)
 gts_core_module(synth PUBLIC_DEPS gts_io gts_render
   PRIVATE_DEPS gts_pcl opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 
+gts_core_module(visibility PUBLIC_DEPS gts_render gts_dataset)
+gts_core_module(detect PUBLIC_DEPS gts_dataset)
+gts_core_module(eval PUBLIC_DEPS gts_detect gts_dataset)
+
 add_library(gts_core INTERFACE)
-target_link_libraries(gts_core INTERFACE gts_common gts_dataset gts_io gts_render gts_synth)
+target_link_libraries(gts_core INTERFACE gts_common gts_dataset gts_io gts_render gts_synth
+  gts_visibility gts_detect gts_eval)

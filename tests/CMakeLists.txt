@@ -14,14 +14,14 @@ function(gts_core_tests module)
   add_executable(gts_${module}_tests ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/core/test_support.cpp)
   gts_warnings(gts_${module}_tests)
   target_include_directories(gts_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
-  target_link_libraries(gts_${module}_tests PRIVATE gts_core GTest::gtest GTest::gtest_main
+  target_link_libraries(gts_${module}_tests PRIVATE gts_${module} GTest::gtest GTest::gtest_main
     opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json ${ARGN})
   target_compile_definitions(gts_${module}_tests PRIVATE GTS_SHARED_DIR="${GTS_SHARED_DIR}"
     GTS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   gtest_discover_tests(gts_${module}_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(m dataset io render synth)
+foreach(m dataset io render visibility synth detect eval)
   gts_core_tests(${m})
 endforeach()
 

@@ -10,12 +10,15 @@ std::string id6(int id) {
   return buf;
 }
 
-std::string defaultObjectName(int objectId) { return "obj_" + id6(objectId); }
+std::string defaultObjectName(int objectId) {
+  return "obj_" + id6(objectId);
+}
 
 Eigen::Isometry3d poseFromBop(const double* rowMajorR, const double* tMm) {
   Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) p.linear()(r, c) = rowMajorR[3 * r + c];
+    for (int c = 0; c < 3; ++c)
+      p.linear()(r, c) = rowMajorR[3 * r + c];
     p.translation()[r] = tMm[r] * 1e-3;
   }
   return p;
@@ -23,7 +26,8 @@ Eigen::Isometry3d poseFromBop(const double* rowMajorR, const double* tMm) {
 
 void poseToBop(const Eigen::Isometry3d& pose, double* rowMajorR, double* tMm) {
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) rowMajorR[3 * r + c] = pose.linear()(r, c);
+    for (int c = 0; c < 3; ++c)
+      rowMajorR[3 * r + c] = pose.linear()(r, c);
     tMm[r] = pose.translation()[r] * 1e3;
   }
 }

@@ -13,8 +13,8 @@ void writePng(const std::filesystem::path& file, const cv::Mat& image);
 cv::Mat readImage(const std::filesystem::path& file, int flags);
 
 struct BopDepth {
-  cv::Mat counts;      // CV_16U, counts * depthScale = mm, 0 = no measurement
-  double depthScale;   // mm per count
+  cv::Mat counts;     // CV_16U, counts * depthScale = mm, 0 = no measurement
+  double depthScale;  // mm per count
 };
 // Metres (CV_32F, 0 / NaN / negative = none) to BOP counts at kDepthScale, or kFarDepthScale
 // when the farthest measurement would not fit into 16 bits at the finer unit.

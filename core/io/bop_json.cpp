@@ -12,7 +12,9 @@ namespace fs = std::filesystem;
 namespace gts::bop {
 
 namespace {
-std::string prefix(const std::string& where) { return where.empty() ? "" : where + ": "; }
+std::string prefix(const std::string& where) {
+  return where.empty() ? "" : where + ": ";
+}
 }  // namespace
 
 json readJsonFile(const fs::path& file) {
@@ -80,10 +82,14 @@ double number(const json& obj, const char* key, const fs::path& file, const std:
 
 int integer(const json& obj, const char* key, const fs::path& file, const std::string& where) {
   const json& x = member(obj, key, file, where);
-  if (!x.is_number_integer())
+  // 3.0 is accepted: some scripts write every number as a float.
+  const bool integral =
+      x.is_number_integer() || (x.is_number_float() && std::isfinite(x.get<double>()) &&
+                                x.get<double>() == std::floor(x.get<double>()));
+  if (!integral || std::abs(x.get<double>()) > 2e9)
     throw Error(file, prefix(where) + "\"" + key + "\" must be an integer, found " +
-                          (x.is_number() ? std::string("a fraction") : x.type_name()));
-  return x.get<int>();
+                          (x.is_number() ? x.dump() : std::string(x.type_name())));
+  return int(x.get<double>());
 }
 
 Eigen::Isometry3d pose(const json& obj, const char* rKey, const char* tKey, const fs::path& file,

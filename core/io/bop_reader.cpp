@@ -3,7 +3,6 @@
 // Ground truth is parsed at open, because it is small and a bad file should be reported when the
 // dataset is opened rather than in the middle of a batch run.
 #include <algorithm>
-#include <cctype>
 #include <map>
 #include <optional>
 #include <set>
@@ -11,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "bop_images.h"
+#include "bop_index.h"
 #include "bop_json.h"
 #include "gts/common/error.h"
 #include "gts/io/bop_format.h"
@@ -28,126 +28,8 @@ using bop::id6;
 using bop::json;
 using Key = std::pair<int, int>;  // (scene id, im_id)
 
-bool allDigits(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
-}
-
 std::string sizeText(const cv::Mat& m) {
   return std::to_string(m.cols) + "x" + std::to_string(m.rows);
-}
-
-// Sub-folders of `folder` named by a number (BOP scene folders), sorted by that number.
-std::vector<std::pair<int, fs::path>> sceneFolders(const fs::path& folder) {
-  std::vector<std::pair<int, fs::path>> out;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(folder, ec)) {
-    const std::string name = e.path().filename().string();
-    if (e.is_directory() && allDigits(name) && name.size() <= 9)
-      out.emplace_back(std::stoi(name), e.path());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-// The split folder holding the scenes: the first test*, else val*, else the root itself, else
-// train* (by name), that has numbered scene folders.
-fs::path findSplit(const fs::path& root, std::vector<std::string>& notes) {
-  std::vector<fs::path> subfolders;
-  for (const auto& e : fs::directory_iterator(root))
-    if (e.is_directory()) subfolders.push_back(e.path());
-  std::sort(subfolders.begin(), subfolders.end());
-  auto withPrefix = [&](const std::string& prefix) -> std::optional<fs::path> {
-    for (const auto& f : subfolders)
-      if (f.filename().string().rfind(prefix, 0) == 0 && !sceneFolders(f).empty()) return f;
-    return std::nullopt;
-  };
-  std::vector<std::string> others;
-  for (const auto& f : subfolders) {
-    const std::string n = f.filename().string();
-    if ((n.rfind("test", 0) == 0 || n.rfind("val", 0) == 0 || n.rfind("train", 0) == 0) &&
-        !sceneFolders(f).empty())
-      others.push_back(n);
-  }
-  auto choose = [&](const fs::path& split, const std::string& why) {
-    std::string note = "BOP: scenes read from " + why;
-    std::vector<std::string> unused;
-    for (const auto& o : others)
-      if (o != split.filename().string()) unused.push_back(o);
-    if (!unused.empty()) {
-      note += "; other splits not read:";
-      for (const auto& u : unused) note += " " + u + "/";
-    }
-    notes.push_back(note);
-    return split;
-  };
-  if (auto f = withPrefix("test")) return choose(*f, f->filename().string() + "/");
-  if (auto f = withPrefix("val")) return choose(*f, f->filename().string() + "/");
-  if (!sceneFolders(root).empty()) return choose(root, "the numbered folders of the root itself");
-  if (auto f = withPrefix("train"))
-    return choose(*f, f->filename().string() + "/ (no test or val split found)");
-  return {};
-}
-
-std::vector<ObjectModel> readModels(const fs::path& root, std::vector<std::string>& notes) {
-  const fs::path folder = root / "models";
-  const fs::path infoFile = folder / "models_info.json";
-  std::map<int, ObjectModel> models;
-  auto meshOf = [&](int id) {
-    const fs::path ply = folder / ("obj_" + id6(id) + ".ply");
-    return fs::exists(ply) ? ply : fs::path();
-  };
-  if (fs::exists(infoFile)) {
-    const json info = bop::readJsonFile(infoFile);
-    bop::requireObject(info, infoFile, "");
-    for (const auto& [key, entry] : info.items()) {
-      ObjectModel m;
-      m.id = bop::idFromKey(key, infoFile);
-      const std::string where = "obj_id " + key;
-      bop::requireObject(entry, infoFile, where);
-      if (entry.contains("diameter"))
-        m.diameter = bop::number(entry, "diameter", infoFile, where) * 1e-3;
-      if (entry.contains("name")) {
-        if (!entry["name"].is_string())
-          throw Error(infoFile, where + ": \"name\" must be a string");
-        m.name = entry["name"].get<std::string>();
-      }
-      m.meshFile = meshOf(m.id);
-      if (m.meshFile.empty())
-        notes.push_back("BOP: object " + std::to_string(m.id) + " has no models/obj_" + id6(m.id) +
-                        ".ply");
-      models[m.id] = m;
-    }
-  } else if (fs::is_directory(folder)) {
-    for (const auto& e : fs::directory_iterator(folder)) {
-      const std::string stem = e.path().stem().string();
-      if (e.path().extension() != ".ply" || stem.rfind("obj_", 0) != 0 ||
-          !allDigits(stem.substr(4)))
-        continue;
-      ObjectModel m;
-      m.id = std::stoi(stem.substr(4));
-      m.meshFile = e.path();
-      models[m.id] = m;
-    }
-    notes.push_back("BOP: no models/models_info.json; object diameters are unknown");
-  }
-  std::vector<ObjectModel> out;
-  for (auto& [id, m] : models) {
-    if (m.name.empty()) m.name = bop::defaultObjectName(id);
-    out.push_back(m);
-  }
-  return out;
-}
-
-// Names of the images in `folder` by stem ("000003" -> .../000003.jpg), read with one listing.
-std::map<std::string, fs::path> imagesIn(const fs::path& folder) {
-  std::map<std::string, fs::path> out;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(folder, ec)) {
-    const std::string ext = e.path().extension().string();
-    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tif")
-      out.emplace(e.path().stem().string(), e.path());
-  }
-  return out;
 }
 
 void applyGtInfo(const json& entry, GtInstance& inst, const fs::path& file,
@@ -159,9 +41,10 @@ void applyGtInfo(const json& entry, GtInstance& inst, const fs::path& file,
       throw Error(file, where + ": \"visib_fract\" must lie in [0, 1], found " + std::to_string(f));
     inst.visibleFraction = std::clamp(f, 0.0, 1.0);
   }
-  const char* keys[] = {"bbox_obj", "bbox_visib", "px_count_all", "px_count_valid",
-                        "px_count_visib", "visib_fract"};
-  if (!std::all_of(std::begin(keys), std::end(keys), [&](const char* k) { return entry.contains(k); }))
+  const char* keys[] = {"bbox_obj",       "bbox_visib",     "px_count_all",
+                        "px_count_valid", "px_count_visib", "visib_fract"};
+  if (!std::all_of(std::begin(keys), std::end(keys),
+                   [&](const char* k) { return entry.contains(k); }))
     return;  // an incomplete record gives the fraction only (see bop_format.h)
   VisibilityStats s;
   const auto bo = bop::numbers(entry, "bbox_obj", 4, file, where);
@@ -187,7 +70,8 @@ class BopBackend : public DatasetBackend {
 
   std::string formatName() const override { return "bop"; }
 
-  std::vector<GtInstance> loadInstances(const SceneInfo& scene, const ViewInfo& view) const override {
+  std::vector<GtInstance> loadInstances(const SceneInfo& scene,
+                                        const ViewInfo& view) const override {
     return entry(scene, view).instances;
   }
 
@@ -266,8 +150,8 @@ SceneInfo readScene(int sceneId, const fs::path& folder, const LabelSidecar& sid
     throw Error(camFile, "file does not exist (every BOP scene folder needs one)");
   const json cams = bop::readJsonFile(camFile);
   bop::requireObject(cams, camFile, "");
-  std::map<std::string, fs::path> colors = imagesIn(folder / "rgb");
-  if (colors.empty()) colors = imagesIn(folder / "gray");
+  std::map<std::string, fs::path> colors = bop::imagesIn(folder / "rgb");
+  if (colors.empty()) colors = bop::imagesIn(folder / "gray");
   for (const auto& [key, c] : cams.items()) {
     ViewInfo view;
     view.id = bop::idFromKey(key, camFile);
@@ -313,8 +197,8 @@ SceneInfo readScene(int sceneId, const fs::path& folder, const LabelSidecar& sid
     if (!list.is_array()) throw Error(gtFile, "im_id " + key + ": expected a list of instances");
     const json* info = infos.contains(key) ? &infos[key] : nullptr;
     if (info && (!info->is_array() || info->size() != list.size()))
-      throw Error(infoFile, "im_id " + key + ": expected a list of " +
-                                std::to_string(list.size()) + " entries, as in scene_gt.json");
+      throw Error(infoFile, "im_id " + key + ": expected a list of " + std::to_string(list.size()) +
+                                " entries, as in scene_gt.json");
     std::map<int, int> seen;
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string where = "im_id " + key + ", instance " + std::to_string(i);
@@ -347,16 +231,17 @@ std::unique_ptr<Dataset> openBopDataset(const fs::path& root) {
   if (!fs::is_directory(root, ec)) throw Error(root, "is not a folder");
   std::vector<std::string> notes;
   const LabelSidecar sidecar = LabelSidecar::read(root);
-  std::vector<ObjectModel> models = readModels(root, notes);
+  std::vector<ObjectModel> models = bop::readModels(root, notes);
   auto backend = std::make_unique<BopBackend>();
   backend->cameraJsonSize = readCameraJsonSize(root);
 
   std::vector<SceneInfo> scenes;
   std::set<int> objectIds;
-  const fs::path split = findSplit(root, notes);
-  if (split.empty()) notes.push_back("BOP: no scene folders found (test*/, val*/ or the root)");
+  const fs::path split = bop::findSplit(root, notes);
+  if (split.empty())
+    notes.push_back("BOP: no scene folders found (test*/, val*/ or the root)");
   else
-    for (const auto& [id, folder] : sceneFolders(split))
+    for (const auto& [id, folder] : bop::sceneFolders(split))
       scenes.push_back(readScene(id, folder, sidecar, *backend, objectIds));
   if (fs::is_directory(root / "train") && split.filename() != "train")
     notes.push_back("BOP: training views in train/ are not read");
@@ -373,8 +258,8 @@ std::unique_ptr<Dataset> openBopDataset(const fs::path& root) {
   std::sort(models.begin(), models.end(),
             [](const ObjectModel& a, const ObjectModel& b) { return a.id < b.id; });
 
-  auto dataset = std::make_unique<Dataset>(root, std::move(backend), std::move(models),
-                                           std::move(scenes));
+  auto dataset =
+      std::make_unique<Dataset>(root, std::move(backend), std::move(models), std::move(scenes));
   dataset->gravity = sidecar.gravity;
   dataset->notes = std::move(notes);
   return dataset;

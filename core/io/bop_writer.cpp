@@ -1,11 +1,9 @@
 // The BOP writer: images and meshes are written as they arrive, the JSON index files and the
 // label sidecar only in finish(), so an interrupted export never looks like a complete dataset.
 // The layout and the scene_gt_info policy are described in gts/io/bop_format.h.
-#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
-#include <set>
 #include <sstream>
 
 #include <opencv2/core.hpp>
@@ -32,7 +30,9 @@ json cameraMatrixJson(const CameraIntrinsics& k) {
   return json::array({k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0});
 }
 
-json bboxJson(const Eigen::Vector4i& b) { return json::array({b[0], b[1], b[2], b[3]}); }
+json bboxJson(const Eigen::Vector4i& b) {
+  return json::array({b[0], b[1], b[2], b[3]});
+}
 
 // BOP toolkit style: one image id per line, ids in numeric order, compact values.
 std::string dumpIndex(const std::map<int, json>& entries) {
@@ -101,8 +101,8 @@ class BopWriter : public DatasetWriter {
 
   void writeTrainingView(const ObjectModel& model, int index,
                          const TrainingViewData& view) override {
-    const std::string what = "training view " + std::to_string(index) + " of object " +
-                             std::to_string(model.id);
+    const std::string what =
+        "training view " + std::to_string(index) + " of object " + std::to_string(model.id);
     if (view.cloud.empty() || view.cloud.type() != CV_32FC3)
       throw Error("BOP writer: " + what + " has no organized CV_32FC3 cloud");
     requireFinitePose(view.cameraToObject, what);
@@ -141,9 +141,8 @@ class BopWriter : public DatasetWriter {
         "view " + std::to_string(view.viewId) + " of scene " + std::to_string(sceneInfo.id);
     SceneFiles& scene = test_[sceneInfo.id];
     if (scene.camera.count(view.viewId)) throw Error("BOP writer: " + what + " was written twice");
-    const cv::Mat depthMetres = view.depth.empty() && !view.cloud.empty()
-                                    ? depthFromCloud(view.cloud)
-                                    : view.depth;
+    const cv::Mat depthMetres =
+        view.depth.empty() && !view.cloud.empty() ? depthFromCloud(view.cloud) : view.depth;
     if (view.color.empty() && depthMetres.empty())
       throw Error("BOP writer: " + what + " has neither a colour nor a depth image");
     const cv::Size size = view.color.empty() ? depthMetres.size() : view.color.size();
@@ -159,8 +158,7 @@ class BopWriter : public DatasetWriter {
         bop::depthToBop(depthMetres.empty() ? cv::Mat(cv::Mat::zeros(size, CV_32F)) : depthMetres);
     bop::writePng(folder / "depth" / (im + ".png"), depth.counts);
 
-    json camera = {{"cam_K", cameraMatrixJson(view.intrinsics)},
-                   {"depth_scale", depth.depthScale}};
+    json camera = {{"cam_K", cameraMatrixJson(view.intrinsics)}, {"depth_scale", depth.depthScale}};
     if (view.cameraToScene) {
       requireFinitePose(*view.cameraToScene, what + " (camera)");
       const Eigen::Isometry3d worldToCamera = view.cameraToScene->inverse();
@@ -168,11 +166,15 @@ class BopWriter : public DatasetWriter {
       camera["cam_t_w2c"] = bop::translationMmJson(worldToCamera);
     }
     scene.camera[view.viewId] = camera;
+    // camera.json is BOP's one camera of the whole dataset, and the reader checks images
+    // against its size, so it is written only when every view has the same image size.
     if (!firstCamera_) {
       firstCamera_ = view.intrinsics;
       firstCamera_->width = size.width;
       firstCamera_->height = size.height;
       firstDepthScale_ = depth.depthScale;
+    } else if (firstCamera_->width != size.width || firstCamera_->height != size.height) {
+      uniformSize_ = false;
     }
 
     writeMasks(folder / "mask", im, view.masks, view.instances.size(), size, what);
@@ -201,14 +203,20 @@ class BopWriter : public DatasetWriter {
   }
 
   void finish() override {
-    for (const auto& [id, scene] : test_) writeScene(root_ / "test" / id6(id), scene, true);
-    for (const auto& [id, scene] : train_) writeScene(root_ / "train" / id6(id), scene, false);
+    for (const auto& [id, scene] : test_)
+      writeScene(root_ / "test" / id6(id), scene, true);
+    for (const auto& [id, scene] : train_)
+      writeScene(root_ / "train" / id6(id), scene, false);
     if (!modelsInfo_.empty())
       writeTextAtomically(root_ / "models" / "models_info.json", dumpIndex(modelsInfo_));
-    if (firstCamera_) {
+    if (firstCamera_ && uniformSize_) {
       const CameraIntrinsics& k = *firstCamera_;
-      const json camera = {{"cx", k.cx},         {"cy", k.cy},        {"fx", k.fx},
-                           {"fy", k.fy},         {"width", k.width},  {"height", k.height},
+      const json camera = {{"cx", k.cx},
+                           {"cy", k.cy},
+                           {"fx", k.fx},
+                           {"fy", k.fy},
+                           {"width", k.width},
+                           {"height", k.height},
                            {"depth_scale", firstDepthScale_}};
       writeTextAtomically(root_ / "camera.json", camera.dump(2) + "\n");
     }
@@ -223,9 +231,12 @@ class BopWriter : public DatasetWriter {
   static cv::Mat bgr(const cv::Mat& color) {
     if (color.type() == CV_8UC3) return color;
     cv::Mat out;
-    if (color.type() == CV_8UC1) cv::cvtColor(color, out, cv::COLOR_GRAY2BGR);
-    else if (color.type() == CV_8UC4) cv::cvtColor(color, out, cv::COLOR_BGRA2BGR);
-    else throw Error("BOP writer: colour images must be 8-bit BGR");
+    if (color.type() == CV_8UC1)
+      cv::cvtColor(color, out, cv::COLOR_GRAY2BGR);
+    else if (color.type() == CV_8UC4)
+      cv::cvtColor(color, out, cv::COLOR_BGRA2BGR);
+    else
+      throw Error("BOP writer: colour images must be 8-bit BGR");
     return out;
   }
 
@@ -251,8 +262,8 @@ class BopWriter : public DatasetWriter {
                          const std::string& what) {
     if (masks.empty()) return;
     if (masks.size() != instances)
-      throw Error("BOP writer: " + what + " has " + std::to_string(masks.size()) +
-                  " masks for " + std::to_string(instances) + " instances");
+      throw Error("BOP writer: " + what + " has " + std::to_string(masks.size()) + " masks for " +
+                  std::to_string(instances) + " instances");
     for (std::size_t i = 0; i < masks.size(); ++i) {
       if (masks[i].empty()) continue;
       if (masks[i].size() != size)
@@ -273,6 +284,7 @@ class BopWriter : public DatasetWriter {
   std::map<int, SceneFiles> test_, train_;
   std::optional<CameraIntrinsics> firstCamera_;
   double firstDepthScale_ = bop::kDepthScale;
+  bool uniformSize_ = true;
   LabelSidecar sidecar_;
 };
 

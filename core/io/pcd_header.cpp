@@ -18,7 +18,8 @@ constexpr std::size_t kMaxHeaderBytes = 1 << 16;
 std::vector<std::string> tokens(const std::string& line) {
   std::istringstream ss(line);
   std::vector<std::string> out;
-  for (std::string t; ss >> t;) out.push_back(t);
+  for (std::string t; ss >> t;)
+    out.push_back(t);
   return out;
 }
 
@@ -36,13 +37,15 @@ long long toInteger(const fs::path& file, const std::string& key, const std::str
 
 std::size_t PcdHeaderText::pointSize() const {
   std::size_t n = 0;
-  for (std::size_t i = 0; i < sizes.size(); ++i) n += std::size_t(sizes[i]) * counts[i];
+  for (std::size_t i = 0; i < sizes.size(); ++i)
+    n += std::size_t(sizes[i]) * counts[i];
   return n;
 }
 
 PcdHeaderText parsePcdHeader(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file, fs::exists(file) ? "cannot be opened (permission?)" : "file does not exist");
+  if (!in)
+    throw Error(file, fs::exists(file) ? "cannot be opened (permission?)" : "file does not exist");
   PcdHeaderText h;
   bool sawWidth = false, sawPoints = false, sawCount = false;
   std::size_t offset = 0;
@@ -59,12 +62,15 @@ PcdHeaderText parsePcdHeader(const fs::path& file) {
     } else if (key == "FIELDS" || key == "COLUMNS") {
       h.fields = values;
     } else if (key == "SIZE") {
-      for (const auto& v : values) h.sizes.push_back(int(toInteger(file, key, v)));
+      for (const auto& v : values)
+        h.sizes.push_back(int(toInteger(file, key, v)));
     } else if (key == "TYPE") {
-      for (const auto& v : values) h.types.push_back(v.empty() ? '?' : v[0]);
+      for (const auto& v : values)
+        h.types.push_back(v.empty() ? '?' : v[0]);
     } else if (key == "COUNT") {
       sawCount = true;
-      for (const auto& v : values) h.counts.push_back(int(toInteger(file, key, v)));
+      for (const auto& v : values)
+        h.counts.push_back(int(toInteger(file, key, v)));
     } else if (key == "WIDTH" && values.size() == 1) {
       h.width = toInteger(file, key, values[0]);
       sawWidth = true;
@@ -113,8 +119,8 @@ void checkPcdBody(const fs::path& file, const PcdHeaderText& h) {
   if (ec) throw Error(file, "cannot get the file size: " + ec.message());
   const std::uintmax_t expected = std::uintmax_t(h.points) * h.pointSize();
   const auto truncated = [&](std::uintmax_t have) {
-    return Error(file, "truncated: the header promises " + std::to_string(h.points) +
-                           " points (" + std::to_string(expected) + " bytes) but the file holds " +
+    return Error(file, "truncated: the header promises " + std::to_string(h.points) + " points (" +
+                           std::to_string(expected) + " bytes) but the file holds " +
                            std::to_string(have) + " bytes of data");
   };
   if (h.data == "binary") {

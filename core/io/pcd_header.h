@@ -11,9 +11,9 @@ namespace gts::detail {
 
 struct PcdHeaderText {
   std::vector<std::string> fields;
-  std::vector<int> sizes;         // bytes per element of each field
-  std::vector<char> types;        // 'F', 'I' or 'U'
-  std::vector<int> counts;        // elements per field
+  std::vector<int> sizes;   // bytes per element of each field
+  std::vector<char> types;  // 'F', 'I' or 'U'
+  std::vector<int> counts;  // elements per field
   long long width = 0, height = 1, points = 0;
   std::string data;               // "ascii", "binary" or "binary_compressed"
   std::size_t bodyOffset = 0;     // first byte after the DATA line

@@ -29,7 +29,8 @@ const pcl::PCLPointField* findField(const pcl::PCLPointCloud2& cloud, const std:
 
 std::string fieldList(const pcl::PCLPointCloud2& cloud) {
   std::string s;
-  for (const auto& f : cloud.fields) s += (s.empty() ? "" : " ") + f.name;
+  for (const auto& f : cloud.fields)
+    s += (s.empty() ? "" : " ") + f.name;
   return s.empty() ? "none" : s;
 }
 
@@ -42,15 +43,24 @@ double as(const std::uint8_t* p) {
 
 double scalarAt(const std::uint8_t* p, std::uint8_t type) {
   switch (type) {
-    case pcl::PCLPointField::INT8: return as<std::int8_t>(p);
-    case pcl::PCLPointField::UINT8: return as<std::uint8_t>(p);
-    case pcl::PCLPointField::INT16: return as<std::int16_t>(p);
-    case pcl::PCLPointField::UINT16: return as<std::uint16_t>(p);
-    case pcl::PCLPointField::INT32: return as<std::int32_t>(p);
-    case pcl::PCLPointField::UINT32: return as<std::uint32_t>(p);
-    case pcl::PCLPointField::FLOAT32: return as<float>(p);
-    case pcl::PCLPointField::FLOAT64: return as<double>(p);
-    default: return std::numeric_limits<double>::quiet_NaN();
+    case pcl::PCLPointField::INT8:
+      return as<std::int8_t>(p);
+    case pcl::PCLPointField::UINT8:
+      return as<std::uint8_t>(p);
+    case pcl::PCLPointField::INT16:
+      return as<std::int16_t>(p);
+    case pcl::PCLPointField::UINT16:
+      return as<std::uint16_t>(p);
+    case pcl::PCLPointField::INT32:
+      return as<std::int32_t>(p);
+    case pcl::PCLPointField::UINT32:
+      return as<std::uint32_t>(p);
+    case pcl::PCLPointField::FLOAT32:
+      return as<float>(p);
+    case pcl::PCLPointField::FLOAT64:
+      return as<double>(p);
+    default:
+      return std::numeric_limits<double>::quiet_NaN();
   }
 }
 
@@ -73,18 +83,18 @@ pcl::PCLPointCloud2 loadCloud(const fs::path& file) {
   if (rc < 0) throw Error(file, "cannot be read as a PCD file (truncated, corrupt or not PCD)");
   const std::size_t n = std::size_t(cloud.width) * cloud.height;
   if (cloud.data.size() < n * cloud.point_step)
-    throw Error(file, "truncated: the header promises " + std::to_string(n) +
-                          " points but the data holds " +
-                          std::to_string(cloud.point_step ? cloud.data.size() / cloud.point_step
-                                                          : 0));
+    throw Error(file,
+                "truncated: the header promises " + std::to_string(n) +
+                    " points but the data holds " +
+                    std::to_string(cloud.point_step ? cloud.data.size() / cloud.point_step : 0));
   return cloud;
 }
 
 void requireXyz(const pcl::PCLPointCloud2& cloud, const fs::path& file) {
   for (const char* name : {"x", "y", "z"})
     if (!findField(cloud, name))
-      throw Error(file, std::string("has no '") + name + "' field (fields: " + fieldList(cloud) +
-                            ")");
+      throw Error(file,
+                  std::string("has no '") + name + "' field (fields: " + fieldList(cloud) + ")");
 }
 
 const pcl::PCLPointField* colorField(const pcl::PCLPointCloud2& cloud) {
@@ -108,7 +118,8 @@ OrganizedCloud toMats(const pcl::PCLPointCloud2& cloud, int rows, int cols) {
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint8_t* p = cloud.data.data() + i * cloud.point_step;
     cv::Vec3f& q = out.xyz.at<cv::Vec3f>(int(i / cols), int(i % cols));
-    for (int k = 0; k < 3; ++k) q[k] = float(scalarAt(p + f[k]->offset, f[k]->datatype));
+    for (int k = 0; k < 3; ++k)
+      q[k] = float(scalarAt(p + f[k]->offset, f[k]->datatype));
     if (rgb) {
       const std::uint8_t* c = p + rgb->offset;
       out.color.at<cv::Vec3b>(int(i / cols), int(i % cols)) = cv::Vec3b(c[0], c[1], c[2]);
@@ -157,16 +168,15 @@ PcdHeader readPcdHeader(const fs::path& file) {
 std::vector<int> readPcdIntField(const fs::path& file, const std::string& name) {
   const pcl::PCLPointCloud2 cloud = loadCloud(file);
   const pcl::PCLPointField* f = findField(cloud, name);
-  if (!f)
-    throw Error(file, "has no '" + name + "' field (fields: " + fieldList(cloud) + ")");
+  if (!f) throw Error(file, "has no '" + name + "' field (fields: " + fieldList(cloud) + ")");
   const std::size_t n = std::size_t(cloud.width) * cloud.height;
   std::vector<int> values(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double v = scalarAt(cloud.data.data() + i * cloud.point_step + f->offset, f->datatype);
     if (!std::isfinite(v) || v != std::floor(v) || v < std::numeric_limits<int>::min() ||
         v > std::numeric_limits<int>::max())
-      throw Error(file, "field '" + name + "' of point " + std::to_string(i) +
-                            " is not an integer");
+      throw Error(file,
+                  "field '" + name + "' of point " + std::to_string(i) + " is not an integer");
     values[i] = int(v);
   }
   return values;
@@ -224,7 +234,9 @@ void writePcd(const fs::path& file, const OrganizedCloud& in, PcdEncoding encodi
           rc = writer.writeASCII(tmp.string(), cloud, Eigen::Vector4f::Zero(),
                                  Eigen::Quaternionf::Identity(), 9);
           break;
-        case PcdEncoding::Binary: rc = writer.writeBinary(tmp.string(), cloud); break;
+        case PcdEncoding::Binary:
+          rc = writer.writeBinary(tmp.string(), cloud);
+          break;
         case PcdEncoding::BinaryCompressed:
           rc = writer.writeBinaryCompressed(tmp.string(), cloud);
           break;
@@ -232,7 +244,8 @@ void writePcd(const fs::path& file, const OrganizedCloud& in, PcdEncoding encodi
     } catch (const std::exception& e) {
       throw Error(file, std::string("cannot write the PCD file: ") + e.what());
     }
-    if (rc != 0) throw Error(file, "cannot write the PCD file (PCL error " + std::to_string(rc) + ")");
+    if (rc != 0)
+      throw Error(file, "cannot write the PCD file (PCL error " + std::to_string(rc) + ")");
   });
 }
 

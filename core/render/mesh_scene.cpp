@@ -11,7 +11,9 @@ namespace gts::render_detail {
 
 namespace {
 
-std::string meshName(int handle) { return "render: mesh " + std::to_string(handle); }
+std::string meshName(int handle) {
+  return "render: mesh " + std::to_string(handle);
+}
 
 void checkDevice(RTCDevice device, int handle, const char* step) {
   const RTCError error = rtcGetDeviceError(device);
@@ -56,8 +58,7 @@ std::unique_ptr<MeshEntry> buildMeshEntry(RTCDevice device, std::shared_ptr<cons
     for (int k = 0; k < 3; ++k) {
       if (t[k] < 0 || std::size_t(t[k]) >= nv) {
         throw Error(meshName(handle) + ": triangle " + std::to_string(i) + " refers to vertex " +
-                    std::to_string(t[k]) + " but the mesh has " + std::to_string(nv) +
-                    " vertices");
+                    std::to_string(t[k]) + " but the mesh has " + std::to_string(nv) + " vertices");
       }
     }
   }
@@ -74,18 +75,20 @@ std::unique_ptr<MeshEntry> buildMeshEntry(RTCDevice device, std::shared_ptr<cons
   RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
       geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-      m.triangles.size()));
+  auto* indices = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                              3 * sizeof(unsigned), m.triangles.size()));
   if (!vertices || !indices) {
     rtcReleaseGeometry(geometry);
     checkDevice(device, handle, "allocating buffers");
     throw Error(meshName(handle) + ": Embree could not allocate the geometry buffers");
   }
   for (std::size_t i = 0; i < nv; ++i)
-    for (int k = 0; k < 3; ++k) vertices[3 * i + k] = m.vertices[i][k];
+    for (int k = 0; k < 3; ++k)
+      vertices[3 * i + k] = m.vertices[i][k];
   for (std::size_t i = 0; i < m.triangles.size(); ++i)
-    for (int k = 0; k < 3; ++k) indices[3 * i + k] = unsigned(m.triangles[i][k]);
+    for (int k = 0; k < 3; ++k)
+      indices[3 * i + k] = unsigned(m.triangles[i][k]);
   rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
   rtcCommitGeometry(geometry);
 

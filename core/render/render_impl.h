@@ -57,6 +57,10 @@ struct Frame {
   int tileCount() const { return tilesX() * ((height + kTile - 1) / kTile); }
 };
 
+// Allocator for the output images that recycles buffers the caller has released, so a
+// render's outputs do not page-fault in afresh each frame. Process-wide, thread-safe.
+cv::MatAllocator* outputAllocator();
+
 // Claims tiles from `nextTile` until none are left and renders them. Never throws.
 void traceTiles(const Frame& frame, std::atomic<int>& nextTile) noexcept;
 

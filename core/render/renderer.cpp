@@ -55,11 +55,25 @@ void validateCamera(const CameraIntrinsics& c) {
   }
 }
 
+// Uninitialised: the tile workers write every pixel, background included.
 void allocateOutput(const RenderOptions& options, int width, int height, RenderOutput& out) {
-  if (options.depth) out.depth = cv::Mat(height, width, CV_32F, cv::Scalar(0));
-  if (options.instanceId) out.instanceId = cv::Mat(height, width, CV_32S, cv::Scalar(-1));
-  if (options.normals) out.normals = cv::Mat(height, width, CV_32FC3, cv::Scalar::all(0));
-  if (options.color) out.color = cv::Mat(height, width, CV_8UC3, cv::Scalar::all(0));
+  auto make = [&](bool wanted, cv::Mat& m, int type) {
+    if (!wanted) return;
+    m.allocator = render_detail::outputAllocator();
+    m.create(height, width, type);
+  };
+  make(options.depth, out.depth, CV_32F);
+  make(options.instanceId, out.instanceId, CV_32S);
+  make(options.normals, out.normals, CV_32FC3);
+  make(options.color, out.color, CV_8UC3);
+}
+
+// The background of every requested image, for when no ray needs casting.
+void fillBackground(RenderOutput& out) {
+  if (!out.depth.empty()) out.depth.setTo(0);
+  if (!out.instanceId.empty()) out.instanceId.setTo(-1);
+  if (!out.normals.empty()) out.normals.setTo(cv::Scalar::all(0));
+  if (!out.color.empty()) out.color.setTo(cv::Scalar::all(0));
 }
 
 }  // namespace
@@ -147,17 +161,25 @@ RenderOutput Renderer::render(const CameraIntrinsics& camera,
     throw Error("render: Embree error " + std::to_string(int(error)) + " building the scene");
   frame.scene = top.get();
 
-  // Directions in double then rounded once, so a padded camera casts bit-identical rays.
-  frame.dirX.resize(std::size_t(camera.width));
-  frame.dirY.resize(std::size_t(camera.height));
-  for (int u = 0; u < camera.width; ++u) frame.dirX[std::size_t(u)] = float((u - camera.cx) / camera.fx);
-  for (int v = 0; v < camera.height; ++v) frame.dirY[std::size_t(v)] = float((v - camera.cy) / camera.fy);
+  // Directions in double then rounded once, so a padded camera casts bit-identical rays. Padded
+  // to whole tiles so packets at the image edge read defined (if unused) values.
+  const int tilesY = (camera.height + Frame::kTile - 1) / Frame::kTile;
+  frame.dirX.resize(std::size_t(frame.tilesX() * Frame::kTile));
+  frame.dirY.resize(std::size_t(tilesY * Frame::kTile));
+  for (std::size_t u = 0; u < frame.dirX.size(); ++u)
+    frame.dirX[u] = float((double(u) - camera.cx) / camera.fx);
+  for (std::size_t v = 0; v < frame.dirY.size(); ++v)
+    frame.dirY[v] = float((double(v) - camera.cy) / camera.fy);
 
   RenderOutput out;
   allocateOutput(options, camera.width, camera.height, out);
   frame.out = &out;
   const bool anything = options.depth || options.instanceId || options.normals || options.color;
-  if (instances.empty() || !anything) return out;
+  if (!anything) return out;
+  if (instances.empty()) {
+    fillBackground(out);
+    return out;
+  }
 
   int threads = options.threads > 0 ? options.threads : int(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, frame.tileCount());
@@ -172,7 +194,8 @@ RenderOutput Renderer::render(const CameraIntrinsics& camera,
     }
   }
   render_detail::traceTiles(frame, nextTile);  // the calling thread works too
-  for (auto& w : workers) w.join();
+  for (auto& w : workers)
+    w.join();
   return out;
 }
 

@@ -1,5 +1,6 @@
 // Casting the primary rays of one tile as Embree ray packets and writing the hits out.
 #include <algorithm>
+#include <iterator>
 #include <limits>
 
 #include "render_impl.h"
@@ -48,13 +49,96 @@ struct Packet<16> {
 class FastFloatScope {
  public:
 #ifdef GTS_RENDER_HAVE_MXCSR
-  FastFloatScope() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }  // FTZ | DAZ
-  ~FastFloatScope() { _mm_setcsr(saved_); }
+  FastFloatScope() : saved_(_mm_getcsr()) {
+    _mm_setcsr(saved_ | 0x8040u);
+  }  // FTZ | DAZ
+  ~FastFloatScope() {
+    _mm_setcsr(saved_);
+  }
 
  private:
   unsigned saved_;
 #endif
 };
+
+// Fills one packet of rays for the kW x kH pixel block whose column and row directions start at
+// dx and dy; lanes at or beyond (w, h) lie outside the image and are masked off. One loop per
+// field over constants or short runs, so the compiler emits whole-vector stores (the scalar
+// per-lane version cost a quarter of the frame).
+template <int kW, int kH, typename RayHit>
+inline void setupPacket(RayHit& rh, int* valid, const float* dx, const float* dy, int w, int h) {
+  constexpr int N = kW * kH;
+  for (int j = 0; j < kH; ++j) {
+    for (int i = 0; i < kW; ++i) {
+      rh.ray.dir_x[j * kW + i] = dx[i];
+      rh.ray.dir_y[j * kW + i] = dy[j];
+      valid[j * kW + i] = i < w && j < h ? -1 : 0;
+    }
+  }
+  auto fill = [](auto& lanes, auto value) { std::fill(std::begin(lanes), std::end(lanes), value); };
+  fill(rh.ray.org_x, 0.f);
+  fill(rh.ray.org_y, 0.f);
+  fill(rh.ray.org_z, 0.f);
+  fill(rh.ray.dir_z, 1.f);  // so the hit distance t is the camera-frame depth z
+  fill(rh.ray.tnear, 0.f);
+  fill(rh.ray.tfar, std::numeric_limits<float>::infinity());
+  fill(rh.ray.time, 0.f);
+  fill(rh.ray.mask, ~0u);
+  fill(rh.ray.flags, 0u);
+  fill(rh.hit.geomID, RTC_INVALID_GEOMETRY_ID);
+  fill(rh.hit.instID[0], RTC_INVALID_GEOMETRY_ID);
+  for (int k = 0; k < N; ++k)
+    rh.ray.id[k] = unsigned(k);
+}
+
+// Writes the kW x kH block of pixels at (px, py) from the packet's hits, clipped to w x h. The
+// output images are allocated uninitialised and every pixel is written exactly once here, misses
+// included: a separate fill pass would touch each image twice. Row by row and option by option,
+// so the depth and id loops are short branch-free runs.
+template <int kW, int kH, typename RayHit>
+void writePacket(const RayHit& rh, const Frame& f, int px, int py, int w, int h) {
+  const RenderOptions& o = f.options;
+  RenderOutput& out = *f.out;
+  const int rows = std::min(kH, h), cols = std::min(kW, w);
+  for (int j = 0; j < rows; ++j) {
+    const int v = py + j;
+    const int k0 = j * kW;
+    if (o.depth) {
+      float* depth = out.depth.ptr<float>(v) + px;
+      for (int i = 0; i < cols; ++i) {
+        const bool hit = rh.hit.geomID[k0 + i] != RTC_INVALID_GEOMETRY_ID;
+        depth[i] = hit ? rh.ray.tfar[k0 + i] : 0.f;
+      }
+    }
+    if (o.instanceId) {
+      int* id = out.instanceId.ptr<int>(v) + px;
+      for (int i = 0; i < cols; ++i) {
+        const bool hit = rh.hit.geomID[k0 + i] != RTC_INVALID_GEOMETRY_ID;
+        id[i] = hit ? int(rh.hit.instID[0][k0 + i]) : -1;
+      }
+    }
+    if (!o.normals && !o.color) continue;
+    for (int i = 0; i < cols; ++i) {
+      const int k = k0 + i, u = px + i;
+      if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
+        if (o.normals) out.normals.ptr<cv::Vec3f>(v)[u] = cv::Vec3f(0, 0, 0);
+        if (o.color) out.color.ptr<cv::Vec3b>(v)[u] = cv::Vec3b(0, 0, 0);
+        continue;
+      }
+      const PlacedInstance& placed = f.instances[rh.hit.instID[0][k]];
+      if (o.normals) {
+        const Eigen::Vector3f dir(rh.ray.dir_x[k], rh.ray.dir_y[k], 1.f);
+        const Eigen::Vector3f n =
+            shadeNormal(placed, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], dir);
+        out.normals.ptr<cv::Vec3f>(v)[u] = cv::Vec3f(n.x(), n.y(), n.z());
+      }
+      if (o.color) {
+        out.color.ptr<cv::Vec3b>(v)[u] =
+            shadeColor(*placed.entry, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k]);
+      }
+    }
+  }
+}
 
 template <int N>
 void traceTile(const Frame& f, int tile) {
@@ -63,9 +147,9 @@ void traceTile(const Frame& f, int tile) {
   static_assert(Frame::kTile % kW == 0 && Frame::kTile % kH == 0, "tile must hold whole packets");
   const int x0 = (tile % f.tilesX()) * Frame::kTile, y0 = (tile / f.tilesX()) * Frame::kTile;
   const int x1 = std::min(x0 + Frame::kTile, f.width), y1 = std::min(y0 + Frame::kTile, f.height);
-  const RenderOptions& o = f.options;
-  RenderOutput& out = *f.out;
-  const bool shade = o.normals || o.color;
+  // Padded to whole tiles by render(), so a packet never reads past the ends.
+  const float* dirX = f.dirX.data();
+  const float* dirY = f.dirY.data();
 
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -75,44 +159,9 @@ void traceTile(const Frame& f, int tile) {
     for (int px = x0; px < x1; px += kW) {
       alignas(64) int valid[N];
       typename P::RayHit rh;
-      for (int k = 0; k < N; ++k) {
-        const int u = px + k % kW, v = py + k / kW;
-        const bool inside = u < x1 && v < y1;  // the image edge may cut a packet
-        valid[k] = inside ? -1 : 0;
-        rh.ray.org_x[k] = rh.ray.org_y[k] = rh.ray.org_z[k] = 0.f;
-        rh.ray.dir_x[k] = inside ? f.dirX[std::size_t(u)] : 0.f;
-        rh.ray.dir_y[k] = inside ? f.dirY[std::size_t(v)] : 0.f;
-        rh.ray.dir_z[k] = 1.f;  // so the hit distance t is the camera-frame depth z
-        rh.ray.tnear[k] = 0.f;
-        rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
-        rh.ray.time[k] = 0.f;
-        rh.ray.mask[k] = ~0u;
-        rh.ray.id[k] = unsigned(k);
-        rh.ray.flags[k] = 0;
-        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-      }
+      setupPacket<kW, kH>(rh, valid, dirX + px, dirY + py, x1 - px, y1 - py);
       P::intersect(valid, f.scene, &context, &rh);
-
-      for (int k = 0; k < N; ++k) {
-        if (!valid[k] || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
-        const int u = px + k % kW, v = py + k / kW;
-        const unsigned instance = rh.hit.instID[0][k];
-        if (o.depth) out.depth.ptr<float>(v)[u] = rh.ray.tfar[k];
-        if (o.instanceId) out.instanceId.ptr<int>(v)[u] = int(instance);
-        if (!shade) continue;
-        const PlacedInstance& placed = f.instances[instance];
-        if (o.normals) {
-          const Eigen::Vector3f dir(rh.ray.dir_x[k], rh.ray.dir_y[k], 1.f);
-          const Eigen::Vector3f n =
-              shadeNormal(placed, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k], dir);
-          out.normals.ptr<cv::Vec3f>(v)[u] = cv::Vec3f(n.x(), n.y(), n.z());
-        }
-        if (o.color) {
-          out.color.ptr<cv::Vec3b>(v)[u] =
-              shadeColor(*placed.entry, rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k]);
-        }
-      }
+      writePacket<kW, kH>(rh, f, px, py, x1 - px, y1 - py);
     }
   }
 }

@@ -184,10 +184,7 @@ Mesh makeLatheMesh(const std::vector<ProfilePoint>& profile, int segments, const
 std::vector<ProfilePoint> canProfile(double radius, double height) {
   // A slight rim at the top and bottom like a real can: the body is 3 % narrower near the ends.
   const double rim = std::min(0.006, height * 0.06);
-  return {{radius * 0.94, 0.0},
-          {radius, rim},
-          {radius, height - rim},
-          {radius * 0.94, height}};
+  return {{radius * 0.94, 0.0}, {radius, rim}, {radius, height - rim}, {radius * 0.94, height}};
 }
 
 std::vector<ProfilePoint> bottleProfile(double bodyRadius, double height, double neckRadius,

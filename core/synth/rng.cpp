@@ -25,7 +25,8 @@ int Rng::uniformInt(int lo, int hi) {
   // Reject the top partial block so every value is equally likely.
   const std::uint64_t limit = ~std::uint64_t(0) - (~std::uint64_t(0) % range);
   std::uint64_t x = next();
-  while (x >= limit) x = next();
+  while (x >= limit)
+    x = next();
   return lo + static_cast<int>(x % range);
 }
 
@@ -38,7 +39,8 @@ double Rng::normal() {
 
 int Rng::weighted(const std::vector<double>& weights) {
   double total = 0;
-  for (double w : weights) total += w;
+  for (double w : weights)
+    total += w;
   double x = uniform() * total;
   for (std::size_t i = 0; i < weights.size(); ++i) {
     if (x < weights[i]) return static_cast<int>(i);

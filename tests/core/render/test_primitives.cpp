@@ -1,6 +1,7 @@
 // The procedural test meshes: counts, closedness, outward orientation and analytic volumes.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -25,8 +26,10 @@ void expectConsistent(const Mesh& m) {
   ASSERT_EQ(m.normals.size(), m.vertices.size());
   ASSERT_EQ(m.uvs.size(), m.vertices.size());
   for (const auto& t : m.triangles)
-    for (int k = 0; k < 3; ++k) ASSERT_LT(std::size_t(t[k]), m.vertices.size());
-  for (const auto& n : m.normals) EXPECT_NEAR(n.norm(), 1.0, 1e-5);
+    for (int k = 0; k < 3; ++k)
+      ASSERT_LT(std::size_t(t[k]), m.vertices.size());
+  for (const auto& n : m.normals)
+    EXPECT_NEAR(n.norm(), 1.0, 1e-5);
   for (const auto& uv : m.uvs) {
     EXPECT_GE(uv.minCoeff(), 0.f);
     EXPECT_LE(uv.maxCoeff(), 1.f);
@@ -67,7 +70,8 @@ TEST(Primitives, UvSphereIsClosedAndNearTheAnalyticVolume) {
   const Mesh sphere = makeUvSphere(r, 64, 32);
   EXPECT_EQ(sphere.triangles.size(), std::size_t(2 * 64 * 31));
   expectConsistent(sphere);
-  for (const auto& v : sphere.vertices) EXPECT_NEAR(v.norm(), r, 1e-6);
+  for (const auto& v : sphere.vertices)
+    EXPECT_NEAR(v.norm(), r, 1e-6);
   EXPECT_NEAR(signedVolume(sphere) / (4.0 / 3.0 * M_PI * r * r * r), 1.0, 0.01);
 
   // Closed once coincident seam/pole vertices are merged: every edge is used by two triangles.
@@ -84,7 +88,8 @@ TEST(Primitives, UvSphereIsClosedAndNearTheAnalyticVolume) {
       ++edges[{a, b}];
     }
   }
-  for (const auto& [edge, count] : edges) EXPECT_EQ(count, 2);
+  for (const auto& [edge, count] : edges)
+    EXPECT_EQ(count, 2);
 }
 
 TEST(Primitives, NonPositiveSizesThrow) {

@@ -15,7 +15,9 @@
 namespace gts {
 namespace {
 
-std::shared_ptr<const Mesh> share(Mesh mesh) { return std::make_shared<const Mesh>(std::move(mesh)); }
+std::shared_ptr<const Mesh> share(Mesh mesh) {
+  return std::make_shared<const Mesh>(std::move(mesh));
+}
 
 // Pose putting the model origin at `t` with its +z axis turned towards the camera (a half turn
 // about x), so a makePlane() quad faces the camera and reads upright.
@@ -32,7 +34,9 @@ Eigen::Isometry3d at(const Eigen::Vector3d& t) {
   return pose;
 }
 
-int countEqual(const cv::Mat& ids, int id) { return cv::countNonZero(ids == id); }
+int countEqual(const cv::Mat& ids, int id) {
+  return cv::countNonZero(ids == id);
+}
 
 TEST(Renderer, PlaneAtKnownDepthGivesThatDepthOverCoveredPixels) {
   Renderer renderer;
@@ -122,9 +126,11 @@ TEST(Renderer, InstanceIdsAreIndicesIntoTheInstanceVector) {
   const CameraIntrinsics cam;
   const std::vector<Eigen::Vector3d> where = {{-0.3, 0, 1}, {0, 0, 1}, {0.3, 0, 1}, {0, 0.2, 1}};
   // The same mesh twice, and an empty mesh that must simply never be hit.
-  const std::vector<RenderInstance> scene = {
-      {sphere, at(where[0])}, {box, at(where[1])}, {empty, at({0, 0, 0.5})}, {box, at(where[2])},
-      {sphere, at(where[3])}};
+  const std::vector<RenderInstance> scene = {{sphere, at(where[0])},
+                                             {box, at(where[1])},
+                                             {empty, at({0, 0, 0.5})},
+                                             {box, at(where[2])},
+                                             {sphere, at(where[3])}};
   const RenderOutput out = renderer.render(cam, scene);
   const int expectedId[] = {0, 1, 3, 4};
   for (int k = 0; k < 4; ++k) {
@@ -248,10 +254,12 @@ TEST(Renderer, ConcurrentRendersGiveIdenticalResults) {
   std::vector<std::thread> threads;
   for (int t = 0; t < 2; ++t) {
     threads.emplace_back([&, t] {
-      for (int i = 0; i < 5; ++i) ok[t] = ok[t] && same(renderer.render(cam, scene, options));
+      for (int i = 0; i < 5; ++i)
+        ok[t] = ok[t] && same(renderer.render(cam, scene, options));
     });
   }
-  for (auto& t : threads) t.join();
+  for (auto& t : threads)
+    t.join();
   EXPECT_TRUE(ok[0]);
   EXPECT_TRUE(ok[1]);
   EXPECT_GT(countEqual(reference.instanceId, 0), 1000);

@@ -11,7 +11,9 @@
 namespace gts {
 namespace {
 
-std::shared_ptr<const Mesh> share(Mesh mesh) { return std::make_shared<const Mesh>(std::move(mesh)); }
+std::shared_ptr<const Mesh> share(Mesh mesh) {
+  return std::make_shared<const Mesh>(std::move(mesh));
+}
 
 Eigen::Isometry3d at(const Eigen::Vector3d& t, double halfTurnsAboutX = 0) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -26,8 +28,7 @@ RenderOptions shaded() {
   return options;
 }
 
-cv::Vec3f normalAt(const RenderOutput& out, const CameraIntrinsics& cam,
-                   const Eigen::Vector3d& p) {
+cv::Vec3f normalAt(const RenderOutput& out, const CameraIntrinsics& cam, const Eigen::Vector3d& p) {
   const Eigen::Vector2d px = cam.project(p);
   return out.normals.at<cv::Vec3f>(int(std::lround(px.y())), int(std::lround(px.x())));
 }
@@ -122,7 +123,8 @@ TEST(RendererShading, TexturedQuadShowsEachQuadrantsColour) {
       ++counts[q];
     }
   }
-  for (int c : counts) EXPECT_GT(c, 5000);
+  for (int c : counts)
+    EXPECT_GT(c, 5000);
   EXPECT_EQ(out.color.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0));  // background is black
 }
 

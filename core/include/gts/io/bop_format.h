@@ -8,7 +8,8 @@
 //                                  model cloud, which is what BOP's ADD/ADI metrics need)
 //   models/models_info.json        diameter, min_x/y/z, size_x/y/z in mm; "name" when the object's
 //                                  name is not obj_NNNNNN (BOP tools ignore the extra key)
-//   camera.json                    intrinsics of the first test view (BOP's per-dataset file)
+//   camera.json                    intrinsics of the first test view (BOP's per-dataset file),
+//                                  only when all test views have the same image size
 //   test/SSSSSS/rgb|depth/IIIIII.png, scene_camera.json, scene_gt.json, scene_gt_info.json,
 //   test/SSSSSS/mask|mask_visib/IIIIII_MMMMMM.png  (0/255, MMMMMM = position in scene_gt)
 //   train/OOOOOO/...               training views of object OOOOOO, as BOP's train split
@@ -18,7 +19,13 @@
 // bbox_visib, px_count_all, px_count_valid, px_count_visib, visib_fract) when the instance has
 // VisibilityStats; only {"visib_fract"} when just its visible fraction is known; {} when neither
 // is. Nothing is invented: the reader gives stats only for complete records, so a round trip keeps
-// "unknown" unknown.
+// "unknown" unknown. When an instance has both, its visibleFraction is written as visib_fract (it
+// is the current value; the stats are what the source carried).
+//
+// BOP has no instance index: K is the k-th instance of an object in scene_gt order. The writer
+// keeps the order of View::instances and records labels in the sidecar under that K, so an
+// instance whose source K was out of order (or had gaps) gets a new K, its label going with it.
+// Scene names are not kept (BOP names scenes by id); training views are written but not read.
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <memory>

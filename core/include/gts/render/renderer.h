@@ -41,7 +41,9 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Registers a mesh and returns its handle. The mesh is shared, not copied.
+  // Registers a mesh and returns its handle. The mesh is shared, not copied (Embree keeps its own
+  // copy of the vertex and index buffers). Throws gts::Error for a null mesh or out-of-range
+  // vertex indices. Safe to call while other threads render.
   int addMesh(std::shared_ptr<const Mesh> mesh);
   std::size_t meshCount() const;
 

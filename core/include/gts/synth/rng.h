@@ -23,7 +23,9 @@ enum class Stream : std::uint64_t {
   View = 0x766965,
   Table = 0x746162,
 };
-inline std::uint64_t tag(Stream s) { return static_cast<std::uint64_t>(s); }
+inline std::uint64_t tag(Stream s) {
+  return static_cast<std::uint64_t>(s);
+}
 
 class Rng {
  public:
@@ -48,7 +50,8 @@ class Rng {
   }
   template <class T>
   void shuffle(std::vector<T>& items) {  // Fisher-Yates with our own uniformInt
-    for (int i = static_cast<int>(items.size()) - 1; i > 0; --i) std::swap(items[i], items[uniformInt(0, i)]);
+    for (int i = static_cast<int>(items.size()) - 1; i > 0; --i)
+      std::swap(items[i], items[uniformInt(0, i)]);
   }
 
  private:

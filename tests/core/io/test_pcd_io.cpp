@@ -25,8 +25,8 @@ OrganizedCloud makeCloud(int w, int h) {
   for (int r = 0; r < h; ++r)
     for (int u = 0; u < w; ++u) {
       const float z = 0.5f + 0.001f * float(r * w + u) / 3.0f;
-      c.xyz.at<cv::Vec3f>(r, u) = (r + u) % 7 == 0 ? cv::Vec3f(nan, nan, nan)
-                                                   : cv::Vec3f(0.1f * u / 3, -0.2f * r / 7, z);
+      c.xyz.at<cv::Vec3f>(r, u) =
+          (r + u) % 7 == 0 ? cv::Vec3f(nan, nan, nan) : cv::Vec3f(0.1f * u / 3, -0.2f * r / 7, z);
       c.color.at<cv::Vec3b>(r, u) = cv::Vec3b(r * 10 % 256, u * 20 % 256, (r * u) % 256);
     }
   return c;
@@ -59,8 +59,7 @@ TEST_P(PcdRoundTrip, OrganizedCloudIsBitExact) {
   EXPECT_TRUE(sameBits(out.xyz, in.xyz));  // NaN patterns included
   EXPECT_TRUE(sameBits(out.color, in.color));
   // Nothing but the target is left in the folder (no temporary file).
-  EXPECT_EQ(std::distance(fs::directory_iterator(file.parent_path()), fs::directory_iterator()),
-            1);
+  EXPECT_EQ(std::distance(fs::directory_iterator(file.parent_path()), fs::directory_iterator()), 1);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEncodings, PcdRoundTrip,
@@ -77,7 +76,8 @@ TEST(PcdIo, PointListRoundTripDropsNaNAndIsUnorganized) {
   EXPECT_EQ(readPcdHeader(file).width, 100);
   const OrganizedCloud out = readPcdPoints(file);
   int finite = 0;
-  for (int i = 0; i < 100; ++i) finite += std::isfinite(in.xyz.at<cv::Vec3f>(i)[0]);
+  for (int i = 0; i < 100; ++i)
+    finite += std::isfinite(in.xyz.at<cv::Vec3f>(i)[0]);
   EXPECT_EQ(out.xyz.rows, finite);
   EXPECT_EQ(out.xyz.cols, 1);
   EXPECT_EQ(out.color.rows, finite);
@@ -173,8 +173,9 @@ TEST(PcdIo, GarbageAndMissingXyzAreNamed) {
   const fs::path dir = test::freshDir("pcd_bad");
   std::ofstream(dir / "garbage.pcd") << "this is not a point cloud\n";
   expectErrorNaming([&] { readOrganizedPcd(dir / "garbage.pcd"); }, "garbage.pcd");
-  std::ofstream(dir / "noxyz.pcd") << "VERSION 0.7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\n"
-                                      "WIDTH 2\nHEIGHT 2\nPOINTS 4\nDATA ascii\n1 2\n3 4\n5 6\n7 8\n";
+  std::ofstream(dir / "noxyz.pcd")
+      << "VERSION 0.7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\n"
+         "WIDTH 2\nHEIGHT 2\nPOINTS 4\nDATA ascii\n1 2\n3 4\n5 6\n7 8\n";
   expectErrorNaming([&] { readOrganizedPcd(dir / "noxyz.pcd"); }, "noxyz.pcd");
   try {
     readOrganizedPcd(dir / "noxyz.pcd");

@@ -1,0 +1,61 @@
+#include "gts/eval/evaluate.h"
+
+#include <set>
+
+namespace gts {
+
+Evaluation evaluate(const Dataset& dataset, const HypothesisSet& hypotheses,
+                    const MatchOptions& options, LabelSet labels, ProgressSink& progress,
+                    ViewScope scope) {
+  Evaluation out;
+  out.labels = labels;
+  out.options = options;
+
+  const auto& scenes = dataset.scenes();
+  std::size_t total = 0;
+  for (const auto& s : scenes)
+    for (const auto& v : s.views)
+      if (scope == ViewScope::AllViews || hypotheses.hasView(s.id, v.id)) ++total;
+
+  std::set<HypothesisSet::ViewKey> known;
+  std::size_t done = 0;
+  progress.report(0.0, "Matching detections to ground truth");
+  for (std::size_t si = 0; si < scenes.size(); ++si) {
+    const SceneInfo& scene = scenes[si];
+    SceneEvaluation sceneEval;
+    sceneEval.sceneIndex = si;
+    sceneEval.sceneId = scene.id;
+    sceneEval.name = scene.name;
+    bool any = false;
+    for (std::size_t vi = 0; vi < scene.views.size(); ++vi) {
+      const int viewId = scene.views[vi].id;
+      known.insert({scene.id, viewId});
+      if (scope == ViewScope::ViewsWithHypotheses && !hypotheses.hasView(scene.id, viewId))
+        continue;
+      progress.throwIfCancelled();
+      ViewEvaluation v;
+      v.sceneIndex = si;
+      v.viewIndex = vi;
+      v.sceneId = scene.id;
+      v.viewId = viewId;
+      v.match = matchView(dataset.instances(si, vi), hypotheses.forView(scene.id, viewId), options,
+                          labels);
+      sceneEval.counts += v.match.counts;
+      out.views.push_back(std::move(v));
+      any = true;
+      ++done;
+      progress.report(static_cast<double>(done) / static_cast<double>(total),
+                      "Matching scene " + scene.name);
+    }
+    if (any) {
+      out.total += sceneEval.counts;
+      out.scenes.push_back(std::move(sceneEval));
+    }
+  }
+  for (const auto& key : hypotheses.viewKeys())
+    if (!known.count(key)) out.unknownViews.push_back(key);
+  progress.report(1.0, "Matching done");
+  return out;
+}
+
+}  // namespace gts

@@ -1,0 +1,56 @@
+#pragma once
+// Visibility of ground-truth instances from rendering versus observed depth.
+//
+// Two rules are computed for every instance of a view:
+// - the BOP rule (as in the BOP toolkit's calc_gt_info, "bop19" mode): a pixel of the object
+//   rendered alone is visible where the observed depth is missing or the model surface is at most
+//   delta behind the observed surface (compared as distances along the ray); px_count_all is
+//   counted on a canvas three times the image size so off-image parts of the silhouette count;
+// - an occluder-aware rule: every silhouette pixel is classed as visible, occluded by another
+//   labelled instance (which renders in front, whether or not the sensor saw it), occluded by
+//   something unlabelled (observed surface more than delta in front), or without depth.
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "gts/dataset/types.h"
+#include "gts/render/renderer.h"
+
+namespace gts {
+
+struct VisibilityOptions {
+  double delta = 0.015;  // metres (BOP: 15 mm)
+  bool keepMasks = true;  // fill the per-instance masks and pixel classes
+};
+
+// Pixel classes of the occluder-aware rule (values of InstanceVisibility::classes).
+enum class PixelClass : unsigned char {
+  Outside = 0,             // not on the instance's silhouette
+  Visible = 1,
+  OccludedByLabelled = 2,  // another ground-truth instance renders in front
+  OccludedByUnlabelled = 3,
+  NoDepth = 4,             // nothing in front among the labels, and no observed depth
+};
+
+struct InstanceVisibility {
+  VisibilityStats bop;          // the BOP rule's counts, bboxes and visib_fract
+  double occluderAwareFraction = 0;  // (visible + no-depth pixels) / px_count_all
+  int pxOccludedByLabelled = 0, pxOccludedByUnlabelled = 0, pxNoDepth = 0, pxVisible = 0;
+  cv::Mat mask;        // CV_8U 255 where the object alone renders inside the image (BOP mask)
+  cv::Mat maskVisib;   // CV_8U 255 where BOP counts it visible (BOP mask_visib)
+  cv::Mat classes;     // CV_8U PixelClass per image pixel
+};
+
+struct ViewVisibility {
+  std::vector<InstanceVisibility> instances;  // in the order of View::instances
+  cv::Mat renderedDepth;  // CV_32F all instances together (0 = none)
+  cv::Mat renderedId;     // CV_32S front-most instance index, -1 = none
+};
+
+// `meshOfInstance[i]` is the renderer's mesh handle for view.instances[i]. The view's observed
+// depth (CV_32F metres, 0 = none) must have the intrinsics' size. Throws gts::Error otherwise.
+ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
+                                 const std::vector<int>& meshOfInstance,
+                                 const VisibilityOptions& options = {});
+
+}  // namespace gts

@@ -1,0 +1,136 @@
+#include "bop_index.h"
+
+#include <algorithm>
+#include <cctype>
+#include <optional>
+
+#include "bop_json.h"
+#include "gts/common/error.h"
+#include "gts/io/bop_format.h"
+
+namespace fs = std::filesystem;
+
+namespace gts::bop {
+namespace {
+
+bool allDigits(const std::string& s) {
+  return !s.empty() &&
+         std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+}
+
+}  // namespace
+
+std::vector<std::pair<int, fs::path>> sceneFolders(const fs::path& folder) {
+  std::vector<std::pair<int, fs::path>> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_directory() && allDigits(name) && name.size() <= 9)
+      out.emplace_back(std::stoi(name), e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+fs::path findSplit(const fs::path& root, std::vector<std::string>& notes) {
+  std::vector<fs::path> subfolders;
+  for (const auto& e : fs::directory_iterator(root))
+    if (e.is_directory()) subfolders.push_back(e.path());
+  std::sort(subfolders.begin(), subfolders.end());
+  auto withPrefix = [&](const std::string& prefix) -> std::optional<fs::path> {
+    for (const auto& f : subfolders)
+      if (f.filename().string().rfind(prefix, 0) == 0 && !sceneFolders(f).empty()) return f;
+    return std::nullopt;
+  };
+  std::vector<std::string> others;
+  for (const auto& f : subfolders) {
+    const std::string n = f.filename().string();
+    if ((n.rfind("test", 0) == 0 || n.rfind("val", 0) == 0 || n.rfind("train", 0) == 0) &&
+        !sceneFolders(f).empty())
+      others.push_back(n);
+  }
+  auto choose = [&](const fs::path& split, const std::string& why) {
+    std::string note = "BOP: scenes read from " + why;
+    std::vector<std::string> unused;
+    for (const auto& o : others)
+      if (o != split.filename().string()) unused.push_back(o);
+    if (!unused.empty()) {
+      note += "; other splits not read:";
+      for (const auto& u : unused)
+        note += " " + u + "/";
+    }
+    notes.push_back(note);
+    return split;
+  };
+  if (auto f = withPrefix("test")) return choose(*f, f->filename().string() + "/");
+  if (auto f = withPrefix("val")) return choose(*f, f->filename().string() + "/");
+  if (!sceneFolders(root).empty()) return choose(root, "the numbered folders of the root itself");
+  if (auto f = withPrefix("train"))
+    return choose(*f, f->filename().string() + "/ (no test or val split found)");
+  return {};
+}
+
+std::vector<ObjectModel> readModels(const fs::path& root, std::vector<std::string>& notes) {
+  const fs::path folder = root / "models";
+  const fs::path infoFile = folder / "models_info.json";
+  std::map<int, ObjectModel> models;
+  auto meshOf = [&](int id) {
+    const fs::path ply = folder / ("obj_" + id6(id) + ".ply");
+    return fs::exists(ply) ? ply : fs::path();
+  };
+  if (fs::exists(infoFile)) {
+    const json info = readJsonFile(infoFile);
+    requireObject(info, infoFile, "");
+    for (const auto& [key, entry] : info.items()) {
+      ObjectModel m;
+      m.id = idFromKey(key, infoFile);
+      const std::string where = "obj_id " + key;
+      requireObject(entry, infoFile, where);
+      if (entry.contains("diameter"))
+        m.diameter = number(entry, "diameter", infoFile, where) * 1e-3;
+      if (entry.contains("name")) {
+        if (!entry["name"].is_string())
+          throw Error(infoFile, where + ": \"name\" must be a string");
+        m.name = entry["name"].get<std::string>();
+      }
+      m.meshFile = meshOf(m.id);
+      if (m.meshFile.empty())
+        notes.push_back("BOP: object " + std::to_string(m.id) + " has no models/obj_" + id6(m.id) +
+                        ".ply");
+      models[m.id] = m;
+    }
+  } else if (fs::is_directory(folder)) {
+    for (const auto& e : fs::directory_iterator(folder)) {
+      const std::string stem = e.path().stem().string();
+      if (e.path().extension() != ".ply" || stem.rfind("obj_", 0) != 0 ||
+          !allDigits(stem.substr(4)))
+        continue;
+      ObjectModel m;
+      m.id = std::stoi(stem.substr(4));
+      m.meshFile = e.path();
+      models[m.id] = m;
+    }
+    notes.push_back("BOP: no models/models_info.json; object diameters are unknown");
+  }
+  std::vector<ObjectModel> out;
+  for (auto& [id, m] : models) {
+    if (m.name.empty()) m.name = defaultObjectName(id);
+    out.push_back(m);
+  }
+  return out;
+}
+
+std::map<std::string, fs::path> imagesIn(const fs::path& folder) {
+  std::map<std::string, fs::path> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    const std::string ext = e.path().extension().string();
+    if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".tif") continue;
+    // PNG wins when a stem exists in two encodings: it is lossless.
+    auto [it, added] = out.emplace(e.path().stem().string(), e.path());
+    if (!added && ext == ".png") it->second = e.path();
+  }
+  return out;
+}
+
+}  // namespace gts::bop

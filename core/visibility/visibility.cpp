@@ -1,0 +1,153 @@
+#include "gts/visibility/visibility.h"
+
+#include <cmath>
+
+#include "gts/common/error.h"
+
+namespace gts {
+
+namespace {
+
+// BOP's bounding box of a pixel set: [x, y, w, h] with w = max - min (no +1), as in its toolkit.
+struct BoxAccumulator {
+  int minX = INT32_MAX, minY = INT32_MAX, maxX = INT32_MIN, maxY = INT32_MIN;
+  void add(int x, int y) {
+    minX = std::min(minX, x);
+    minY = std::min(minY, y);
+    maxX = std::max(maxX, x);
+    maxY = std::max(maxY, y);
+  }
+  Eigen::Vector4i box() const {
+    if (minX == INT32_MAX) return {-1, -1, -1, -1};
+    return {minX, minY, maxX - minX, maxY - minY};
+  }
+};
+
+// Ray length of a pixel per unit of z: distances compare like the BOP toolkit's.
+cv::Mat rayScale(const CameraIntrinsics& k) {
+  cv::Mat s(k.height, k.width, CV_32F);
+  for (int v = 0; v < k.height; ++v) {
+    float* row = s.ptr<float>(v);
+    const double y = (v - k.cy) / k.fy;
+    for (int u = 0; u < k.width; ++u) {
+      const double x = (u - k.cx) / k.fx;
+      row[u] = static_cast<float>(std::sqrt(1.0 + x * x + y * y));
+    }
+  }
+  return s;
+}
+
+// True when the object's silhouette reaches the image border, i.e. parts of it may lie outside.
+bool touchesBorder(const cv::Mat& depth) {
+  const int w = depth.cols, h = depth.rows;
+  for (int x = 0; x < w; ++x)
+    if (depth.at<float>(0, x) > 0 || depth.at<float>(h - 1, x) > 0) return true;
+  for (int y = 0; y < h; ++y)
+    if (depth.at<float>(y, 0) > 0 || depth.at<float>(y, w - 1) > 0) return true;
+  return false;
+}
+
+}  // namespace
+
+ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
+                                 const std::vector<int>& meshOfInstance,
+                                 const VisibilityOptions& options) {
+  const CameraIntrinsics& k = view.intrinsics;
+  if (view.depth.empty() || view.depth.type() != CV_32F || view.depth.cols != k.width ||
+      view.depth.rows != k.height)
+    throw Error("view " + std::to_string(view.viewId) + " of scene " +
+                std::to_string(view.sceneId) + ": observed depth missing or not " +
+                std::to_string(k.width) + "x" + std::to_string(k.height) + " CV_32F");
+  if (meshOfInstance.size() != view.instances.size())
+    throw Error("computeVisibility: one mesh handle per instance is needed");
+
+  ViewVisibility out;
+  std::vector<RenderInstance> all;
+  for (std::size_t i = 0; i < view.instances.size(); ++i)
+    all.push_back({meshOfInstance[i], view.instances[i].pose});
+  RenderOptions idOnly;
+  const RenderOutput together = renderer.render(k, all, idOnly);
+  out.renderedDepth = together.depth;
+  out.renderedId = together.instanceId;
+
+  const cv::Mat scale = rayScale(k);
+  // BOP renders each object alone on a canvas three times the image, the image in the middle.
+  // Only silhouettes that reach the image border can have off-image parts, so the others are
+  // counted on the image itself, which is nine times cheaper.
+  const CameraIntrinsics large{k.fx, k.fy, k.cx + k.width, k.cy + k.height, 3 * k.width,
+                               3 * k.height};
+  const float delta = static_cast<float>(options.delta);
+  for (std::size_t i = 0; i < view.instances.size(); ++i) {
+    RenderOutput alone = renderer.render(k, {all[i]}, idOnly);
+    int offsetX = 0, offsetY = 0;
+    CameraIntrinsics canvas = k;
+    if (touchesBorder(alone.depth)) {
+      alone = renderer.render(large, {all[i]}, idOnly);
+      offsetX = k.width;
+      offsetY = k.height;
+      canvas = large;
+    }
+    InstanceVisibility iv;
+    if (options.keepMasks) {
+      iv.mask = cv::Mat::zeros(k.height, k.width, CV_8U);
+      iv.maskVisib = cv::Mat::zeros(k.height, k.width, CV_8U);
+      iv.classes = cv::Mat::zeros(k.height, k.width, CV_8U);
+    }
+    BoxAccumulator boxAll, boxVisib;
+    int countAll = 0, countValid = 0, countVisib = 0;
+    for (int y = 0; y < canvas.height; ++y) {
+      const float* dm = alone.depth.ptr<float>(y);
+      const int v = y - offsetY;
+      const bool rowInside = v >= 0 && v < k.height;
+      for (int x = 0; x < canvas.width; ++x) {
+        if (dm[x] <= 0) continue;
+        ++countAll;
+        const int u = x - offsetX;
+        boxAll.add(u, v);
+        if (!rowInside || u < 0 || u >= k.width) continue;
+        const float observed = view.depth.at<float>(v, u);
+        const bool valid = observed > 0 && std::isfinite(observed);
+        const float s = scale.at<float>(v, u);
+        const bool bopVisible = !valid || (dm[x] - observed) * s <= delta;
+        if (valid) ++countValid;
+        if (bopVisible) {
+          ++countVisib;
+          boxVisib.add(u, v);
+        }
+        const int front = together.instanceId.at<int>(v, u);
+        PixelClass c;
+        if (front != static_cast<int>(i) && front >= 0)
+          c = PixelClass::OccludedByLabelled;
+        else if (!valid)
+          c = PixelClass::NoDepth;
+        else if ((dm[x] - observed) * s > delta)
+          c = PixelClass::OccludedByUnlabelled;
+        else
+          c = PixelClass::Visible;
+        switch (c) {
+          case PixelClass::OccludedByLabelled: ++iv.pxOccludedByLabelled; break;
+          case PixelClass::OccludedByUnlabelled: ++iv.pxOccludedByUnlabelled; break;
+          case PixelClass::NoDepth: ++iv.pxNoDepth; break;
+          default: ++iv.pxVisible; break;
+        }
+        if (options.keepMasks) {
+          iv.mask.at<unsigned char>(v, u) = 255;
+          if (bopVisible) iv.maskVisib.at<unsigned char>(v, u) = 255;
+          iv.classes.at<unsigned char>(v, u) = static_cast<unsigned char>(c);
+        }
+      }
+    }
+    iv.bop.pxCountAll = countAll;
+    iv.bop.pxCountValid = countValid;
+    iv.bop.pxCountVisib = countVisib;
+    iv.bop.visibFract = countAll > 0 ? double(countVisib) / countAll : 0.0;
+    iv.bop.bboxObj = boxAll.box();
+    iv.bop.bboxVisib = boxVisib.box();
+    iv.occluderAwareFraction =
+        countAll > 0 ? double(iv.pxVisible + iv.pxNoDepth) / countAll : 0.0;
+    out.instances.push_back(std::move(iv));
+  }
+  return out;
+}
+
+}  // namespace gts

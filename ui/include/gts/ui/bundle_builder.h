@@ -1,0 +1,35 @@
+#pragma once
+// Builds ViewBundles off the GUI thread: loads the view through the dataset's cache, its
+// instances' meshes, renders their visibility with one shared Embree renderer (meshes are added
+// once per dataset), and matches the loaded hypotheses against the view's labels.
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include "gts/dataset/dataset.h"
+#include "gts/render/renderer.h"
+#include "gts/ui/view_bundle.h"
+
+namespace gts::ui {
+
+class BundleBuilder {
+ public:
+  explicit BundleBuilder(std::shared_ptr<const Dataset> dataset);
+  const std::shared_ptr<const Dataset>& dataset() const { return dataset_; }
+
+  // Thread-safe. Throws gts::Error when the view cannot be loaded; a mesh that cannot be loaded
+  // leaves that instance without a mesh (and notes it in `warnings`).
+  std::shared_ptr<ViewBundle> build(int sceneIndex, int viewIndex,
+                                    std::vector<std::string>* warnings = nullptr);
+
+ private:
+  // The renderer handle of an object's mesh, adding it on first use; -1 when it has none.
+  int meshHandle(int objectId, std::shared_ptr<const Mesh>* mesh, std::vector<std::string>* warnings);
+
+  std::shared_ptr<const Dataset> dataset_;
+  Renderer renderer_;
+  std::mutex mutex_;  // guards renderer_.addMesh and handles_
+  std::map<int, std::pair<int, std::shared_ptr<const Mesh>>> handles_;
+};
+
+}  // namespace gts::ui

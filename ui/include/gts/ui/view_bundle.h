@@ -1,0 +1,42 @@
+#pragma once
+// Everything the views show for one dataset view, prepared off the GUI thread and then shared
+// read-only: the loaded view, the meshes of its instances, the rendered visibility (silhouettes,
+// visible/occluded pixel classes, rendered depth for the residual overlay) and the hypotheses
+// with their match status against the current labels.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "gts/dataset/mesh.h"
+#include "gts/dataset/types.h"
+#include "gts/visibility/visibility.h"
+
+namespace gts::ui {
+
+// How a hypothesis compares with the view's current ground truth.
+enum class HypothesisStatus { TruePositive, FalsePositive, Ignored, NotDeclared };
+
+struct HypothesisOverlay {
+  int objectId = 0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> camera
+  double score = 0;
+  bool declared = true;  // false: below the score threshold, drawn dimmed
+  HypothesisStatus status = HypothesisStatus::FalsePositive;
+  int matchedInstance = -1;  // index into view->instances when a true positive
+  std::shared_ptr<const Mesh> mesh;  // null when the object has no mesh
+};
+
+struct ViewBundle {
+  int sceneIndex = -1, viewIndex = -1;
+  std::shared_ptr<const View> view;
+  // Per ground-truth instance (same order as view->instances); null where there is no mesh.
+  std::vector<std::shared_ptr<const Mesh>> meshes;
+  // Rendered visibility of the instances that have meshes; null when none has one.
+  std::shared_ptr<const ViewVisibility> visibility;
+  std::vector<HypothesisOverlay> hypotheses;
+  std::vector<bool> missed;  // per instance: counted but matched by no declared hypothesis
+  // The supporting plane in the camera frame (n.x + d = 0, n towards the camera), when known.
+  std::optional<Eigen::Vector4d> tablePlane;
+};
+
+}  // namespace gts::ui

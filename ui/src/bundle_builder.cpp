@@ -1,0 +1,83 @@
+#include "gts/ui/bundle_builder.h"
+
+#include "gts/common/error.h"
+
+namespace gts::ui {
+
+BundleBuilder::BundleBuilder(std::shared_ptr<const Dataset> dataset)
+    : dataset_(std::move(dataset)) {}
+
+int BundleBuilder::meshHandle(int objectId, std::shared_ptr<const Mesh>* mesh,
+                              std::vector<std::string>* warnings) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = handles_.find(objectId);
+  if (it == handles_.end()) {
+    std::pair<int, std::shared_ptr<const Mesh>> entry{-1, nullptr};
+    const ObjectModel* model = dataset_->model(objectId);
+    if (model && !model->meshFile.empty()) {
+      try {
+        entry.second = dataset_->mesh(objectId);
+        if (!entry.second->empty()) entry.first = renderer_.addMesh(entry.second);
+      } catch (const Error& e) {
+        if (warnings) warnings->push_back(e.what());
+      }
+    }
+    it = handles_.emplace(objectId, entry).first;
+  }
+  *mesh = it->second.second;
+  return it->second.first;
+}
+
+std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
+                                                 std::vector<std::string>* warnings) {
+  auto bundle = std::make_shared<ViewBundle>();
+  bundle->sceneIndex = sceneIndex;
+  bundle->viewIndex = viewIndex;
+  bundle->view = dataset_->view(sceneIndex, viewIndex);
+  const View& view = *bundle->view;
+
+  // Visibility is rendered for the instances that have meshes, in a view made of just those.
+  View withMeshes;
+  withMeshes.sceneId = view.sceneId;
+  withMeshes.viewId = view.viewId;
+  withMeshes.intrinsics = view.intrinsics;
+  withMeshes.depth = view.depth;
+  std::vector<int> handles, indexOf;
+  bundle->meshes.resize(view.instances.size());
+  for (std::size_t i = 0; i < view.instances.size(); ++i) {
+    const int h = meshHandle(view.instances[i].objectId, &bundle->meshes[i], warnings);
+    if (h < 0) continue;
+    handles.push_back(h);
+    indexOf.push_back(int(i));
+    withMeshes.instances.push_back(view.instances[i]);
+  }
+  if (!handles.empty() && !view.depth.empty()) {
+    ViewVisibility vis = computeVisibility(renderer_, withMeshes, handles);
+    // Back to one entry per instance of the view; instances without a mesh get empty entries.
+    ViewVisibility full;
+    full.renderedDepth = vis.renderedDepth;
+    full.renderedId = cv::Mat(vis.renderedId.size(), CV_32S, cv::Scalar(-1));
+    for (int y = 0; y < vis.renderedId.rows; ++y)
+      for (int x = 0; x < vis.renderedId.cols; ++x) {
+        const int k = vis.renderedId.at<int>(y, x);
+        if (k >= 0) full.renderedId.at<int>(y, x) = indexOf[k];
+      }
+    full.instances.resize(view.instances.size());
+    for (std::size_t k = 0; k < indexOf.size(); ++k)
+      full.instances[indexOf[k]] = std::move(vis.instances[k]);
+    bundle->visibility = std::make_shared<const ViewVisibility>(std::move(full));
+  }
+  bundle->missed.assign(view.instances.size(), false);
+
+  // The table plane, where the scene frame is known to be the table's (z up, gravity -z).
+  if (view.cameraToScene && dataset_->gravity) {
+    const Eigen::Isometry3d sceneToCamera = view.cameraToScene->inverse();
+    const Eigen::Vector3d up = -dataset_->gravity->normalized();
+    const Eigen::Vector3d n = sceneToCamera.linear() * up;
+    const Eigen::Vector3d p = sceneToCamera.translation();  // scene origin lies on the table
+    bundle->tablePlane = Eigen::Vector4d(n.x(), n.y(), n.z(), -n.dot(p));
+  }
+  return bundle;
+}
+
+}  // namespace gts::ui

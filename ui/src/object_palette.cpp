@@ -1,0 +1,18 @@
+#include "gts/ui/object_palette.h"
+
+#include <cmath>
+
+namespace gts::ui {
+
+QColor objectColor(int objectId) {
+  // Golden-angle hue steps keep neighbouring ids far apart on the colour wheel.
+  const double hue = std::fmod(objectId * 137.50776405, 360.0);
+  const int value = objectId % 2 == 0 ? 235 : 200;
+  return QColor::fromHsv(static_cast<int>(hue), 190, value);
+}
+
+QColor truePositiveColor() { return QColor(60, 200, 90); }
+QColor falsePositiveColor() { return QColor(235, 60, 50); }
+QColor missedColor() { return QColor(255, 170, 0); }
+
+}  // namespace gts::ui
