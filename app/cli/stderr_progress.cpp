@@ -29,14 +29,18 @@ void StderrProgress::report(double fraction, const std::string& stage) {
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
   const int percent = static_cast<int>(fraction * 100.0 + 0.5);
-  // Nothing for the first second (short work stays silent), then at most every 0.25 s on a
-  // terminal and every 2 s or per stage change in a log.
+  // Work shorter than a second stays silent. Then a terminal gets an in-place line at most every
+  // 0.25 s; a log gets a line every 10 % or every 5 s, whichever comes first.
   const double sinceStart = std::chrono::duration<double>(now - start_).count();
   const double sinceLast = std::chrono::duration<double>(now - last_).count();
-  if (sinceStart < 1.0 && percent < 100) return;
-  const bool stageChanged = stage != lastStage_;
-  if (percent == lastPercent_ && !stageChanged) return;
-  if (tty_ ? sinceLast < 0.25 && percent < 100 : sinceLast < 2.0 && !stageChanged) return;
+  if (sinceStart < 1.0) return;
+  if (percent == lastPercent_ && stage == lastStage_) return;
+  if (tty_) {
+    if (sinceLast < 0.25 && percent < 100) return;
+  } else {
+    const bool newDecade = lastPercent_ < 0 || percent / 10 != lastPercent_ / 10;
+    if (!newDecade && sinceLast < 5.0) return;
+  }
   last_ = now;
   lastPercent_ = percent;
   lastStage_ = stage;

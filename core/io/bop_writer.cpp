@@ -148,6 +148,10 @@ class BopWriter : public DatasetWriter {
     const cv::Size size = view.color.empty() ? depthMetres.size() : view.color.size();
     if (!depthMetres.empty() && (depthMetres.size() != size || depthMetres.type() != CV_32F))
       throw Error("BOP writer: " + what + ": depth must be CV_32F of the colour image's size");
+    // Checked before anything is written, so a refused view leaves no files behind.
+    for (const GtInstance& inst : view.instances)
+      requireFinitePose(inst.pose, what + ", object " + std::to_string(inst.objectId));
+    if (view.cameraToScene) requireFinitePose(*view.cameraToScene, what + " (camera)");
 
     const fs::path folder = root_ / "test" / id6(sceneInfo.id);
     const std::string im = id6(view.viewId);
@@ -160,7 +164,6 @@ class BopWriter : public DatasetWriter {
 
     json camera = {{"cam_K", cameraMatrixJson(view.intrinsics)}, {"depth_scale", depth.depthScale}};
     if (view.cameraToScene) {
-      requireFinitePose(*view.cameraToScene, what + " (camera)");
       const Eigen::Isometry3d worldToCamera = view.cameraToScene->inverse();
       camera["cam_R_w2c"] = bop::rotationJson(worldToCamera);
       camera["cam_t_w2c"] = bop::translationMmJson(worldToCamera);
@@ -187,7 +190,6 @@ class BopWriter : public DatasetWriter {
     for (const GtInstance& source : view.instances) {
       GtInstance inst = source;
       inst.instanceIndex = seen[inst.objectId]++;
-      requireFinitePose(inst.pose, what + ", object " + std::to_string(inst.objectId));
       gt.push_back({{"cam_R_m2c", bop::rotationJson(inst.pose)},
                     {"cam_t_m2c", bop::translationMmJson(inst.pose)},
                     {"obj_id", inst.objectId}});

@@ -34,7 +34,7 @@ struct Renderer::Impl {
 namespace {
 
 // Widest packet the Embree build has native kernels for; narrower ones would be emulated.
-int nativePacketSize(RTCDevice device) {
+int nativePacketSize(RTCDevice device) { return 4;
   if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) return 16;
   if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) return 8;
   return 4;
@@ -132,6 +132,20 @@ RenderOutput Renderer::render(const CameraIntrinsics& camera,
       frame.instances[i].entry = impl_->meshes[std::size_t(handle)].get();
     }
   }
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    if (!instances[i].pose.matrix().allFinite())
+      throw Error("render: instance " + std::to_string(i) + " has a non-finite pose");
+  }
+
+  RenderOutput out;
+  allocateOutput(options, camera.width, camera.height, out);
+  const bool anything = options.depth || options.instanceId || options.normals || options.color;
+  if (!anything) return out;
+  if (instances.empty()) {
+    fillBackground(out);
+    return out;
+  }
+  frame.out = &out;
 
   // The top-level scene is local to this call, which is what makes render() thread-safe: the
   // shared per-mesh scenes are only read.
@@ -139,8 +153,6 @@ RenderOutput Renderer::render(const CameraIntrinsics& camera,
   rtcSetSceneBuildQuality(top.get(), RTC_BUILD_QUALITY_LOW);
   for (std::size_t i = 0; i < instances.size(); ++i) {
     const Eigen::Isometry3d& pose = instances[i].pose;
-    if (!pose.matrix().allFinite())
-      throw Error("render: instance " + std::to_string(i) + " has a non-finite pose");
     frame.instances[i].rotation = pose.linear().cast<float>();
     const MeshEntry* entry = frame.instances[i].entry;
     if (!entry->scene) continue;  // no triangles: never hit
@@ -170,16 +182,6 @@ RenderOutput Renderer::render(const CameraIntrinsics& camera,
     frame.dirX[u] = float((double(u) - camera.cx) / camera.fx);
   for (std::size_t v = 0; v < frame.dirY.size(); ++v)
     frame.dirY[v] = float((double(v) - camera.cy) / camera.fy);
-
-  RenderOutput out;
-  allocateOutput(options, camera.width, camera.height, out);
-  frame.out = &out;
-  const bool anything = options.depth || options.instanceId || options.normals || options.color;
-  if (!anything) return out;
-  if (instances.empty()) {
-    fillBackground(out);
-    return out;
-  }
 
   int threads = options.threads > 0 ? options.threads : int(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, frame.tileCount());

@@ -49,9 +49,10 @@ struct Packet<16> {
 class FastFloatScope {
  public:
 #ifdef GTS_RENDER_HAVE_MXCSR
+  // 0x8040 = flush-to-zero (bit 15) | denormals-are-zero (bit 6).
   FastFloatScope() : saved_(_mm_getcsr()) {
     _mm_setcsr(saved_ | 0x8040u);
-  }  // FTZ | DAZ
+  }
   ~FastFloatScope() {
     _mm_setcsr(saved_);
   }

@@ -26,8 +26,7 @@ int addVertex(Mesh& m, const Eigen::Vector3f& p, const Eigen::Vector3f& n,
 
 }  // namespace
 
-Atlas boxAtlas(double w, double d, double h) {
-  (void)h;
+Atlas boxAtlas(double w, double d) {
   Atlas a;
   a.size = cv::Size(1024, 512);
   const int stripH = 384;

@@ -38,7 +38,7 @@ Role imposterRole(int j) {
 void buildMesh(ObjectSpec& o, const PhotoLibrary& photos) {
   auto mesh = std::make_shared<Mesh>();
   if (o.kind == ObjectKind::Box) {
-    const Atlas atlas = boxAtlas(o.width, o.depth, o.height);
+    const Atlas atlas = boxAtlas(o.width, o.depth);
     *mesh = makeBoxMesh(o.width, o.depth, o.height, atlas);
     mesh->texture = makeBoxTexture(o.design, o.width, o.depth, o.height, atlas, photos);
   } else if (o.kind == ObjectKind::Can) {

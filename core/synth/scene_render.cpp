@@ -90,8 +90,13 @@ SceneViewRender renderSceneView(const Renderer& renderer, const std::vector<Rend
     const cv::Rect inImage = silRect & image;
     if (inImage.area() > 0) sil.mask(inImage - sil.offset).copyTo(mask(inImage));
     // Visible = hit first by this instance in the full render. Anding with the alone mask only
-    // guards the invariant visible <= all; the same rays hit the same triangles in both.
-    cv::Mat visib = (v.clean.instanceId == static_cast<int>(i)) & mask;
+    // guards the invariant visible <= all; the same rays hit the same triangles in both. Only
+    // the silhouette's rectangle can hold such pixels, so only it is compared.
+    cv::Mat visib(k.height, k.width, CV_8U, cv::Scalar(0));
+    if (inImage.area() > 0) {
+      cv::Mat roi = visib(inImage);
+      cv::bitwise_and(v.clean.instanceId(inImage) == static_cast<int>(i), mask(inImage), roi);
+    }
 
     VisibilityStats st;
     st.pxCountAll = sil.pixels;

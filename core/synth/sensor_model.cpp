@@ -38,6 +38,20 @@ cv::Mat simulateDepth(const RenderOutput& clean, const CameraIntrinsics& k, cons
       }
     }
   }
+  // Box-Muller yields normals in pairs; use both halves (half the log/sqrt/cos work).
+  bool haveSpare = false;
+  double spare = 0;
+  auto gauss = [&]() {
+    if (haveSpare) {
+      haveSpare = false;
+      return spare;
+    }
+    const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
+    const double r = std::sqrt(-2.0 * std::log(u1)), a = 6.283185307179586 * u2;
+    spare = r * std::sin(a);
+    haveSpare = true;
+    return r * std::cos(a);
+  };
   const double cosGrazing = std::cos(s.grazingDeg * 3.14159265358979323846 / 180.0);
   for (int y = 0; y < h; ++y) {
     const float* zr = z.ptr<float>(y);
@@ -64,7 +78,7 @@ cv::Mat simulateDepth(const RenderOutput& clean, const CameraIntrinsics& k, cons
         if (std::fabs(n.dot(ray)) < cosGrazing * ray.norm() * n.norm()) continue;
       }
       const double sigma = s.sigma0 + s.sigma2 * (zc - 0.4) * (zc - 0.4);
-      o[x] = static_cast<float>(quantizeDepth(zc + sigma * rng.normal(), s));
+      o[x] = static_cast<float>(quantizeDepth(zc + sigma * gauss(), s));
     }
   }
   return out;

@@ -29,6 +29,7 @@ int BundleBuilder::meshHandle(int objectId, std::shared_ptr<const Mesh>* mesh,
 }
 
 std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
+                                                 const HypothesisInput& input,
                                                  std::vector<std::string>* warnings) {
   auto bundle = std::make_shared<ViewBundle>();
   bundle->sceneIndex = sceneIndex;
@@ -68,6 +69,28 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
     bundle->visibility = std::make_shared<const ViewVisibility>(std::move(full));
   }
   bundle->missed.assign(view.instances.size(), false);
+  if (input.hypotheses) {
+    const std::vector<Hypothesis>& hyps = input.hypotheses->forView(view.sceneId, view.viewId);
+    MatchOptions options = input.match;
+    for (std::size_t i = 0; i < view.instances.size(); ++i)
+      if (bundle->meshes[i] && !options.modelCentres.count(view.instances[i].objectId))
+        options.modelCentres[view.instances[i].objectId] = boundingBoxCentre(*bundle->meshes[i]);
+    const ViewMatch match = matchView(view.instances, hyps, options, input.labels);
+    for (std::size_t h = 0; h < hyps.size(); ++h) {
+      HypothesisOverlay o;
+      o.objectId = hyps[h].objectId;
+      o.pose = hyps[h].pose;
+      o.score = hyps[h].score;
+      o.status = match.hypotheses[h].status;
+      o.declared = o.status != HypothesisStatus::NotDeclared;
+      o.matchedInstance = match.hypotheses[h].matchedGt;
+      o.translationError = match.hypotheses[h].translationError;
+      meshHandle(o.objectId, &o.mesh, warnings);
+      bundle->hypotheses.push_back(std::move(o));
+    }
+    for (std::size_t i = 0; i < view.instances.size(); ++i)
+      bundle->missed[i] = match.instances[i].status == GtStatus::Missed;
+  }
 
   // The table plane, where the scene frame is known to be the table's (z up, gravity -z).
   if (view.cameraToScene && dataset_->gravity) {

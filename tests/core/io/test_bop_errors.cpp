@@ -1,6 +1,7 @@
 // Bad BOP input: every problem is a gts::Error whose message names the offending file.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 
 #include <nlohmann/json.hpp>
@@ -161,6 +162,20 @@ TEST_F(BopErrors, ModelsInfoWithBadDiameter) {
   models["2"]["diameter"] = json::array({1, 2});
   writeTextAtomically(root_ / "models" / "models_info.json", models.dump());
   expectOpenError("models_info.json", "\"diameter\" must be a number");
+}
+
+TEST(BopWriterErrors, NanPoseIsRefusedBeforeAnythingIsWritten) {
+  auto d = test::makeBopTestData();
+  d.views[0].instances[1].pose.translation().x() = std::nan("");
+  const fs::path root = test::freshDir("bop_writer_nan");
+  auto writer = makeBopWriter(root);
+  try {
+    writer->writeView(d.scene, d.views[0]);
+    FAIL() << "a NaN pose must not be written";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite pose"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(root / "test"));
 }
 
 TEST_F(BopErrors, MissingFolder) {

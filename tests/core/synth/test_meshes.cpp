@@ -71,14 +71,14 @@ void expectGoodObjectMesh(const Mesh& m, double expectedVolume, double tolerance
 }
 
 TEST(SynthMeshes, BoxIsClosedOutwardAndUvMapped) {
-  const Mesh m = makeBoxMesh(0.2, 0.07, 0.25, boxAtlas(0.2, 0.07, 0.25));
+  const Mesh m = makeBoxMesh(0.2, 0.07, 0.25, boxAtlas(0.2, 0.07));
   expectGoodObjectMesh(m, 0.2 * 0.07 * 0.25, 1e-8);
   EXPECT_EQ(m.triangles.size(), 12u);
 }
 
 TEST(SynthMeshes, BoxFrontFaceTextureIsUpright) {
   // The front face's top edge must sample the top of its atlas region (v larger in OBJ UVs).
-  const Atlas atlas = boxAtlas(0.2, 0.07, 0.25);
+  const Atlas atlas = boxAtlas(0.2, 0.07);
   const Mesh m = makeBoxMesh(0.2, 0.07, 0.25, atlas);
   for (std::size_t i = 0; i < 4; ++i) {  // the front face's 4 vertices come first
     const bool top = m.vertices[i].z() > 0.1f;

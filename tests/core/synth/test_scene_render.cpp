@@ -20,8 +20,8 @@ struct Fixture {
   int big = 0, small = 0, table = 0;
   Eigen::AlignedBox3d bigBounds, smallBounds, tableBounds;
   Fixture() {
-    auto b = std::make_shared<Mesh>(makeBoxMesh(0.3, 0.1, 0.3, boxAtlas(0.3, 0.1, 0.3)));
-    auto s = std::make_shared<Mesh>(makeBoxMesh(0.08, 0.06, 0.1, boxAtlas(0.08, 0.06, 0.1)));
+    auto b = std::make_shared<Mesh>(makeBoxMesh(0.3, 0.1, 0.3, boxAtlas(0.3, 0.1)));
+    auto s = std::make_shared<Mesh>(makeBoxMesh(0.08, 0.06, 0.1, boxAtlas(0.08, 0.06)));
     auto t = std::make_shared<Mesh>(makeTableMesh(2.0));
     bigBounds = {b->minCorner().cast<double>(), b->maxCorner().cast<double>()};
     smallBounds = {s->minCorner().cast<double>(), s->maxCorner().cast<double>()};

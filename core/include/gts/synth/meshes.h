@@ -22,9 +22,9 @@ enum BoxFace { kFront = 0, kRight, kBack, kLeft, kTop, kBottom, kBoxFaces };
 // Lathe parts in atlas order.
 enum LathePart { kSide = 0, kBottomCap, kTopCap, kLatheParts };
 
-// The atlas of a box of width (x) w, depth (y) d, height (z) h: the side strip takes the upper
-// 3/4 with face widths proportional to w, d, w, d; top and bottom share the last quarter.
-Atlas boxAtlas(double w, double d, double h);
+// The atlas of a box of width (x) w and depth (y) d: the side strip takes the upper 3/4 with
+// face widths proportional to w, d, w, d; top and bottom share the last quarter.
+Atlas boxAtlas(double w, double d);
 // The atlas of a surface of revolution: side strip (u = angle, v = z / height) and two cap disks.
 Atlas latheAtlas();
 

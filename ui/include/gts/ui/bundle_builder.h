@@ -7,6 +7,8 @@
 #include <mutex>
 
 #include "gts/dataset/dataset.h"
+#include "gts/detect/hypothesis.h"
+#include "gts/eval/matching.h"
 #include "gts/render/renderer.h"
 #include "gts/ui/view_bundle.h"
 
@@ -17,9 +19,16 @@ class BundleBuilder {
   explicit BundleBuilder(std::shared_ptr<const Dataset> dataset);
   const std::shared_ptr<const Dataset>& dataset() const { return dataset_; }
 
+  // What the hypotheses are matched with; a null set means no hypotheses are loaded.
+  struct HypothesisInput {
+    std::shared_ptr<const HypothesisSet> hypotheses;
+    MatchOptions match;
+    LabelSet labels = LabelSet::Original;
+  };
+
   // Thread-safe. Throws gts::Error when the view cannot be loaded; a mesh that cannot be loaded
   // leaves that instance without a mesh (and notes it in `warnings`).
-  std::shared_ptr<ViewBundle> build(int sceneIndex, int viewIndex,
+  std::shared_ptr<ViewBundle> build(int sceneIndex, int viewIndex, const HypothesisInput& input,
                                     std::vector<std::string>* warnings = nullptr);
 
  private:

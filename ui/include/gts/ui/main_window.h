@@ -1,24 +1,35 @@
 #pragma once
-// GT Studio's main window: a dataset browser (scenes -> views, with instance counts) and a 3D
-// view of the selected view's organized cloud. Datasets and views load off the GUI thread; a
-// result for a request that is no longer current is dropped.
+// GT Studio's main window: dataset browser, instances, properties and hypotheses docks around a
+// 3D view and a 2D image view with synchronised selection. Datasets, views and result files load
+// off the GUI thread; a result for a request that is no longer current is dropped.
 #include <QMainWindow>
 #include <QString>
 #include <memory>
 
-class QTreeWidget;
-class QTreeWidgetItem;
+class QAction;
+class QLabel;
+class QMenu;
 class QProgressBar;
 class QPushButton;
-class QLabel;
+class QSplitter;
+class QTabWidget;
+class QTreeWidget;
+class QUndoStack;
 
 namespace gts {
 class Dataset;
+class HypothesisSet;
 struct View;
 struct DatasetSummary;
 namespace ui {
 
+class BundleBuilder;
 class CloudView;
+class HypothesisTable;
+class ImageView;
+class InstanceTable;
+class PropertiesPanel;
+struct ViewBundle;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -26,42 +37,97 @@ class MainWindow : public QMainWindow {
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  // Starts opening `path` in the background; datasetOpened or openFailed follows.
+  // Starts opening `path` in the background (File -> Open dataset uses this); datasetOpened or
+  // openFailed follows.
   void openDataset(const QString& path);
-  // Selects (and loads in the background) the view at the given indices.
+  // Starts importing a BOP results file (Detection -> Import results uses this);
+  // hypothesesImported or importFailed follows.
+  void importResults(const QString& file);
+  // Selects (and loads in the background) the view at the given indices; viewShown follows.
   void showView(int sceneIndex, int viewIndex);
+  // Selects a ground-truth instance of the current view in every view and dock (-1: none).
+  void selectInstance(int index);
+  void selectHypothesis(int index);
 
   const Dataset* dataset() const { return dataset_.get(); }
+  std::shared_ptr<const ViewBundle> currentBundle() const { return bundle_; }
+  std::shared_ptr<const View> currentView() const;
+  int selectedInstance() const { return selectedInstance_; }
+  int selectedHypothesis() const { return selectedHypothesis_; }
+  const HypothesisSet* hypotheses() const { return hypotheses_.get(); }
+
   QTreeWidget* browser() const { return browser_; }
   CloudView* cloudView() const { return cloudView_; }
+  ImageView* imageView() const { return imageView_; }
+  InstanceTable* instanceTable() const { return instances_; }
+  HypothesisTable* hypothesisTable() const { return hypothesisTable_; }
+  PropertiesPanel* propertiesPanel() const { return properties_; }
+  QUndoStack* undoStack() const { return undoStack_; }
+  QAction* action(const QString& objectName) const;
+
   // Whether an error dialog is shown for failures (tests turn it off and read lastError()).
   void setErrorDialogsEnabled(bool on) { errorDialogs_ = on; }
   QString lastError() const { return lastError_; }
-  std::shared_ptr<const View> currentView() const { return currentView_; }
+  // Side by side (splitter) or as tabs.
+  void setTabbedViews(bool tabs);
 
  Q_SIGNALS:
   void datasetOpened(const QString& path);
   void openFailed(const QString& message);
   void viewShown(int sceneIndex, int viewIndex);
+  void hypothesesImported(int count);
+  void importFailed(const QString& message);
+  void selectionChanged(int instanceIndex);
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
 
  private:
+  void buildDocks();
   void buildMenus();
+  void buildStatusBar();
   void populateBrowser(const DatasetSummary& summary);
   void onBrowserSelection();
   void reportError(const QString& message);
-  void setBusy(const QString& what);
+  void setBusy(const QString& what, bool cancellable);
   void setIdle();
-  void nextView(int step);
+  void stepView(int step);
+  void stepScene(int step);
+  void rebuildCurrentView();
+  void applyBundle(std::shared_ptr<const ViewBundle> bundle);
+  void addRecent(const QString& path);
+  void refreshRecentMenu();
+  void showShortcuts();
+  void onHover(int u, int v, double depth, int instance);
 
   std::shared_ptr<Dataset> dataset_;
-  std::shared_ptr<const View> currentView_;
+  std::shared_ptr<BundleBuilder> builder_;
+  std::shared_ptr<const HypothesisSet> hypotheses_;
+  std::shared_ptr<const ViewBundle> bundle_;
+  int currentScene_ = -1, currentViewIndex_ = -1;
+  int selectedInstance_ = -1, selectedHypothesis_ = -1;
+
   QTreeWidget* browser_ = nullptr;
+  InstanceTable* instances_ = nullptr;
+  PropertiesPanel* properties_ = nullptr;
+  HypothesisTable* hypothesisTable_ = nullptr;
   CloudView* cloudView_ = nullptr;
-  QProgressBar* progress_ = nullptr;
+  ImageView* imageView_ = nullptr;
+  QSplitter* splitter_ = nullptr;
+  QTabWidget* tabs_ = nullptr;
+  QUndoStack* undoStack_ = nullptr;
+  QMenu* recentMenu_ = nullptr;
+  QMenu* viewMenu_ = nullptr;
+
   QLabel* statusLabel_ = nullptr;
+  QLabel* cursorLabel_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QPushButton* cancel_ = nullptr;
+  std::shared_ptr<struct CancelToken> cancelToken_;
+
   QString lastError_;
   bool errorDialogs_ = true;
-  quint64 openRequest_ = 0, viewRequest_ = 0;  // newest request ids; older results are dropped
+  quint64 openRequest_ = 0, viewRequest_ = 0, importRequest_ = 0;  // newest request ids
 };
 
 }  // namespace ui

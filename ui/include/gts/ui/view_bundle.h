@@ -9,19 +9,18 @@
 
 #include "gts/dataset/mesh.h"
 #include "gts/dataset/types.h"
+#include "gts/eval/matching.h"  // HypothesisStatus: how a hypothesis compares with the labels
 #include "gts/visibility/visibility.h"
 
 namespace gts::ui {
-
-// How a hypothesis compares with the view's current ground truth.
-enum class HypothesisStatus { TruePositive, FalsePositive, Ignored, NotDeclared };
 
 struct HypothesisOverlay {
   int objectId = 0;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> camera
   double score = 0;
   bool declared = true;  // false: below the score threshold, drawn dimmed
-  HypothesisStatus status = HypothesisStatus::FalsePositive;
+  HypothesisStatus status = HypothesisStatus::FalsePositive;  // against the current labels
+  double translationError = 0;  // metres, to the matched or nearest instance (inf: none)
   int matchedInstance = -1;  // index into view->instances when a true positive
   std::shared_ptr<const Mesh> mesh;  // null when the object has no mesh
 };

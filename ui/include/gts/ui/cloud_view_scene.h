@@ -1,0 +1,86 @@
+#pragma once
+// Internal to CloudView: the VTK scene of one ViewBundle, independent of Qt. It owns the
+// renderer and every actor; selection, styles and layer toggles only change actor properties,
+// so the cloud (the one big buffer) is uploaded once per view.
+#include <Eigen/Geometry>
+#include <array>
+#include <memory>
+#include <vector>
+#include <vtkSmartPointer.h>
+
+#include "gts/ui/cloud_view_cloud.h"
+#include "gts/ui/cloud_view_meshes.h"
+#include "gts/ui/cloud_view_types.h"
+
+class vtkActor;
+class vtkAxesActor;
+class vtkCellPicker;
+class vtkRenderer;
+
+namespace gts::ui {
+
+struct ViewBundle;
+
+class CloudScene {
+ public:
+  CloudScene();
+  ~CloudScene();
+  CloudScene(const CloudScene&) = delete;
+  CloudScene& operator=(const CloudScene&) = delete;
+
+  vtkRenderer* renderer() const { return renderer_; }
+  void setBundle(std::shared_ptr<const ViewBundle> bundle);
+  const std::shared_ptr<const ViewBundle>& bundle() const { return bundle_; }
+  int pointCount() const { return cloud_.pointCount(); }
+  double medianDepth() const { return cloud_.medianDepth(); }
+  int cachedMeshCount() const { return meshCache_.size(); }
+
+  void setColorMode(CloudColorMode mode);
+  CloudColorMode colorMode() const { return colorMode_; }
+  void setPointSize(double pixels);
+  void setLayerVisible(SceneLayer layer, bool visible);
+  bool layerVisible(SceneLayer layer) const { return layers_[int(layer)]; }
+  // -1 clears; out-of-range indices clear too.
+  void setSelectedInstance(int index);
+  int selectedInstance() const { return selectedInstance_; }
+  void setSelectedHypothesis(int index);
+  int selectedHypothesis() const { return selectedHypothesis_; }
+
+  // Camera-frame bounding sphere of an instance: its posed mesh's box, or a small sphere at
+  // the pose origin when it has no mesh. False for an invalid index.
+  bool instanceSphere(int index, Eigen::Vector3d* centre, double* radius) const;
+
+  // What is under display position (x, y) (VTK display pixels, origin bottom-left): the
+  // nearest visible instance or hypothesis mesh, else the nearest visible cloud point within
+  // `tolerancePixels`.
+  CloudPick pick(double x, double y, double tolerancePixels) const;
+
+ private:
+  struct MeshItem {
+    vtkSmartPointer<vtkActor> actor;    // null when there is no mesh
+    vtkSmartPointer<vtkActor> outline;  // bounding box, shown when selected or missed
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // camera frame
+    double radius = 0.03;
+  };
+  MeshItem makeItem(const std::shared_ptr<const Mesh>& mesh, const Eigen::Isometry3d& pose);
+  void clearItems();
+  // Re-applies colours, representation, opacity and visibility of every mesh actor from the
+  // labels, statuses, selection and layers. Property changes only: no geometry is touched.
+  void restyle();
+  void updateGuides();
+
+  vtkSmartPointer<vtkRenderer> renderer_;
+  std::shared_ptr<const ViewBundle> bundle_;
+  CloudGeometry cloud_;
+  vtkSmartPointer<vtkActor> cloudActor_;
+  MeshCache meshCache_;
+  std::vector<MeshItem> instances_, hypotheses_;
+  vtkSmartPointer<vtkActor> frustum_, table_;
+  vtkSmartPointer<vtkAxesActor> cameraAxes_, selectionAxes_;
+  vtkSmartPointer<vtkCellPicker> picker_;
+  std::array<bool, kSceneLayerCount> layers_;
+  CloudColorMode colorMode_ = CloudColorMode::Rgb;
+  int selectedInstance_ = -1, selectedHypothesis_ = -1;
+};
+
+}  // namespace gts::ui

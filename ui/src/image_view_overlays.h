@@ -1,0 +1,73 @@
+#pragma once
+// What ImageView builds from a bundle once and then only paints: raster layers as QImages at the
+// image's resolution, and the vector layers (contours, boxes) as paths in image coordinates, where
+// pixel (u, v) covers [u, u+1) x [v, v+1).
+#include <QColor>
+#include <QImage>
+#include <QPainterPath>
+#include <QRectF>
+#include <QString>
+#include <map>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "gts/ui/view_bundle.h"
+
+namespace gts::ui::detail {
+
+struct InstanceOverlay {
+  int objectId = 0;
+  QColor color;
+  QPainterPath contour;  // empty when there is no silhouette
+  QRectF box;            // bounding box of the silhouette; null when none
+  bool fullyOccluded = false;
+  bool missed = false;
+  // Where to put the marker and label of an instance without a silhouette (no mesh or no
+  // visibility): its model origin projected, when in front of the camera.
+  bool hasAnchor = false;
+  QPointF anchor;
+  QString title;   // "#2 obj 5 cereal_box"
+  QString detail;  // "Partial · 42 % visible"
+};
+
+struct HypothesisDrawing {
+  QColor color;
+  QPainterPath contour;
+  QRectF box;
+  bool declared = true;
+  int area = 0;  // silhouette pixels, to prefer small ones when several cover a click
+  QString title;
+};
+
+struct ImageOverlays {
+  QImage base;      // Format_RGB32: the colour image (or the depth as grey when no colour)
+  QImage fill;      // Format_ARGB32_Premultiplied: visible / occluded / no-depth styles
+  QImage residual;  // Format_ARGB32_Premultiplied: diverging map of rendered - observed depth
+  QImage composite;  // base with the raster layers that are switched on
+  std::vector<InstanceOverlay> instances;
+  std::vector<HypothesisDrawing> hypotheses;
+  std::vector<cv::Mat> hypothesisMasks;
+};
+
+// True when `m` is a non-empty CV_8U image of `size` (masks of another size are ignored rather
+// than indexed out of bounds).
+bool maskFits(const cv::Mat& m, QSize size);
+
+QImage makeBaseImage(const View& view);
+QImage makeFillImage(const ViewBundle& bundle, QSize size);
+QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range);
+std::vector<InstanceOverlay> makeInstanceOverlays(const ViewBundle& bundle, QSize size,
+                                                  const std::map<int, QString>& names);
+std::vector<HypothesisDrawing> makeHypothesisDrawings(const ViewBundle& bundle, QSize size,
+                                                      const std::vector<cv::Mat>& masks,
+                                                      const std::map<int, QString>& names);
+// Outlines of the 255 regions of a CV_8U mask (holes included) through the boundary pixels'
+// centres.
+QPainterPath contourPath(const cv::Mat& mask);
+// Diverging map for t in [-1, 1]: blue, white at 0, red.
+QColor residualColor(double t);
+QColor hypothesisColor(HypothesisStatus status);
+QString objectName(int objectId, const std::map<int, QString>& names);
+
+}  // namespace gts::ui::detail

@@ -1,0 +1,295 @@
+// ImageView painting: one scaled image (the composite of the raster layers) and ready-made
+// paths, so a paint costs a few milliseconds whatever the zoom.
+#include <QLinearGradient>
+#include <QPaintEvent>
+#include <QPainter>
+#include <cmath>
+
+#include "gts/ui/image_view.h"
+#include "gts/ui/object_palette.h"
+#include "image_view_overlays.h"
+
+namespace gts::ui {
+
+namespace {
+
+QPen cosmeticPen(const QColor& c, double width, Qt::PenStyle style = Qt::SolidLine) {
+  // Cosmetic: the width is in screen pixels whatever the zoom, so outlines stay thin and crisp.
+  QPen pen(c, width, style, Qt::RoundCap, Qt::RoundJoin);
+  pen.setCosmetic(true);
+  return pen;
+}
+
+QColor withAlpha(QColor c, int alpha) {
+  c.setAlpha(alpha);
+  return c;
+}
+
+// A text block with a dark backing, top-left at `at`, kept inside `bounds`.
+void drawTag(QPainter& p, QPointF at, const QStringList& lines, const QColor& accent,
+             const QRect& bounds, bool emphasised) {
+  const QFontMetrics fm = p.fontMetrics();
+  int w = 0;
+  for (const QString& l : lines) w = std::max(w, fm.horizontalAdvance(l));
+  const int pad = 3, swatch = accent.isValid() ? 5 : 0;
+  QRectF r(at, QSizeF(w + 2 * pad + swatch, lines.size() * fm.height() + 2 * pad));
+  r.moveLeft(std::clamp(r.left(), double(bounds.left()), std::max(double(bounds.left()),
+                                                                  bounds.right() - r.width())));
+  r.moveTop(std::clamp(r.top(), double(bounds.top()),
+                       std::max(double(bounds.top()), bounds.bottom() - r.height())));
+  p.setPen(emphasised ? cosmeticPen(accent, 1.5) : Qt::NoPen);
+  p.setBrush(QColor(15, 15, 15, 190));
+  p.drawRoundedRect(r, 3, 3);
+  if (swatch) p.fillRect(QRectF(r.left(), r.top(), 3, r.height()), accent);
+  p.setPen(QColor(245, 245, 245));
+  double y = r.top() + pad + fm.ascent();
+  for (const QString& l : lines) {
+    p.drawText(QPointF(r.left() + pad + swatch, y), l);
+    y += fm.height();
+  }
+}
+
+QString lengthText(double metres) {
+  const double mm = metres * 1000.0;
+  if (std::abs(mm) < 10.0) return QStringLiteral("%1 mm").arg(mm, 0, 'f', 0);
+  return QStringLiteral("%1 cm").arg(mm / 10.0, 0, 'f', std::abs(mm) < 100 ? 1 : 0);
+}
+
+}  // namespace
+
+void ImageView::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  paintView(p, rect());
+  if (hoverPixel_.x() >= 0 && !pressed_) paintHoverBox(p);
+}
+
+QImage ImageView::renderToImage(QSize size) {
+  QImage img(size, QImage::Format_RGB32);
+  if (size.isEmpty()) return img;
+  const double zoom = zoom_;
+  const QPointF offset = offset_;
+  const QSize s = imageSize();
+  if (!s.isEmpty()) {
+    zoom_ = std::min(double(size.width()) / s.width(), double(size.height()) / s.height());
+    offset_ = QPointF((size.width() - s.width() * zoom_) / 2,
+                      (size.height() - s.height() * zoom_) / 2);
+  }
+  {
+    QPainter p(&img);
+    p.setFont(font());
+    paintView(p, QRect(QPoint(), size));
+  }
+  zoom_ = zoom;
+  offset_ = offset;
+  return img;
+}
+
+void ImageView::paintView(QPainter& p, const QRect& target) {
+  p.fillRect(target, QColor(30, 30, 32));
+  const QImage& image = overlays_->composite;
+  if (image.isNull()) {
+    p.setPen(QColor(150, 150, 150));
+    p.drawText(target, Qt::AlignCenter, tr("No view"));
+    return;
+  }
+  // Only the part of the image that is on screen is scaled: deep in a zoom, scaling the whole
+  // image would cost far more than the pixels shown.
+  const QRectF shown(widgetToImage(target.topLeft()),
+                     widgetToImage(QPointF(target.right() + 1, target.bottom() + 1)));
+  const QRect src = shown.toAlignedRect() & image.rect();
+  if (!src.isEmpty()) {
+    const QRectF dst(imageToWidget(src.topLeft()),
+                     imageToWidget(QPointF(src.x() + src.width(), src.y() + src.height())));
+    // Nearest neighbour from 1:1 up, so individual pixels can be inspected.
+    p.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 1.0);
+    p.drawImage(dst, image, src);
+  }
+
+  p.save();
+  p.setRenderHint(QPainter::Antialiasing, true);
+  p.setTransform(QTransform(zoom_, 0, 0, zoom_, offset_.x(), offset_.y()));
+  p.setBrush(Qt::NoBrush);
+  // Hypotheses first, wider, so a true positive shows as a double line around its object.
+  if (layerVisible(ImageLayer::Hypotheses)) paintHypotheses(p);
+  paintInstances(p);
+  p.restore();
+
+  p.setRenderHint(QPainter::Antialiasing, true);
+  QFont f = font();
+  f.setPointSizeF(f.pointSizeF() * 0.9);
+  p.setFont(f);
+  paintLabels(p);
+  if (layerVisible(ImageLayer::Residual)) paintResidualLegend(p);
+}
+
+void ImageView::paintHypotheses(QPainter& p) const {
+  const auto& hyps = overlays_->hypotheses;
+  for (int k = 0; k < static_cast<int>(hyps.size()); ++k) {
+    const detail::HypothesisDrawing& h = hyps[k];
+    if (h.contour.isEmpty()) continue;
+    const bool selected = k == selectedHypothesis_;
+    // Declared ones solid; those below the threshold dimmed and dashed.
+    QColor c = h.declared ? h.color : withAlpha(h.color, 150);
+    if (selected) {
+      c = c.lighter(125);
+      c.setAlpha(255);
+      p.setPen(cosmeticPen(QColor(0, 0, 0, 170), 6.0));
+      p.drawPath(h.contour);
+    }
+    p.setPen(cosmeticPen(c, selected ? 4.0 : 3.0, h.declared ? Qt::SolidLine : Qt::DashLine));
+    p.drawPath(h.contour);
+  }
+  // Missed ground truth goes with the detector's layer: it is a fact about the detections.
+  const double pad = 4.0 / zoom_;
+  for (const detail::InstanceOverlay& o : overlays_->instances) {
+    if (!o.missed) continue;
+    p.setPen(cosmeticPen(missedColor(), 3.5));
+    if (!o.box.isNull())
+      p.drawRect(o.box.adjusted(-pad, -pad, pad, pad));
+    else if (o.hasAnchor)
+      p.drawEllipse(o.anchor, 3 * pad, 3 * pad);
+  }
+}
+
+void ImageView::paintInstances(QPainter& p) const {
+  const auto& inst = overlays_->instances;
+  const bool contours = layerVisible(ImageLayer::Contours);
+  const bool boxes = layerVisible(ImageLayer::Boxes);
+  for (int i = 0; i < static_cast<int>(inst.size()); ++i) {
+    const detail::InstanceOverlay& o = inst[i];
+    const bool selected = i == selectedInstance_;
+    const Qt::PenStyle style = o.fullyOccluded ? Qt::DashLine : Qt::SolidLine;
+    const QColor c = selected ? o.color.lighter(135) : o.color;
+    if (boxes && !o.box.isNull()) {
+      p.setPen(cosmeticPen(withAlpha(c, selected ? 255 : 190), selected ? 2.0 : 1.0, style));
+      p.drawRect(o.box);
+    }
+    if (contours && !o.contour.isEmpty()) {
+      if (selected) {
+        // A dark halo under a brighter, thicker line reads on light and dark images alike.
+        p.setPen(cosmeticPen(QColor(0, 0, 0, 180), 5.5, style));
+        p.drawPath(o.contour);
+      }
+      p.setPen(cosmeticPen(c, selected ? 3.0 : 1.6, style));
+      p.drawPath(o.contour);
+    }
+    if (contours && o.hasAnchor) {
+      const double r = (selected ? 9.0 : 6.0) / zoom_;
+      p.setPen(cosmeticPen(c, selected ? 3.0 : 2.0));
+      p.drawLine(o.anchor - QPointF(r, r), o.anchor + QPointF(r, r));
+      p.drawLine(o.anchor - QPointF(r, -r), o.anchor + QPointF(r, -r));
+    }
+  }
+}
+
+void ImageView::paintLabels(QPainter& p) const {
+  const QRect bounds = p.viewport();
+  const bool labels = layerVisible(ImageLayer::Labels);
+  const bool hypotheses = layerVisible(ImageLayer::Hypotheses);
+  const QFontMetrics fm = p.fontMetrics();
+  const auto& inst = overlays_->instances;
+  for (int i = 0; i < static_cast<int>(inst.size()); ++i) {
+    const detail::InstanceOverlay& o = inst[i];
+    if (o.box.isNull() && !o.hasAnchor) continue;
+    const QPointF topLeft = imageToWidget(o.box.isNull() ? o.anchor : o.box.topLeft());
+    const QPointF bottomLeft = imageToWidget(o.box.isNull() ? o.anchor : o.box.bottomLeft());
+    const QPointF bottomRight = imageToWidget(o.box.isNull() ? o.anchor : o.box.bottomRight());
+    // Tags are kept inside the view, so those of objects panned out of it are left out.
+    if (!QRectF(topLeft, bottomRight).adjusted(-1, -1, 1, 1).intersects(bounds)) continue;
+    if (labels) {
+      // Above the box, where it hides the least of the object.
+      const double h = 2 * fm.height() + 6;
+      QPointF at(topLeft.x(), topLeft.y() - h - 2);
+      if (at.y() < bounds.top()) at.setY(topLeft.y() + 2);
+      drawTag(p, at, {o.title, o.detail}, o.color, bounds, i == selectedInstance_);
+    }
+    if (hypotheses && o.missed) {
+      p.setPen(Qt::NoPen);
+      const QString t = tr("missed");
+      const QRectF r(bottomLeft + QPointF(-4, 5), QSizeF(fm.horizontalAdvance(t) + 8, fm.height()));
+      p.setBrush(missedColor());
+      p.drawRoundedRect(r, 2, 2);
+      p.setPen(Qt::black);
+      p.drawText(r, Qt::AlignCenter, t);
+    }
+  }
+  // Hypotheses are many and overlap their objects: only the selected one is labelled.
+  if (hypotheses && selectedHypothesis_ >= 0) {
+    const detail::HypothesisDrawing& h = overlays_->hypotheses[selectedHypothesis_];
+    if (!h.box.isNull()) {
+      const QPointF at = imageToWidget(h.box.bottomLeft()) + QPointF(0, 4);
+      drawTag(p, at, {h.title}, h.color, bounds, true);
+    }
+  }
+}
+
+void ImageView::paintResidualLegend(QPainter& p) const {
+  const QRect bounds = p.viewport();
+  const QFontMetrics fm = p.fontMetrics();
+  const int barW = 170, barH = 10, pad = 6;
+  const QRect box(bounds.right() - barW - 2 * pad - 8, bounds.bottom() - barH - 2 * fm.height() -
+                                                           2 * pad - 10,
+                  barW + 2 * pad, barH + 2 * fm.height() + 2 * pad + 2);
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(15, 15, 15, 200));
+  p.drawRoundedRect(box, 4, 4);
+  p.setPen(QColor(240, 240, 240));
+  p.drawText(QRect(box.left() + pad, box.top() + pad, barW, fm.height()), Qt::AlignCenter,
+             tr("model − observed depth"));
+  const QRect bar(box.left() + pad, box.top() + pad + fm.height() + 1, barW, barH);
+  QLinearGradient g(bar.topLeft(), bar.topRight());
+  for (int k = 0; k <= 8; ++k) g.setColorAt(k / 8.0, detail::residualColor(k / 4.0 - 1.0));
+  p.fillRect(bar, g);
+  const QRect ticks(bar.left(), bar.bottom() + 2, barW, fm.height());
+  p.drawText(ticks, Qt::AlignLeft, QStringLiteral("−") + lengthText(residualRange_));
+  p.drawText(ticks, Qt::AlignHCenter, QStringLiteral("0"));
+  p.drawText(ticks, Qt::AlignRight, QStringLiteral("+") + lengthText(residualRange_));
+}
+
+QString ImageView::hoverText() const {
+  const int u = hoverPixel_.x(), v = hoverPixel_.y();
+  QStringList lines;
+  QString first = QStringLiteral("(%1, %2)").arg(u).arg(v);
+  const View* view = bundle_ ? bundle_->view.get() : nullptr;
+  double observed = 0;
+  if (view && !view->depth.empty() && view->depth.type() == CV_32F && v < view->depth.rows &&
+      u < view->depth.cols) {
+    const float d = view->depth.at<float>(v, u);
+    if (d > 0 && std::isfinite(d)) observed = d;
+    first += observed > 0 ? QStringLiteral("  z %1 m").arg(observed, 0, 'f', 3) : tr("  no depth");
+  }
+  lines << first;
+  const int i = instanceAt(u, v);
+  if (i >= 0) lines << overlays_->instances[i].title + QStringLiteral(" · ") +
+                           QString::fromUtf8(toString(view->instances[i].label));
+  if (const ViewVisibility* vis = bundle_ ? bundle_->visibility.get() : nullptr) {
+    const cv::Mat& r = vis->renderedDepth;
+    if (observed > 0 && !r.empty() && r.type() == CV_32F && v < r.rows && u < r.cols &&
+        r.at<float>(v, u) > 0)
+      lines << tr("model − observed %1").arg(lengthText(r.at<float>(v, u) - observed));
+  }
+  if (layerVisible(ImageLayer::Hypotheses)) {
+    const std::vector<int> hyps = hypothesesAt(u, v);
+    if (!hyps.empty()) {
+      QString h = overlays_->hypotheses[hyps.front()].title;
+      if (hyps.size() > 1) h += tr("  (+%1 more)").arg(hyps.size() - 1);
+      lines << h;
+    }
+  }
+  return lines.join(QLatin1Char('\n'));
+}
+
+void ImageView::paintHoverBox(QPainter& p) const {
+  const QStringList lines = hoverText().split(QLatin1Char('\n'));
+  const QFontMetrics fm = p.fontMetrics();
+  int w = 0;
+  for (const QString& l : lines) w = std::max(w, fm.horizontalAdvance(l));
+  const QSizeF size(w + 10, lines.size() * fm.height() + 8);
+  // Below-right of the cursor, flipped to the other side near the widget's edges.
+  QPointF at = hoverWidget_ + QPointF(16, 18);
+  if (at.x() + size.width() > width()) at.setX(hoverWidget_.x() - 12 - size.width());
+  if (at.y() + size.height() > height()) at.setY(hoverWidget_.y() - 12 - size.height());
+  drawTag(p, at, lines, QColor(), rect(), false);
+}
+
+}  // namespace gts::ui

@@ -1,0 +1,234 @@
+// Main window: opening datasets, importing results and loading views, all off the GUI thread.
+// Each request gets an id; a result whose id is no longer the newest is dropped, so a slow load
+// can never overwrite what the user moved on to.
+#include <QElapsedTimer>
+#include <QFutureWatcher>
+#include <QLabel>
+#include <QProgressBar>
+#include <QSignalBlocker>
+#include <QStatusBar>
+#include <QTreeWidget>
+#include <QtConcurrent/QtConcurrent>
+
+#include "gts/common/error.h"
+#include "gts/dataset/dataset.h"
+#include "gts/dataset/summary.h"
+#include "gts/io/bop_results.h"
+#include "gts/io/open_dataset.h"
+#include "gts/ui/bundle_builder.h"
+#include "gts/ui/gui_progress.h"
+#include "gts/ui/main_window.h"
+
+namespace gts::ui {
+
+namespace {
+// The outcome of background work: a value or the error message.
+template <typename T>
+struct Outcome {
+  std::shared_ptr<T> value;
+  QString error;
+};
+
+struct Opened {
+  std::shared_ptr<Dataset> dataset;
+  DatasetSummary summary;
+};
+
+// Runs `work` on the thread pool and calls `done` with its outcome on the GUI thread.
+template <typename T, typename Work, typename Done>
+void runInBackground(QObject* owner, Work work, Done done) {
+  auto* watcher = new QFutureWatcher<Outcome<T>>(owner);
+  QObject::connect(watcher, &QFutureWatcher<Outcome<T>>::finished, owner, [watcher, done] {
+    const Outcome<T> result = watcher->result();
+    watcher->deleteLater();
+    done(result);
+  });
+  watcher->setFuture(QtConcurrent::run([work]() -> Outcome<T> {
+    try {
+      return {work(), {}};
+    } catch (const Cancelled&) {
+      return {nullptr, "cancelled"};
+    } catch (const std::exception& e) {
+      return {nullptr, QString::fromUtf8(e.what())};
+    }
+  }));
+}
+}  // namespace
+
+void MainWindow::openDataset(const QString& path) {
+  const quint64 request = ++openRequest_;
+  cancelToken_->cancelled = true;  // a new dataset supersedes whatever was running
+  cancelToken_ = std::make_shared<CancelToken>();
+  auto progress = std::make_shared<GuiProgress>(progress_, cancelToken_);
+  setBusy("Opening " + path + " …", true);
+  runInBackground<Opened>(
+      this,
+      [path, progress] {
+        auto opened = std::make_shared<Opened>();
+        opened->dataset = gts::openDataset(path.toStdString());
+        opened->summary = summarizeDataset(*opened->dataset, *progress);
+        return opened;
+      },
+      [this, request, path](const Outcome<Opened>& result) {
+        if (request != openRequest_) return;
+        setIdle();
+        if (!result.value) {
+          // The previous dataset stays open.
+          statusLabel_->setText(dataset_ ? QString::fromStdString(dataset_->root().string())
+                                         : QString("No dataset"));
+          reportError("Cannot open dataset: " + result.error);
+          Q_EMIT openFailed(result.error);
+          return;
+        }
+        dataset_ = result.value->dataset;
+        builder_ = std::make_shared<BundleBuilder>(dataset_);
+        bundle_.reset();
+        currentScene_ = currentViewIndex_ = -1;
+        selectedInstance_ = selectedHypothesis_ = -1;
+        populateBrowser(result.value->summary);
+        statusLabel_->setText(QString("%1 — %2, %3 scenes, %4 views")
+                                  .arg(path)
+                                  .arg(QString::fromStdString(dataset_->format()))
+                                  .arg(dataset_->scenes().size())
+                                  .arg(dataset_->viewCount()));
+        setWindowTitle("GT Studio — " + path);
+        addRecent(path);
+        Q_EMIT datasetOpened(path);
+        if (!dataset_->scenes().empty() && !dataset_->scenes()[0].views.empty()) showView(0, 0);
+      });
+}
+
+void MainWindow::importResults(const QString& file) {
+  const quint64 request = ++importRequest_;
+  setBusy("Importing " + file + " …", false);
+  runInBackground<HypothesisSet>(
+      this,
+      [file] {
+        return std::make_shared<HypothesisSet>(readBopResults(file.toStdString()).hypotheses);
+      },
+      [this, request, file](const Outcome<HypothesisSet>& result) {
+        if (request != importRequest_) return;
+        setIdle();
+        if (!result.value) {
+          reportError("Cannot import results: " + result.error);
+          Q_EMIT importFailed(result.error);
+          return;
+        }
+        hypotheses_ = result.value;
+        statusBar()->showMessage(
+            QString("Imported %1 hypotheses from %2").arg(hypotheses_->size()).arg(file), 8000);
+        rebuildCurrentView();
+        Q_EMIT hypothesesImported(int(hypotheses_->size()));
+      });
+}
+
+void MainWindow::populateBrowser(const DatasetSummary& summary) {
+  const QSignalBlocker block(browser_);
+  browser_->clear();
+  std::size_t flat = 0;  // index into summary.perView, which is in scene/view order
+  for (std::size_t s = 0; s < dataset_->scenes().size(); ++s) {
+    const SceneInfo& scene = dataset_->scenes()[s];
+    auto* sceneItem = new QTreeWidgetItem(browser_);
+    sceneItem->setText(0, QString::fromStdString(scene.name));
+    sceneItem->setText(1, QString::number(scene.views.size()));
+    sceneItem->setData(0, Qt::UserRole, QPoint(int(s), -1));
+    int sceneInstances = 0, sceneReview = 0;
+    for (std::size_t v = 0; v < scene.views.size(); ++v) {
+      const ViewSummary& vs = summary.perView[flat++];
+      // Labels that need a look: none yet, or a fraction that contradicts the label.
+      const auto unknown = vs.labels.find(VisibilityLabel::Unknown);
+      const int review = unknown == vs.labels.end() ? 0 : unknown->second;
+      auto* viewItem = new QTreeWidgetItem(sceneItem);
+      viewItem->setText(0, QString("view %1").arg(scene.views[v].id));
+      viewItem->setData(0, Qt::UserRole, QPoint(int(s), int(v)));
+      viewItem->setText(2, QString::number(vs.instances));
+      viewItem->setText(3, review ? QString::number(review) : QString());
+      sceneInstances += vs.instances;
+      sceneReview += review;
+    }
+    sceneItem->setText(2, QString::number(sceneInstances));
+    sceneItem->setText(3, sceneReview ? QString::number(sceneReview) : QString());
+  }
+  browser_->expandToDepth(0);
+}
+
+void MainWindow::onBrowserSelection() {
+  const auto items = browser_->selectedItems();
+  if (items.isEmpty()) return;
+  const QPoint idx = items.front()->data(0, Qt::UserRole).toPoint();
+  showView(idx.x(), idx.y() < 0 ? 0 : idx.y());
+}
+
+void MainWindow::stepView(int step) {
+  if (!dataset_ || dataset_->viewCount() == 0) return;
+  std::vector<QPoint> all;  // every (scene, view) in order
+  int cur = 0;
+  for (std::size_t s = 0; s < dataset_->scenes().size(); ++s)
+    for (std::size_t v = 0; v < dataset_->scenes()[s].views.size(); ++v) {
+      if (int(s) == currentScene_ && int(v) == currentViewIndex_) cur = int(all.size());
+      all.emplace_back(int(s), int(v));
+    }
+  const int n = int(all.size());
+  const QPoint p = all[((cur + step) % n + n) % n];
+  showView(p.x(), p.y());
+}
+
+void MainWindow::stepScene(int step) {
+  if (!dataset_ || dataset_->scenes().empty()) return;
+  const int n = int(dataset_->scenes().size());
+  int s = ((std::max(currentScene_, 0) + step) % n + n) % n;
+  for (int tries = 0; tries < n && dataset_->scenes()[s].views.empty(); ++tries)
+    s = ((s + step) % n + n) % n;
+  if (!dataset_->scenes()[s].views.empty()) showView(s, 0);
+}
+
+void MainWindow::rebuildCurrentView() {
+  if (currentScene_ >= 0) showView(currentScene_, currentViewIndex_);
+}
+
+void MainWindow::showView(int sceneIndex, int viewIndex) {
+  if (!builder_) return;
+  const quint64 request = ++viewRequest_;
+  currentScene_ = sceneIndex;
+  currentViewIndex_ = viewIndex;
+  {
+    // Keep the browser in step with keyboard navigation.
+    const QSignalBlocker block(browser_);
+    QTreeWidgetItem* sceneItem = browser_->topLevelItem(sceneIndex);
+    if (sceneItem && viewIndex < sceneItem->childCount()) {
+      browser_->setCurrentItem(sceneItem->child(viewIndex));
+      browser_->scrollToItem(sceneItem->child(viewIndex));
+    }
+  }
+  setBusy(QString("Loading %1, view %2 …")
+              .arg(QString::fromStdString(dataset_->scenes()[sceneIndex].name))
+              .arg(dataset_->scenes()[sceneIndex].views[viewIndex].id),
+          false);
+  auto builder = builder_;
+  BundleBuilder::HypothesisInput input;
+  input.hypotheses = hypotheses_;
+  auto timer = std::make_shared<QElapsedTimer>();
+  timer->start();
+  runInBackground<ViewBundle>(
+      this, [builder, input, sceneIndex, viewIndex] { return builder->build(sceneIndex, viewIndex, input); },
+      [this, request, timer](const Outcome<ViewBundle>& result) {
+        if (request != viewRequest_) return;  // the user moved on: drop the stale view
+        setIdle();
+        if (!result.value) {
+          reportError("Cannot load view: " + result.error);
+          return;
+        }
+        applyBundle(result.value);
+        const View& v = *bundle_->view;
+        statusLabel_->setText(QString("%1 — scene %2, view %3: %4 instances, %5 hypotheses (%6 ms)")
+                                  .arg(QString::fromStdString(dataset_->root().string()))
+                                  .arg(v.sceneId)
+                                  .arg(v.viewId)
+                                  .arg(v.instances.size())
+                                  .arg(bundle_->hypotheses.size())
+                                  .arg(timer->elapsed()));
+        Q_EMIT viewShown(bundle_->sceneIndex, bundle_->viewIndex);
+      });
+}
+
+}  // namespace gts::ui
