@@ -34,7 +34,7 @@ struct Renderer::Impl {
 namespace {
 
 // Widest packet the Embree build has native kernels for; narrower ones would be emulated.
-int nativePacketSize(RTCDevice device) { return 4;
+int nativePacketSize(RTCDevice device) {
   if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) return 16;
   if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) return 8;
   return 4;

@@ -108,7 +108,7 @@ SceneLayout layoutScene(const SynthOptions& options, const std::vector<ObjectSpe
   Rng rng(mixSeed(options.seed, tag(Stream::Scene), static_cast<std::uint64_t>(sceneIndex)));
   SceneLayout L;
   L.sceneId = sceneIndex + 1;
-  L.name = "synth_dataset";  // the writer prefixes T_NN_, as in T_01_willow_dataset
+  L.name = "synth";  // the TUW writer names the folder T_NN_synth
   L.tableSeed = rng.next();
   const int nViews = viewCountFor(options, rng);
 

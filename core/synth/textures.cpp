@@ -219,20 +219,21 @@ void drawTextLines(cv::Mat& img, const cv::Rect& r, const cv::Scalar& color, Rng
     const cv::Size unit = cv::getTextSize(line, cv::FONT_HERSHEY_PLAIN, 1.0, 1, &baseline);
     const double scale =
         std::min(width / double(unit.width), lineH / double(unit.height + baseline));
-    cv::putText(img, line, {r.x, y + lineH - baseline}, cv::FONT_HERSHEY_PLAIN, scale, color, 1,
-                cv::LINE_AA);
+    cv::putText(img, line, {r.x, y + lineH - static_cast<int>(baseline * scale)},
+                cv::FONT_HERSHEY_PLAIN, scale, color, 1, cv::LINE_AA);
   }
 }
 
-cv::Mat valueNoise(cv::Size size, int cells, Rng& rng) {
-  cv::Mat low(cells + 3, cells + 3, CV_32F);
+cv::Mat valueNoise(cv::Size size, cv::Size cells, Rng& rng) {
+  cv::Mat low(cells.height + 3, cells.width + 3, CV_32F);
   for (int y = 0; y < low.rows; ++y)
     for (int x = 0; x < low.cols; ++x)
       low.at<float>(y, x) = static_cast<float>(rng.uniform());
   cv::Mat big;
   cv::resize(low, big,
-             cv::Size(size.width * (cells + 3) / cells, size.height * (cells + 3) / cells), 0, 0,
-             cv::INTER_CUBIC);
+             cv::Size(size.width * (cells.width + 3) / cells.width,
+                      size.height * (cells.height + 3) / cells.height),
+             0, 0, cv::INTER_CUBIC);
   // Crop away the borders, where cubic interpolation clamps.
   const int ox = (big.cols - size.width) / 2, oy = (big.rows - size.height) / 2;
   cv::Mat out = big(cv::Rect(ox, oy, size.width, size.height)).clone();
@@ -242,21 +243,33 @@ cv::Mat valueNoise(cv::Size size, int cells, Rng& rng) {
 
 cv::Mat makeTableTexture(Rng& rng, int size) {
   cv::Mat tex(size, size, CV_8UC3);
-  const cv::Mat warp = valueNoise({size, size}, 6, rng);
-  const cv::Mat fine = valueNoise({size, size}, 64, rng);
+  const cv::Mat warp = valueNoise({size, size}, {4, 6}, rng);
+  const cv::Mat fine = valueNoise({size, size}, {64, 64}, rng);
   if (rng.chance(0.6)) {
-    // Wood: rings along y distorted by low-frequency noise, two browns.
-    const double hue = rng.uniform(22, 38), freq = rng.uniform(18, 40);
+    // Wood: planks along x, each with fine, slightly wavy grain lines along x and streaky
+    // fibres (noise stretched along the grain), separated by dark seams.
+    const cv::Mat fibre = valueNoise({size, size}, {6, 300}, rng);
+    const double hue = rng.uniform(22, 38), freq = rng.uniform(60, 110);
     const cv::Scalar light = hsvColor(hue, rng.uniform(0.45, 0.6), rng.uniform(0.65, 0.8));
     const cv::Scalar dark = hsvColor(hue - 5, rng.uniform(0.6, 0.75), rng.uniform(0.35, 0.5));
+    const int planks = rng.uniformInt(4, 7);
+    std::vector<double> plankShade(planks), plankPhase(planks);
+    for (int p = 0; p < planks; ++p) {
+      plankShade[p] = rng.uniform(0.88, 1.08);
+      plankPhase[p] = rng.uniform(0, 10);
+    }
+    const int plankH = (size + planks - 1) / planks;
     for (int y = 0; y < size; ++y) {
       auto* row = tex.ptr<cv::Vec3b>(y);
+      const int p = y / plankH;
+      const bool seam = y % plankH < 2;
       for (int x = 0; x < size; ++x) {
-        const double t = double(y) / size * freq + 3.0 * warp.at<float>(y, x);
+        const double t = double(y) / size * freq + plankPhase[p] + 1.2 * warp.at<float>(y, x);
         double g = 0.5 + 0.5 * std::sin(6.283185307179586 * t);
-        g = std::pow(g, 3.0) * 0.8 + 0.2 * fine.at<float>(y, x);
+        g = std::pow(g, 4.0) * 0.55 + 0.3 * fibre.at<float>(y, x) + 0.15 * fine.at<float>(y, x);
+        const double shade = seam ? 0.45 : plankShade[p];
         for (int c = 0; c < 3; ++c)
-          row[x][c] = cv::saturate_cast<uchar>(light[c] * (1 - g) + dark[c] * g);
+          row[x][c] = cv::saturate_cast<uchar>((light[c] * (1 - g) + dark[c] * g) * shade);
       }
     }
   } else {

@@ -24,7 +24,7 @@ expect_in "$WORK/keep/user-file.txt" "precious"
 
 # A dataset with a broken annotation: the error names the file.
 expect_exit 0 "$CLI" synth --preset small --out "$WORK/broken" --quiet
-ann=$(find "$WORK/broken" -name 'cloud_*_object_*_0.txt' ! -name '*occlusion*' | head -1)
+ann=$(find "$WORK/broken" -name 'cloud_*_object_*_0.txt' ! -name '*occlusion*' -print -quit)
 [ -n "$ann" ] || fail "no annotation file written"
 echo "1 2 3" > "$ann"
 expect_exit 1 "$CLI" info "$WORK/broken"

@@ -4,7 +4,7 @@ set(CMAKE_AUTOMOC ON)
 function(gts_ui_test name)
   add_executable(${name} ${name}.cpp)
   gts_warnings(${name})
-  target_link_libraries(${name} PRIVATE gts_ui Qt5::Test)
+  target_link_libraries(${name} PRIVATE gts_ui Qt5::Test opencv_imgproc)
   target_compile_definitions(${name} PRIVATE GTS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
     GTS_SHARED_DIR="${GTS_SHARED_DIR}")
   add_test(NAME ${name} COMMAND ${name})
@@ -12,3 +12,14 @@ function(gts_ui_test name)
     ENVIRONMENT "QT_QPA_PLATFORM=xcb;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
 endfunction()
 gts_ui_test(test_main_window)
+gts_ui_test(test_image_view)
+gts_ui_test(test_cloud_view)
+
+# The view-switch benchmark needs a display too; it is a bench, not a ui test.
+add_executable(bench_view_switch bench_view_switch.cpp)
+gts_warnings(bench_view_switch)
+target_link_libraries(bench_view_switch PRIVATE gts_ui Qt5::Test)
+target_compile_definitions(bench_view_switch PRIVATE GTS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+add_test(NAME bench_view_switch COMMAND bench_view_switch)
+set_tests_properties(bench_view_switch PROPERTIES LABELS bench TIMEOUT 600
+  ENVIRONMENT "QT_QPA_PLATFORM=xcb;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")

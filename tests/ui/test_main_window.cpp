@@ -1,27 +1,71 @@
-// The main window with real widgets: opening a generated dataset through the same code path as
-// File -> Open, walking views with the keyboard, the 3D view not blank, and the error path.
+// The main window with real widgets under Xvfb: opening a generated dataset through the same code
+// path as File -> Open, walking every view with the keyboard, synchronised selection between the
+// Instances dock and both views, layer toggles, docks, screenshots with asserted content, the
+// error path, and imported hypotheses coloured as true/false positives and misses.
+#include <QAction>
+#include <QDockWidget>
 #include <QSignalSpy>
 #include <QSurfaceFormat>
+#include <QTableView>
 #include <QTreeWidget>
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest>
 #include <filesystem>
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+#include <set>
 
 #include "gts/common/progress.h"
 #include "gts/dataset/dataset.h"
+#include "gts/detect/hypothesis.h"
+#include "gts/io/bop_results.h"
 #include "gts/synth/synthesize.h"
 #include "gts/ui/cloud_view.h"
+#include "gts/ui/hypothesis_table.h"
+#include "gts/ui/image_view.h"
+#include "gts/ui/instance_table.h"
 #include "gts/ui/main_window.h"
+#include "gts/ui/view_bundle.h"
 
 namespace fs = std::filesystem;
+using gts::ui::MainWindow;
+
+namespace {
+int distinctColours(const QImage& img) {
+  QSet<QRgb> colours;
+  for (int y = 0; y < img.height(); y += 5)
+    for (int x = 0; x < img.width(); x += 5) colours.insert(img.pixel(x, y));
+  return colours.size();
+}
+
+int differingPixels(const QImage& a, const QImage& b) {
+  if (a.size() != b.size()) return a.width() * a.height();
+  int n = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x)
+      if (a.pixel(x, y) != b.pixel(x, y)) ++n;
+  return n;
+}
+
+QString out(const QString& name) { return QString(GTS_TEST_TMP) + "/" + name; }
+}  // namespace
 
 class MainWindowTest : public QObject {
   Q_OBJECT
  private:
   QString dataset_;
 
+  // Opens the test dataset in `w` and waits for its first view.
+  void open(MainWindow& w) {
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.openDataset(dataset_);
+    QVERIFY(shown.wait(30000));
+    QVERIFY(w.currentBundle() != nullptr);
+  }
+
  private Q_SLOTS:
   void initTestCase() {
+    fs::create_directories(GTS_TEST_TMP);
     const fs::path dir = fs::path(GTS_TEST_TMP) / "small";
     if (!fs::exists(dir / "gtstudio_dataset.json")) {
       gts::NullProgress quiet;
@@ -32,57 +76,203 @@ class MainWindowTest : public QObject {
     dataset_ = QString::fromStdString(dir.string());
   }
 
-  void opensAndWalksViews() {
-    gts::ui::MainWindow w;
+  void opensWalksSelectsAndToggles() {
+    MainWindow w;
     w.setErrorDialogsEnabled(false);
     w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QSignalSpy opened(&w, &gts::ui::MainWindow::datasetOpened);
-    QSignalSpy shown(&w, &gts::ui::MainWindow::viewShown);
-    w.openDataset(dataset_);
-    QVERIFY(opened.wait(20000));
-    QVERIFY(w.dataset() != nullptr);
+    QApplication::setActiveWindow(&w);
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QSignalSpy opened(&w, &MainWindow::datasetOpened);
+    open(w);
+    QCOMPARE(opened.count(), 1);
     QCOMPARE(w.browser()->topLevelItemCount(), 3);
-    QVERIFY(shown.count() > 0 || shown.wait(20000));
-    QVERIFY(w.currentView() != nullptr);
     QVERIFY(w.cloudView()->pointCount() > 10000);
 
-    // Walk every view with Page Down; the last one wraps to the first.
+    // Every view with Page Down; the counts in the browser match the bundles shown.
+    QSignalSpy shown(&w, &MainWindow::viewShown);
     const int views = int(w.dataset()->viewCount());
+    std::set<std::pair<int, int>> seen{{0, 0}};
     for (int i = 1; i < views; ++i) {
       shown.clear();
       QTest::keyClick(&w, Qt::Key_PageDown);
-      QVERIFY(shown.wait(20000));
+      QVERIFY2(shown.wait(30000), qPrintable(QString("view %1 did not show").arg(i)));
+      const auto b = w.currentBundle();
+      seen.insert({b->sceneIndex, b->viewIndex});
+      const QTreeWidgetItem* item = w.browser()->topLevelItem(b->sceneIndex)->child(b->viewIndex);
+      QCOMPARE(item->text(2).toInt(), int(b->view->instances.size()));
     }
-    QCOMPARE(w.currentView()->sceneId, w.dataset()->scenes().back().id);
+    QCOMPARE(int(seen.size()), views);
+    shown.clear();
+    QTest::keyClick(&w, Qt::Key_PageDown);  // wraps around to the first view
+    QVERIFY(shown.wait(30000));
+    QCOMPARE(w.currentBundle()->sceneIndex, 0);
+    QCOMPARE(w.currentBundle()->viewIndex, 0);
+    shown.clear();
+    QTest::keyClick(&w, Qt::Key_PageDown, Qt::ControlModifier);  // next scene
+    QVERIFY(shown.wait(30000));
+    QCOMPARE(w.currentBundle()->sceneIndex, 1);
 
-    // The 3D view shows the cloud: a grab is far from one flat colour.
-    const QImage img = w.cloudView()->grabFramebuffer();
-    QVERIFY(!img.isNull());
-    img.save(QString(GTS_TEST_TMP) + "/main_window_cloud.png");
-    QSet<QRgb> colours;
-    for (int y = 0; y < img.height(); y += 7)
-      for (int x = 0; x < img.width(); x += 7) colours.insert(img.pixel(x, y));
-    QVERIFY2(colours.size() > 200, qPrintable(QString("only %1 colours").arg(colours.size())));
-    w.grab().save(QString(GTS_TEST_TMP) + "/main_window.png");
+    // Select the instance with the largest visible area by clicking its row in the Instances
+    // dock; both views follow.
+    const auto bundle = w.currentBundle();
+    QVERIFY(bundle->visibility != nullptr);
+    int best = -1, bestPixels = 0;
+    for (std::size_t i = 0; i < bundle->visibility->instances.size(); ++i) {
+      const int px = bundle->visibility->instances[i].pxVisible;
+      if (px > bestPixels) best = int(i), bestPixels = px;
+    }
+    QVERIFY(best >= 0);
+    const QImage before3d = w.cloudView()->grabFramebuffer();
+    const QImage before2d = w.imageView()->grab().toImage();
+    QTableView* table = w.instanceTable();
+    int row = -1;
+    for (int r = 0; r < table->model()->rowCount(); ++r)
+      if (table->model()->index(r, 0).data(Qt::UserRole).toInt() == best) row = r;
+    QVERIFY(row >= 0);
+    const QRect cell = table->visualRect(table->model()->index(row, 1));
+    QTest::mouseClick(table->viewport(), Qt::LeftButton, {}, cell.center());
+    QCOMPARE(w.selectedInstance(), best);
+    QCOMPARE(w.cloudView()->selectedInstance(), best);
+    QCOMPARE(w.imageView()->selectedInstance(), best);
+
+    // Screenshots: the selected mesh is highlighted in 3D, the 2D overlay changes, the cloud is
+    // not blank, and the 2D view shows the selected instance's overlay where it projects.
+    w.cloudView()->renderNow();
+    const QImage after3d = w.cloudView()->grabFramebuffer();
+    const QImage after2d = w.imageView()->grab().toImage();
+    after3d.save(out("main_window_3d_selected.png"));
+    after2d.save(out("main_window_2d_selected.png"));
+    w.grab().save(out("main_window.png"));
+    QVERIFY2(distinctColours(after3d) > 200, "the 3D view looks blank");
+    QVERIFY2(differingPixels(before3d, after3d) > 50, "selection did not highlight in 3D");
+    QVERIFY2(differingPixels(before2d, after2d) > 50, "selection did not change the 2D overlay");
+    const QImage plain = w.imageView()->renderToImage(QSize(640, 480));
+    const cv::Mat& mask = bundle->visibility->instances[best].maskVisib;
+    const cv::Moments m = cv::moments(mask, true);
+    const QPoint centre(int(m.m10 / m.m00), int(m.m01 / m.m00));
+    const cv::Vec3b raw = bundle->view->color.at<cv::Vec3b>(centre.y(), centre.x());
+    QVERIFY2(plain.pixel(centre) != qRgb(raw[2], raw[1], raw[0]),
+             "no overlay where the selected instance projects");
+
+    // Layer toggles reach the views.
+    w.action("actionLayerMeshes")->trigger();
+    QVERIFY(!w.cloudView()->isLayerVisible(gts::ui::SceneLayer::GroundTruth));
+    w.cloudView()->renderNow();
+    QVERIFY(differingPixels(after3d, w.cloudView()->grabFramebuffer()) > 50);
+    w.action("actionLayerMeshes")->trigger();
+    QVERIFY(w.cloudView()->isLayerVisible(gts::ui::SceneLayer::GroundTruth));
+    w.action("actionLayerContours")->trigger();
+    QVERIFY(!w.imageView()->layerVisible(gts::ui::ImageLayer::Contours));
+    w.action("actionLayerResidual")->trigger();
+    QVERIFY(w.imageView()->layerVisible(gts::ui::ImageLayer::Residual));
+
+    // Docks resize and the views can become tabs and back.
+    QDockWidget* dock = w.findChild<QDockWidget*>("InstancesDock");
+    QVERIFY(dock);
+    const int widthBefore = dock->width();
+    w.resizeDocks({dock}, {widthBefore + 120}, Qt::Horizontal);
+    QTRY_VERIFY(dock->width() > widthBefore);
+    w.setTabbedViews(true);
+    QVERIFY(w.imageView()->isVisibleTo(&w) || w.cloudView()->isVisibleTo(&w));
+    w.setTabbedViews(false);
+    QVERIFY(w.imageView()->isVisibleTo(&w) && w.cloudView()->isVisibleTo(&w));
   }
 
   void badFolderKeepsDataset() {
-    gts::ui::MainWindow w;
+    MainWindow w;
     w.setErrorDialogsEnabled(false);
     w.show();
-    QSignalSpy opened(&w, &gts::ui::MainWindow::datasetOpened);
-    QSignalSpy failed(&w, &gts::ui::MainWindow::openFailed);
-    w.openDataset(dataset_);
-    QVERIFY(opened.wait(20000));
+    open(w);
     const gts::Dataset* before = w.dataset();
     const fs::path empty = fs::path(GTS_TEST_TMP) / "not_a_dataset";
     fs::create_directories(empty);
+    QSignalSpy failed(&w, &MainWindow::openFailed);
     w.openDataset(QString::fromStdString(empty.string()));
     QVERIFY(failed.wait(20000));
     QVERIFY(w.lastError().contains("not_a_dataset"));
     QCOMPARE(w.dataset(), before);
     QCOMPARE(w.browser()->topLevelItemCount(), 3);
+  }
+
+  void importedHypothesesAreMatched() {
+    MainWindow w;
+    w.setErrorDialogsEnabled(false);
+    w.show();
+    open(w);
+    // A view with at least four instances.
+    const gts::Dataset& d = *w.dataset();
+    int scene = -1, view = -1;
+    for (std::size_t s = 0; s < d.scenes().size() && scene < 0; ++s)
+      for (std::size_t v = 0; v < d.scenes()[s].views.size(); ++v)
+        if (d.instances(s, v).size() >= 4) {
+          scene = int(s), view = int(v);
+          break;
+        }
+    QVERIFY(scene >= 0);
+    const auto gt = d.instances(scene, view);
+    std::set<int> present;
+    for (const auto& g : gt) present.insert(g.objectId);
+    int absent = 999;
+    for (const auto& m : d.models())
+      if (!present.count(m.id)) absent = m.id;
+
+    // Perturbed ground truth: instance 0 exact (TP), instance 1 moved 10 cm (FP + miss),
+    // instance 2 given another object's identity (FP + miss), the rest removed (misses).
+    gts::HypothesisSet set;
+    auto hyp = [&](const gts::GtInstance& g, double score) {
+      gts::Hypothesis h;
+      h.sceneId = d.scenes()[scene].id;
+      h.viewId = d.scenes()[scene].views[view].id;
+      h.objectId = g.objectId;
+      h.pose = g.pose;
+      h.score = score;
+      return h;
+    };
+    set.add(hyp(gt[0], 0.9));
+    gts::Hypothesis moved = hyp(gt[1], 0.8);
+    moved.pose.translation() += Eigen::Vector3d(0.10, 0, 0);
+    set.add(moved);
+    gts::Hypothesis swapped = hyp(gt[2], 0.7);
+    swapped.objectId = absent;
+    set.add(swapped);
+    const fs::path file = fs::path(GTS_TEST_TMP) / "perturbed_results.csv";
+    gts::writeBopResults(file, set);
+
+    QSignalSpy imported(&w, &MainWindow::hypothesesImported);
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.importResults(QString::fromStdString(file.string()));
+    QVERIFY(imported.wait(20000));
+    QCOMPARE(imported.front().front().toInt(), 3);
+    shown.clear();
+    w.showView(scene, view);
+    QVERIFY(shown.wait(20000));
+    const auto b = w.currentBundle();
+    QCOMPARE(int(b->hypotheses.size()), 3);
+    QCOMPARE(b->hypotheses[0].status, gts::HypothesisStatus::TruePositive);
+    QCOMPARE(b->hypotheses[0].matchedInstance, 0);
+    QCOMPARE(b->hypotheses[1].status, gts::HypothesisStatus::FalsePositive);
+    QCOMPARE(b->hypotheses[2].status, gts::HypothesisStatus::FalsePositive);
+    int missed = 0;
+    for (bool m : b->missed) missed += m;
+    QCOMPARE(missed, int(gt.size()) - 1);
+    QVERIFY(!b->missed[0]);
+    QCOMPARE(w.hypothesisTable()->rowCount(), 3);
+    // Selecting the true positive selects its instance in every view.
+    w.selectHypothesis(0);
+    QCOMPARE(w.selectedInstance(), 0);
+    QCOMPARE(w.imageView()->selectedHypothesis(), 0);
+    w.imageView()->grab().save(out("main_window_hypotheses_2d.png"));
+    w.cloudView()->renderNow();
+    w.cloudView()->grabFramebuffer().save(out("main_window_hypotheses_3d.png"));
+
+    // A broken results file is reported, naming it, and the hypotheses stay.
+    const fs::path bad = fs::path(GTS_TEST_TMP) / "broken_results.csv";
+    std::ofstream(bad) << "scene_id,im_id,obj_id,score,R,t,time\n1,0,1,0.5,1 0 0,0 0 0,-1\n";
+    QSignalSpy failed(&w, &MainWindow::importFailed);
+    w.importResults(QString::fromStdString(bad.string()));
+    QVERIFY(failed.wait(20000));
+    QVERIFY(w.lastError().contains("broken_results.csv"));
+    QCOMPARE(int(w.hypotheses()->size()), 3);
   }
 };
 

@@ -1,5 +1,7 @@
 #include "gts/ui/bundle_builder.h"
 
+#include <opencv2/core.hpp>
+
 #include "gts/common/error.h"
 
 namespace gts::ui {
@@ -85,7 +87,15 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
       o.declared = o.status != HypothesisStatus::NotDeclared;
       o.matchedInstance = match.hypotheses[h].matchedGt;
       o.translationError = match.hypotheses[h].translationError;
-      meshHandle(o.objectId, &o.mesh, warnings);
+      const int handle = meshHandle(o.objectId, &o.mesh, warnings);
+      cv::Mat mask;
+      if (handle >= 0) {
+        RenderOptions idOnly;
+        idOnly.depth = false;
+        const RenderOutput r = renderer_.render(view.intrinsics, {{handle, o.pose}}, idOnly);
+        mask = r.instanceId >= 0;
+      }
+      bundle->hypothesisMasks.push_back(mask);
       bundle->hypotheses.push_back(std::move(o));
     }
     for (std::size_t i = 0; i < view.instances.size(); ++i)

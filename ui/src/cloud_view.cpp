@@ -1,87 +1,281 @@
 #include "gts/ui/cloud_view.h"
 
-#include <vtkActor.h>
 #include <vtkCamera.h>
-#include <vtkCellArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkPointData.h>
-#include <vtkPoints.h>
-#include <vtkPolyData.h>
-#include <vtkPolyDataMapper.h>
-#include <vtkProperty.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkObjectFactory.h>
 #include <vtkRenderWindow.h>
+#include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
-#include <vtkUnsignedCharArray.h>
 
+#include <QMouseEvent>
+#include <QTimer>
 #include <cmath>
+#include <functional>
 
 #include "gts/dataset/types.h"
+#include "gts/ui/cloud_view_scene.h"
+#include "gts/ui/view_bundle.h"
 
 namespace gts::ui {
+namespace {
 
-CloudView::CloudView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
+// A press and release closer than this (logical pixels, Manhattan) is a click, not an orbit.
+constexpr int kClickSlop = 4;
+// Cloud points within this many device pixels of the cursor are candidates for a point pick.
+constexpr double kPointPickTolerance = 4.0;
+
+// VTK's trackball camera with the key bindings narrowed to 'r' (back to the sensor). The
+// others VTK binds (w/s turn every actor to wireframe/surface, 3 stereo, e/q exit, f fly-to,
+// p pick, j/t switch styles) would undo the view's own styling or mode.
+class SensorTrackballStyle : public vtkInteractorStyleTrackballCamera {
+ public:
+  static SensorTrackballStyle* New();
+  vtkTypeMacro(SensorTrackballStyle, vtkInteractorStyleTrackballCamera);
+  std::function<void()> onReset;
+
+  void OnChar() override {
+    const char key = Interactor ? Interactor->GetKeyCode() : 0;
+    if ((key == 'r' || key == 'R') && onReset) onReset();
+  }
+};
+vtkStandardNewMacro(SensorTrackballStyle);
+
+}  // namespace
+
+CloudView::CloudView(QWidget* parent)
+    : QVTKOpenGLNativeWidget(parent), scene_(std::make_unique<CloudScene>()) {
+  qRegisterMetaType<Eigen::Vector3d>();
   auto window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
   setRenderWindow(window);
-  renderer_ = vtkSmartPointer<vtkRenderer>::New();
-  renderer_->SetBackground(0.12, 0.13, 0.15);
-  renderer_->SetBackground2(0.24, 0.26, 0.30);
-  renderer_->GradientBackgroundOn();
-  window->AddRenderer(renderer_);
+  window->AddRenderer(scene_->renderer());
+  auto style = vtkSmartPointer<SensorTrackballStyle>::New();
+  style->onReset = [this] { resetCamera(); };
+  style->SetDefaultRenderer(scene_->renderer());
+  window->GetInteractor()->SetInteractorStyle(style);
   setMinimumSize(320, 240);
+  resetCamera();
+}
+
+CloudView::~CloudView() = default;
+
+void CloudView::setBundle(std::shared_ptr<const ViewBundle> bundle) {
+  scene_->setBundle(std::move(bundle));
+  resetCamera();
 }
 
 void CloudView::setView(const View* view) {
-  if (cloudActor_) renderer_->RemoveActor(cloudActor_);
-  cloudActor_ = nullptr;
-  pointCount_ = 0;
-  if (view && !view->cloud.empty()) {
-    auto points = vtkSmartPointer<vtkPoints>::New();
-    auto colors = vtkSmartPointer<vtkUnsignedCharArray>::New();
-    colors->SetNumberOfComponents(3);
-    colors->SetName("rgb");
-    const int n = view->cloud.rows * view->cloud.cols;
-    points->Allocate(n);
-    colors->Allocate(3 * n);
-    const bool haveColor = view->color.size() == view->cloud.size();
-    for (int r = 0; r < view->cloud.rows; ++r) {
-      const auto* p = view->cloud.ptr<cv::Vec3f>(r);
-      const auto* c = haveColor ? view->color.ptr<cv::Vec3b>(r) : nullptr;
-      for (int x = 0; x < view->cloud.cols; ++x) {
-        if (!std::isfinite(p[x][2]) || p[x][2] <= 0) continue;
-        points->InsertNextPoint(p[x][0], p[x][1], p[x][2]);
-        const unsigned char rgb[3] = {c ? c[x][2] : (unsigned char)200,
-                                      c ? c[x][1] : (unsigned char)200,
-                                      c ? c[x][0] : (unsigned char)200};
-        colors->InsertNextTypedTuple(rgb);
-      }
-    }
-    pointCount_ = static_cast<int>(points->GetNumberOfPoints());
-    auto verts = vtkSmartPointer<vtkCellArray>::New();
-    verts->AllocateEstimate(pointCount_, 1);
-    for (vtkIdType i = 0; i < pointCount_; ++i) verts->InsertNextCell(1, &i);
-    auto poly = vtkSmartPointer<vtkPolyData>::New();
-    poly->SetPoints(points);
-    poly->SetVerts(verts);
-    poly->GetPointData()->SetScalars(colors);
-    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-    mapper->SetInputData(poly);
-    cloudActor_ = vtkSmartPointer<vtkActor>::New();
-    cloudActor_->SetMapper(mapper);
-    cloudActor_->GetProperty()->SetPointSize(2);
-    renderer_->AddActor(cloudActor_);
+  if (!view) {
+    setBundle(nullptr);
+    return;
   }
-  // Look through the sensor: camera at the origin, +z forward, y down in the image.
-  vtkCamera* cam = renderer_->GetActiveCamera();
-  cam->SetPosition(0, 0, 0);
-  cam->SetFocalPoint(0, 0, 1);
-  cam->SetViewUp(0, -1, 0);
-  if (view) {
-    const double fovY = 2.0 * std::atan(0.5 * view->intrinsics.height / view->intrinsics.fy);
-    cam->SetViewAngle(fovY * 180.0 / M_PI);
+  auto bundle = std::make_shared<ViewBundle>();
+  bundle->view = std::make_shared<View>(*view);
+  setBundle(std::move(bundle));
+}
+
+const std::shared_ptr<const ViewBundle>& CloudView::bundle() const {
+  return scene_->bundle();
+}
+int CloudView::pointCount() const {
+  return scene_->pointCount();
+}
+int CloudView::cachedMeshCount() const {
+  return scene_->cachedMeshCount();
+}
+vtkRenderer* CloudView::renderer() const {
+  return scene_->renderer();
+}
+
+void CloudView::setColorMode(CloudColorMode mode) {
+  scene_->setColorMode(mode);
+  requestRender();
+}
+CloudColorMode CloudView::colorMode() const {
+  return scene_->colorMode();
+}
+
+void CloudView::setPointSize(double pixels) {
+  scene_->setPointSize(pixels);
+  requestRender();
+}
+
+void CloudView::setLayerVisible(SceneLayer layer, bool visible) {
+  scene_->setLayerVisible(layer, visible);
+  requestRender();
+}
+bool CloudView::isLayerVisible(SceneLayer layer) const {
+  return scene_->layerVisible(layer);
+}
+
+void CloudView::setSelectedInstance(int index) {
+  scene_->setSelectedInstance(index);
+  requestRender();
+}
+int CloudView::selectedInstance() const {
+  return scene_->selectedInstance();
+}
+
+void CloudView::setSelectedHypothesis(int index) {
+  scene_->setSelectedHypothesis(index);
+  requestRender();
+}
+int CloudView::selectedHypothesis() const {
+  return scene_->selectedHypothesis();
+}
+
+void CloudView::resetCamera() {
+  vtkCamera* camera = renderer()->GetActiveCamera();
+  const auto& b = scene_->bundle();
+  const CameraIntrinsics k = b && b->view ? b->view->intrinsics : CameraIntrinsics{};
+  camera->SetPosition(0, 0, 0);
+  // The focal point only sets where orbiting turns around: the middle of the cloud.
+  camera->SetFocalPoint(0, 0, scene_->medianDepth());
+  camera->SetViewUp(0, -1, 0);  // image y is down
+  camera->SetViewAngle(2.0 * std::atan(0.5 * k.height / k.fy) * 180.0 / M_PI);
+  applySensorWindowCenter();
+  renderer()->ResetCameraClippingRange();
+  requestRender();
+}
+
+void CloudView::applySensorWindowCenter() {
+  // VTK centres the projection on the optical axis; the sensor's principal point is off the
+  // image centre by (cx - (w-1)/2, cy - (h-1)/2) pixels. Shifting the window centre by that
+  // offset in normalized device units puts every pixel where it is in the image. The view
+  // angle spans the image height, so h/2 image pixels are one NDC unit vertically, and
+  // horizontally the widget's aspect stretches the unit (hence recomputed on resize).
+  const auto& b = scene_->bundle();
+  const CameraIntrinsics k = b && b->view ? b->view->intrinsics : CameraIntrinsics{};
+  const double aspect = height() > 0 ? double(width()) / height() : 4.0 / 3.0;
+  const double half = 0.5 * k.height;
+  const double wx = (0.5 * (k.width - 1) - k.cx) * (k.fy / k.fx) / (half * aspect);
+  const double wy = (k.cy - 0.5 * (k.height - 1)) / half;
+  renderer()->GetActiveCamera()->SetWindowCenter(wx, wy);
+}
+
+bool CloudView::cameraAtSensor() const {
+  vtkCamera* camera = renderer()->GetActiveCamera();
+  const double* p = camera->GetPosition();
+  const double* d = camera->GetDirectionOfProjection();
+  const double* up = camera->GetViewUp();
+  return std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]) < 1e-9 && d[2] > 1 - 1e-9 &&
+         up[1] < -1 + 1e-9;
+}
+
+void CloudView::focusInstance(int index) {
+  Eigen::Vector3d centre;
+  double radius = 0;
+  if (!scene_->instanceSphere(index, &centre, &radius)) return;
+  vtkCamera* camera = renderer()->GetActiveCamera();
+  Eigen::Vector3d dir;
+  camera->GetDirectionOfProjection(dir.data());
+  // A sphere of radius r fills the view height at r / sin(angle / 2); three times that leaves
+  // the object about a third of the view.
+  const double halfAngle = 0.5 * camera->GetViewAngle() * M_PI / 180.0;
+  const double distance = 3.0 * radius / std::sin(halfAngle);
+  const Eigen::Vector3d eye = centre - distance * dir;
+  camera->SetWindowCenter(0, 0);  // the principal-point shift only makes sense at the sensor
+  camera->SetFocalPoint(centre.data());
+  camera->SetPosition(eye.data());
+  camera->OrthogonalizeViewUp();
+  renderer()->ResetCameraClippingRange();
+  requestRender();
+}
+
+void CloudView::toDisplay(const QPoint& pos, double* x, double* y) const {
+  // Pixel centres: logical pixel (x, y) covers device pixels from x * dpr, and VTK's display
+  // y grows upwards from the bottom edge.
+  const double dpr = devicePixelRatioF();
+  const int deviceHeight = renderWindow()->GetSize()[1];
+  *x = (pos.x() + 0.5) * dpr;
+  *y = deviceHeight - (pos.y() + 0.5) * dpr;
+}
+
+CloudPick CloudView::pick(const QPoint& pos) const {
+  double x = 0, y = 0;
+  toDisplay(pos, &x, &y);
+  return scene_->pick(x, y, kPointPickTolerance);
+}
+
+CloudPick CloudView::pickAt(const QPoint& pos) {
+  const CloudPick result = pick(pos);
+  switch (result.kind) {
+    case CloudPick::Kind::Instance:
+      Q_EMIT instancePicked(result.index);
+      break;
+    case CloudPick::Kind::Hypothesis:
+      Q_EMIT hypothesisPicked(result.index);
+      break;
+    case CloudPick::Kind::Point:
+      Q_EMIT pointPicked(result.point);
+      break;
+    case CloudPick::Kind::None:
+      break;
   }
-  renderer_->ResetCameraClippingRange();
+  return result;
+}
+
+QPointF CloudView::projectToWidget(const Eigen::Vector3d& point) const {
+  vtkRenderer* r = renderer();
+  r->SetWorldPoint(point.x(), point.y(), point.z(), 1.0);
+  r->WorldToDisplay();
+  const double* d = r->GetDisplayPoint();
+  const double dpr = devicePixelRatioF();
+  const int deviceHeight = renderWindow()->GetSize()[1];
+  return QPointF(d[0] / dpr - 0.5, (deviceHeight - d[1]) / dpr - 0.5);
+}
+
+void CloudView::requestRender() {
+  // Setters often come in bursts (new bundle, then selection, then layers): one render for
+  // the burst, on the next turn of the event loop.
+  if (renderPending_) return;
+  renderPending_ = true;
+  QTimer::singleShot(0, this, [this] {
+    if (renderPending_) renderNow();
+  });
+}
+
+void CloudView::renderNow() {
+  renderPending_ = false;
   renderWindow()->Render();
   update();
+}
+
+void CloudView::mousePressEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton) {
+    clickCandidate_ = true;
+    pressPos_ = event->pos();
+  }
+  QVTKOpenGLNativeWidget::mousePressEvent(event);
+}
+
+void CloudView::mouseMoveEvent(QMouseEvent* event) {
+  if (clickCandidate_ && (event->pos() - pressPos_).manhattanLength() > kClickSlop)
+    clickCandidate_ = false;  // an orbit, not a click
+  QVTKOpenGLNativeWidget::mouseMoveEvent(event);
+}
+
+void CloudView::mouseReleaseEvent(QMouseEvent* event) {
+  QVTKOpenGLNativeWidget::mouseReleaseEvent(event);
+  if (event->button() != Qt::LeftButton || !clickCandidate_) return;
+  clickCandidate_ = false;
+  if ((event->pos() - pressPos_).manhattanLength() <= kClickSlop) pickAt(event->pos());
+}
+
+void CloudView::mouseDoubleClickEvent(QMouseEvent* event) {
+  // The first click of the pair already picked; the second brings the instance into focus.
+  clickCandidate_ = false;
+  if (event->button() == Qt::LeftButton) {
+    const CloudPick p = pick(event->pos());
+    if (p.kind == CloudPick::Kind::Instance) focusInstance(p.index);
+  }
+  QVTKOpenGLNativeWidget::mouseDoubleClickEvent(event);
+}
+
+void CloudView::resizeEvent(QResizeEvent* event) {
+  QVTKOpenGLNativeWidget::resizeEvent(event);
+  // The horizontal principal-point shift depends on the aspect ratio.
+  if (cameraAtSensor()) applySensorWindowCenter();
 }
 
 }  // namespace gts::ui

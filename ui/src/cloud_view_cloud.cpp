@@ -58,11 +58,8 @@ vtkSmartPointer<vtkUnsignedCharArray> newColors(const char* name, int n) {
 void colorMap(double t, unsigned char rgb[3]) {
   // Hand-picked stops: dark blue -> cyan -> green -> yellow -> red, bright enough on the dark
   // background at both ends.
-  static const std::array<std::array<double, 3>, 5> stops = {{{40, 40, 150},
-                                                               {30, 170, 230},
-                                                               {60, 200, 90},
-                                                               {240, 220, 50},
-                                                               {220, 50, 40}}};
+  static const std::array<std::array<double, 3>, 5> stops = {
+      {{40, 40, 150}, {30, 170, 230}, {60, 200, 90}, {240, 220, 50}, {220, 50, 40}}};
   if (!std::isfinite(t)) t = 0;
   t = std::clamp(t, 0.0, 1.0) * double(stops.size() - 1);
   const int i = std::min(int(t), int(stops.size()) - 2);
@@ -71,9 +68,17 @@ void colorMap(double t, unsigned char rgb[3]) {
     rgb[c] = static_cast<unsigned char>(std::lround((1 - f) * stops[i][c] + f * stops[i + 1][c]));
 }
 
-CloudGeometry::CloudGeometry() { build(nullptr, std::nullopt); }
+CloudGeometry::CloudGeometry() {
+  build(nullptr, std::nullopt);
+}
 
-const float* CloudGeometry::xyz() const { return points_->GetPointer(0); }
+vtkPolyData* CloudGeometry::polyData() const {
+  return poly_;
+}
+
+const float* CloudGeometry::xyz() const {
+  return points_->GetPointer(0);
+}
 
 void CloudGeometry::build(const View* view, const std::optional<Eigen::Vector4d>& tablePlane) {
   plane_.reset();
@@ -88,7 +93,8 @@ void CloudGeometry::build(const View* view, const std::optional<Eigen::Vector4d>
   if (haveCloud) {
     for (int r = 0; r < view->cloud.rows; ++r) {
       const auto* p = view->cloud.ptr<cv::Vec3f>(r);
-      for (int x = 0; x < view->cloud.cols; ++x) count_ += valid(p[x]) ? 1 : 0;
+      for (int x = 0; x < view->cloud.cols; ++x)
+        count_ += valid(p[x]) ? 1 : 0;
     }
   }
   // Direct writes into pre-sized arrays: a 640x480 cloud is 307k points and InsertNext* would
@@ -98,7 +104,8 @@ void CloudGeometry::build(const View* view, const std::optional<Eigen::Vector4d>
   points_->SetNumberOfTuples(count_);
   auto rgb = newColors(arrayName(CloudColorMode::Rgb), count_);
   if (count_ > 0) {
-    const bool haveColor = view->color.type() == CV_8UC3 && view->color.size() == view->cloud.size();
+    const bool haveColor =
+        view->color.type() == CV_8UC3 && view->color.size() == view->cloud.size();
     float* out = points_->GetPointer(0);
     unsigned char* col = rgb->GetPointer(0);
     for (int r = 0; r < view->cloud.rows; ++r) {
@@ -117,7 +124,8 @@ void CloudGeometry::build(const View* view, const std::optional<Eigen::Vector4d>
     }
     std::vector<float> z;
     const int stride = std::max(1, count_ / 20000);
-    for (int i = 0; i < count_; i += stride) z.push_back(xyz()[3 * i + 2]);
+    for (int i = 0; i < count_; i += stride)
+      z.push_back(xyz()[3 * i + 2]);
     medianDepth_ = quantiles(z, {0.5})[0];
   }
   auto points = vtkSmartPointer<vtkPoints>::New();

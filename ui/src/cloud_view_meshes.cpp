@@ -1,12 +1,14 @@
 #include "gts/ui/cloud_view_meshes.h"
 
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkFloatArray.h>
 #include <vtkMatrix4x4.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkTypeInt32Array.h>
+#include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
 #include <cstring>
@@ -22,7 +24,8 @@ vtkSmartPointer<vtkPolyData> lineGeometry(const std::vector<Eigen::Vector3d>& po
                                           const std::vector<std::array<int, 2>>& segments) {
   auto pts = vtkSmartPointer<vtkPoints>::New();
   pts->SetNumberOfPoints(vtkIdType(points.size()));
-  for (std::size_t i = 0; i < points.size(); ++i) pts->SetPoint(vtkIdType(i), points[i].data());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    pts->SetPoint(vtkIdType(i), points[i].data());
   auto lines = vtkSmartPointer<vtkCellArray>::New();
   for (const auto& s : segments) {
     const vtkIdType ids[2] = {s[0], s[1]};
@@ -61,7 +64,8 @@ MeshGeometry buildMeshGeometry(const Mesh& mesh) {
   connectivity->Allocate(3 * vtkIdType(mesh.triangles.size()));
   for (const Eigen::Vector3i& t : mesh.triangles) {
     if (t.minCoeff() < 0 || t.maxCoeff() >= nv) continue;
-    for (int k = 0; k < 3; ++k) connectivity->InsertNextValue(t[k]);
+    for (int k = 0; k < 3; ++k)
+      connectivity->InsertNextValue(t[k]);
   }
   auto polys = vtkSmartPointer<vtkCellArray>::New();
   polys->SetData(3, connectivity);
@@ -114,22 +118,34 @@ vtkSmartPointer<vtkPolyData> boxOutline(const Eigen::Vector3d& lo, const Eigen::
   return lineGeometry(corners, edges);
 }
 
+vtkSmartPointer<vtkPolyData> axesGeometry() {
+  auto poly = lineGeometry({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(),
+                            Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()},
+                           {{0, 1}, {0, 2}, {0, 3}});
+  auto colors = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  colors->SetNumberOfComponents(3);
+  const unsigned char rgb[3][3] = {{230, 60, 50}, {70, 210, 80}, {70, 120, 255}};
+  for (const auto& c : rgb)
+    colors->InsertNextTypedTuple(c);
+  poly->GetCellData()->SetScalars(colors);
+  return poly;
+}
+
 vtkSmartPointer<vtkMatrix4x4> toVtkMatrix(const Eigen::Isometry3d& pose) {
   auto m = vtkSmartPointer<vtkMatrix4x4>::New();
   const Eigen::Matrix4d& a = pose.matrix();
   for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m->SetElement(r, c, a(r, c));
+    for (int c = 0; c < 4; ++c)
+      m->SetElement(r, c, a(r, c));
   return m;
 }
 
 vtkSmartPointer<vtkPolyData> frustumGeometry(const CameraIntrinsics& camera, double depth) {
   // Pixel centres are at integers, so the image's outer edges are at -0.5 and size - 0.5.
   const double u0 = -0.5, v0 = -0.5, u1 = camera.width - 0.5, v1 = camera.height - 0.5;
-  std::vector<Eigen::Vector3d> p = {Eigen::Vector3d::Zero(),
-                                    camera.backproject(u0, v0, depth),
-                                    camera.backproject(u1, v0, depth),
-                                    camera.backproject(u1, v1, depth),
-                                    camera.backproject(u0, v1, depth)};
+  std::vector<Eigen::Vector3d> p = {
+      Eigen::Vector3d::Zero(), camera.backproject(u0, v0, depth), camera.backproject(u1, v0, depth),
+      camera.backproject(u1, v1, depth), camera.backproject(u0, v1, depth)};
   // The "up" marker: a triangle standing on the middle of the top edge (image y is down).
   const double um = 0.5 * (u0 + u1), w = 0.15 * (u1 - u0);
   p.push_back(camera.backproject(um - w, v0, depth));
@@ -179,7 +195,8 @@ std::array<Eigen::Vector3d, 4> tableQuad(const Eigen::Vector4d& plane, const flo
 
 vtkSmartPointer<vtkPolyData> quadGeometry(const std::array<Eigen::Vector3d, 4>& corners) {
   auto pts = vtkSmartPointer<vtkPoints>::New();
-  for (const auto& c : corners) pts->InsertNextPoint(c.data());
+  for (const auto& c : corners)
+    pts->InsertNextPoint(c.data());
   auto polys = vtkSmartPointer<vtkCellArray>::New();
   const vtkIdType ids[4] = {0, 1, 2, 3};
   polys->InsertNextCell(4, ids);

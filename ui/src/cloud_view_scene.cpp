@@ -1,7 +1,8 @@
 #include "gts/ui/cloud_view_scene.h"
 
 #include <vtkActor.h>
-#include <vtkAxesActor.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
 #include <vtkCellPicker.h>
 #include <vtkMatrix4x4.h>
 #include <vtkPolyData.h>
@@ -17,7 +18,9 @@
 namespace gts::ui {
 namespace {
 
-void setColor(vtkProperty* p, const QColor& c) { p->SetColor(c.redF(), c.greenF(), c.blueF()); }
+void setColor(vtkProperty* p, const QColor& c) {
+  p->SetColor(c.redF(), c.greenF(), c.blueF());
+}
 
 // Halfway to grey: "ignore" objects stay recognisable by hue but recede.
 QColor desaturated(const QColor& c) {
@@ -37,13 +40,11 @@ vtkSmartPointer<vtkActor> lineActor(vtkPolyData* geometry, const QColor& color, 
   return actor;
 }
 
-vtkSmartPointer<vtkAxesActor> axesActor(double length) {
-  auto axes = vtkSmartPointer<vtkAxesActor>::New();
-  axes->SetTotalLength(length, length, length);
-  // Labels would need text rendering in 3D; the red/green/blue = x/y/z convention suffices.
-  axes->AxisLabelsOff();
-  axes->PickableOff();
-  return axes;
+// x, y, z as red, green, blue lines of unit length (scaled through the actor).
+vtkSmartPointer<vtkActor> axesActor() {
+  auto actor = lineActor(axesGeometry(), Qt::white, 3);
+  actor->GetMapper()->ScalarVisibilityOn();
+  return actor;
 }
 
 QColor statusColor(HypothesisStatus s) {
@@ -67,11 +68,25 @@ CloudScene::CloudScene() {
   renderer_->SetBackground(0.12, 0.13, 0.15);
   renderer_->SetBackground2(0.24, 0.26, 0.30);
   renderer_->GradientBackgroundOn();
+  // The near plane sets the depth buffer's resolution, and the frustum's apex at the eye would
+  // otherwise pull it to 1/1000 of the far plane: 1 % keeps the offsets below about a
+  // millimetre per unit at 1 m.
+  renderer_->SetNearClippingPlaneTolerance(0.01);
+
+  // Meshes lie exactly on their own cloud points and would z-fight with them. VTK applies the
+  // per-mapper coincident-topology offsets only in its PolygonOffset mode, a process-wide
+  // setting (harmless: it only enables offsets, whose defaults pull lines and points in
+  // front of surfaces). The cloud is then pushed a few units back so that a ground-truth mesh
+  // tints the points on its surface, while lines (wireframes, outlines) keep winning.
+  vtkMapper::SetResolveCoincidentTopologyToPolygonOffset();
 
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   mapper->SetInputData(cloud_.polyData());
   mapper->SetScalarModeToUsePointData();
   mapper->SetColorModeToDirectScalars();
+  double globalPointOffset = 0;
+  vtkMapper::GetResolveCoincidentTopologyPointOffsetParameter(globalPointOffset);
+  mapper->SetRelativeCoincidentTopologyPointOffsetParameter(3.0 - globalPointOffset);
   // Points carry no normals: lighting would only darken the measured colours.
   cloudActor_ = vtkSmartPointer<vtkActor>::New();
   cloudActor_->SetMapper(mapper);
@@ -86,10 +101,24 @@ CloudScene::CloudScene() {
   table_->GetProperty()->SetOpacity(0.28);
   renderer_->AddActor(frustum_);
   renderer_->AddActor(table_);
-  cameraAxes_ = axesActor(0.1);
-  selectionAxes_ = axesActor(0.05);
+  cameraAxes_ = axesActor();
+  cameraAxes_->SetScale(0.1);
+  selectionAxes_ = axesActor();
   renderer_->AddActor(cameraAxes_);
   renderer_->AddActor(selectionAxes_);
+
+  // Seen from the optical centre the camera's own axes collapse to a dot in the middle of the
+  // picture: hidden whenever the eye is (nearly) there, checked just before each render.
+  auto hideAxesAtEye = vtkSmartPointer<vtkCallbackCommand>::New();
+  hideAxesAtEye->SetClientData(this);
+  hideAxesAtEye->SetCallback([](vtkObject*, unsigned long, void* self, void*) {
+    auto* scene = static_cast<CloudScene*>(self);
+    double eye[3];
+    scene->renderer_->GetActiveCamera()->GetPosition(eye);
+    const bool atEye = Eigen::Vector3d(eye[0], eye[1], eye[2]).norm() < 0.02;
+    scene->cameraAxes_->SetVisibility(scene->layers_[int(SceneLayer::Axes)] && !atEye);
+  });
+  renderer_->AddObserver(vtkCommand::StartEvent, hideAxesAtEye);
 
   picker_ = vtkSmartPointer<vtkCellPicker>::New();
   picker_->PickFromListOn();
@@ -103,7 +132,8 @@ CloudScene::~CloudScene() = default;
 void CloudScene::setBundle(std::shared_ptr<const ViewBundle> bundle) {
   // Keep the selection when the bundle is a refresh of the same view (labels edited, detector
   // rerun): indices still name the same instances there.
-  const bool sameView = bundle && bundle_ && bundle->sceneIndex == bundle_->sceneIndex &&
+  const bool sameView = bundle && bundle_ && bundle->sceneIndex >= 0 &&
+                        bundle->sceneIndex == bundle_->sceneIndex &&
                         bundle->viewIndex == bundle_->viewIndex;
   bundle_ = std::move(bundle);
   const View* view = bundle_ ? bundle_->view.get() : nullptr;
@@ -140,6 +170,9 @@ CloudScene::MeshItem CloudScene::makeItem(const std::shared_ptr<const Mesh>& mes
     auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
     mapper->SetInputData(g.surface);
     mapper->ScalarVisibilityOff();
+    // Pulled towards the eye, more where the surface is seen at a grazing angle, so that the
+    // mesh wins the depth test against the cloud points on it (see the constructor).
+    mapper->SetRelativeCoincidentTopologyPolygonOffsetParameters(-2, -2);
     item.actor = vtkSmartPointer<vtkActor>::New();
     item.actor->SetMapper(mapper);
     item.actor->SetUserMatrix(matrix);
@@ -199,7 +232,7 @@ void CloudScene::updateGuides() {
                                         : vtkSmartPointer<vtkPolyData>::New());
   if (view && bundle_->tablePlane && bundle_->tablePlane->head<3>().norm() > 0) {
     mapperOf(table_)->SetInputData(
-        quadGeometry(tableQuad(*bundle_->tablePlane, cloud_.xyz(), cloud_.pointCount(), 0.003)));
+        quadGeometry(tableQuad(*bundle_->tablePlane, cloud_.xyz(), cloud_.pointCount(), 0.01)));
   } else {
     mapperOf(table_)->SetInputData(vtkSmartPointer<vtkPolyData>::New());
   }
@@ -271,8 +304,7 @@ void CloudScene::restyle() {
   const bool axesOn = layers_[int(SceneLayer::Axes)] && selectedInstance_ >= 0;
   selectionAxes_->SetVisibility(axesOn);
   if (axesOn) {
-    const double len = 1.2 * instances_[selectedInstance_].radius;
-    selectionAxes_->SetTotalLength(len, len, len);
+    selectionAxes_->SetScale(1.2 * instances_[selectedInstance_].radius);
     selectionAxes_->SetUserMatrix(toVtkMatrix(view->instances[selectedInstance_].pose));
   }
 }

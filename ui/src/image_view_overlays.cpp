@@ -39,7 +39,23 @@ const InstanceVisibility* instanceVisibility(const ViewBundle& b, std::size_t i,
   return &iv;
 }
 
-QString percent(double fraction) { return QString::number(std::lround(100.0 * fraction)); }
+QString statusText(HypothesisStatus s) {
+  switch (s) {
+    case HypothesisStatus::TruePositive:
+      return QStringLiteral("TP");
+    case HypothesisStatus::FalsePositive:
+      return QStringLiteral("FP");
+    case HypothesisStatus::Ignored:
+      return QStringLiteral("ignored");
+    case HypothesisStatus::NotDeclared:
+      break;
+  }
+  return QStringLiteral("not declared");
+}
+
+QString percent(double fraction) {
+  return QString::number(std::lround(100.0 * fraction));
+}
 
 }  // namespace
 
@@ -52,6 +68,12 @@ QString objectName(int objectId, const std::map<int, QString>& names) {
   QString s = QStringLiteral("obj %1").arg(objectId);
   if (it != names.end() && !it->second.isEmpty()) s += QLatin1Char(' ') + it->second;
   return s;
+}
+
+QString lengthText(double metres) {
+  const double mm = metres * 1000.0;
+  if (std::abs(mm) < 10.0) return QStringLiteral("%1 mm").arg(mm, 0, 'f', 0);
+  return QStringLiteral("%1 cm").arg(mm / 10.0, 0, 'f', std::abs(mm) < 100 ? 1 : 0);
 }
 
 QImage makeBaseImage(const View& view) {
@@ -102,8 +124,8 @@ QImage makeFillImage(const ViewBundle& bundle, QSize size) {
       const InstanceVisibility* iv = instanceVisibility(bundle, i, size);
       if (!iv || !maskFits(iv->classes, size)) continue;
       const QColor c = objectColor(instances[i].objectId);
-      const QRgb tint = premultiplied(c, 105), faint = premultiplied(c, 35);
-      const QRgb stripe = premultiplied(c, 215), dot = premultiplied(c, 170);
+      const QRgb tint = premultiplied(c, kTintAlpha), faint = premultiplied(c, kFaintAlpha);
+      const QRgb stripe = premultiplied(c, kStripeAlpha), dot = premultiplied(c, kDotAlpha);
       const cv::Rect r = cv::boundingRect(iv->mask);
       for (int v = r.y; v < r.y + r.height; ++v) {
         const unsigned char* cls = iv->classes.ptr<unsigned char>(v);
@@ -114,13 +136,12 @@ QImage makeFillImage(const ViewBundle& bundle, QSize size) {
             if (k == PixelClass::Visible) out[u] = tint;
             // No depth: a dotted texture, so "unknown" does not read as "visible".
             else if (k == PixelClass::NoDepth)
-              out[u] = (u % 4 < 2 && v % 4 < 2) ? dot : faint;
+              out[u] = noDepthDot(u, v) ? dot : faint;
           } else {
             // Occluded: diagonal stripes, "/" behind a labelled object, "\" behind clutter.
             const bool byLabelled = k == PixelClass::OccludedByLabelled;
             if (!byLabelled && k != PixelClass::OccludedByUnlabelled) continue;
-            const int phase = byLabelled ? (u + v) % 7 : ((u - v) % 7 + 7) % 7;
-            if (phase < 2)
+            if (occludedStripe(byLabelled, u, v))
               out[u] = over(stripe, out[u]);
             else if (qAlpha(out[u]) == 0)
               out[u] = faint;
@@ -138,8 +159,11 @@ QColor residualColor(double t) {
     double t;
     int r, g, b;
   };
-  static const Stop stops[] = {{-1.0, 33, 102, 172}, {-0.5, 103, 169, 207}, {0.0, 247, 247, 247},
-                               {0.5, 239, 138, 98},  {1.0, 178, 24, 43}};
+  static const Stop stops[] = {{-1.0, 33, 102, 172},
+                               {-0.5, 103, 169, 207},
+                               {0.0, 247, 247, 247},
+                               {0.5, 239, 138, 98},
+                               {1.0, 178, 24, 43}};
   t = std::clamp(t, -1.0, 1.0);
   for (int k = 0; k < 4; ++k) {
     const Stop& a = stops[k];
@@ -152,9 +176,10 @@ QColor residualColor(double t) {
   return QColor(stops[4].r, stops[4].g, stops[4].b);
 }
 
-QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range) {
+QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range, int* pixels) {
   QImage img(size, QImage::Format_ARGB32_Premultiplied);
   img.fill(Qt::transparent);
+  if (pixels) *pixels = 0;
   if (!bundle.view || !bundle.visibility) return img;
   const cv::Mat& rendered = bundle.visibility->renderedDepth;
   const cv::Mat& observed = bundle.view->depth;
@@ -164,7 +189,8 @@ QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range) {
   if (!fits(rendered) || !fits(observed)) return img;
   // The map is quantised to 256 steps across the range; a table avoids 300k colour lookups.
   QRgb lut[256];
-  for (int k = 0; k < 256; ++k) lut[k] = premultiplied(residualColor(k / 127.5 - 1.0), 200);
+  for (int k = 0; k < 256; ++k)
+    lut[k] = premultiplied(residualColor(k / 127.5 - 1.0), 200);
   const double scale = 127.5 / std::max(range, 1e-6);
   for (int v = 0; v < size.height(); ++v) {
     const float* r = rendered.ptr<float>(v);
@@ -174,6 +200,7 @@ QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range) {
       if (!(r[u] > 0) || !(o[u] > 0) || !std::isfinite(o[u])) continue;
       const double k = std::clamp((r[u] - o[u]) * scale + 127.5, 0.0, 255.0);
       out[u] = lut[static_cast<int>(k)];
+      if (pixels) ++*pixels;
     }
   }
   return img;
@@ -186,7 +213,8 @@ QPainterPath contourPath(const cv::Mat& mask) {
   for (const auto& c : contours) {
     if (c.empty()) continue;
     path.moveTo(c[0].x + 0.5, c[0].y + 0.5);
-    for (std::size_t k = 1; k < c.size(); ++k) path.lineTo(c[k].x + 0.5, c[k].y + 0.5);
+    for (std::size_t k = 1; k < c.size(); ++k)
+      path.lineTo(c[k].x + 0.5, c[k].y + 0.5);
     path.closeSubpath();
   }
   return path;
@@ -221,11 +249,12 @@ std::vector<InstanceOverlay> makeInstanceOverlays(const ViewBundle& bundle, QSiz
       }
     }
     o.title = QStringLiteral("#%1 %2").arg(i).arg(objectName(gt.objectId, names));
-    o.detail = QString::fromUtf8(toString(gt.label));
+    o.detail = QString::fromUtf8(toString(gt.label)).replace(QLatin1Char('_'), QLatin1Char(' '));
     if (gt.visibleFraction)
       o.detail += QStringLiteral(" · %1 % visible").arg(percent(*gt.visibleFraction));
     else if (iv)
-      o.detail += QStringLiteral(" · ≈%1 % visible (rendered)").arg(percent(iv->occluderAwareFraction));
+      o.detail +=
+          QStringLiteral(" · ≈%1 % visible (rendered)").arg(percent(iv->occluderAwareFraction));
     if (!iv && !hasMesh) o.detail += QStringLiteral(" · no mesh");
     out.push_back(std::move(o));
   }
@@ -234,10 +263,14 @@ std::vector<InstanceOverlay> makeInstanceOverlays(const ViewBundle& bundle, QSiz
 
 QColor hypothesisColor(HypothesisStatus status) {
   switch (status) {
-    case HypothesisStatus::TruePositive: return truePositiveColor();
-    case HypothesisStatus::FalsePositive: return falsePositiveColor();
-    case HypothesisStatus::Ignored: return QColor(175, 175, 175);
-    case HypothesisStatus::NotDeclared: break;
+    case HypothesisStatus::TruePositive:
+      return truePositiveColor();
+    case HypothesisStatus::FalsePositive:
+      return falsePositiveColor();
+    case HypothesisStatus::Ignored:
+      return QColor(175, 175, 175);
+    case HypothesisStatus::NotDeclared:
+      break;
   }
   return QColor(150, 165, 200);
 }
@@ -257,12 +290,11 @@ std::vector<HypothesisDrawing> makeHypothesisDrawings(const ViewBundle& bundle, 
       if (r.area() > 0) d.box = QRectF(r.x, r.y, r.width, r.height);
       d.area = cv::countNonZero(masks[k]);
     }
-    static const char* const kStatus[] = {"TP", "FP", "ignored", "not declared"};
     d.title = QStringLiteral("H%1 %2 · %3 · %4")
                   .arg(k)
                   .arg(objectName(h.objectId, names))
                   .arg(h.score, 0, 'f', 2)
-                  .arg(QLatin1String(kStatus[static_cast<int>(h.status)]));
+                  .arg(statusText(h.status));
     if (h.status == HypothesisStatus::TruePositive && h.matchedInstance >= 0)
       d.title += QStringLiteral(" → #%1").arg(h.matchedInstance);
     if (!h.declared && h.status != HypothesisStatus::NotDeclared)

@@ -41,10 +41,11 @@ struct HypothesisDrawing {
 };
 
 struct ImageOverlays {
-  QImage base;      // Format_RGB32: the colour image (or the depth as grey when no colour)
-  QImage fill;      // Format_ARGB32_Premultiplied: visible / occluded / no-depth styles
-  QImage residual;  // Format_ARGB32_Premultiplied: diverging map of rendered - observed depth
+  QImage base;       // Format_RGB32: the colour image (or the depth as grey when no colour)
+  QImage fill;       // Format_ARGB32_Premultiplied: visible / occluded / no-depth styles
+  QImage residual;   // Format_ARGB32_Premultiplied: diverging map of rendered - observed depth
   QImage composite;  // base with the raster layers that are switched on
+  int residualPixels = 0;  // pixels with both rendered and observed depth
   std::vector<InstanceOverlay> instances;
   std::vector<HypothesisDrawing> hypotheses;
   std::vector<cv::Mat> hypothesisMasks;
@@ -54,9 +55,22 @@ struct ImageOverlays {
 // than indexed out of bounds).
 bool maskFits(const cv::Mat& m, QSize size);
 
+// The fill layer's textures, shared with its legend: no-depth pixels are dotted, occluded ones
+// striped "/" behind a labelled object and "\" behind clutter; the other pixels of those
+// parts get a faint tint.
+inline bool noDepthDot(int u, int v) {
+  return u % 4 < 2 && v % 4 < 2;
+}
+inline bool occludedStripe(bool byLabelled, int u, int v) {
+  return (byLabelled ? (u + v) % 7 : ((u - v) % 7 + 7) % 7) < 2;
+}
+// Opacities of the fill styles (0-255).
+inline constexpr int kTintAlpha = 105, kFaintAlpha = 35, kStripeAlpha = 215, kDotAlpha = 170;
+
 QImage makeBaseImage(const View& view);
 QImage makeFillImage(const ViewBundle& bundle, QSize size);
-QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range);
+// `pixels` (optional) receives the number of pixels that have a residual.
+QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range, int* pixels = nullptr);
 std::vector<InstanceOverlay> makeInstanceOverlays(const ViewBundle& bundle, QSize size,
                                                   const std::map<int, QString>& names);
 std::vector<HypothesisDrawing> makeHypothesisDrawings(const ViewBundle& bundle, QSize size,
@@ -69,5 +83,7 @@ QPainterPath contourPath(const cv::Mat& mask);
 QColor residualColor(double t);
 QColor hypothesisColor(HypothesisStatus status);
 QString objectName(int objectId, const std::map<int, QString>& names);
+// "7 mm", "2.5 cm", "12 cm".
+QString lengthText(double metres);
 
 }  // namespace gts::ui::detail

@@ -1,6 +1,5 @@
 // ImageView painting: one scaled image (the composite of the raster layers) and ready-made
 // paths, so a paint costs a few milliseconds whatever the zoom.
-#include <QLinearGradient>
 #include <QPaintEvent>
 #include <QPainter>
 #include <cmath>
@@ -25,18 +24,27 @@ QColor withAlpha(QColor c, int alpha) {
   return c;
 }
 
-// A text block with a dark backing, top-left at `at`, kept inside `bounds`.
-void drawTag(QPainter& p, QPointF at, const QStringList& lines, const QColor& accent,
-             const QRect& bounds, bool emphasised) {
-  const QFontMetrics fm = p.fontMetrics();
+QSizeF tagSize(const QFontMetrics& fm, const QStringList& lines, bool accent) {
   int w = 0;
-  for (const QString& l : lines) w = std::max(w, fm.horizontalAdvance(l));
-  const int pad = 3, swatch = accent.isValid() ? 5 : 0;
-  QRectF r(at, QSizeF(w + 2 * pad + swatch, lines.size() * fm.height() + 2 * pad));
-  r.moveLeft(std::clamp(r.left(), double(bounds.left()), std::max(double(bounds.left()),
-                                                                  bounds.right() - r.width())));
+  for (const QString& l : lines)
+    w = std::max(w, fm.horizontalAdvance(l));
+  return QSizeF(w + 6 + (accent ? 5 : 0), lines.size() * fm.height() + 6);
+}
+
+// `r` moved (not shrunk) to lie inside `bounds` as far as it fits.
+QRectF keptInside(QRectF r, const QRect& bounds) {
+  r.moveLeft(std::clamp(r.left(), double(bounds.left()),
+                        std::max(double(bounds.left()), bounds.right() + 1 - r.width())));
   r.moveTop(std::clamp(r.top(), double(bounds.top()),
-                       std::max(double(bounds.top()), bounds.bottom() - r.height())));
+                       std::max(double(bounds.top()), bounds.bottom() + 1 - r.height())));
+  return r;
+}
+
+// A text block on a dark backing with a strip of `accent` (when valid) down its left side.
+void drawTagIn(QPainter& p, const QRectF& r, const QStringList& lines, const QColor& accent,
+               bool emphasised) {
+  const QFontMetrics fm = p.fontMetrics();
+  const int pad = 3, swatch = accent.isValid() ? 5 : 0;
   p.setPen(emphasised ? cosmeticPen(accent, 1.5) : Qt::NoPen);
   p.setBrush(QColor(15, 15, 15, 190));
   p.drawRoundedRect(r, 3, 3);
@@ -49,10 +57,29 @@ void drawTag(QPainter& p, QPointF at, const QStringList& lines, const QColor& ac
   }
 }
 
-QString lengthText(double metres) {
-  const double mm = metres * 1000.0;
-  if (std::abs(mm) < 10.0) return QStringLiteral("%1 mm").arg(mm, 0, 'f', 0);
-  return QStringLiteral("%1 cm").arg(mm / 10.0, 0, 'f', std::abs(mm) < 100 ? 1 : 0);
+// Greedy label placement: the first candidate that overlaps no tag placed so far, else the
+// first one moved up past whatever it overlaps, so tags of stacked objects do not cover each
+// other while there is room.
+QRectF placeTag(const std::vector<QRectF>& candidates, const std::vector<QRectF>& placed,
+                const QRect& bounds) {
+  auto freeOf = [&](const QRectF& r) {
+    for (const QRectF& q : placed)
+      if (q.intersects(r)) return false;
+    return true;
+  };
+  for (const QRectF& c : candidates) {
+    const QRectF r = keptInside(c, bounds);
+    if (freeOf(r)) return r;
+  }
+  QRectF r = keptInside(candidates.front(), bounds);
+  for (int step = 0; step < 12; ++step) {
+    double top = r.top();
+    for (const QRectF& q : placed)
+      if (q.intersects(r)) top = std::min(top, q.top() - r.height() - 1);
+    if (top == r.top() || top < bounds.top()) break;
+    r.moveTop(top);
+  }
+  return r;
 }
 
 }  // namespace
@@ -71,8 +98,8 @@ QImage ImageView::renderToImage(QSize size) {
   const QSize s = imageSize();
   if (!s.isEmpty()) {
     zoom_ = std::min(double(size.width()) / s.width(), double(size.height()) / s.height());
-    offset_ = QPointF((size.width() - s.width() * zoom_) / 2,
-                      (size.height() - s.height() * zoom_) / 2);
+    offset_ =
+        QPointF((size.width() - s.width() * zoom_) / 2, (size.height() - s.height() * zoom_) / 2);
   }
   {
     QPainter p(&img);
@@ -119,7 +146,7 @@ void ImageView::paintView(QPainter& p, const QRect& target) {
   f.setPointSizeF(f.pointSizeF() * 0.9);
   p.setFont(f);
   paintLabels(p);
-  if (layerVisible(ImageLayer::Residual)) paintResidualLegend(p);
+  paintLegends(p);
 }
 
 void ImageView::paintHypotheses(QPainter& p) const {
@@ -188,62 +215,73 @@ void ImageView::paintLabels(QPainter& p) const {
   const bool hypotheses = layerVisible(ImageLayer::Hypotheses);
   const QFontMetrics fm = p.fontMetrics();
   const auto& inst = overlays_->instances;
-  for (int i = 0; i < static_cast<int>(inst.size()); ++i) {
+  std::vector<QRectF> placed;
+
+  // The widget rectangle of an instance's box (or its marker), null when off screen: tags are
+  // kept inside the view, so those of objects panned out of it are left out.
+  auto onScreen = [&](int i) {
     const detail::InstanceOverlay& o = inst[i];
-    if (o.box.isNull() && !o.hasAnchor) continue;
-    const QPointF topLeft = imageToWidget(o.box.isNull() ? o.anchor : o.box.topLeft());
-    const QPointF bottomLeft = imageToWidget(o.box.isNull() ? o.anchor : o.box.bottomLeft());
-    const QPointF bottomRight = imageToWidget(o.box.isNull() ? o.anchor : o.box.bottomRight());
-    // Tags are kept inside the view, so those of objects panned out of it are left out.
-    if (!QRectF(topLeft, bottomRight).adjusted(-1, -1, 1, 1).intersects(bounds)) continue;
-    if (labels) {
-      // Above the box, where it hides the least of the object.
-      const double h = 2 * fm.height() + 6;
-      QPointF at(topLeft.x(), topLeft.y() - h - 2);
-      if (at.y() < bounds.top()) at.setY(topLeft.y() + 2);
-      drawTag(p, at, {o.title, o.detail}, o.color, bounds, i == selectedInstance_);
-    }
-    if (hypotheses && o.missed) {
+    if (o.box.isNull() && !o.hasAnchor) return QRectF();
+    const QRectF r =
+        o.box.isNull() ? QRectF(imageToWidget(o.anchor) - QPointF(6, 6), QSizeF(12, 12))
+                       : QRectF(imageToWidget(o.box.topLeft()), imageToWidget(o.box.bottomRight()));
+    return r.intersects(bounds) ? r : QRectF();
+  };
+
+  // Missed marks first: they are small and belong exactly at their box's corner.
+  if (hypotheses) {
+    const QString t = tr("missed");
+    for (int i = 0; i < static_cast<int>(inst.size()); ++i) {
+      const QRectF box = onScreen(i);
+      if (!inst[i].missed || box.isNull()) continue;
+      const QRectF r(box.bottomLeft() + QPointF(-4, 5),
+                     QSizeF(fm.horizontalAdvance(t) + 8, fm.height()));
       p.setPen(Qt::NoPen);
-      const QString t = tr("missed");
-      const QRectF r(bottomLeft + QPointF(-4, 5), QSizeF(fm.horizontalAdvance(t) + 8, fm.height()));
       p.setBrush(missedColor());
       p.drawRoundedRect(r, 2, 2);
       p.setPen(Qt::black);
       p.drawText(r, Qt::AlignCenter, t);
+      placed.push_back(r);
     }
   }
+
   // Hypotheses are many and overlap their objects: only the selected one is labelled.
   if (hypotheses && selectedHypothesis_ >= 0) {
     const detail::HypothesisDrawing& h = overlays_->hypotheses[selectedHypothesis_];
     if (!h.box.isNull()) {
-      const QPointF at = imageToWidget(h.box.bottomLeft()) + QPointF(0, 4);
-      drawTag(p, at, {h.title}, h.color, bounds, true);
+      const QRectF box(imageToWidget(h.box.topLeft()), imageToWidget(h.box.bottomRight()));
+      const QSizeF size = tagSize(fm, {h.title}, true);
+      const QRectF r = placeTag({QRectF(box.bottomLeft() + QPointF(0, 4), size),
+                                 QRectF(box.topLeft() - QPointF(0, size.height() + 4), size)},
+                                placed, bounds);
+      drawTagIn(p, r, {h.title}, h.color, true);
+      placed.push_back(r);
     }
   }
-}
+  if (!labels) return;
 
-void ImageView::paintResidualLegend(QPainter& p) const {
-  const QRect bounds = p.viewport();
-  const QFontMetrics fm = p.fontMetrics();
-  const int barW = 170, barH = 10, pad = 6;
-  const QRect box(bounds.right() - barW - 2 * pad - 8, bounds.bottom() - barH - 2 * fm.height() -
-                                                           2 * pad - 10,
-                  barW + 2 * pad, barH + 2 * fm.height() + 2 * pad + 2);
-  p.setPen(Qt::NoPen);
-  p.setBrush(QColor(15, 15, 15, 200));
-  p.drawRoundedRect(box, 4, 4);
-  p.setPen(QColor(240, 240, 240));
-  p.drawText(QRect(box.left() + pad, box.top() + pad, barW, fm.height()), Qt::AlignCenter,
-             tr("model − observed depth"));
-  const QRect bar(box.left() + pad, box.top() + pad + fm.height() + 1, barW, barH);
-  QLinearGradient g(bar.topLeft(), bar.topRight());
-  for (int k = 0; k <= 8; ++k) g.setColorAt(k / 8.0, detail::residualColor(k / 4.0 - 1.0));
-  p.fillRect(bar, g);
-  const QRect ticks(bar.left(), bar.bottom() + 2, barW, fm.height());
-  p.drawText(ticks, Qt::AlignLeft, QStringLiteral("−") + lengthText(residualRange_));
-  p.drawText(ticks, Qt::AlignHCenter, QStringLiteral("0"));
-  p.drawText(ticks, Qt::AlignRight, QStringLiteral("+") + lengthText(residualRange_));
+  // The selected instance first, so it gets the best place.
+  std::vector<int> order;
+  if (selectedInstance_ >= 0) order.push_back(selectedInstance_);
+  for (int i = 0; i < static_cast<int>(inst.size()); ++i)
+    if (i != selectedInstance_) order.push_back(i);
+  for (int i : order) {
+    const QRectF box = onScreen(i);
+    if (box.isNull()) continue;
+    const detail::InstanceOverlay& o = inst[i];
+    const QStringList lines{o.title, o.detail};
+    const QSizeF size = tagSize(fm, lines, true);
+    const double below = o.missed && hypotheses ? fm.height() + 8 : 3;
+    // Above the box (where it hides least of the object), below it, beside it, inside it.
+    const QRectF r = placeTag({QRectF(box.topLeft() - QPointF(0, size.height() + 3), size),
+                               QRectF(box.bottomLeft() + QPointF(0, below), size),
+                               QRectF(box.topRight() + QPointF(4, 0), size),
+                               QRectF(box.topLeft() - QPointF(size.width() + 4, 0), size),
+                               QRectF(box.topLeft() + QPointF(3, 3), size)},
+                              placed, bounds);
+    drawTagIn(p, r, lines, o.color, i == selectedInstance_);
+    placed.push_back(r);
+  }
 }
 
 QString ImageView::hoverText() const {
@@ -260,13 +298,14 @@ QString ImageView::hoverText() const {
   }
   lines << first;
   const int i = instanceAt(u, v);
-  if (i >= 0) lines << overlays_->instances[i].title + QStringLiteral(" · ") +
-                           QString::fromUtf8(toString(view->instances[i].label));
+  if (i >= 0)
+    lines << overlays_->instances[i].title + QStringLiteral(" · ") +
+                 QString::fromUtf8(toString(view->instances[i].label));
   if (const ViewVisibility* vis = bundle_ ? bundle_->visibility.get() : nullptr) {
     const cv::Mat& r = vis->renderedDepth;
     if (observed > 0 && !r.empty() && r.type() == CV_32F && v < r.rows && u < r.cols &&
         r.at<float>(v, u) > 0)
-      lines << tr("model − observed %1").arg(lengthText(r.at<float>(v, u) - observed));
+      lines << tr("model − observed %1").arg(detail::lengthText(r.at<float>(v, u) - observed));
   }
   if (layerVisible(ImageLayer::Hypotheses)) {
     const std::vector<int> hyps = hypothesesAt(u, v);
@@ -283,13 +322,14 @@ void ImageView::paintHoverBox(QPainter& p) const {
   const QStringList lines = hoverText().split(QLatin1Char('\n'));
   const QFontMetrics fm = p.fontMetrics();
   int w = 0;
-  for (const QString& l : lines) w = std::max(w, fm.horizontalAdvance(l));
+  for (const QString& l : lines)
+    w = std::max(w, fm.horizontalAdvance(l));
   const QSizeF size(w + 10, lines.size() * fm.height() + 8);
   // Below-right of the cursor, flipped to the other side near the widget's edges.
   QPointF at = hoverWidget_ + QPointF(16, 18);
   if (at.x() + size.width() > width()) at.setX(hoverWidget_.x() - 12 - size.width());
   if (at.y() + size.height() > height()) at.setY(hoverWidget_.y() - 12 - size.height());
-  drawTag(p, at, lines, QColor(), rect(), false);
+  drawTagIn(p, keptInside(QRectF(at, size), rect()), lines, QColor(), false);
 }
 
 }  // namespace gts::ui

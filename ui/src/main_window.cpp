@@ -53,6 +53,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(imageView_, &ImageView::instanceClicked, this, &MainWindow::selectInstance);
   connect(imageView_, &ImageView::hypothesisClicked, this, &MainWindow::selectHypothesis);
   connect(imageView_, &ImageView::hovered, this, &MainWindow::onHover);
+  connect(imageView_, &ImageView::left, this, [this] { cursorLabel_->clear(); });
+  connect(cloudView_, &CloudView::hypothesisPicked, this, &MainWindow::selectHypothesis);
   connect(cloudView_, &CloudView::pointPicked, this, [this](const Eigen::Vector3d& p) {
     cursorLabel_->setText(QString("point (%1, %2, %3) m")
                               .arg(p.x(), 0, 'f', 3)
@@ -178,7 +180,7 @@ void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
   if (selectedInstance_ >= int(bundle_->view->instances.size())) selectedInstance_ = -1;
   selectedHypothesis_ = -1;
   cloudView_->setBundle(bundle_);
-  imageView_->setBundle(bundle_);
+  imageView_->setBundle(bundle_, bundle_->hypothesisMasks);
   instances_->setBundle(bundle_, dataset_.get());
   hypothesisTable_->setBundle(bundle_);
   selectInstance(selectedInstance_);

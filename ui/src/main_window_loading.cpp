@@ -17,6 +17,7 @@
 #include "gts/io/open_dataset.h"
 #include "gts/ui/bundle_builder.h"
 #include "gts/ui/gui_progress.h"
+#include "gts/ui/image_view.h"
 #include "gts/ui/main_window.h"
 
 namespace gts::ui {
@@ -86,6 +87,9 @@ void MainWindow::openDataset(const QString& path) {
         currentScene_ = currentViewIndex_ = -1;
         selectedInstance_ = selectedHypothesis_ = -1;
         populateBrowser(result.value->summary);
+        std::map<int, QString> names;
+        for (const ObjectModel& m : dataset_->models()) names[m.id] = QString::fromStdString(m.name);
+        imageView_->setObjectNames(names);
         statusLabel_->setText(QString("%1 — %2, %3 scenes, %4 views")
                                   .arg(path)
                                   .arg(QString::fromStdString(dataset_->format()))

@@ -18,7 +18,7 @@
 namespace gts::ui {
 
 namespace {
-QAction* addAction(QMenu* menu, const QString& name, const QString& text,
+QAction* makeAction(QMenu* menu, const QString& name, const QString& text,
                    const QKeySequence& shortcut) {
   QAction* a = menu->addAction(text);
   a->setObjectName(name);
@@ -34,7 +34,7 @@ QAction* MainWindow::action(const QString& objectName) const {
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu("&File");
-  connect(addAction(file, "actionOpenDataset", "&Open dataset…", QKeySequence::Open),
+  connect(makeAction(file, "actionOpenDataset", "&Open dataset…", QKeySequence::Open),
           &QAction::triggered, this, [this] {
             const QString dir = QFileDialog::getExistingDirectory(
                 this, "Open dataset (Willow/Challenge, BOP or a folder of PCD files)");
@@ -43,7 +43,7 @@ void MainWindow::buildMenus() {
   recentMenu_ = file->addMenu("Open &recent");
   refreshRecentMenu();
   file->addSeparator();
-  connect(addAction(file, "actionQuit", "&Quit", QKeySequence::Quit), &QAction::triggered, this,
+  connect(makeAction(file, "actionQuit", "&Quit", QKeySequence::Quit), &QAction::triggered, this,
           &MainWindow::close);
 
   QMenu* edit = menuBar()->addMenu("&Edit");
@@ -57,31 +57,31 @@ void MainWindow::buildMenus() {
   edit->addAction(redo);
 
   viewMenu_ = menuBar()->addMenu("&View");
-  connect(addAction(viewMenu_, "actionNextView", "&Next view", Qt::Key_PageDown),
+  connect(makeAction(viewMenu_, "actionNextView", "&Next view", Qt::Key_PageDown),
           &QAction::triggered, this, [this] { stepView(+1); });
-  connect(addAction(viewMenu_, "actionPreviousView", "&Previous view", Qt::Key_PageUp),
+  connect(makeAction(viewMenu_, "actionPreviousView", "&Previous view", Qt::Key_PageUp),
           &QAction::triggered, this, [this] { stepView(-1); });
-  connect(addAction(viewMenu_, "actionNextScene", "Next &scene", Qt::CTRL | Qt::Key_PageDown),
+  connect(makeAction(viewMenu_, "actionNextScene", "Next &scene", Qt::CTRL | Qt::Key_PageDown),
           &QAction::triggered, this, [this] { stepScene(+1); });
-  connect(addAction(viewMenu_, "actionPreviousScene", "Previous s&cene",
+  connect(makeAction(viewMenu_, "actionPreviousScene", "Previous s&cene",
                     Qt::CTRL | Qt::Key_PageUp),
           &QAction::triggered, this, [this] { stepScene(-1); });
   viewMenu_->addSeparator();
-  connect(addAction(viewMenu_, "actionNextInstance", "Select next &instance", Qt::Key_N),
+  connect(makeAction(viewMenu_, "actionNextInstance", "Select next &instance", Qt::Key_N),
           &QAction::triggered, this, [this] {
             if (!bundle_ || bundle_->view->instances.empty()) return;
             selectInstance((selectedInstance_ + 1) % int(bundle_->view->instances.size()));
           });
-  connect(addAction(viewMenu_, "actionFocusSelected", "&Focus selected instance", Qt::Key_F),
+  connect(makeAction(viewMenu_, "actionFocusSelected", "&Focus selected instance", Qt::Key_F),
           &QAction::triggered, this, [this] {
             if (selectedInstance_ >= 0) cloudView_->focusInstance(selectedInstance_);
           });
-  connect(addAction(viewMenu_, "actionResetCamera", "&Reset camera and zoom", Qt::Key_Home),
+  connect(makeAction(viewMenu_, "actionResetCamera", "&Reset camera and zoom", Qt::Key_Home),
           &QAction::triggered, this, [this] {
             cloudView_->resetCamera();
             imageView_->fitToWindow();
           });
-  QAction* tabbed = addAction(viewMenu_, "actionTabbedViews", "Views as &tabs", Qt::Key_F6);
+  QAction* tabbed = makeAction(viewMenu_, "actionTabbedViews", "Views as &tabs", Qt::Key_F6);
   tabbed->setCheckable(true);
   connect(tabbed, &QAction::toggled, this, &MainWindow::setTabbedViews);
 
@@ -104,7 +104,7 @@ void MainWindow::buildMenus() {
       {"actionLayerTable", "3D: &table plane", SceneLayer::TablePlane, {}},
   };
   for (const auto& l : layers3) {
-    QAction* a = addAction(layers, l.name, l.text, l.key);
+    QAction* a = makeAction(layers, l.name, l.text, l.key);
     a->setCheckable(true);
     a->setChecked(true);
     const SceneLayer layer = l.layer;
@@ -130,7 +130,7 @@ void MainWindow::buildMenus() {
        Qt::SHIFT | Qt::Key_Y, true},
   };
   for (const auto& l : layers2) {
-    QAction* a = addAction(layers, l.name, l.text, l.key);
+    QAction* a = makeAction(layers, l.name, l.text, l.key);
     a->setCheckable(true);
     a->setChecked(l.on);
     imageView_->setLayerVisible(l.layer, l.on);
@@ -154,23 +154,23 @@ void MainWindow::buildMenus() {
   for (QDockWidget* dock : findChildren<QDockWidget*>()) viewMenu_->addAction(dock->toggleViewAction());
 
   QMenu* detection = menuBar()->addMenu("&Detection");
-  connect(addAction(detection, "actionImportResults", "&Import results (BOP CSV)…",
+  connect(makeAction(detection, "actionImportResults", "&Import results (BOP CSV)…",
                     Qt::CTRL | Qt::Key_I),
           &QAction::triggered, this, [this] {
             const QString file = QFileDialog::getOpenFileName(
                 this, "Import detection results", {}, "BOP results (*.csv);;All files (*)");
             if (!file.isEmpty()) importResults(file);
           });
-  connect(addAction(detection, "actionClearHypotheses", "&Clear hypotheses", {}),
+  connect(makeAction(detection, "actionClearHypotheses", "&Clear hypotheses", {}),
           &QAction::triggered, this, [this] {
             hypotheses_.reset();
             rebuildCurrentView();
           });
 
   QMenu* help = menuBar()->addMenu("&Help");
-  connect(addAction(help, "actionShortcuts", "&Keyboard shortcuts", QKeySequence::HelpContents),
+  connect(makeAction(help, "actionShortcuts", "&Keyboard shortcuts", QKeySequence::HelpContents),
           &QAction::triggered, this, &MainWindow::showShortcuts);
-  connect(addAction(help, "actionAbout", "&About GT Studio", {}), &QAction::triggered, this,
+  connect(makeAction(help, "actionAbout", "&About GT Studio", {}), &QAction::triggered, this,
           [this] {
             QMessageBox::about(this, "About GT Studio",
                                "<b>GT Studio 0.1</b><p>Inspect detections, relabel occluded "

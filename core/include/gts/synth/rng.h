@@ -17,11 +17,9 @@ std::uint64_t mixSeed(std::uint64_t a, std::uint64_t b, std::uint64_t c, std::ui
 enum class Stream : std::uint64_t {
   Object = 0x6f626a,
   Imposter = 0x696d70,
-  Texture = 0x746578,
   TrainingView = 0x747276,
   Scene = 0x73636e,
   View = 0x766965,
-  Table = 0x746162,
 };
 inline std::uint64_t tag(Stream s) {
   return static_cast<std::uint64_t>(s);

@@ -57,8 +57,9 @@ std::string brandName(Rng& rng);
 std::string pseudoWord(Rng& rng, int syllables);
 int pickFont(Rng& rng);
 
-// Smooth value noise in [0, 1], `cells` random values per side interpolated to `size`.
-cv::Mat valueNoise(cv::Size size, int cells, Rng& rng);
+// Smooth value noise in [0, 1]: cells.width x cells.height random values interpolated to `size`
+// (unequal cell counts give streaks, e.g. wood fibres).
+cv::Mat valueNoise(cv::Size size, cv::Size cells, Rng& rng);
 
 cv::Mat makeBoxTexture(const TextureDesign& design, double w, double d, double h,
                        const Atlas& atlas, const PhotoLibrary& photos);

@@ -2,9 +2,9 @@
 // Internal to CloudView: a view's organized cloud as one VTK vertex cloud plus its colourings.
 // Only finite points with z > 0 are kept; the colour arrays of every mode live side by side in
 // the point data so that switching modes only changes which array is active.
+#include <vtkSmartPointer.h>
 #include <Eigen/Core>
 #include <optional>
-#include <vtkSmartPointer.h>
 
 #include "gts/ui/cloud_view_types.h"
 
@@ -23,7 +23,7 @@ class CloudGeometry {
   // the plane used by the Height mode.
   void build(const View* view, const std::optional<Eigen::Vector4d>& tablePlane);
 
-  vtkPolyData* polyData() const { return poly_; }
+  vtkPolyData* polyData() const;
   int pointCount() const { return count_; }
   // Camera-frame xyz of the kept points, 3 floats each.
   const float* xyz() const;

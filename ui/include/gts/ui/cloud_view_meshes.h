@@ -1,12 +1,12 @@
 #pragma once
 // Internal to CloudView: VTK geometry of gts::Mesh, built once per mesh and shared by every
 // actor (and every view) that shows it, plus the small line geometries the scene draws.
+#include <vtkSmartPointer.h>
 #include <Eigen/Geometry>
 #include <array>
 #include <memory>
 #include <optional>
 #include <unordered_map>
-#include <vtkSmartPointer.h>
 
 class vtkMatrix4x4;
 class vtkPolyData;
@@ -45,6 +45,8 @@ class MeshCache {
 
 MeshGeometry buildMeshGeometry(const Mesh& mesh);
 vtkSmartPointer<vtkPolyData> boxOutline(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+// Unit x, y, z axes from the origin as three lines with red, green, blue cell colours.
+vtkSmartPointer<vtkPolyData> axesGeometry();
 vtkSmartPointer<vtkMatrix4x4> toVtkMatrix(const Eigen::Isometry3d& pose);
 
 // The camera's frustum up to `depth` metres: edges from the optical centre to the image

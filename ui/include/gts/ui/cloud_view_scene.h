@@ -2,18 +2,17 @@
 // Internal to CloudView: the VTK scene of one ViewBundle, independent of Qt. It owns the
 // renderer and every actor; selection, styles and layer toggles only change actor properties,
 // so the cloud (the one big buffer) is uploaded once per view.
+#include <vtkSmartPointer.h>
 #include <Eigen/Geometry>
 #include <array>
 #include <memory>
 #include <vector>
-#include <vtkSmartPointer.h>
 
 #include "gts/ui/cloud_view_cloud.h"
 #include "gts/ui/cloud_view_meshes.h"
 #include "gts/ui/cloud_view_types.h"
 
 class vtkActor;
-class vtkAxesActor;
 class vtkCellPicker;
 class vtkRenderer;
 
@@ -76,7 +75,7 @@ class CloudScene {
   MeshCache meshCache_;
   std::vector<MeshItem> instances_, hypotheses_;
   vtkSmartPointer<vtkActor> frustum_, table_;
-  vtkSmartPointer<vtkAxesActor> cameraAxes_, selectionAxes_;
+  vtkSmartPointer<vtkActor> cameraAxes_, selectionAxes_;
   vtkSmartPointer<vtkCellPicker> picker_;
   std::array<bool, kSceneLayerCount> layers_;
   CloudColorMode colorMode_ = CloudColorMode::Rgb;

@@ -43,8 +43,9 @@ class ImageView : public QWidget {
   // setBundle().
   static std::vector<cv::Mat> computeHypothesisMasks(const ViewBundle& bundle);
 
-  // Shows `bundle` (nullptr clears the view). `hypothesisMasks` as from computeHypothesisMasks();
-  // when its size does not match bundle->hypotheses they are computed here, on the calling
+  // Shows `bundle` (nullptr clears the view). The hypothesis masks are taken from
+  // `hypothesisMasks` (as from computeHypothesisMasks()), else from bundle->hypothesisMasks,
+  // whichever has one per hypothesis; failing both they are computed here, on the calling
   // thread. The zoom and pan are kept when the new image has the size of the old one (so one can
   // flip through views looking at the same spot), otherwise the image is fitted. The selections
   // are reset to none.
@@ -142,7 +143,8 @@ class ImageView : public QWidget {
   void paintInstances(QPainter& p) const;
   void paintHypotheses(QPainter& p) const;
   void paintLabels(QPainter& p) const;
-  void paintResidualLegend(QPainter& p) const;
+  // Keys to the fill styles and the residual colours (image_view_legend.cpp).
+  void paintLegends(QPainter& p) const;
   void paintHoverBox(QPainter& p) const;
 
   std::shared_ptr<const ViewBundle> bundle_;

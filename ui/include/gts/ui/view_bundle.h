@@ -33,6 +33,8 @@ struct ViewBundle {
   // Rendered visibility of the instances that have meshes; null when none has one.
   std::shared_ptr<const ViewVisibility> visibility;
   std::vector<HypothesisOverlay> hypotheses;
+  // Per hypothesis: CV_8U 255 where it renders alone (empty when it has no mesh).
+  std::vector<cv::Mat> hypothesisMasks;
   std::vector<bool> missed;  // per instance: counted but matched by no declared hypothesis
   // The supporting plane in the camera frame (n.x + d = 0, n towards the camera), when known.
   std::optional<Eigen::Vector4d> tablePlane;

@@ -1,0 +1,500 @@
+// The 3D view with a real widget under Xvfb: a synthetic tabletop (a table and two boxes
+// ray-cast by the core renderer, back-projected into an organized cloud) with ground-truth
+// meshes and hypotheses. Checks what a user sees in the framebuffer: the cloud, the sensor
+// camera lining up with the image, highlighting, layer toggles, colour modes, and picking by
+// real mouse clicks.
+#include <QVTKOpenGLNativeWidget.h>
+#include <QMouseEvent>
+#include <QSignalSpy>
+#include <QSurfaceFormat>
+#include <QtTest>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
+
+#include "gts/dataset/types.h"
+#include "gts/render/primitives.h"
+#include "gts/render/renderer.h"
+#include "gts/ui/cloud_view.h"
+#include "gts/ui/cloud_view_cloud.h"
+#include "gts/ui/object_palette.h"
+#include "gts/ui/view_bundle.h"
+
+using gts::ui::CloudColorMode;
+using gts::ui::CloudPick;
+using gts::ui::CloudView;
+using gts::ui::SceneLayer;
+
+namespace {
+
+constexpr int kWidgetW = 900, kWidgetH = 600;  // not 4:3, so the aspect handling is exercised
+
+Eigen::Isometry3d poseOf(const Eigen::Matrix3d& r, const Eigen::Vector3d& t) {
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.linear() = r;
+  p.translation() = t;
+  return p;
+}
+
+// Deterministic per-pixel noise in [-1, 1], so RGB images have many distinct colours.
+double noise(int u, int v) {
+  unsigned h = unsigned(u) * 73856093u ^ unsigned(v) * 19349663u;
+  h ^= h >> 13;
+  h *= 0x5bd1e995u;
+  h ^= h >> 15;
+  return (h % 2001) / 1000.0 - 1.0;
+}
+
+double colourDistance(QRgb a, QRgb b) {
+  return std::sqrt(std::pow(qRed(a) - qRed(b), 2) + std::pow(qGreen(a) - qGreen(b), 2) +
+                   std::pow(qBlue(a) - qBlue(b), 2));
+}
+
+// Mean colour of a 5x5 patch: point splats leave single-pixel gaps at some zooms.
+QRgb patch(const QImage& img, QPointF at) {
+  const int cx = int(std::lround(at.x())), cy = int(std::lround(at.y()));
+  int r = 0, g = 0, b = 0, n = 0;
+  for (int y = cy - 2; y <= cy + 2; ++y)
+    for (int x = cx - 2; x <= cx + 2; ++x) {
+      if (!img.valid(x, y)) continue;
+      const QRgb p = img.pixel(x, y);
+      r += qRed(p), g += qGreen(p), b += qBlue(p), ++n;
+    }
+  return n ? qRgb(r / n, g / n, b / n) : qRgb(0, 0, 0);
+}
+
+double meanAbsDiff(const QImage& a, const QImage& b) {
+  double sum = 0;
+  int n = 0;
+  for (int y = 0; y < std::min(a.height(), b.height()); y += 3)
+    for (int x = 0; x < std::min(a.width(), b.width()); x += 3, ++n) {
+      const QRgb p = a.pixel(x, y), q = b.pixel(x, y);
+      sum += std::abs(qRed(p) - qRed(q)) + std::abs(qGreen(p) - qGreen(q)) +
+             std::abs(qBlue(p) - qBlue(q));
+    }
+  return n ? sum / (3.0 * n) : 0;
+}
+
+int changedPixels(const QImage& a, const QImage& b) {
+  int n = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x)
+      n += colourDistance(a.pixel(x, y), b.pixel(x, y)) > 30;
+  return n;
+}
+
+void sendMouse(QWidget* w, QEvent::Type type, QPoint pos, Qt::MouseButtons buttons) {
+  QMouseEvent e(type, pos, w->mapToGlobal(pos), Qt::LeftButton, buttons, Qt::NoModifier);
+  QApplication::sendEvent(w, &e);
+}
+
+}  // namespace
+
+class CloudViewTest : public QObject {
+  Q_OBJECT
+ private:
+  gts::CameraIntrinsics k_;
+  Eigen::Vector3d n_;  // table normal (towards the camera) in the camera frame
+  double d_ = 0;
+  Eigen::Isometry3d tablePose_, poseA_, poseB_, poseC_;
+  std::shared_ptr<const gts::Mesh> boxA_, boxB_, boxC_;
+  std::shared_ptr<gts::ui::ViewBundle> bundle_;
+  std::unique_ptr<CloudView> view_;
+  int validPixels_ = 0;
+
+  // The pixel of a camera-frame point in the widget, from the intrinsics alone: looking through
+  // the sensor, the image height spans the widget height and the image centre sits at the
+  // widget centre.
+  QPointF expectedWidgetPixel(const Eigen::Vector3d& p) const {
+    const Eigen::Vector2d uv = k_.project(p);
+    const double s = double(kWidgetH) / k_.height;
+    return {kWidgetW / 2.0 - 0.5 + (uv.x() - 0.5 * (k_.width - 1)) * s,
+            kWidgetH / 2.0 - 0.5 + (uv.y() - 0.5 * (k_.height - 1)) * s};
+  }
+
+  QImage grab(const QString& name) {
+    view_->renderNow();
+    QImage img = view_->grabFramebuffer();
+    img.save(QString(GTS_TEST_TMP) + "/cloud_view_" + name + ".png");
+    return img;
+  }
+
+  void showAll() {
+    for (SceneLayer l : {SceneLayer::Cloud, SceneLayer::GroundTruth, SceneLayer::Hypotheses,
+                         SceneLayer::Frustum, SceneLayer::TablePlane, SceneLayer::Axes})
+      view_->setLayerVisible(l, true);
+    view_->setColorMode(CloudColorMode::Rgb);
+    view_->setSelectedInstance(-1);
+    view_->setSelectedHypothesis(-1);
+    view_->resetCamera();
+  }
+
+  // The table, the boxes standing on it, their rendered depth back-projected into a cloud.
+  void buildScene() {
+    k_.cx = 315.0;  // off-centre principal point, as real sensors have
+    k_.cy = 243.0;
+    const double tilt = 35.0 * M_PI / 180.0;  // the camera looks down at the table
+    n_ = Eigen::Vector3d(0, -std::cos(tilt), -std::sin(tilt));
+    const Eigen::Vector3d p0(0, 0.05, 1.0);
+    d_ = -n_.dot(p0);
+    Eigen::Matrix3d rt;
+    rt.col(0) = Eigen::Vector3d::UnitX();
+    rt.col(2) = n_;
+    rt.col(1) = n_.cross(Eigen::Vector3d::UnitX());
+    const Eigen::Vector3d xt = rt.col(0), yt = rt.col(1);
+    tablePose_ = poseOf(rt, p0);
+    const Eigen::Matrix3d spin =
+        rt * Eigen::AngleAxisd(25.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    poseA_ = poseOf(spin, p0 - 0.13 * xt + 0.02 * yt + 0.05 * n_);
+    poseB_ = poseOf(rt, p0 + 0.15 * xt - 0.06 * yt + 0.08 * n_);
+    poseC_ = poseOf(rt, p0 - 0.02 * xt + 0.22 * yt + 0.03 * n_);
+    auto table = std::make_shared<gts::Mesh>(gts::makePlane(0.9f, 0.7f, 4));
+    boxA_ = std::make_shared<gts::Mesh>(gts::makeBox(0.12f, 0.08f, 0.10f, 2));
+    boxB_ = std::make_shared<gts::Mesh>(gts::makeBox(0.07f, 0.07f, 0.16f, 2));
+    boxC_ = std::make_shared<gts::Mesh>(gts::makeBox(0.06f, 0.06f, 0.06f, 2));
+
+    gts::Renderer renderer;
+    const int hTable = renderer.addMesh(table), hA = renderer.addMesh(boxA_),
+              hB = renderer.addMesh(boxB_);
+    gts::RenderOptions opt;
+    opt.normals = true;
+    // C is labelled fully occluded: it is in the labels but not in the sensor's picture.
+    const gts::RenderOutput out =
+        renderer.render(k_, {{hTable, tablePose_}, {hA, poseA_}, {hB, poseB_}}, opt);
+
+    auto view = std::make_shared<gts::View>();
+    view->intrinsics = k_;
+    view->depth = out.depth.clone();
+    view->cloud = cv::Mat(k_.height, k_.width, CV_32FC3, cv::Scalar::all(NAN));
+    view->color = cv::Mat(k_.height, k_.width, CV_8UC3, cv::Scalar::all(0));
+    const Eigen::Vector3d light = Eigen::Vector3d(0.3, -0.8, -0.5).normalized();
+    for (int v = 0; v < k_.height; ++v)
+      for (int u = 0; u < k_.width; ++u) {
+        const float z = out.depth.at<float>(v, u);
+        if (z <= 0) continue;
+        ++validPixels_;
+        const Eigen::Vector3d p = k_.backproject(u, v, z);
+        view->cloud.at<cv::Vec3f>(v, u) = cv::Vec3f(float(p.x()), float(p.y()), float(p.z()));
+        const int id = out.instanceId.at<int>(v, u);
+        const double grain = 6 * noise(u, v);
+        cv::Vec3d bgr;
+        if (id == 0) {
+          // Wood-like: a checker of two browns with smooth streaks along the table's x.
+          const Eigen::Vector3d q = tablePose_.inverse() * p;
+          const bool odd = (int(std::floor(q.x() / 0.1)) + int(std::floor(q.y() / 0.1))) & 1;
+          const double streak = 18 * std::sin(q.x() * 90.0 + 3 * std::sin(q.y() * 25.0));
+          bgr = odd ? cv::Vec3d(70, 110, 160) : cv::Vec3d(100, 150, 200);
+          bgr += cv::Vec3d(streak, streak, streak);
+        } else {
+          // Neutral grey boxes, shaded: mesh colours must stand out against them.
+          const cv::Vec3f nf = out.normals.at<cv::Vec3f>(v, u);
+          const double shade =
+              0.45 + 0.55 * std::max(0.0, -light.dot(Eigen::Vector3d(nf[0], nf[1], nf[2])));
+          bgr = cv::Vec3d(190, 190, 190) * shade;
+        }
+        for (int c = 0; c < 3; ++c)
+          view->color.at<cv::Vec3b>(v, u)[c] = cv::saturate_cast<uchar>(bgr[c] + grain);
+      }
+    auto gt = [](int objectId, const Eigen::Isometry3d& pose, gts::VisibilityLabel label) {
+      gts::GtInstance g;
+      g.objectId = objectId;
+      g.pose = pose;
+      g.label = label;
+      return g;
+    };
+    view->instances = {gt(3, poseA_, gts::VisibilityLabel::Visible),
+                       gt(8, poseB_, gts::VisibilityLabel::Partial),
+                       gt(5, poseC_, gts::VisibilityLabel::FullyOccluded)};
+
+    bundle_ = std::make_shared<gts::ui::ViewBundle>();
+    bundle_->sceneIndex = 0;
+    bundle_->viewIndex = 0;
+    bundle_->view = view;
+    bundle_->meshes = {boxA_, boxB_, boxC_};
+    bundle_->missed = {false, true, false};
+    bundle_->tablePlane = Eigen::Vector4d(n_.x(), n_.y(), n_.z(), d_);
+    auto hyp = [](const std::shared_ptr<const gts::Mesh>& mesh, const Eigen::Isometry3d& pose,
+                  gts::HypothesisStatus status, bool declared) {
+      gts::ui::HypothesisOverlay h;
+      h.mesh = mesh;
+      h.pose = pose;
+      h.status = status;
+      h.declared = declared;
+      return h;
+    };
+    const Eigen::Isometry3d nudged = poseA_ * Eigen::AngleAxisd(0.08, Eigen::Vector3d::UnitZ()) *
+                                     Eigen::Translation3d(0.005, 0, 0);
+    // The false positive floats in free space left of the table, where nothing else is.
+    const Eigen::Isometry3d wrong = poseOf(rt, Eigen::Vector3d(-0.55, -0.05, 1.1));
+    bundle_->hypotheses = {hyp(boxA_, nudged, gts::HypothesisStatus::TruePositive, true),
+                           hyp(boxB_, wrong, gts::HypothesisStatus::FalsePositive, true),
+                           hyp(boxC_, poseC_ * Eigen::Translation3d(0.05, 0, 0),
+                               gts::HypothesisStatus::NotDeclared, false)};
+  }
+
+ private Q_SLOTS:
+  void initTestCase() {
+    std::filesystem::create_directories(GTS_TEST_TMP);
+    buildScene();
+    view_ = std::make_unique<CloudView>();
+    view_->resize(kWidgetW, kWidgetH);
+    view_->show();
+    QVERIFY(QTest::qWaitForWindowExposed(view_.get()));
+    view_->setBundle(bundle_);
+  }
+
+  void init() { showAll(); }
+
+  void showsTheCloud() {
+    QCOMPARE(view_->pointCount(), validPixels_);
+    QVERIFY(validPixels_ > 100000);
+    view_->setLayerVisible(SceneLayer::GroundTruth, false);
+    view_->setLayerVisible(SceneLayer::Hypotheses, false);
+    const QImage img = grab("rgb_cloud_only");
+    QCOMPARE(img.size(), QSize(kWidgetW, kWidgetH));
+    std::set<QRgb> colours;
+    for (int y = 0; y < img.height(); y += 5)
+      for (int x = 0; x < img.width(); x += 5)
+        colours.insert(img.pixel(x, y));
+    QVERIFY2(colours.size() > 300, qPrintable(QString("only %1 colours").arg(colours.size())));
+    // A table pixel shows the table's colour (browns: red > blue), not the background.
+    const QRgb table = patch(img, expectedWidgetPixel(tablePose_.translation()));
+    QVERIFY2(qRed(table) > qBlue(table) + 40, qPrintable(QString::number(table, 16)));
+    grab("all_layers");  // for people looking at the output
+  }
+
+  void sensorCameraLinesUpWithTheImage() {
+    for (const Eigen::Isometry3d* pose : {&poseA_, &poseB_, &tablePose_}) {
+      const QPointF got = view_->projectToWidget(pose->translation());
+      const QPointF want = expectedWidgetPixel(pose->translation());
+      QVERIFY2((got - want).manhattanLength() < 1.0, qPrintable(QString("(%1, %2) vs (%3, %4)")
+                                                                    .arg(got.x())
+                                                                    .arg(got.y())
+                                                                    .arg(want.x())
+                                                                    .arg(want.y())));
+    }
+    // The table is where the intrinsics say: table colour inside, background outside.
+    view_->setLayerVisible(SceneLayer::GroundTruth, false);
+    view_->setLayerVisible(SceneLayer::Hypotheses, false);
+    view_->setLayerVisible(SceneLayer::TablePlane, false);
+    const QImage img = grab("sensor");
+    const Eigen::Vector3d corner = tablePose_ * Eigen::Vector3d(-0.45, -0.35, 0);
+    const Eigen::Vector3d inward = tablePose_ * Eigen::Vector3d(-0.43, -0.33, 0);
+    const Eigen::Vector3d outward = tablePose_ * Eigen::Vector3d(-0.47, -0.37, 0);
+    const QRgb in = patch(img, expectedWidgetPixel(inward));
+    const QRgb out = patch(img, expectedWidgetPixel(outward));
+    QVERIFY2(colourDistance(in, out) > 60, qPrintable(QString("%1 %2 at corner (%3, %4)")
+                                                          .arg(in, 0, 16)
+                                                          .arg(out, 0, 16)
+                                                          .arg(expectedWidgetPixel(corner).x())
+                                                          .arg(expectedWidgetPixel(corner).y())));
+  }
+
+  void selectionHighlightsWithoutSignals() {
+    QSignalSpy picked(view_.get(), &CloudView::instancePicked);
+    view_->setLayerVisible(SceneLayer::Hypotheses, false);
+    const QPointF at = view_->projectToWidget(poseA_.translation());
+    const QRgb before = patch(grab("unselected"), at);
+    view_->setSelectedInstance(0);
+    QCOMPARE(view_->selectedInstance(), 0);
+    const QImage selectedImg = grab("selected_A");
+    const QRgb after = patch(selectedImg, at);
+    QVERIFY2(qGray(after) > qGray(before) + 20 && colourDistance(before, after) > 30,
+             qPrintable(QString("%1 -> %2").arg(before, 0, 16).arg(after, 0, 16)));
+    // The other instance is untouched by A's selection.
+    const QPointF atB = view_->projectToWidget(poseB_.translation());
+    view_->setSelectedInstance(-1);
+    QVERIFY(colourDistance(patch(grab("unselected"), atB), patch(selectedImg, atB)) < 10);
+    view_->setSelectedInstance(7);  // out of range clears
+    QCOMPARE(view_->selectedInstance(), -1);
+    QCOMPARE(picked.count(), 0);
+  }
+
+  void groundTruthLayerToggles() {
+    view_->setLayerVisible(SceneLayer::Hypotheses, false);
+    const QPointF at = view_->projectToWidget(poseB_.translation());
+    const QRgb mesh = gts::ui::objectColor(8).rgb();
+    const QRgb on = patch(grab("gt_on"), at);
+    view_->setLayerVisible(SceneLayer::GroundTruth, false);
+    QVERIFY(!view_->isLayerVisible(SceneLayer::GroundTruth));
+    const QRgb off = patch(grab("gt_off"), at);
+    QVERIFY2(colourDistance(on, mesh) + 40 < colourDistance(off, mesh),
+             qPrintable(
+                 QString("on %1 off %2 mesh %3").arg(on, 0, 16).arg(off, 0, 16).arg(mesh, 0, 16)));
+    // Off, the pixel is the box's own grey.
+    QVERIFY(std::abs(qRed(off) - qBlue(off)) < 25);
+  }
+
+  void colourModesDiffer() {
+    view_->setLayerVisible(SceneLayer::GroundTruth, false);
+    view_->setLayerVisible(SceneLayer::Hypotheses, false);
+    const QImage rgb = grab("mode_rgb");
+    view_->setColorMode(CloudColorMode::Depth);
+    QCOMPARE(view_->colorMode(), CloudColorMode::Depth);
+    const QImage depth = grab("mode_depth");
+    view_->setColorMode(CloudColorMode::Height);
+    const QImage height = grab("mode_height");
+    QVERIFY(meanAbsDiff(rgb, depth) > 10);
+    QVERIFY(meanAbsDiff(rgb, height) > 10);
+    QVERIFY(meanAbsDiff(depth, height) > 10);
+    // Height: the table is the bottom of the map (blue), the tall box's top is warm.
+    unsigned char low[3];
+    gts::ui::colorMap(0.0, low);
+    const QRgb tableH =
+        patch(height, expectedWidgetPixel(tablePose_ * Eigen::Vector3d(0.3, 0.2, 0)));
+    QVERIFY2(colourDistance(tableH, qRgb(low[0], low[1], low[2])) < 40,
+             qPrintable(QString::number(tableH, 16)));
+    const QRgb topB = patch(height, expectedWidgetPixel(poseB_ * Eigen::Vector3d(0, 0, 0.075)));
+    QVERIFY2(qRed(topB) > qBlue(topB) + 60, qPrintable(QString::number(topB, 16)));
+    // Depth: the near edge of the table is warmer than the far edge.
+    const QRgb nearT =
+        patch(depth, expectedWidgetPixel(tablePose_ * Eigen::Vector3d(0.3, -0.3, 0)));
+    const QRgb farT = patch(depth, expectedWidgetPixel(tablePose_ * Eigen::Vector3d(0.3, 0.3, 0)));
+    QVERIFY2(qRed(nearT) > qRed(farT) + 60 && qBlue(farT) > qBlue(nearT) + 40,
+             qPrintable(QString("%1 %2").arg(nearT, 0, 16).arg(farT, 0, 16)));
+  }
+
+  void pickingByClicks() {
+    QSignalSpy instances(view_.get(), &CloudView::instancePicked);
+    QSignalSpy hypotheses(view_.get(), &CloudView::hypothesisPicked);
+    QSignalSpy points(view_.get(), &CloudView::pointPicked);
+    view_->renderNow();
+    const QPoint atB = view_->projectToWidget(poseB_.translation()).toPoint();
+    const CloudPick p = view_->pickAt(atB);
+    QCOMPARE(int(p.kind), int(CloudPick::Kind::Instance));
+    QCOMPARE(instances.count(), 1);
+    QCOMPARE(instances.last().at(0).toInt(), 1);
+    // The hit is on B's surface: inside its bounding box, in front of its centre.
+    const Eigen::Vector3d local = poseB_.inverse() * p.point;
+    QVERIFY((local.cwiseAbs() - Eigen::Vector3d(0.036, 0.036, 0.081)).maxCoeff() < 0);
+
+    // A real click on A (the pixel computed from the intrinsics alone).
+    QTest::mouseClick(view_.get(), Qt::LeftButton, {},
+                      expectedWidgetPixel(poseA_.translation()).toPoint());
+    QCOMPARE(instances.count(), 2);
+    QCOMPARE(instances.last().at(0).toInt(), 0);
+
+    // A drag is an orbit, not a click: no signal, and the camera moved.
+    double before[3], after[3];
+    view_->renderer()->GetActiveCamera()->GetPosition(before);
+    sendMouse(view_.get(), QEvent::MouseButtonPress, atB, Qt::LeftButton);
+    for (int dx = 10; dx <= 80; dx += 10)
+      sendMouse(view_.get(), QEvent::MouseMove, atB + QPoint(dx, dx / 4), Qt::LeftButton);
+    sendMouse(view_.get(), QEvent::MouseButtonRelease, atB + QPoint(80, 20), Qt::NoButton);
+    view_->renderer()->GetActiveCamera()->GetPosition(after);
+    QCOMPARE(instances.count(), 2);
+    QVERIFY(
+        Eigen::Vector3d(after[0] - before[0], after[1] - before[1], after[2] - before[2]).norm() >
+        1e-3);
+    view_->resetCamera();
+    view_->renderNow();
+
+    // A click on the bare table: a cloud point on the table plane, under the cursor.
+    const Eigen::Vector3d onTable = tablePose_ * Eigen::Vector3d(0.25, 0.2, 0);
+    const QPoint atTable = expectedWidgetPixel(onTable).toPoint();
+    QTest::mouseClick(view_.get(), Qt::LeftButton, {}, atTable);
+    QCOMPARE(points.count(), 1);
+    const auto q = points.last().at(0).value<Eigen::Vector3d>();
+    QVERIFY2(std::abs(n_.dot(q) + d_) < 0.003, qPrintable(QString::number(n_.dot(q) + d_)));
+    QVERIFY((view_->projectToWidget(q) - QPointF(atTable)).manhattanLength() < 4);
+
+    // The background: nothing at all.
+    QTest::mouseClick(view_.get(), Qt::LeftButton, {}, QPoint(8, kWidgetH / 2));
+    QCOMPARE(points.count() + instances.count() + hypotheses.count(), 3);
+
+    // The false-positive hypothesis floats where nothing else is.
+    const QPoint atFp = view_->projectToWidget(bundle_->hypotheses[1].pose.translation()).toPoint();
+    QTest::mouseClick(view_.get(), Qt::LeftButton, {}, atFp);
+    QCOMPARE(hypotheses.count(), 1);
+    QCOMPARE(hypotheses.last().at(0).toInt(), 1);
+    // Hidden layers are not pickable.
+    view_->setLayerVisible(SceneLayer::Hypotheses, false);
+    QCOMPARE(int(view_->pick(atFp).kind), int(CloudPick::Kind::None));
+    view_->setLayerVisible(SceneLayer::GroundTruth, false);
+    QCOMPARE(int(view_->pick(atB).kind), int(CloudPick::Kind::Point));
+  }
+
+  void focusAndReset() {
+    view_->focusInstance(1);
+    const QPointF c = view_->projectToWidget(poseB_.translation());
+    QVERIFY((c - QPointF(kWidgetW / 2.0, kWidgetH / 2.0)).manhattanLength() < 3);
+    grab("focus_B");
+    view_->resetCamera();
+    const QPointF back = view_->projectToWidget(poseB_.translation());
+    QVERIFY((back - expectedWidgetPixel(poseB_.translation())).manhattanLength() < 1.0);
+  }
+
+  void guidesFromAnOrbit() {
+    // From beside the sensor the frustum and the table quad are visible.
+    vtkCamera* cam = view_->renderer()->GetActiveCamera();
+    cam->SetWindowCenter(0, 0);
+    cam->Azimuth(-35);
+    cam->Elevation(25);
+    cam->OrthogonalizeViewUp();
+    cam->Dolly(0.55);
+    view_->renderer()->ResetCameraClippingRange();
+    view_->setSelectedInstance(1);
+    const QImage all = grab("orbit_all");
+    view_->setLayerVisible(SceneLayer::Frustum, false);
+    const QImage noFrustum = grab("orbit_no_frustum");
+    QVERIFY2(changedPixels(all, noFrustum) > 200,
+             qPrintable(QString::number(changedPixels(all, noFrustum))));
+    view_->setLayerVisible(SceneLayer::Cloud, false);
+    const QImage onlyMeshes = grab("orbit_no_cloud");
+    view_->setLayerVisible(SceneLayer::TablePlane, false);
+    const QImage noTable = grab("orbit_no_cloud_no_table");
+    QVERIFY(changedPixels(onlyMeshes, noTable) > 2000);
+    view_->setColorMode(CloudColorMode::Height);
+    view_->setLayerVisible(SceneLayer::Cloud, true);
+    view_->setLayerVisible(SceneLayer::TablePlane, true);
+    view_->setLayerVisible(SceneLayer::Frustum, true);
+    grab("orbit_height");
+  }
+
+  void meshGeometryIsCachedAcrossViews() {
+    QCOMPARE(view_->cachedMeshCount(), 3);
+    view_->setBundle(bundle_);  // the same meshes again: nothing new is built
+    QCOMPARE(view_->cachedMeshCount(), 3);
+    {
+      // Another view with its own mesh objects: once the old bundle is gone (only the view and
+      // this test hold it), its entries are dropped.
+      auto other = std::make_shared<gts::ui::ViewBundle>(*bundle_);
+      other->sceneIndex = 1;
+      other->meshes = {std::make_shared<gts::Mesh>(*boxA_), nullptr, nullptr};
+      other->hypotheses.clear();
+      view_->setBundle(other);
+      QCOMPARE(view_->cachedMeshCount(), 4);  // the test still holds the first three
+      QCOMPARE(view_->selectedInstance(), -1);
+      grab("other_view");
+    }
+    view_->setBundle(nullptr);
+    QCOMPARE(view_->pointCount(), 0);
+    grab("empty");
+    view_->setBundle(bundle_);
+    QCOMPARE(view_->cachedMeshCount(), 3);
+    QCOMPARE(view_->pointCount(), validPixels_);
+  }
+
+  void setViewKeepsWorking() {
+    // The old entry point: just a view, copied, so it may go away after the call.
+    {
+      gts::View copy = *bundle_->view;
+      view_->setView(&copy);
+    }
+    QCOMPARE(view_->pointCount(), validPixels_);
+    grab("set_view");
+    view_->setBundle(bundle_);
+  }
+};
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  CloudViewTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_cloud_view.moc"
