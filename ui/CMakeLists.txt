@@ -11,5 +11,6 @@ gts_warnings(gts_ui)
 target_include_directories(gts_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # QT_NO_KEYWORDS: Qt's `forever`/`signals` macros clash with PCL and other headers.
 target_compile_definitions(gts_ui PUBLIC QT_NO_KEYWORDS)
-target_link_libraries(gts_ui PUBLIC gts_core Qt5::Widgets Qt5::Concurrent ${VTK_LIBRARIES})
+target_link_libraries(gts_ui PUBLIC gts_core Qt5::Widgets Qt5::Concurrent ${VTK_LIBRARIES}
+  PRIVATE opencv_imgproc)
 vtk_module_autoinit(TARGETS gts_ui MODULES ${VTK_LIBRARIES})

@@ -1,6 +1,7 @@
 // Benchmark (CTest label bench, under Xvfb): switching to the next 640x480 view in the main
 // window — load from disk, visibility render, upload to VTK, 2D overlays — until the window says
 // the view is shown. Target: <= 150 ms. Prints every figure; fails only if a view fails to show.
+#include <QAction>
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QSignalSpy>
@@ -46,7 +47,7 @@ int main(int argc, char** argv) {
     shown.clear();
     QElapsedTimer timer;
     timer.start();
-    QMetaObject::invokeMethod(w.action("actionNextView"), "trigger");
+    w.action("actionNextView")->trigger();
     if (!shown.wait(60000)) {
       std::fprintf(stderr, "view %d did not show\n", i);
       return 1;

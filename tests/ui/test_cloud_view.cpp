@@ -4,6 +4,7 @@
 // camera lining up with the image, highlighting, layer toggles, colour modes, and picking by
 // real mouse clicks.
 #include <QVTKOpenGLNativeWidget.h>
+#include <QElapsedTimer>
 #include <QMouseEvent>
 #include <QSignalSpy>
 #include <QSurfaceFormat>
@@ -369,7 +370,7 @@ class CloudViewTest : public QObject {
     QCOMPARE(instances.last().at(0).toInt(), 1);
     // The hit is on B's surface: inside its bounding box, in front of its centre.
     const Eigen::Vector3d local = poseB_.inverse() * p.point;
-    QVERIFY((local.cwiseAbs() - Eigen::Vector3d(0.036, 0.036, 0.081)).maxCoeff() < 0);
+    QVERIFY((local.cwiseAbs() - Eigen::Vector3d(0.038, 0.038, 0.083)).maxCoeff() < 0);
 
     // A real click on A (the pixel computed from the intrinsics alone).
     QTest::mouseClick(view_.get(), Qt::LeftButton, {},
@@ -393,7 +394,7 @@ class CloudViewTest : public QObject {
     view_->renderNow();
 
     // A click on the bare table: a cloud point on the table plane, under the cursor.
-    const Eigen::Vector3d onTable = tablePose_ * Eigen::Vector3d(0.25, 0.2, 0);
+    const Eigen::Vector3d onTable = tablePose_ * Eigen::Vector3d(0.32, -0.22, 0);
     const QPoint atTable = expectedWidgetPixel(onTable).toPoint();
     QTest::mouseClick(view_.get(), Qt::LeftButton, {}, atTable);
     QCOMPARE(points.count(), 1);
@@ -452,6 +453,46 @@ class CloudViewTest : public QObject {
     view_->setLayerVisible(SceneLayer::TablePlane, true);
     view_->setLayerVisible(SceneLayer::Frustum, true);
     grab("orbit_height");
+  }
+
+  void timingProbe() {
+    QElapsedTimer t;
+    t.start();
+    for (int i = 0; i < 5; ++i)
+      view_->setBundle(bundle_);
+    const double setMs = t.nsecsElapsed() / 5e6;
+    view_->renderNow();
+    vtkCamera* cam = view_->renderer()->GetActiveCamera();
+    t.restart();
+    for (int i = 0; i < 30; ++i) {
+      cam->Azimuth(1);
+      view_->renderNow();
+    }
+    const double frameMs = t.nsecsElapsed() / 30e6;
+    t.restart();
+    for (int i = 0; i < 30; ++i) {
+      view_->setSelectedInstance(i % 3);
+      view_->renderNow();
+    }
+    const double selMs = t.nsecsElapsed() / 30e6;
+    auto frames = [&] {
+      t.restart();
+      for (int i = 0; i < 20; ++i) {
+        cam->Azimuth(1);
+        view_->renderNow();
+      }
+      return t.nsecsElapsed() / 20e6;
+    };
+    view_->setLayerVisible(SceneLayer::GroundTruth, false);
+    view_->setLayerVisible(SceneLayer::Hypotheses, false);
+    const double cloudOnly = frames();
+    view_->setLayerVisible(SceneLayer::Cloud, false);
+    const double nothing = frames();
+    view_->setLayerVisible(SceneLayer::GroundTruth, true);
+    const double gtOnly = frames();
+    qInfo() << "cloud only" << cloudOnly << "empty" << nothing << "gt only" << gtOnly;
+    qInfo() << "setBundle" << setMs << "ms, orbit frame" << frameMs << "ms, selection frame"
+            << selMs << "ms";
   }
 
   void meshGeometryIsCachedAcrossViews() {

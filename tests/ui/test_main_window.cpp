@@ -81,7 +81,8 @@ class MainWindowTest : public QObject {
     w.setErrorDialogsEnabled(false);
     w.show();
     QApplication::setActiveWindow(&w);
-    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QApplication::setActiveWindow(&w);  // no window manager under Xvfb: activate by hand
     QSignalSpy opened(&w, &MainWindow::datasetOpened);
     open(w);
     QCOMPARE(opened.count(), 1);
@@ -248,10 +249,10 @@ class MainWindowTest : public QObject {
     QVERIFY(shown.wait(20000));
     const auto b = w.currentBundle();
     QCOMPARE(int(b->hypotheses.size()), 3);
-    QCOMPARE(b->hypotheses[0].status, gts::HypothesisStatus::TruePositive);
+    QVERIFY(b->hypotheses[0].status == gts::HypothesisStatus::TruePositive);
     QCOMPARE(b->hypotheses[0].matchedInstance, 0);
-    QCOMPARE(b->hypotheses[1].status, gts::HypothesisStatus::FalsePositive);
-    QCOMPARE(b->hypotheses[2].status, gts::HypothesisStatus::FalsePositive);
+    QVERIFY(b->hypotheses[1].status == gts::HypothesisStatus::FalsePositive);
+    QVERIFY(b->hypotheses[2].status == gts::HypothesisStatus::FalsePositive);
     int missed = 0;
     for (bool m : b->missed) missed += m;
     QCOMPARE(missed, int(gt.size()) - 1);
@@ -264,6 +265,14 @@ class MainWindowTest : public QObject {
     w.imageView()->grab().save(out("main_window_hypotheses_2d.png"));
     w.cloudView()->renderNow();
     w.cloudView()->grabFramebuffer().save(out("main_window_hypotheses_3d.png"));
+
+    // Below a score threshold hypotheses are not declared: drawn dimmed, not counted.
+    shown.clear();
+    w.setScoreThreshold(0.85);
+    QVERIFY(shown.wait(20000));
+    QVERIFY(w.currentBundle()->hypotheses[0].status == gts::HypothesisStatus::TruePositive);
+    QVERIFY(w.currentBundle()->hypotheses[1].status == gts::HypothesisStatus::NotDeclared);
+    QVERIFY(!w.currentBundle()->hypotheses[1].declared);
 
     // A broken results file is reported, naming it, and the hypotheses stay.
     const fs::path bad = fs::path(GTS_TEST_TMP) / "broken_results.csv";

@@ -46,41 +46,56 @@ double quantile(std::vector<double> v, double q) {
 
 }  // namespace
 
-MeshGeometry buildMeshGeometry(const Mesh& mesh) {
+MeshGeometry buildMeshGeometry(const Mesh& mesh, double inflate) {
   MeshGeometry g;
   const int nv = int(mesh.vertices.size());
-  // Eigen::Vector3f is three packed floats, so the vertex vector is already VTK's layout.
-  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "packed vertices");
-  static_assert(sizeof(Eigen::Vector3i) == 3 * sizeof(int), "packed triangles");
-  auto coords = vtkSmartPointer<vtkFloatArray>::New();
-  coords->SetNumberOfComponents(3);
-  coords->SetNumberOfTuples(nv);
-  if (nv > 0) std::memcpy(coords->GetPointer(0), mesh.vertices.data(), sizeof(float) * 3 * nv);
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetData(coords);
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "packed normals");
 
   // A triangle with an out-of-range index would make the mapper read out of bounds: drop it.
   auto connectivity = vtkSmartPointer<vtkTypeInt32Array>::New();
   connectivity->Allocate(3 * vtkIdType(mesh.triangles.size()));
+  std::vector<Eigen::Vector3f> normals = mesh.normals;
+  const bool haveNormals = int(normals.size()) == nv;
+  if (!haveNormals) normals.assign(nv, Eigen::Vector3f::Zero());
   for (const Eigen::Vector3i& t : mesh.triangles) {
     if (t.minCoeff() < 0 || t.maxCoeff() >= nv) continue;
     for (int k = 0; k < 3; ++k)
       connectivity->InsertNextValue(t[k]);
+    if (haveNormals) continue;
+    // Area-weighted face normals summed per vertex (the cross product's length is twice the
+    // area).
+    const Eigen::Vector3f n = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                                  .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    for (int k = 0; k < 3; ++k)
+      normals[t[k]] += n;
   }
+  for (Eigen::Vector3f& n : normals)
+    n = n.norm() > 0 ? Eigen::Vector3f(n.normalized()) : n;
   auto polys = vtkSmartPointer<vtkCellArray>::New();
   polys->SetData(3, connectivity);
+
+  // Direct writes: vertices pushed out along their normals (see the header for why).
+  auto coords = vtkSmartPointer<vtkFloatArray>::New();
+  coords->SetNumberOfComponents(3);
+  coords->SetNumberOfTuples(nv);
+  auto normalArray = vtkSmartPointer<vtkFloatArray>::New();
+  normalArray->SetName("normals");
+  normalArray->SetNumberOfComponents(3);
+  normalArray->SetNumberOfTuples(nv);
+  float* out = coords->GetPointer(0);
+  for (int i = 0; i < nv; ++i) {
+    const Eigen::Vector3f p = mesh.vertices[i] + float(inflate) * normals[i];
+    for (int k = 0; k < 3; ++k)
+      out[3 * i + k] = p[k];
+  }
+  if (nv > 0) std::memcpy(normalArray->GetPointer(0), normals.data(), sizeof(float) * 3 * nv);
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetData(coords);
 
   g.surface = vtkSmartPointer<vtkPolyData>::New();
   g.surface->SetPoints(points);
   g.surface->SetPolys(polys);
-  if (int(mesh.normals.size()) == nv && nv > 0) {
-    auto normals = vtkSmartPointer<vtkFloatArray>::New();
-    normals->SetName("normals");
-    normals->SetNumberOfComponents(3);
-    normals->SetNumberOfTuples(nv);
-    std::memcpy(normals->GetPointer(0), mesh.normals.data(), sizeof(float) * 3 * nv);
-    g.surface->GetPointData()->SetNormals(normals);
-  }
+  g.surface->GetPointData()->SetNormals(normalArray);
 
   Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
   if (nv > 0) {
@@ -97,7 +112,7 @@ const MeshGeometry& MeshCache::get(const std::shared_ptr<const Mesh>& mesh) {
   Entry& e = entries_[mesh.get()];
   if (e.mesh.expired()) {  // new, or a freed mesh whose address was reused
     e.mesh = mesh;
-    e.geometry = buildMeshGeometry(*mesh);
+    e.geometry = buildMeshGeometry(*mesh, kMeshInflation);
   }
   return e.geometry;
 }

@@ -73,20 +73,20 @@ CloudScene::CloudScene() {
   // millimetre per unit at 1 m.
   renderer_->SetNearClippingPlaneTolerance(0.01);
 
-  // Meshes lie exactly on their own cloud points and would z-fight with them. VTK applies the
-  // per-mapper coincident-topology offsets only in its PolygonOffset mode, a process-wide
-  // setting (harmless: it only enables offsets, whose defaults pull lines and points in
-  // front of surfaces). The cloud is then pushed a few units back so that a ground-truth mesh
-  // tints the points on its surface, while lines (wireframes, outlines) keep winning.
+  // Wireframes and outlines lie on the mesh surfaces. VTK applies its coincident-topology
+  // offsets (lines a few depth units in front of surfaces) only in the PolygonOffset mode, a
+  // process-wide setting; enabling it only turns those offsets on.
   vtkMapper::SetResolveCoincidentTopologyToPolygonOffset();
 
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   mapper->SetInputData(cloud_.polyData());
   mapper->SetScalarModeToUsePointData();
   mapper->SetColorModeToDirectScalars();
+  // The mode's default pulls points in front of surfaces by a depth-unit offset, which near
+  // the sensor amounts to centimetres and would hide the meshes; the cloud keeps its depth.
   double globalPointOffset = 0;
   vtkMapper::GetResolveCoincidentTopologyPointOffsetParameter(globalPointOffset);
-  mapper->SetRelativeCoincidentTopologyPointOffsetParameter(3.0 - globalPointOffset);
+  mapper->SetRelativeCoincidentTopologyPointOffsetParameter(-globalPointOffset);
   // Points carry no normals: lighting would only darken the measured colours.
   cloudActor_ = vtkSmartPointer<vtkActor>::New();
   cloudActor_->SetMapper(mapper);
@@ -170,9 +170,11 @@ CloudScene::MeshItem CloudScene::makeItem(const std::shared_ptr<const Mesh>& mes
     auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
     mapper->SetInputData(g.surface);
     mapper->ScalarVisibilityOff();
-    // Pulled towards the eye, more where the surface is seen at a grazing angle, so that the
-    // mesh wins the depth test against the cloud points on it (see the constructor).
-    mapper->SetRelativeCoincidentTopologyPolygonOffsetParameters(-2, -2);
+    // Surfaces are drawn kMeshInflation outside the true ones, so points on a correct model
+    // are behind them; a point is drawn as a square at one depth, though, and where the
+    // surface is seen at a grazing angle part of the square would poke through: the slope
+    // term (factor) pulls such surfaces forward by a couple of pixels' worth of depth.
+    mapper->SetRelativeCoincidentTopologyPolygonOffsetParameters(-2, 0);
     item.actor = vtkSmartPointer<vtkActor>::New();
     item.actor->SetMapper(mapper);
     item.actor->SetUserMatrix(matrix);
@@ -254,15 +256,22 @@ void CloudScene::restyle() {
     const QColor base = objectColor(gt.objectId);
     if (item.actor) {
       vtkProperty* p = item.actor->GetProperty();
-      p->SetRepresentationToSurface();
+      // Each property is set once per pass with its final value: VTK rebuilds a mapper's
+      // buffers whenever its actor's property is modified, and set-then-reset counts.
+      const bool wire = gt.label == VisibilityLabel::FullyOccluded;
+      p->SetRepresentation(wire ? VTK_WIREFRAME : VTK_SURFACE);
+      // Solid surfaces are one layer per object: VTK's order-independent transparency weighs
+      // all translucent layers alike, so unculled back faces would show through even a nearly
+      // opaque front face, and differently where cloud points hide them, which draws the
+      // sensor's scan lines across the surface. The wireframe keeps its whole cage.
+      p->SetBackfaceCulling(!wire);
       p->SetLineWidth(selected ? 2.5f : 1.0f);
       // Brighter and nearly opaque when selected; the ambient term lifts its shadowed side
       // so it reads as highlighted from any direction.
       p->SetAmbient(selected ? 0.35 : 0.1);
       double opacity = selected ? 0.95 : 0.55;
       QColor color = selected ? base.lighter(150) : base;
-      if (gt.label == VisibilityLabel::FullyOccluded) {
-        p->SetRepresentationToWireframe();
+      if (wire) {
         opacity = selected ? 1.0 : 0.8;
       } else if (gt.label == VisibilityLabel::Ignore) {
         color = selected ? desaturated(base).lighter(140) : desaturated(base);

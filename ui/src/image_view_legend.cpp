@@ -48,6 +48,7 @@ void ImageView::paintLegends(QPainter& p) const {
   const QFontMetrics fm = p.fontMetrics();
   const int pad = 6;
 
+  QRect fillKey;  // where the fill key went, so the residual key can avoid it
   const bool anySilhouette =
       std::any_of(overlays_->instances.begin(), overlays_->instances.end(),
                   [](const detail::InstanceOverlay& o) { return !o.contour.isEmpty(); });
@@ -63,6 +64,7 @@ void ImageView::paintLegends(QPainter& p) const {
       w += sw.width() + 4 + fm.horizontalAdvance(k.second) + 10;
     const QRect box(bounds.left() + 8, bounds.bottom() - fm.height() - 2 * pad - 8, w,
                     fm.height() + 2 * pad);
+    fillKey = box;
     p.setPen(Qt::NoPen);
     p.setBrush(kBacking);
     p.drawRoundedRect(box, 4, 4);
@@ -81,9 +83,10 @@ void ImageView::paintLegends(QPainter& p) const {
   if (overlays_->residualPixels == 0) {
     // Say why nothing shows rather than leave the user wondering whether the layer is on.
     const QString t = tr("no residual: needs rendered and observed depth");
-    const QRect box(bounds.right() - fm.horizontalAdvance(t) - 2 * pad - 8,
-                    bounds.bottom() - fm.height() - 2 * pad - 8, fm.horizontalAdvance(t) + 2 * pad,
-                    fm.height() + 2 * pad);
+    QRect box(bounds.right() - fm.horizontalAdvance(t) - 2 * pad - 8,
+              bounds.bottom() - fm.height() - 2 * pad - 8, fm.horizontalAdvance(t) + 2 * pad,
+              fm.height() + 2 * pad);
+    if (box.intersects(fillKey)) box.moveBottom(fillKey.top() - 4);
     p.setPen(Qt::NoPen);
     p.setBrush(kBacking);
     p.drawRoundedRect(box, 4, 4);
@@ -91,16 +94,18 @@ void ImageView::paintLegends(QPainter& p) const {
     p.drawText(box, Qt::AlignCenter, t);
     return;
   }
-  const int barW = 170, barH = 10;
-  const QRect box(bounds.right() - barW - 2 * pad - 8,
-                  bounds.bottom() - barH - 2 * fm.height() - 2 * pad - 10, barW + 2 * pad,
-                  barH + 2 * fm.height() + 2 * pad + 2);
+  const QString caption = tr("model − observed depth");
+  const int barW = std::max(170, fm.horizontalAdvance(caption) + 8), barH = 10;
+  QRect box(bounds.right() - barW - 2 * pad - 8,
+            bounds.bottom() - barH - 2 * fm.height() - 2 * pad - 10, barW + 2 * pad,
+            barH + 2 * fm.height() + 2 * pad + 2);
+  // On a narrow view the two keys would collide: stack this one above the other.
+  if (box.intersects(fillKey)) box.moveBottom(fillKey.top() - 4);
   p.setPen(Qt::NoPen);
   p.setBrush(kBacking);
   p.drawRoundedRect(box, 4, 4);
   p.setPen(kText);
-  p.drawText(QRect(box.left() + pad, box.top() + pad, barW, fm.height()), Qt::AlignCenter,
-             tr("model − observed depth"));
+  p.drawText(QRect(box.left() + pad, box.top() + pad, barW, fm.height()), Qt::AlignCenter, caption);
   const QRect bar(box.left() + pad, box.top() + pad + fm.height() + 1, barW, barH);
   QLinearGradient g(bar.topLeft(), bar.topRight());
   for (int k = 0; k <= 8; ++k)

@@ -2,7 +2,9 @@
 // paths, so a paint costs a few milliseconds whatever the zoom.
 #include <QPaintEvent>
 #include <QPainter>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "gts/ui/image_view.h"
 #include "gts/ui/object_palette.h"

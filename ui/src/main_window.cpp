@@ -12,6 +12,7 @@
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QTimer>
 #include <QTreeWidget>
 #include <QUndoStack>
 
@@ -66,6 +67,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
           &MainWindow::selectHypothesis);
 
   resize(1500, 900);
+  // Equal halves, whatever the views' size hints; sizes only stick once the window is laid out.
+  QTimer::singleShot(0, this, [this] {
+    const int half = splitter_->width() / 2;
+    splitter_->setSizes({half, half});
+  });
   QSettings settings;
   restoreGeometry(settings.value("window/geometry").toByteArray());
   restoreState(settings.value("window/state").toByteArray());
@@ -94,7 +100,10 @@ void MainWindow::buildDocks() {
   browser_ = new QTreeWidget(this);
   browser_->setObjectName("DatasetBrowser");
   browser_->setHeaderLabels({"Scene / view", "Views", "Instances", "Review"});
+  browser_->header()->setStretchLastSection(false);
+  browser_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
   browser_->header()->setSectionResizeMode(0, QHeaderView::Stretch);
+  browser_->setMinimumWidth(300);
   browser_->setUniformRowHeights(true);
   connect(browser_, &QTreeWidget::itemSelectionChanged, this, &MainWindow::onBrowserSelection);
   makeDock("Dataset", "DatasetDock", browser_, Qt::LeftDockWidgetArea);
@@ -146,6 +155,8 @@ void MainWindow::setTabbedViews(bool tabbed) {
     takeCentralWidget();
     splitter_->addWidget(cloudView_);
     splitter_->addWidget(imageView_);
+    cloudView_->show();  // the tab widget hid the tab that was not current
+    imageView_->show();
     tabs_->setParent(this);
     tabs_->setVisible(false);
     setCentralWidget(splitter_);

@@ -186,6 +186,11 @@ void MainWindow::stepScene(int step) {
   if (!dataset_->scenes()[s].views.empty()) showView(s, 0);
 }
 
+void MainWindow::setScoreThreshold(double minScore) {
+  scoreThreshold_ = minScore;
+  rebuildCurrentView();
+}
+
 void MainWindow::rebuildCurrentView() {
   if (currentScene_ >= 0) showView(currentScene_, currentViewIndex_);
 }
@@ -211,6 +216,7 @@ void MainWindow::showView(int sceneIndex, int viewIndex) {
   auto builder = builder_;
   BundleBuilder::HypothesisInput input;
   input.hypotheses = hypotheses_;
+  input.match.minScore = scoreThreshold_;
   auto timer = std::make_shared<QElapsedTimer>();
   timer->start();
   runInBackground<ViewBundle>(

@@ -161,6 +161,14 @@ void MainWindow::buildMenus() {
                 this, "Import detection results", {}, "BOP results (*.csv);;All files (*)");
             if (!file.isEmpty()) importResults(file);
           });
+  connect(makeAction(detection, "actionScoreThreshold", "Score &threshold…", {}),
+          &QAction::triggered, this, [this] {
+            bool ok = false;
+            const double t = QInputDialog::getDouble(
+                this, "Score threshold", "Hypotheses scoring below are dimmed and not counted:",
+                scoreThreshold_ < -1e299 ? 0.0 : scoreThreshold_, -1e9, 1e9, 4, &ok);
+            if (ok) setScoreThreshold(t);
+          });
   connect(makeAction(detection, "actionClearHypotheses", "&Clear hypotheses", {}),
           &QAction::triggered, this, [this] {
             hypotheses_.reset();

@@ -23,6 +23,7 @@ PropertiesPanel::PropertiesPanel(QWidget* parent) : QWidget(parent) {
   matrix_ = new QPlainTextEdit(this);
   matrix_->setReadOnly(true);
   matrix_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
+  matrix_->setLineWrapMode(QPlainTextEdit::NoWrap);
   matrix_->setMaximumHeight(90);
   form->addRow("Object", object_);
   form->addRow("Model", mesh_);
@@ -62,7 +63,7 @@ void PropertiesPanel::showInstance(std::shared_ptr<const ViewBundle> bundle,
   QString text;
   const Eigen::Matrix4d mat = g.pose.matrix();
   for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) text += QString("%1 ").arg(mat(r, c), 10, 'f', 6);
+    for (int c = 0; c < 4; ++c) text += QString("%1 ").arg(mat(r, c), 9, 'f', 5);
     text += "\n";
   }
   matrix_->setPlainText(text.trimmed());

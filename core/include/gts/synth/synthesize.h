@@ -14,7 +14,7 @@ struct SynthOptions {
   int objects = 35;   // training objects
   int imposters = 5;  // objects that appear in scenes but are not training objects
   int scenes = 24;
-  int viewsPerScene = 20;  // upper bound; scenes draw between 60 % and 100 % of it
+  int viewsPerScene = 20;  // upper bound; with 8 or more, scenes draw 60-100 % of it
   int minObjectsPerScene = 3, maxObjectsPerScene = 10;
   int trainingViews = 37;
   int trainWidth = 640, trainHeight = 480;

@@ -16,8 +16,15 @@ struct Mesh;
 struct CameraIntrinsics;
 namespace ui {
 
+// How far (metres) the drawn surfaces lie outside the true ones. Cloud points sit exactly on
+// a correct model's surface and would z-fight with it; a fixed metric offset resolves that
+// from every viewpoint and at every depth, where depth-buffer offsets (VTK's coincident
+// topology units) vary with the near plane by orders of magnitude. 2 mm is below what a
+// person can see at tabletop distances and below a Kinect's noise.
+constexpr double kMeshInflation = 0.002;
+
 struct MeshGeometry {
-  vtkSmartPointer<vtkPolyData> surface;  // triangles, with normals when the mesh has them
+  vtkSmartPointer<vtkPolyData> surface;  // triangles and normals, inflated by kMeshInflation
   vtkSmartPointer<vtkPolyData> outline;  // the 12 edges of the model-frame bounding box
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // bounding-box centre, model frame
   double radius = 0.05;                              // half the bounding-box diagonal
@@ -43,7 +50,8 @@ class MeshCache {
   std::unordered_map<const Mesh*, Entry> entries_;
 };
 
-MeshGeometry buildMeshGeometry(const Mesh& mesh);
+// Vertices are moved `inflate` metres along their normals (given, or area-weighted ones).
+MeshGeometry buildMeshGeometry(const Mesh& mesh, double inflate);
 vtkSmartPointer<vtkPolyData> boxOutline(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
 // Unit x, y, z axes from the origin as three lines with red, green, blue cell colours.
 vtkSmartPointer<vtkPolyData> axesGeometry();

@@ -28,7 +28,16 @@ namespace detail {
 struct ImageOverlays;
 }
 
-enum class ImageLayer { Contours, VisibleParts, Boxes, Labels, Residual, Hypotheses };
+enum class ImageLayer {
+  Contours,      // ground-truth silhouette outlines (dashed when FullyOccluded); markers of
+                 // instances without a mesh
+  VisibleParts,  // fill: visible tint, occluded stripes, no-depth dots (with a key)
+  Boxes,         // 2D boxes of the silhouettes
+  Labels,        // per-instance tags: index, object, label, visible fraction
+  Residual,      // rendered minus observed depth, blue - white - red (with a key)
+  Hypotheses,    // hypothesis outlines by match status, missed ground truth, the selected
+                 // hypothesis' tag
+};
 inline constexpr int kImageLayerCount = 6;
 
 class ImageView : public QWidget {
@@ -138,10 +147,12 @@ class ImageView : public QWidget {
   void click(QPointF widgetPoint);
   void clampOffset();
   QString hoverText() const;
-  // Painting (image_view_paint.cpp), all in widget coordinates after paintImage().
+  // Painting (image_view_paint.cpp). paintView() draws everything but the hover read-out into
+  // `target` with the current transform; the outlines are stroked with the painter in image
+  // coordinates, the tags and keys in widget coordinates.
   void paintView(QPainter& p, const QRect& target);
-  void paintInstances(QPainter& p) const;
-  void paintHypotheses(QPainter& p) const;
+  void paintInstances(QPainter& p) const;   // image coordinates
+  void paintHypotheses(QPainter& p) const;  // image coordinates
   void paintLabels(QPainter& p) const;
   // Keys to the fill styles and the residual colours (image_view_legend.cpp).
   void paintLegends(QPainter& p) const;

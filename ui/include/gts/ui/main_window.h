@@ -68,6 +68,9 @@ class MainWindow : public QMainWindow {
   // Whether an error dialog is shown for failures (tests turn it off and read lastError()).
   void setErrorDialogsEnabled(bool on) { errorDialogs_ = on; }
   QString lastError() const { return lastError_; }
+  // Hypotheses scoring below are drawn dimmed and not counted (Detection -> Score threshold).
+  void setScoreThreshold(double minScore);
+  double scoreThreshold() const { return scoreThreshold_; }
   // Side by side (splitter) or as tabs.
   void setTabbedViews(bool tabs);
 
@@ -106,6 +109,7 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<const ViewBundle> bundle_;
   int currentScene_ = -1, currentViewIndex_ = -1;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;
+  double scoreThreshold_ = -1e300;
 
   QTreeWidget* browser_ = nullptr;
   InstanceTable* instances_ = nullptr;
