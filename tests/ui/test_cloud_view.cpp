@@ -4,7 +4,6 @@
 // camera lining up with the image, highlighting, layer toggles, colour modes, and picking by
 // real mouse clicks.
 #include <QVTKOpenGLNativeWidget.h>
-#include <QElapsedTimer>
 #include <QMouseEvent>
 #include <QSignalSpy>
 #include <QSurfaceFormat>
@@ -109,11 +108,11 @@ class CloudViewTest : public QObject {
   // The pixel of a camera-frame point in the widget, from the intrinsics alone: looking through
   // the sensor, the image height spans the widget height and the image centre sits at the
   // widget centre.
-  QPointF expectedWidgetPixel(const Eigen::Vector3d& p) const {
+  QPointF expectedWidgetPixel(const Eigen::Vector3d& p, int w = kWidgetW, int h = kWidgetH) const {
     const Eigen::Vector2d uv = k_.project(p);
-    const double s = double(kWidgetH) / k_.height;
-    return {kWidgetW / 2.0 - 0.5 + (uv.x() - 0.5 * (k_.width - 1)) * s,
-            kWidgetH / 2.0 - 0.5 + (uv.y() - 0.5 * (k_.height - 1)) * s};
+    const double s = std::min(double(h) / k_.height, double(w) / k_.width);
+    return {w / 2.0 - 0.5 + (uv.x() - 0.5 * (k_.width - 1)) * s,
+            h / 2.0 - 0.5 + (uv.y() - 0.5 * (k_.height - 1)) * s};
   }
 
   QImage grab(const QString& name) {
@@ -264,6 +263,8 @@ class CloudViewTest : public QObject {
     // A table pixel shows the table's colour (browns: red > blue), not the background.
     const QRgb table = patch(img, expectedWidgetPixel(tablePose_.translation()));
     QVERIFY2(qRed(table) > qBlue(table) + 40, qPrintable(QString::number(table, 16)));
+    view_->setLayerVisible(SceneLayer::GroundTruth, true);
+    view_->setLayerVisible(SceneLayer::Hypotheses, true);
     grab("all_layers");  // for people looking at the output
   }
 
@@ -277,6 +278,23 @@ class CloudViewTest : public QObject {
                                                                     .arg(want.x())
                                                                     .arg(want.y())));
     }
+    // A widget narrower than the image fits the image's width instead.
+    view_->resize(450, 700);
+    QTest::qWait(50);
+    grab("narrow");
+    for (const Eigen::Isometry3d* pose : {&poseA_, &poseB_}) {
+      const QPointF got = view_->projectToWidget(pose->translation());
+      const QPointF want = expectedWidgetPixel(pose->translation(), 450, 700);
+      QVERIFY2((got - want).manhattanLength() < 1.0,
+               qPrintable(QString("narrow: (%1, %2) vs (%3, %4)")
+                              .arg(got.x())
+                              .arg(got.y())
+                              .arg(want.x())
+                              .arg(want.y())));
+    }
+    view_->resize(kWidgetW, kWidgetH);
+    QTest::qWait(50);
+    view_->renderNow();
     // The table is where the intrinsics say: table colour inside, background outside.
     view_->setLayerVisible(SceneLayer::GroundTruth, false);
     view_->setLayerVisible(SceneLayer::Hypotheses, false);
@@ -370,7 +388,7 @@ class CloudViewTest : public QObject {
     QCOMPARE(instances.last().at(0).toInt(), 1);
     // The hit is on B's surface: inside its bounding box, in front of its centre.
     const Eigen::Vector3d local = poseB_.inverse() * p.point;
-    QVERIFY((local.cwiseAbs() - Eigen::Vector3d(0.038, 0.038, 0.083)).maxCoeff() < 0);
+    QVERIFY((local.cwiseAbs() - Eigen::Vector3d(0.040, 0.040, 0.085)).maxCoeff() < 0);
 
     // A real click on A (the pixel computed from the intrinsics alone).
     QTest::mouseClick(view_.get(), Qt::LeftButton, {},
@@ -418,6 +436,30 @@ class CloudViewTest : public QObject {
     QCOMPARE(int(view_->pick(atB).kind), int(CloudPick::Kind::Point));
   }
 
+  void doubleClickFocusesAndRefreshKeepsCamera() {
+    const QPoint atB = expectedWidgetPixel(poseB_.translation()).toPoint();
+    QSignalSpy instances(view_.get(), &CloudView::instancePicked);
+    // What a window system delivers for a double click: press, release, double-click, release.
+    sendMouse(view_.get(), QEvent::MouseButtonPress, atB, Qt::LeftButton);
+    sendMouse(view_.get(), QEvent::MouseButtonRelease, atB, Qt::NoButton);
+    sendMouse(view_.get(), QEvent::MouseButtonDblClick, atB, Qt::LeftButton);
+    sendMouse(view_.get(), QEvent::MouseButtonRelease, atB, Qt::NoButton);
+    QCOMPARE(instances.count(), 1);
+    QCOMPARE(instances.last().at(0).toInt(), 1);
+    double focal[3];
+    view_->renderer()->GetActiveCamera()->GetFocalPoint(focal);
+    const Eigen::Vector3d centreB = poseB_.translation();  // the box is centred on its origin
+    QVERIFY((Eigen::Vector3d(focal[0], focal[1], focal[2]) - centreB).norm() < 1e-6);
+    // A refreshed bundle of the same view (labels edited) keeps the camera and the selection.
+    view_->setSelectedInstance(1);
+    auto refreshed = std::make_shared<gts::ui::ViewBundle>(*bundle_);
+    view_->setBundle(refreshed);
+    view_->renderer()->GetActiveCamera()->GetFocalPoint(focal);
+    QVERIFY((Eigen::Vector3d(focal[0], focal[1], focal[2]) - centreB).norm() < 1e-6);
+    QCOMPARE(view_->selectedInstance(), 1);
+    view_->setBundle(bundle_);
+  }
+
   void focusAndReset() {
     view_->focusInstance(1);
     const QPointF c = view_->projectToWidget(poseB_.translation());
@@ -453,46 +495,6 @@ class CloudViewTest : public QObject {
     view_->setLayerVisible(SceneLayer::TablePlane, true);
     view_->setLayerVisible(SceneLayer::Frustum, true);
     grab("orbit_height");
-  }
-
-  void timingProbe() {
-    QElapsedTimer t;
-    t.start();
-    for (int i = 0; i < 5; ++i)
-      view_->setBundle(bundle_);
-    const double setMs = t.nsecsElapsed() / 5e6;
-    view_->renderNow();
-    vtkCamera* cam = view_->renderer()->GetActiveCamera();
-    t.restart();
-    for (int i = 0; i < 30; ++i) {
-      cam->Azimuth(1);
-      view_->renderNow();
-    }
-    const double frameMs = t.nsecsElapsed() / 30e6;
-    t.restart();
-    for (int i = 0; i < 30; ++i) {
-      view_->setSelectedInstance(i % 3);
-      view_->renderNow();
-    }
-    const double selMs = t.nsecsElapsed() / 30e6;
-    auto frames = [&] {
-      t.restart();
-      for (int i = 0; i < 20; ++i) {
-        cam->Azimuth(1);
-        view_->renderNow();
-      }
-      return t.nsecsElapsed() / 20e6;
-    };
-    view_->setLayerVisible(SceneLayer::GroundTruth, false);
-    view_->setLayerVisible(SceneLayer::Hypotheses, false);
-    const double cloudOnly = frames();
-    view_->setLayerVisible(SceneLayer::Cloud, false);
-    const double nothing = frames();
-    view_->setLayerVisible(SceneLayer::GroundTruth, true);
-    const double gtOnly = frames();
-    qInfo() << "cloud only" << cloudOnly << "empty" << nothing << "gt only" << gtOnly;
-    qInfo() << "setBundle" << setMs << "ms, orbit frame" << frameMs << "ms, selection frame"
-            << selMs << "ms";
   }
 
   void meshGeometryIsCachedAcrossViews() {

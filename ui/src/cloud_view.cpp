@@ -10,6 +10,7 @@
 
 #include <QMouseEvent>
 #include <QTimer>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -60,8 +61,12 @@ CloudView::CloudView(QWidget* parent)
 CloudView::~CloudView() = default;
 
 void CloudView::setBundle(std::shared_ptr<const ViewBundle> bundle) {
-  scene_->setBundle(std::move(bundle));
-  resetCamera();
+  // A refresh of the same view (labels edited, detector rerun) must not throw away the
+  // user's orbit; a new view starts at its sensor.
+  if (scene_->setBundle(std::move(bundle)))
+    requestRender();
+  else
+    resetCamera();
 }
 
 void CloudView::setView(const View* view) {
@@ -126,31 +131,35 @@ int CloudView::selectedHypothesis() const {
 
 void CloudView::resetCamera() {
   vtkCamera* camera = renderer()->GetActiveCamera();
-  const auto& b = scene_->bundle();
-  const CameraIntrinsics k = b && b->view ? b->view->intrinsics : CameraIntrinsics{};
   camera->SetPosition(0, 0, 0);
   // The focal point only sets where orbiting turns around: the middle of the cloud.
   camera->SetFocalPoint(0, 0, scene_->medianDepth());
   camera->SetViewUp(0, -1, 0);  // image y is down
-  camera->SetViewAngle(2.0 * std::atan(0.5 * k.height / k.fy) * 180.0 / M_PI);
-  applySensorWindowCenter();
+  applySensorProjection();
   renderer()->ResetCameraClippingRange();
   requestRender();
 }
 
-void CloudView::applySensorWindowCenter() {
-  // VTK centres the projection on the optical axis; the sensor's principal point is off the
-  // image centre by (cx - (w-1)/2, cy - (h-1)/2) pixels. Shifting the window centre by that
-  // offset in normalized device units puts every pixel where it is in the image. The view
-  // angle spans the image height, so h/2 image pixels are one NDC unit vertically, and
-  // horizontally the widget's aspect stretches the unit (hence recomputed on resize).
+void CloudView::applySensorProjection() {
   const auto& b = scene_->bundle();
   const CameraIntrinsics k = b && b->view ? b->view->intrinsics : CameraIntrinsics{};
-  const double aspect = height() > 0 ? double(width()) / height() : 4.0 / 3.0;
-  const double half = 0.5 * k.height;
-  const double wx = (0.5 * (k.width - 1) - k.cx) * (k.fy / k.fx) / (half * aspect);
-  const double wy = (k.cy - 0.5 * (k.height - 1)) / half;
-  renderer()->GetActiveCamera()->SetWindowCenter(wx, wy);
+  const double W = std::max(1, width()), H = std::max(1, height());
+  // The whole image fits the widget: its height spans the widget's when the widget is wider
+  // than the image, else its width spans the widget's (VTK's horizontal view angle).
+  const bool fitHeight = W / H >= double(k.width) / k.height;
+  vtkCamera* camera = renderer()->GetActiveCamera();
+  camera->SetUseHorizontalViewAngle(!fitHeight);
+  camera->SetViewAngle(2.0 * std::atan(fitHeight ? 0.5 * k.height / k.fy : 0.5 * k.width / k.fx) *
+                       180.0 / M_PI);
+  // VTK centres the projection on the optical axis; the sensor's principal point is off the
+  // image centre by (cx - (w-1)/2, cy - (h-1)/2) pixels. Shifting the window centre by that
+  // offset, converted to normalized device units (s widget pixels per image pixel, W/2 and
+  // H/2 widget pixels per unit), puts every pixel where it is in the image. Non-square
+  // pixels (fx != fy) are approximated by the fitted axis's focal length.
+  const double s = fitHeight ? H / k.height : W / k.width;
+  const double wx = (0.5 * (k.width - 1) - k.cx) * s * 2.0 / W;
+  const double wy = (k.cy - 0.5 * (k.height - 1)) * s * 2.0 / H;
+  camera->SetWindowCenter(wx, wy);
 }
 
 bool CloudView::cameraAtSensor() const {
@@ -274,8 +283,8 @@ void CloudView::mouseDoubleClickEvent(QMouseEvent* event) {
 
 void CloudView::resizeEvent(QResizeEvent* event) {
   QVTKOpenGLNativeWidget::resizeEvent(event);
-  // The horizontal principal-point shift depends on the aspect ratio.
-  if (cameraAtSensor()) applySensorWindowCenter();
+  // Which image side fits and the principal-point shift depend on the aspect ratio.
+  if (cameraAtSensor()) applySensorProjection();
 }
 
 }  // namespace gts::ui

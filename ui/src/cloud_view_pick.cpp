@@ -4,6 +4,7 @@
 #include <vtkCellPicker.h>
 #include <vtkRenderer.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "gts/ui/cloud_view_scene.h"
@@ -67,9 +68,11 @@ CloudPick CloudScene::pick(double x, double y, double tolerancePixels) const {
   const int* size = renderer_->GetSize();
   if (size[1] <= 0) return result;
   const Eigen::Vector3d dir = (displayToWorld(renderer_, x, y, 1.0) - eye).normalized();
-  // The view angle spans the viewport height, so a pixel subtends tan(angle / 2) / (h / 2).
+  // The view angle spans the viewport's height (or width, with a horizontal view angle), so a
+  // pixel subtends tan(angle / 2) / (span / 2).
   const double halfAngle = 0.5 * camera->GetViewAngle() * M_PI / 180.0;
-  const double tanTol = tolerancePixels * std::tan(halfAngle) / (0.5 * size[1]);
+  const int span = camera->GetUseHorizontalViewAngle() ? size[0] : size[1];
+  const double tanTol = tolerancePixels * std::tan(halfAngle) / (0.5 * std::max(1, span));
   if (auto p = cloud_.pickAlongRay(eye, dir, tanTol)) {
     result.kind = CloudPick::Kind::Point;
     result.point = *p;

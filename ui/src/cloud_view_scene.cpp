@@ -68,9 +68,9 @@ CloudScene::CloudScene() {
   renderer_->SetBackground(0.12, 0.13, 0.15);
   renderer_->SetBackground2(0.24, 0.26, 0.30);
   renderer_->GradientBackgroundOn();
-  // The near plane sets the depth buffer's resolution, and the frustum's apex at the eye would
-  // otherwise pull it to 1/1000 of the far plane: 1 % keeps the offsets below about a
-  // millimetre per unit at 1 m.
+  // The frustum's apex sits at the eye, so the near plane would be pulled to 1/1000 of the far
+  // plane. Depth-unit offsets (the lines' coincident-topology offset below) scale with
+  // z^2 / near: at 1 % of the far plane they stay at millimetres at 1 m instead of centimetres.
   renderer_->SetNearClippingPlaneTolerance(0.01);
 
   // Wireframes and outlines lie on the mesh surfaces. VTK applies its coincident-topology
@@ -118,7 +118,7 @@ CloudScene::CloudScene() {
     const bool atEye = Eigen::Vector3d(eye[0], eye[1], eye[2]).norm() < 0.02;
     scene->cameraAxes_->SetVisibility(scene->layers_[int(SceneLayer::Axes)] && !atEye);
   });
-  renderer_->AddObserver(vtkCommand::StartEvent, hideAxesAtEye);
+  axesObserver_ = renderer_->AddObserver(vtkCommand::StartEvent, hideAxesAtEye);
 
   picker_ = vtkSmartPointer<vtkCellPicker>::New();
   picker_->PickFromListOn();
@@ -127,9 +127,12 @@ CloudScene::CloudScene() {
   restyle();
 }
 
-CloudScene::~CloudScene() = default;
+CloudScene::~CloudScene() {
+  // The render window keeps the renderer alive after the scene; its callback points here.
+  renderer_->RemoveObserver(axesObserver_);
+}
 
-void CloudScene::setBundle(std::shared_ptr<const ViewBundle> bundle) {
+bool CloudScene::setBundle(std::shared_ptr<const ViewBundle> bundle) {
   // Keep the selection when the bundle is a refresh of the same view (labels edited, detector
   // rerun): indices still name the same instances there.
   const bool sameView = bundle && bundle_ && bundle->sceneIndex >= 0 &&
@@ -155,6 +158,7 @@ void CloudScene::setBundle(std::shared_ptr<const ViewBundle> bundle) {
   if (!sameView || selectedHypothesis_ >= int(hypotheses_.size())) selectedHypothesis_ = -1;
   updateGuides();
   restyle();
+  return sameView;
 }
 
 CloudScene::MeshItem CloudScene::makeItem(const std::shared_ptr<const Mesh>& mesh,
@@ -234,7 +238,7 @@ void CloudScene::updateGuides() {
                                         : vtkSmartPointer<vtkPolyData>::New());
   if (view && bundle_->tablePlane && bundle_->tablePlane->head<3>().norm() > 0) {
     mapperOf(table_)->SetInputData(
-        quadGeometry(tableQuad(*bundle_->tablePlane, cloud_.xyz(), cloud_.pointCount(), 0.01)));
+        quadGeometry(tableQuad(*bundle_->tablePlane, cloud_.xyz(), cloud_.pointCount(), 0.004)));
   } else {
     mapperOf(table_)->SetInputData(vtkSmartPointer<vtkPolyData>::New());
   }
@@ -269,7 +273,7 @@ void CloudScene::restyle() {
       // Brighter and nearly opaque when selected; the ambient term lifts its shadowed side
       // so it reads as highlighted from any direction.
       p->SetAmbient(selected ? 0.35 : 0.1);
-      double opacity = selected ? 0.95 : 0.55;
+      double opacity = selected ? 0.85 : 0.55;
       QColor color = selected ? base.lighter(150) : base;
       if (wire) {
         opacity = selected ? 1.0 : 0.8;

@@ -31,8 +31,9 @@ class CloudView : public QVTKOpenGLNativeWidget {
   explicit CloudView(QWidget* parent = nullptr);
   ~CloudView() override;
 
-  // Shows a bundle (nullptr clears) and resets the camera to the sensor's. The selection is
-  // kept when the bundle is for the same scene and view index as the last one, else cleared.
+  // Shows a bundle (nullptr clears). A bundle for the same scene and view index as the last
+  // one (a refresh after edits) keeps the camera and the selection; any other resets the
+  // camera to the sensor's and clears the selection.
   void setBundle(std::shared_ptr<const ViewBundle> bundle);
   // Shows just a view's cloud and frustum (a bundle without meshes or hypotheses). The view
   // is copied (its images share their pixels), so it need not outlive the call.
@@ -53,8 +54,9 @@ class CloudView : public QVTKOpenGLNativeWidget {
   void setSelectedHypothesis(int index);
   int selectedHypothesis() const;
 
-  // Back to the sensor: at the optical centre, looking along +z with image-up up, the view
-  // angle of the image height, and the principal point at the widget centre's offset.
+  // Back to the sensor: at the optical centre, looking along +z with image-up up, and the
+  // projection of the intrinsics with the whole image fitted into the widget, centred (so a
+  // pixel (u, v) appears at the widget centre + ((u, v) - image centre) * scale).
   void resetCamera();
   // Looks at an instance from the current viewing direction, close enough that it fills about
   // a third of the view; orbiting then turns around it.
@@ -90,7 +92,8 @@ class CloudView : public QVTKOpenGLNativeWidget {
   // VTK display coordinates (device pixels, origin bottom-left) of a widget position.
   void toDisplay(const QPoint& pos, double* x, double* y) const;
   bool cameraAtSensor() const;
-  void applySensorWindowCenter();
+  // View angle and window centre that make the picture the sensor image, fitted.
+  void applySensorProjection();
 
   std::unique_ptr<CloudScene> scene_;
   bool renderPending_ = false;

@@ -16,12 +16,13 @@ struct Mesh;
 struct CameraIntrinsics;
 namespace ui {
 
-// How far (metres) the drawn surfaces lie outside the true ones. Cloud points sit exactly on
-// a correct model's surface and would z-fight with it; a fixed metric offset resolves that
-// from every viewpoint and at every depth, where depth-buffer offsets (VTK's coincident
-// topology units) vary with the near plane by orders of magnitude. 2 mm is below what a
-// person can see at tabletop distances and below a Kinect's noise.
-constexpr double kMeshInflation = 0.002;
+// How far (metres) the drawn surfaces lie outside the true ones. Cloud points sit on a
+// correct model's surface and would z-fight with it; a fixed metric offset resolves that from
+// every viewpoint and at every depth, where depth-buffer offsets (VTK's coincident-topology
+// units) vary with the near plane by orders of magnitude. 4 mm is about twice a Kinect's axial
+// noise at 1 m, so few points of a well-posed object poke through, and about 2 px at 1 m,
+// too little to read as a bigger object.
+constexpr double kMeshInflation = 0.004;
 
 struct MeshGeometry {
   vtkSmartPointer<vtkPolyData> surface;  // triangles and normals, inflated by kMeshInflation

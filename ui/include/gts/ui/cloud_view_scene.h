@@ -28,7 +28,9 @@ class CloudScene {
   CloudScene& operator=(const CloudScene&) = delete;
 
   vtkRenderer* renderer() const { return renderer_; }
-  void setBundle(std::shared_ptr<const ViewBundle> bundle);
+  // True when the bundle is a refresh of the view shown (same scene and view index, both
+  // known): the selection is kept then, else cleared.
+  bool setBundle(std::shared_ptr<const ViewBundle> bundle);
   const std::shared_ptr<const ViewBundle>& bundle() const { return bundle_; }
   int pointCount() const { return cloud_.pointCount(); }
   double medianDepth() const { return cloud_.medianDepth(); }
@@ -77,6 +79,7 @@ class CloudScene {
   vtkSmartPointer<vtkActor> frustum_, table_;
   vtkSmartPointer<vtkActor> cameraAxes_, selectionAxes_;
   vtkSmartPointer<vtkCellPicker> picker_;
+  unsigned long axesObserver_ = 0;
   std::array<bool, kSceneLayerCount> layers_;
   CloudColorMode colorMode_ = CloudColorMode::Rgb;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;
