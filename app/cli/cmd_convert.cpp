@@ -15,8 +15,9 @@ void addConvertCommand(CLI::App& app, int& exitCode) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "convert", "Write a dataset (models, training views, test views, ground truth) in another "
-                 "layout");
+      "convert",
+      "Write a dataset (models, training views, test views, ground truth) in another "
+      "layout");
   cmd->add_option("DATASET", args->dataset, "Source dataset folder")->required();
   cmd->add_option("--to", args->to, "Target layout")
       ->required()
@@ -30,8 +31,8 @@ void addConvertCommand(CLI::App& app, int& exitCode) {
     const DatasetFormat to = datasetFormatFromString(args->to);
     convertDataset(*dataset, to, args->out, WriterOptions{args->force}, progress);
     progress.done();
-    std::cout << "wrote " << args->out << " (" << toString(to) << ") from " << args->dataset
-              << " (" << dataset->format() << ")\n";
+    std::cout << "wrote " << args->out << " (" << toString(to) << ") from " << args->dataset << " ("
+              << dataset->format() << ")\n";
     exitCode = kOk;
   });
 }

@@ -17,8 +17,9 @@ void addDiffCommand(CLI::App& app, int& exitCode) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "diff", "Compare the ground truth (instances, poses, labels, visible fractions) of two "
-              "datasets; exit code 0 when equal within tolerance, 1 when they differ");
+      "diff",
+      "Compare the ground truth (instances, poses, labels, visible fractions) of two "
+      "datasets; exit code 0 when equal within tolerance, 1 when they differ");
   cmd->add_option("A", args->a, "First dataset")->required();
   cmd->add_option("B", args->b, "Second dataset")->required();
   cmd->add_option("--translation-tol", args->options.translationTolerance, "metres");

@@ -26,22 +26,23 @@ void printText(const Dataset& d, const DatasetSummary& s, bool perScene) {
             << "models:    " << s.models << " (" << s.modelsWithMesh << " with mesh, "
             << s.trainingViews << " training views)\n"
             << "scenes:    " << s.scenes << "\n"
-            << "views:     " << s.views << " (" << s.viewsWithCameraPose
-            << " with camera pose)\n"
-            << "instances: " << s.instances << " (" << s.withFraction
-            << " with visible fraction)\n"
+            << "views:     " << s.views << " (" << s.viewsWithCameraPose << " with camera pose)\n"
+            << "instances: " << s.instances << " (" << s.withFraction << " with visible fraction)\n"
             << "labels:   ";
-  for (auto l : kLabels) std::cout << " " << toString(l) << "=" << count(s.labels, l);
+  for (auto l : kLabels)
+    std::cout << " " << toString(l) << "=" << count(s.labels, l);
   std::cout << "\n";
   if (d.gravity)
     std::cout << "gravity:   " << d.gravity->x() << " " << d.gravity->y() << " " << d.gravity->z()
               << "\n";
-  for (const auto& n : d.notes) std::cout << "note:      " << n << "\n";
+  for (const auto& n : d.notes)
+    std::cout << "note:      " << n << "\n";
   if (!perScene) return;
   std::size_t k = 0;
   for (const auto& scene : d.scenes()) {
     int inst = 0;
-    for (std::size_t v = 0; v < scene.views.size(); ++v) inst += s.perView[k++].instances;
+    for (std::size_t v = 0; v < scene.views.size(); ++v)
+      inst += s.perView[k++].instances;
     std::cout << "  scene " << std::setw(3) << scene.id << "  " << std::left << std::setw(28)
               << scene.name << std::right << std::setw(4) << scene.views.size() << " views "
               << std::setw(5) << inst << " instances\n";
@@ -50,16 +51,23 @@ void printText(const Dataset& d, const DatasetSummary& s, bool perScene) {
 
 nlohmann::json toJson(const Dataset& d, const DatasetSummary& s) {
   nlohmann::json labels;
-  for (auto l : kLabels) labels[toString(l)] = count(s.labels, l);
+  for (auto l : kLabels)
+    labels[toString(l)] = count(s.labels, l);
   nlohmann::json scenes = nlohmann::json::array();
   for (const auto& scene : d.scenes())
     scenes.push_back({{"id", scene.id}, {"name", scene.name}, {"views", scene.views.size()}});
-  return {{"dataset", d.root().string()}, {"format", s.format},
-          {"models", s.models},           {"models_with_mesh", s.modelsWithMesh},
-          {"training_views", s.trainingViews}, {"scenes", s.scenes},
-          {"views", s.views},             {"instances", s.instances},
-          {"with_fraction", s.withFraction},   {"labels", labels},
-          {"scene_list", scenes},         {"notes", d.notes}};
+  return {{"dataset", d.root().string()},
+          {"format", s.format},
+          {"models", s.models},
+          {"models_with_mesh", s.modelsWithMesh},
+          {"training_views", s.trainingViews},
+          {"scenes", s.scenes},
+          {"views", s.views},
+          {"instances", s.instances},
+          {"with_fraction", s.withFraction},
+          {"labels", labels},
+          {"scene_list", scenes},
+          {"notes", d.notes}};
 }
 }  // namespace
 

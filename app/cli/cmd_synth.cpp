@@ -31,15 +31,18 @@ void addSynthCommand(CLI::App& app, int& exitCode) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "synth", "Generate a deterministic Willow-like dataset (objects, training views, test "
-               "scenes with exact visibility)");
+      "synth",
+      "Generate a deterministic Willow-like dataset (objects, training views, test "
+      "scenes with exact visibility)");
   cmd->add_option("--out,-o", args->out, "Output folder (must be new or empty)")->required();
-  cmd->add_option("--preset", args->preset, "default (35 objects, 24 scenes x 20 views), demo, small")
+  cmd->add_option("--preset", args->preset,
+                  "default (35 objects, 24 scenes x 20 views), demo, small")
       ->check(CLI::IsMember({"default", "demo", "small"}));
   cmd->add_option("--format", args->format, "Output layout")
       ->check(CLI::IsMember({"willow", "tuw", "bop"}));
   cmd->add_option("--seed", args->seed, "Random seed (same seed, same dataset)");
-  cmd->add_option("--objects", args->objects, "Number of training objects")->check(CLI::Range(1, 200));
+  cmd->add_option("--objects", args->objects, "Number of training objects")
+      ->check(CLI::Range(1, 200));
   cmd->add_option("--scenes", args->scenes, "Number of test scenes")->check(CLI::Range(1, 500));
   cmd->add_option("--views", args->views, "Views per scene (at most)")->check(CLI::Range(1, 200));
   cmd->add_option("--textures", args->textures, "Folder of photos to crop extra textures from")

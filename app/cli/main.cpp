@@ -7,8 +7,9 @@
 
 int main(int argc, char** argv) {
   using namespace gts::cli;
-  CLI::App app{"GT Studio command line: synthesize, inspect and convert RGB-D object-instance "
-               "datasets (Willow/Challenge TUW layout, BOP, folders of PCD clouds)."};
+  CLI::App app{
+      "GT Studio command line: synthesize, inspect and convert RGB-D object-instance "
+      "datasets (Willow/Challenge TUW layout, BOP, folders of PCD clouds)."};
   app.set_version_flag("--version", "gtstudio-cli 0.1.0");
   app.require_subcommand(1);
   int exitCode = kOk;

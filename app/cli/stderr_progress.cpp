@@ -9,7 +9,9 @@ namespace gts::cli {
 
 namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
-void onInterrupt(int) { g_interrupted = 1; }
+void onInterrupt(int) {
+  g_interrupted = 1;
+}
 }  // namespace
 
 StderrProgress::StderrProgress(bool quiet)
@@ -53,7 +55,9 @@ void StderrProgress::report(double fraction, const std::string& stage) {
   std::fflush(stderr);
 }
 
-bool StderrProgress::cancelled() const { return g_interrupted != 0; }
+bool StderrProgress::cancelled() const {
+  return g_interrupted != 0;
+}
 
 void StderrProgress::done() {
   if (drawn_) std::fprintf(stderr, "\n");

@@ -1,13 +1,13 @@
 // gtstudio: the GUI. `gtstudio PATH` opens PATH; with no argument it opens the demo dataset that
 // the Quick-start command generates (~/.local/share/gtstudio/demo).
+#include <QVTKOpenGLNativeWidget.h>
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QDir>
 #include <QStandardPaths>
-#include <QSurfaceFormat>
 #include <QStatusBar>
+#include <QSurfaceFormat>
 #include <QTimer>
-#include <QVTKOpenGLNativeWidget.h>
 
 #include "gts/ui/main_window.h"
 
@@ -32,8 +32,7 @@ int main(int argc, char** argv) {
   if (!parser.positionalArguments().isEmpty()) {
     path = parser.positionalArguments().front();
   } else {
-    path = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) +
-           "/gtstudio/demo";
+    path = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) + "/gtstudio/demo";
   }
 
   gts::ui::MainWindow window;
@@ -43,7 +42,8 @@ int main(int argc, char** argv) {
   else
     window.statusBar()->showMessage("No dataset at " + path +
                                     " — use File → Open dataset, or make the demo with "
-                                    "`gtstudio-cli synth --preset demo --out " + path + "`");
+                                    "`gtstudio-cli synth --preset demo --out " +
+                                    path + "`");
   if (parser.isSet(quitAfter))
     QTimer::singleShot(parser.value(quitAfter).toInt(), &app, &QApplication::quit);
   return app.exec();

@@ -22,14 +22,15 @@ void compareInstances(const std::string& at, const std::vector<GtInstance>& ia,
                       const std::vector<GtInstance>& ib, const CompareOptions& o,
                       CompareResult& r) {
   std::map<std::pair<int, int>, const GtInstance*> byKey;
-  for (const auto& i : ib) byKey[{i.objectId, i.instanceIndex}] = &i;
+  for (const auto& i : ib)
+    byKey[{i.objectId, i.instanceIndex}] = &i;
   if (ia.size() != ib.size())
     r.differences.push_back(at + ": " + std::to_string(ia.size()) + " vs " +
                             std::to_string(ib.size()) + " instances");
   for (const auto& a : ia) {
     auto it = byKey.find({a.objectId, a.instanceIndex});
-    const std::string name = at + " object " + std::to_string(a.objectId) + " #" +
-                             std::to_string(a.instanceIndex);
+    const std::string name =
+        at + " object " + std::to_string(a.objectId) + " #" + std::to_string(a.instanceIndex);
     if (it == byKey.end()) {
       r.differences.push_back(name + ": missing in the second dataset");
       continue;
@@ -46,9 +47,8 @@ void compareInstances(const std::string& at, const std::vector<GtInstance>& ia,
       r.differences.push_back(ss.str());
     }
     if (o.compareLabels && (a.label != b.label || a.provenance != b.provenance))
-      r.differences.push_back(name + ": label " + toString(a.label) + "/" +
-                              toString(a.provenance) + " vs " + toString(b.label) + "/" +
-                              toString(b.provenance));
+      r.differences.push_back(name + ": label " + toString(a.label) + "/" + toString(a.provenance) +
+                              " vs " + toString(b.label) + "/" + toString(b.provenance));
     if (a.visibleFraction.has_value() != b.visibleFraction.has_value()) {
       r.differences.push_back(name + ": visible fraction known in only one dataset");
     } else if (a.visibleFraction) {
@@ -68,7 +68,8 @@ CompareResult compareGroundTruth(const Dataset& a, const Dataset& b, const Compa
                                  ProgressSink& progress) {
   CompareResult r;
   std::map<int, std::size_t> scenesOfB;
-  for (std::size_t i = 0; i < b.scenes().size(); ++i) scenesOfB[b.scenes()[i].id] = i;
+  for (std::size_t i = 0; i < b.scenes().size(); ++i)
+    scenesOfB[b.scenes()[i].id] = i;
   if (a.scenes().size() != b.scenes().size())
     r.differences.push_back(std::to_string(a.scenes().size()) + " vs " +
                             std::to_string(b.scenes().size()) + " scenes");
@@ -82,7 +83,8 @@ CompareResult compareGroundTruth(const Dataset& a, const Dataset& b, const Compa
     }
     const SceneInfo& sb = b.scenes()[sit->second];
     std::map<int, std::size_t> viewsOfB;
-    for (std::size_t i = 0; i < sb.views.size(); ++i) viewsOfB[sb.views[i].id] = i;
+    for (std::size_t i = 0; i < sb.views.size(); ++i)
+      viewsOfB[sb.views[i].id] = i;
     if (sa.views.size() != sb.views.size())
       r.differences.push_back("scene " + std::to_string(sa.id) + ": " +
                               std::to_string(sa.views.size()) + " vs " +

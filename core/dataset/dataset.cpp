@@ -19,7 +19,8 @@ const ObjectModel* Dataset::model(int objectId) const {
 
 std::size_t Dataset::viewCount() const {
   std::size_t n = 0;
-  for (const auto& s : scenes_) n += s.views.size();
+  for (const auto& s : scenes_)
+    n += s.views.size();
   return n;
 }
 
@@ -56,7 +57,8 @@ std::shared_ptr<const View> Dataset::view(std::size_t sceneIndex, std::size_t vi
   for (auto it = lru_.begin(); it != lru_.end(); ++it)
     if (it->first == key) return it->second;  // another thread was faster
   lru_.emplace_front(key, loaded);
-  while (lru_.size() > capacity_) lru_.pop_back();
+  while (lru_.size() > capacity_)
+    lru_.pop_back();
   return loaded;
 }
 
@@ -80,7 +82,8 @@ std::shared_ptr<const Mesh> Dataset::mesh(int objectId) const {
 void Dataset::setCacheCapacity(std::size_t views) {
   std::lock_guard<std::mutex> lock(mutex_);
   capacity_ = views == 0 ? 1 : views;
-  while (lru_.size() > capacity_) lru_.pop_back();
+  while (lru_.size() > capacity_)
+    lru_.pop_back();
 }
 
 std::size_t Dataset::cachedViewCount() const {

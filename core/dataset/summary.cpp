@@ -27,7 +27,8 @@ DatasetSummary summarizeDataset(const Dataset& dataset, ProgressSink& progress) 
       }
       s.instances += v.instances;
       s.withFraction += v.withFraction;
-      for (const auto& [label, n] : v.labels) s.labels[label] += n;
+      for (const auto& [label, n] : v.labels)
+        s.labels[label] += n;
       if (scene.views[vi].cameraToScene) ++s.viewsWithCameraPose;
       s.perView.push_back(std::move(v));
       progress.report(++done / total, "reading annotations of " + scene.name);

@@ -6,20 +6,28 @@ namespace gts {
 
 const char* toString(VisibilityLabel l) {
   switch (l) {
-    case VisibilityLabel::Unknown: return "unknown";
-    case VisibilityLabel::Visible: return "visible";
-    case VisibilityLabel::Partial: return "partial";
-    case VisibilityLabel::FullyOccluded: return "fully_occluded";
-    case VisibilityLabel::Ignore: return "ignore";
+    case VisibilityLabel::Unknown:
+      return "unknown";
+    case VisibilityLabel::Visible:
+      return "visible";
+    case VisibilityLabel::Partial:
+      return "partial";
+    case VisibilityLabel::FullyOccluded:
+      return "fully_occluded";
+    case VisibilityLabel::Ignore:
+      return "ignore";
   }
   return "unknown";
 }
 
 const char* toString(Provenance p) {
   switch (p) {
-    case Provenance::Source: return "source";
-    case Provenance::Auto: return "auto";
-    case Provenance::Manual: return "manual";
+    case Provenance::Source:
+      return "source";
+    case Provenance::Auto:
+      return "auto";
+    case Provenance::Manual:
+      return "manual";
   }
   return "source";
 }

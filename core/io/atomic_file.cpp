@@ -1,9 +1,9 @@
 #include "gts/io/atomic_file.h"
 
+#include <unistd.h>
 #include <atomic>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "gts/common/error.h"
 
@@ -66,7 +66,8 @@ void prepareOutputFolder(const fs::path& folder, bool force) {
     if (!fs::is_empty(folder, ec)) {
       if (!force)
         throw Error(folder, "output folder is not empty (use --force to replace its content)");
-      for (const auto& entry : fs::directory_iterator(folder)) fs::remove_all(entry.path(), ec);
+      for (const auto& entry : fs::directory_iterator(folder))
+        fs::remove_all(entry.path(), ec);
       if (ec) throw Error(folder, "cannot empty the folder: " + ec.message());
     }
     return;

@@ -110,6 +110,13 @@ std::size_t Renderer::meshCount() const {
   return impl_->meshes.size();
 }
 
+std::shared_ptr<const Mesh> Renderer::mesh(int handle) const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  if (handle < 0 || std::size_t(handle) >= impl_->meshes.size())
+    throw Error("render: unknown mesh handle " + std::to_string(handle));
+  return impl_->meshes[handle]->mesh;
+}
+
 RenderOutput Renderer::render(const CameraIntrinsics& camera,
                               const std::vector<RenderInstance>& instances,
                               const RenderOptions& options) const {

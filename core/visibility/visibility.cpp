@@ -1,5 +1,6 @@
 #include "gts/visibility/visibility.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "gts/common/error.h"
@@ -37,14 +38,41 @@ cv::Mat rayScale(const CameraIntrinsics& k) {
   return s;
 }
 
-// True when the object's silhouette reaches the image border, i.e. parts of it may lie outside.
-bool touchesBorder(const cv::Mat& depth) {
-  const int w = depth.cols, h = depth.rows;
-  for (int x = 0; x < w; ++x)
-    if (depth.at<float>(0, x) > 0 || depth.at<float>(h - 1, x) > 0) return true;
-  for (int y = 0; y < h; ++y)
-    if (depth.at<float>(y, 0) > 0 || depth.at<float>(y, w - 1) > 0) return true;
-  return false;
+// The part of BOP's canvas (three times the image, the image in the middle) that can hold the
+// instance's silhouette: the projection of its mesh's bounding box, clipped to the canvas.
+// Rendering only that crop casts exactly the rays of the full canvas there, at a fraction of the
+// cost. Returns the crop's camera and its top-left corner in image pixel coordinates.
+CameraIntrinsics silhouetteCrop(const CameraIntrinsics& k, const Mesh& mesh,
+                                const Eigen::Isometry3d& pose, int* x0, int* y0) {
+  const int minX = -k.width, minY = -k.height, maxX = 2 * k.width, maxY = 2 * k.height;
+  int bx0 = minX, by0 = minY, bx1 = maxX, by1 = maxY;
+  const Eigen::Vector3f lo = mesh.minCorner(), hi = mesh.maxCorner();
+  bool inFront = true;
+  double u0 = 1e30, v0 = 1e30, u1 = -1e30, v1 = -1e30;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(),
+                                 (c & 4) ? hi.z() : lo.z());
+    const Eigen::Vector3d p = pose * corner;
+    if (p.z() < 1e-3) {
+      inFront = false;  // the box crosses the camera plane: its projection is unbounded
+      break;
+    }
+    const Eigen::Vector2d uv = k.project(p);
+    u0 = std::min(u0, uv.x());
+    v0 = std::min(v0, uv.y());
+    u1 = std::max(u1, uv.x());
+    v1 = std::max(v1, uv.y());
+  }
+  if (inFront) {
+    bx0 = std::clamp(int(std::floor(u0)) - 1, minX, maxX);
+    by0 = std::clamp(int(std::floor(v0)) - 1, minY, maxY);
+    bx1 = std::clamp(int(std::ceil(u1)) + 2, minX, maxX);
+    by1 = std::clamp(int(std::ceil(v1)) + 2, minY, maxY);
+  }
+  *x0 = bx0;
+  *y0 = by0;
+  return CameraIntrinsics{
+      k.fx, k.fy, k.cx - bx0, k.cy - by0, std::max(1, bx1 - bx0), std::max(1, by1 - by0)};
 }
 
 }  // namespace
@@ -71,22 +99,13 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
   out.renderedId = together.instanceId;
 
   const cv::Mat scale = rayScale(k);
-  // BOP renders each object alone on a canvas three times the image, the image in the middle.
-  // Only silhouettes that reach the image border can have off-image parts, so the others are
-  // counted on the image itself, which is nine times cheaper.
-  const CameraIntrinsics large{k.fx, k.fy, k.cx + k.width, k.cy + k.height, 3 * k.width,
-                               3 * k.height};
   const float delta = static_cast<float>(options.delta);
   for (std::size_t i = 0; i < view.instances.size(); ++i) {
-    RenderOutput alone = renderer.render(k, {all[i]}, idOnly);
-    int offsetX = 0, offsetY = 0;
-    CameraIntrinsics canvas = k;
-    if (touchesBorder(alone.depth)) {
-      alone = renderer.render(large, {all[i]}, idOnly);
-      offsetX = k.width;
-      offsetY = k.height;
-      canvas = large;
-    }
+    int cropX = 0, cropY = 0;
+    const CameraIntrinsics canvas =
+        silhouetteCrop(k, *renderer.mesh(all[i].mesh), all[i].pose, &cropX, &cropY);
+    const RenderOutput alone = renderer.render(canvas, {all[i]}, idOnly);
+    const int offsetX = -cropX, offsetY = -cropY;
     InstanceVisibility iv;
     if (options.keepMasks) {
       iv.mask = cv::Mat::zeros(k.height, k.width, CV_8U);
@@ -125,10 +144,18 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
         else
           c = PixelClass::Visible;
         switch (c) {
-          case PixelClass::OccludedByLabelled: ++iv.pxOccludedByLabelled; break;
-          case PixelClass::OccludedByUnlabelled: ++iv.pxOccludedByUnlabelled; break;
-          case PixelClass::NoDepth: ++iv.pxNoDepth; break;
-          default: ++iv.pxVisible; break;
+          case PixelClass::OccludedByLabelled:
+            ++iv.pxOccludedByLabelled;
+            break;
+          case PixelClass::OccludedByUnlabelled:
+            ++iv.pxOccludedByUnlabelled;
+            break;
+          case PixelClass::NoDepth:
+            ++iv.pxNoDepth;
+            break;
+          default:
+            ++iv.pxVisible;
+            break;
         }
         if (options.keepMasks) {
           iv.mask.at<unsigned char>(v, u) = 255;
@@ -143,8 +170,7 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
     iv.bop.visibFract = countAll > 0 ? double(countVisib) / countAll : 0.0;
     iv.bop.bboxObj = boxAll.box();
     iv.bop.bboxVisib = boxVisib.box();
-    iv.occluderAwareFraction =
-        countAll > 0 ? double(iv.pxVisible + iv.pxNoDepth) / countAll : 0.0;
+    iv.occluderAwareFraction = countAll > 0 ? double(iv.pxVisible + iv.pxNoDepth) / countAll : 0.0;
     out.instances.push_back(std::move(iv));
   }
   return out;

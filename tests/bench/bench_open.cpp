@@ -3,9 +3,9 @@
 // instances per view), then opened repeatedly.
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "gts/dataset/summary.h"
 #include "gts/io/dataset_writer.h"
@@ -16,9 +16,9 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path makeDataset(gts::DatasetFormat format) {
-  const fs::path root = fs::temp_directory_path() /
-                        ("gts_bench_open_" + std::string(gts::toString(format)) + "_" +
-                         std::to_string(::getpid()));
+  const fs::path root =
+      fs::temp_directory_path() /
+      ("gts_bench_open_" + std::string(gts::toString(format)) + "_" + std::to_string(::getpid()));
   if (fs::exists(root / "done")) return root;
   auto writer = gts::makeDatasetWriter(format, root, {true});
   gts::CameraIntrinsics k{52.5, 52.5, 31.5, 23.5, 64, 48};

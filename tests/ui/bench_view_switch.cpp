@@ -1,12 +1,13 @@
 // Benchmark (CTest label bench, under Xvfb): switching to the next 640x480 view in the main
 // window — load from disk, visibility render, upload to VTK, 2D overlays — until the window says
 // the view is shown. Target: <= 150 ms. Prints every figure; fails only if a view fails to show.
+#include <QVTKOpenGLNativeWidget.h>
 #include <QAction>
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QSignalSpy>
 #include <QSurfaceFormat>
-#include <QVTKOpenGLNativeWidget.h>
+#include <QTest>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -42,25 +43,36 @@ int main(int argc, char** argv) {
     return 1;
   }
   const int views = int(w.dataset()->viewCount());
-  std::vector<double> ms;
-  for (int i = 1; i < views; ++i) {
-    shown.clear();
-    QElapsedTimer timer;
-    timer.start();
-    w.action("actionNextView")->trigger();
-    if (!shown.wait(60000)) {
-      std::fprintf(stderr, "view %d did not show\n", i);
-      return 1;
+  // Two ways of walking: straight on (no time for the prefetch of the next view to finish) and
+  // dwelling 400 ms on each view, as a person looking at it does.
+  for (int dwell : {0, 400}) {
+    std::vector<double> shownMs, frameMs;
+    for (int i = 1; i < views; ++i) {
+      if (dwell) QTest::qWait(dwell);
+      shown.clear();
+      QElapsedTimer timer;
+      timer.start();
+      w.action("actionNextView")->trigger();
+      if (!shown.wait(60000)) {
+        std::fprintf(stderr, "view %d did not show\n", i);
+        return 1;
+      }
+      shownMs.push_back(timer.nsecsElapsed() / 1e6);
+      w.cloudView()->renderNow();  // the first frame with the new cloud (software GL here)
+      frameMs.push_back(timer.nsecsElapsed() / 1e6);
     }
-    w.cloudView()->renderNow();  // count the first frame with the new cloud too
-    ms.push_back(timer.nsecsElapsed() / 1e6);
+    for (auto* figures : {&shownMs, &frameMs}) {
+      std::vector<double> sorted = *figures;
+      std::sort(sorted.begin(), sorted.end());
+      const double mean = std::accumulate(sorted.begin(), sorted.end(), 0.0) / sorted.size();
+      std::printf(
+          "view switch, dwell %3d ms, %-44s mean %6.1f  median %6.1f  p90 %6.1f  max %6.1f ms\n",
+          dwell,
+          figures == &shownMs ? "load+visibility+VTK upload+overlays:"
+                              : "... + first VTK frame (software GL):",
+          mean, sorted[sorted.size() / 2], sorted[sorted.size() * 9 / 10], sorted.back());
+    }
   }
-  std::vector<double> sorted = ms;
-  std::sort(sorted.begin(), sorted.end());
-  const double mean = std::accumulate(ms.begin(), ms.end(), 0.0) / ms.size();
-  std::printf("view switch (640x480, %d views, load + visibility + VTK upload + overlays + first "
-              "frame):\n  mean %.1f ms  median %.1f ms  p90 %.1f ms  max %.1f ms  (target <= 150 ms)\n",
-              int(ms.size()), mean, sorted[sorted.size() / 2], sorted[sorted.size() * 9 / 10],
-              sorted.back());
+  std::printf("target: <= 150 ms per switch (640x480, %d views)\n", views - 1);
   return 0;
 }

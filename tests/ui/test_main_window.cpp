@@ -2,13 +2,13 @@
 // path as File -> Open, walking every view with the keyboard, synchronised selection between the
 // Instances dock and both views, layer toggles, docks, screenshots with asserted content, the
 // error path, and imported hypotheses coloured as true/false positives and misses.
+#include <QVTKOpenGLNativeWidget.h>
 #include <QAction>
 #include <QDockWidget>
 #include <QSignalSpy>
 #include <QSurfaceFormat>
 #include <QTableView>
 #include <QTreeWidget>
-#include <QVTKOpenGLNativeWidget.h>
 #include <QtTest>
 #include <filesystem>
 #include <fstream>
@@ -34,7 +34,8 @@ namespace {
 int distinctColours(const QImage& img) {
   QSet<QRgb> colours;
   for (int y = 0; y < img.height(); y += 5)
-    for (int x = 0; x < img.width(); x += 5) colours.insert(img.pixel(x, y));
+    for (int x = 0; x < img.width(); x += 5)
+      colours.insert(img.pixel(x, y));
   return colours.size();
 }
 
@@ -47,7 +48,9 @@ int differingPixels(const QImage& a, const QImage& b) {
   return n;
 }
 
-QString out(const QString& name) { return QString(GTS_TEST_TMP) + "/" + name; }
+QString out(const QString& name) {
+  return QString(GTS_TEST_TMP) + "/" + name;
+}
 }  // namespace
 
 class MainWindowTest : public QObject {
@@ -212,7 +215,8 @@ class MainWindowTest : public QObject {
     QVERIFY(scene >= 0);
     const auto gt = d.instances(scene, view);
     std::set<int> present;
-    for (const auto& g : gt) present.insert(g.objectId);
+    for (const auto& g : gt)
+      present.insert(g.objectId);
     int absent = 999;
     for (const auto& m : d.models())
       if (!present.count(m.id)) absent = m.id;
@@ -254,7 +258,8 @@ class MainWindowTest : public QObject {
     QVERIFY(b->hypotheses[1].status == gts::HypothesisStatus::FalsePositive);
     QVERIFY(b->hypotheses[2].status == gts::HypothesisStatus::FalsePositive);
     int missed = 0;
-    for (bool m : b->missed) missed += m;
+    for (bool m : b->missed)
+      missed += m;
     QCOMPARE(missed, int(gt.size()) - 1);
     QVERIFY(!b->missed[0]);
     QCOMPARE(w.hypothesisTable()->rowCount(), 3);

@@ -113,4 +113,42 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
   return bundle;
 }
 
+std::shared_ptr<const ViewBundle> BundleBuilder::cached(int sceneIndex, int viewIndex,
+                                                        const HypothesisInput& input) {
+  const CacheKey key{sceneIndex, viewIndex, input.hypotheses.get(), input.match.minScore,
+                     int(input.labels)};
+  std::promise<std::shared_ptr<const ViewBundle>> promise;
+  std::shared_future<std::shared_ptr<const ViewBundle>> future;
+  bool owner = false;
+  {
+    std::lock_guard<std::mutex> lock(cacheMutex_);
+    auto it = cache_.find(key);
+    if (it != cache_.end()) {
+      future = it->second;
+    } else {
+      future = promise.get_future().share();
+      cache_.emplace(key, future);
+      cacheOrder_.push_back(key);
+      while (cacheOrder_.size() > kCacheSize) {
+        cache_.erase(cacheOrder_.front());
+        cacheOrder_.pop_front();
+      }
+      owner = true;
+    }
+  }
+  if (owner) {
+    try {
+      promise.set_value(build(sceneIndex, viewIndex, input));
+    } catch (...) {
+      // A failed build is not cached: the next request tries again (the file may be fixed).
+      {
+        std::lock_guard<std::mutex> lock(cacheMutex_);
+        cache_.erase(key);
+      }
+      promise.set_exception(std::current_exception());
+    }
+  }
+  return future.get();
+}
+
 }  // namespace gts::ui

@@ -22,10 +22,14 @@ class NumberItem : public QTableWidgetItem {
 
 QString statusText(HypothesisStatus s) {
   switch (s) {
-    case HypothesisStatus::TruePositive: return "true positive";
-    case HypothesisStatus::FalsePositive: return "false positive";
-    case HypothesisStatus::Ignored: return "ignored (don't care)";
-    case HypothesisStatus::NotDeclared: return "below threshold";
+    case HypothesisStatus::TruePositive:
+      return "true positive";
+    case HypothesisStatus::FalsePositive:
+      return "false positive";
+    case HypothesisStatus::Ignored:
+      return "ignored (don't care)";
+    case HypothesisStatus::NotDeclared:
+      return "below threshold";
   }
   return {};
 }
@@ -61,13 +65,14 @@ void HypothesisTable::setBundle(std::shared_ptr<const ViewBundle> bundle) {
     auto* status = new QTableWidgetItem(statusText(h.status));
     const QColor c = h.status == HypothesisStatus::TruePositive    ? truePositiveColor()
                      : h.status == HypothesisStatus::FalsePositive ? falsePositiveColor()
-                                                                    : QColor(150, 150, 150);
+                                                                   : QColor(150, 150, 150);
     status->setForeground(c);
     const bool finite = std::isfinite(h.translationError);
     auto* err = new NumberItem(finite ? QString::number(h.translationError * 1000, 'f', 1) : "—",
                                finite ? h.translationError : 1e9);
     QTableWidgetItem* items[] = {idx, obj, score, status, err};
-    for (int c2 = 0; c2 < 5; ++c2) setItem(i, c2, items[c2]);
+    for (int c2 = 0; c2 < 5; ++c2)
+      setItem(i, c2, items[c2]);
   }
   setSortingEnabled(true);
   resizeColumnsToContents();

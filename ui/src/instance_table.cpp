@@ -12,11 +12,16 @@ namespace gts::ui {
 namespace {
 QString labelText(VisibilityLabel l) {
   switch (l) {
-    case VisibilityLabel::Visible: return "visible";
-    case VisibilityLabel::Partial: return "partly visible";
-    case VisibilityLabel::FullyOccluded: return "fully occluded";
-    case VisibilityLabel::Ignore: return "ignore";
-    case VisibilityLabel::Unknown: break;
+    case VisibilityLabel::Visible:
+      return "visible";
+    case VisibilityLabel::Partial:
+      return "partly visible";
+    case VisibilityLabel::FullyOccluded:
+      return "fully occluded";
+    case VisibilityLabel::Ignore:
+      return "ignore";
+    case VisibilityLabel::Unknown:
+      break;
   }
   return "unknown";
 }
@@ -44,13 +49,20 @@ int InstanceTableModel::columnCount(const QModelIndex& parent) const {
 QVariant InstanceTableModel::headerData(int section, Qt::Orientation o, int role) const {
   if (o != Qt::Horizontal || role != Qt::DisplayRole) return {};
   switch (section) {
-    case Index: return "#";
-    case Object: return "Object";
-    case Label: return "Label";
-    case Fraction: return "Visible";
-    case Rendered: return "Rendered";
-    case Provenance: return "Source";
-    case Edited: return "Edited";
+    case Index:
+      return "#";
+    case Object:
+      return "Object";
+    case Label:
+      return "Label";
+    case Fraction:
+      return "Visible";
+    case Rendered:
+      return "Rendered";
+    case Provenance:
+      return "Source";
+    case Edited:
+      return "Edited";
   }
   return {};
 }
@@ -65,13 +77,18 @@ QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
   // Sorting uses Qt::UserRole: numbers sort as numbers.
   if (role == Qt::UserRole) {
     switch (index.column()) {
-      case Index: return index.row();
-      case Object: return g.objectId;
-      case Label: return int(g.label);
-      case Fraction: return g.visibleFraction ? *g.visibleFraction : -1.0;
+      case Index:
+        return index.row();
+      case Object:
+        return g.objectId;
+      case Label:
+        return int(g.label);
+      case Fraction:
+        return g.visibleFraction ? *g.visibleFraction : -1.0;
       case Rendered:
         return haveRendered ? bundle_->visibility->instances[index.row()].bop.visibFract : -1.0;
-      default: return data(index, Qt::DisplayRole);
+      default:
+        return data(index, Qt::DisplayRole);
     }
   }
   if (role == Qt::DecorationRole && index.column() == Object) return objectColor(g.objectId);
@@ -86,22 +103,26 @@ QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
     return int(Qt::AlignRight | Qt::AlignVCenter);
   if (role != Qt::DisplayRole) return {};
   switch (index.column()) {
-    case Index: return index.row();
+    case Index:
+      return index.row();
     case Object:
-      return m && !m->name.empty() ? QString("%1  %2").arg(g.objectId).arg(QString::fromStdString(m->name))
-                                   : QString::number(g.objectId);
-    case Label: return labelText(g.label);
+      return m && !m->name.empty()
+                 ? QString("%1  %2").arg(g.objectId).arg(QString::fromStdString(m->name))
+                 : QString::number(g.objectId);
+    case Label:
+      return labelText(g.label);
     case Fraction:
       return g.visibleFraction ? QString("%1 %").arg(*g.visibleFraction * 100.0, 0, 'f', 1)
                                : QString("—");
     case Rendered:
-      return haveRendered
-                 ? QString("%1 %").arg(bundle_->visibility->instances[index.row()].bop.visibFract *
-                                           100.0,
-                                       0, 'f', 1)
-                 : QString("—");
-    case Provenance: return QString(toString(g.provenance));
-    case Edited: return QString();
+      return haveRendered ? QString("%1 %").arg(
+                                bundle_->visibility->instances[index.row()].bop.visibFract * 100.0,
+                                0, 'f', 1)
+                          : QString("—");
+    case Provenance:
+      return QString(toString(g.provenance));
+    case Edited:
+      return QString();
   }
   return {};
 }

@@ -78,7 +78,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setTabbedViews(settings.value("window/tabbedViews", false).toBool());
 }
 
-MainWindow::~MainWindow() { cancelToken_->cancelled = true; }
+MainWindow::~MainWindow() {
+  cancelToken_->cancelled = true;
+}
 
 void MainWindow::closeEvent(QCloseEvent* event) {
   QSettings settings;

@@ -88,7 +88,8 @@ void MainWindow::openDataset(const QString& path) {
         selectedInstance_ = selectedHypothesis_ = -1;
         populateBrowser(result.value->summary);
         std::map<int, QString> names;
-        for (const ObjectModel& m : dataset_->models()) names[m.id] = QString::fromStdString(m.name);
+        for (const ObjectModel& m : dataset_->models())
+          names[m.id] = QString::fromStdString(m.name);
         imageView_->setObjectNames(names);
         statusLabel_->setText(QString("%1 — %2, %3 scenes, %4 views")
                                   .arg(path)
@@ -186,6 +187,25 @@ void MainWindow::stepScene(int step) {
   if (!dataset_->scenes()[s].views.empty()) showView(s, 0);
 }
 
+void MainWindow::prefetchNext(const BundleBuilder::HypothesisInput& input) {
+  // Most people step forward through a scene: build the next view while they look at this one.
+  if (!dataset_ || currentScene_ < 0) return;
+  int s = currentScene_, v = currentViewIndex_ + 1;
+  if (v >= int(dataset_->scenes()[s].views.size())) {
+    s = (s + 1) % int(dataset_->scenes().size());
+    v = 0;
+  }
+  if (dataset_->scenes()[s].views.empty()) return;
+  auto builder = builder_;
+  (void)QtConcurrent::run([builder, input, s, v] {
+    try {
+      builder->cached(s, v, input);
+    } catch (const std::exception&) {
+      // Reported when the user actually goes there.
+    }
+  });
+}
+
 void MainWindow::setScoreThreshold(double minScore) {
   scoreThreshold_ = minScore;
   rebuildCurrentView();
@@ -220,8 +240,11 @@ void MainWindow::showView(int sceneIndex, int viewIndex) {
   auto timer = std::make_shared<QElapsedTimer>();
   timer->start();
   runInBackground<ViewBundle>(
-      this, [builder, input, sceneIndex, viewIndex] { return builder->build(sceneIndex, viewIndex, input); },
-      [this, request, timer](const Outcome<ViewBundle>& result) {
+      this,
+      [builder, input, sceneIndex, viewIndex] {
+        return std::const_pointer_cast<ViewBundle>(builder->cached(sceneIndex, viewIndex, input));
+      },
+      [this, request, timer, input](const Outcome<ViewBundle>& result) {
         if (request != viewRequest_) return;  // the user moved on: drop the stale view
         setIdle();
         if (!result.value) {
@@ -238,6 +261,7 @@ void MainWindow::showView(int sceneIndex, int viewIndex) {
                                   .arg(bundle_->hypotheses.size())
                                   .arg(timer->elapsed()));
         Q_EMIT viewShown(bundle_->sceneIndex, bundle_->viewIndex);
+        prefetchNext(input);
       });
 }
 

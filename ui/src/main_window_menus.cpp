@@ -19,7 +19,7 @@ namespace gts::ui {
 
 namespace {
 QAction* makeAction(QMenu* menu, const QString& name, const QString& text,
-                   const QKeySequence& shortcut) {
+                    const QKeySequence& shortcut) {
   QAction* a = menu->addAction(text);
   a->setObjectName(name);
   a->setShortcut(shortcut);
@@ -63,9 +63,9 @@ void MainWindow::buildMenus() {
           &QAction::triggered, this, [this] { stepView(-1); });
   connect(makeAction(viewMenu_, "actionNextScene", "Next &scene", Qt::CTRL | Qt::Key_PageDown),
           &QAction::triggered, this, [this] { stepScene(+1); });
-  connect(makeAction(viewMenu_, "actionPreviousScene", "Previous s&cene",
-                    Qt::CTRL | Qt::Key_PageUp),
-          &QAction::triggered, this, [this] { stepScene(-1); });
+  connect(
+      makeAction(viewMenu_, "actionPreviousScene", "Previous s&cene", Qt::CTRL | Qt::Key_PageUp),
+      &QAction::triggered, this, [this] { stepScene(-1); });
   viewMenu_->addSeparator();
   connect(makeAction(viewMenu_, "actionNextInstance", "Select next &instance", Qt::Key_N),
           &QAction::triggered, this, [this] {
@@ -98,8 +98,7 @@ void MainWindow::buildMenus() {
       {"actionLayerCloud", "3D: &cloud", SceneLayer::Cloud, Qt::SHIFT | Qt::Key_C},
       {"actionLayerMeshes", "3D: ground-truth &meshes", SceneLayer::GroundTruth,
        Qt::SHIFT | Qt::Key_M},
-      {"actionLayerHypotheses3d", "3D: &hypotheses", SceneLayer::Hypotheses,
-       Qt::SHIFT | Qt::Key_H},
+      {"actionLayerHypotheses3d", "3D: &hypotheses", SceneLayer::Hypotheses, Qt::SHIFT | Qt::Key_H},
       {"actionLayerFrustum", "3D: camera &frustum", SceneLayer::Frustum, {}},
       {"actionLayerTable", "3D: &table plane", SceneLayer::TablePlane, {}},
   };
@@ -108,7 +107,8 @@ void MainWindow::buildMenus() {
     a->setCheckable(true);
     a->setChecked(true);
     const SceneLayer layer = l.layer;
-    connect(a, &QAction::toggled, this, [this, layer](bool on) { cloudView_->setLayerVisible(layer, on); });
+    connect(a, &QAction::toggled, this,
+            [this, layer](bool on) { cloudView_->setLayerVisible(layer, on); });
   }
   layers->addSeparator();
   struct Layer2 {
@@ -126,8 +126,8 @@ void MainWindow::buildMenus() {
       {"actionLayerLabels", "2D: &labels", ImageLayer::Labels, Qt::SHIFT | Qt::Key_L, true},
       {"actionLayerResidual", "2D: depth &residual", ImageLayer::Residual, Qt::SHIFT | Qt::Key_R,
        false},
-      {"actionLayerHypotheses2d", "2D: h&ypotheses", ImageLayer::Hypotheses,
-       Qt::SHIFT | Qt::Key_Y, true},
+      {"actionLayerHypotheses2d", "2D: h&ypotheses", ImageLayer::Hypotheses, Qt::SHIFT | Qt::Key_Y,
+       true},
   };
   for (const auto& l : layers2) {
     QAction* a = makeAction(layers, l.name, l.text, l.key);
@@ -135,13 +135,15 @@ void MainWindow::buildMenus() {
     a->setChecked(l.on);
     imageView_->setLayerVisible(l.layer, l.on);
     const ImageLayer layer = l.layer;
-    connect(a, &QAction::toggled, this, [this, layer](bool on) { imageView_->setLayerVisible(layer, on); });
+    connect(a, &QAction::toggled, this,
+            [this, layer](bool on) { imageView_->setLayerVisible(layer, on); });
   }
   QMenu* colour = viewMenu_->addMenu("Cloud &colour");
   auto* group = new QActionGroup(this);
-  const std::pair<const char*, CloudColorMode> modes[] = {{"By &RGB", CloudColorMode::Rgb},
-                                                          {"By &depth", CloudColorMode::Depth},
-                                                          {"By &height above table", CloudColorMode::Height}};
+  const std::pair<const char*, CloudColorMode> modes[] = {
+      {"By &RGB", CloudColorMode::Rgb},
+      {"By &depth", CloudColorMode::Depth},
+      {"By &height above table", CloudColorMode::Height}};
   for (const auto& [text, mode] : modes) {
     QAction* a = colour->addAction(text);
     a->setCheckable(true);
@@ -151,14 +153,15 @@ void MainWindow::buildMenus() {
     connect(a, &QAction::triggered, this, [this, m] { cloudView_->setColorMode(m); });
   }
   viewMenu_->addSeparator();
-  for (QDockWidget* dock : findChildren<QDockWidget*>()) viewMenu_->addAction(dock->toggleViewAction());
+  for (QDockWidget* dock : findChildren<QDockWidget*>())
+    viewMenu_->addAction(dock->toggleViewAction());
 
   QMenu* detection = menuBar()->addMenu("&Detection");
   connect(makeAction(detection, "actionImportResults", "&Import results (BOP CSV)…",
-                    Qt::CTRL | Qt::Key_I),
+                     Qt::CTRL | Qt::Key_I),
           &QAction::triggered, this, [this] {
-            const QString file = QFileDialog::getOpenFileName(
-                this, "Import detection results", {}, "BOP results (*.csv);;All files (*)");
+            const QString file = QFileDialog::getOpenFileName(this, "Import detection results", {},
+                                                              "BOP results (*.csv);;All files (*)");
             if (!file.isEmpty()) importResults(file);
           });
   connect(makeAction(detection, "actionScoreThreshold", "Score &threshold…", {}),
@@ -207,7 +210,8 @@ void MainWindow::addRecent(const QString& path) {
   QStringList recent = settings.value("recentDatasets").toStringList();
   recent.removeAll(path);
   recent.prepend(path);
-  while (recent.size() > 10) recent.removeLast();
+  while (recent.size() > 10)
+    recent.removeLast();
   settings.setValue("recentDatasets", recent);
   refreshRecentMenu();
 }

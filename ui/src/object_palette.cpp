@@ -13,8 +13,14 @@ QColor objectColor(int objectId) {
   return QColor::fromHsv(static_cast<int>(hue), 190, value);
 }
 
-QColor truePositiveColor() { return QColor(60, 200, 90); }
-QColor falsePositiveColor() { return QColor(235, 60, 50); }
-QColor missedColor() { return QColor(255, 170, 0); }
+QColor truePositiveColor() {
+  return QColor(60, 200, 90);
+}
+QColor falsePositiveColor() {
+  return QColor(235, 60, 50);
+}
+QColor missedColor() {
+  return QColor(255, 170, 0);
+}
 
 }  // namespace gts::ui

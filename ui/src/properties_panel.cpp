@@ -34,10 +34,11 @@ PropertiesPanel::PropertiesPanel(QWidget* parent) : QWidget(parent) {
   setObjectName("PropertiesPanel");
 }
 
-void PropertiesPanel::showInstance(std::shared_ptr<const ViewBundle> bundle,
-                                   const Dataset* dataset, int index) {
+void PropertiesPanel::showInstance(std::shared_ptr<const ViewBundle> bundle, const Dataset* dataset,
+                                   int index) {
   if (!bundle || !bundle->view || index < 0 || index >= int(bundle->view->instances.size())) {
-    for (QLabel* l : {object_, mesh_, label_, translation_, rotation_}) l->setText("—");
+    for (QLabel* l : {object_, mesh_, label_, translation_, rotation_})
+      l->setText("—");
     matrix_->clear();
     return;
   }
@@ -48,8 +49,9 @@ void PropertiesPanel::showInstance(std::shared_ptr<const ViewBundle> bundle,
                        .arg(g.objectId)
                        .arg(g.instanceIndex));
   const auto& mesh = bundle->meshes[index];
-  QString meshText = m && !m->meshFile.empty() ? QString::fromStdString(m->meshFile.filename().string())
-                                               : QString("no mesh");
+  QString meshText = m && !m->meshFile.empty()
+                         ? QString::fromStdString(m->meshFile.filename().string())
+                         : QString("no mesh");
   if (mesh) meshText += QString(", %1 triangles").arg(mesh->triangles.size());
   if (m && m->diameter > 0) meshText += QString(", Ø %1 mm").arg(m->diameter * 1000.0, 0, 'f', 1);
   mesh_->setText(meshText);
@@ -57,18 +59,23 @@ void PropertiesPanel::showInstance(std::shared_ptr<const ViewBundle> bundle,
   if (g.visibleFraction) vis += QString(", %1 % visible").arg(*g.visibleFraction * 100, 0, 'f', 1);
   label_->setText(vis + QString(" (%1)").arg(toString(g.provenance)));
   const Eigen::Vector3d t = g.pose.translation() * 1000.0;
-  translation_->setText(QString("%1, %2, %3").arg(t.x(), 0, 'f', 2).arg(t.y(), 0, 'f', 2).arg(t.z(), 0, 'f', 2));
+  translation_->setText(
+      QString("%1, %2, %3").arg(t.x(), 0, 'f', 2).arg(t.y(), 0, 'f', 2).arg(t.z(), 0, 'f', 2));
   const Eigen::Vector3d e = g.pose.rotation().eulerAngles(0, 1, 2) * (180.0 / M_PI);
-  rotation_->setText(QString("%1, %2, %3").arg(e.x(), 0, 'f', 2).arg(e.y(), 0, 'f', 2).arg(e.z(), 0, 'f', 2));
+  rotation_->setText(
+      QString("%1, %2, %3").arg(e.x(), 0, 'f', 2).arg(e.y(), 0, 'f', 2).arg(e.z(), 0, 'f', 2));
   QString text;
   const Eigen::Matrix4d mat = g.pose.matrix();
   for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) text += QString("%1 ").arg(mat(r, c), 9, 'f', 5);
+    for (int c = 0; c < 4; ++c)
+      text += QString("%1 ").arg(mat(r, c), 9, 'f', 5);
     text += "\n";
   }
   matrix_->setPlainText(text.trimmed());
 }
 
-QString PropertiesPanel::poseText() const { return translation_->text(); }
+QString PropertiesPanel::poseText() const {
+  return translation_->text();
+}
 
 }  // namespace gts::ui

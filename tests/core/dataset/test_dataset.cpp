@@ -89,7 +89,8 @@ TEST(Dataset, CacheIsBoundedAndEvictsLeastRecentlyUsed) {
   CountingBackend* b = nullptr;
   auto d = makeDataset(b);
   d->setCacheCapacity(3);
-  for (int v = 0; v < 5; ++v) d->view(1, v);
+  for (int v = 0; v < 5; ++v)
+    d->view(1, v);
   EXPECT_EQ(d->cachedViewCount(), 3u);
   EXPECT_EQ(b->loads, 5);
   d->view(1, 4);  // most recent: still cached
@@ -132,7 +133,8 @@ TEST(Dataset, ConcurrentAccessAgreesAndFillsTheCache) {
         if (v->viewId != (i / 2) % 4 || v->sceneId != i % 2 + 1) ++mismatches;
       }
     });
-  for (auto& t : threads) t.join();
+  for (auto& t : threads)
+    t.join();
   EXPECT_EQ(mismatches, 0);
   EXPECT_LE(b->loads, 8 * 4);
   EXPECT_EQ(d->cachedViewCount(), 8u);

@@ -36,8 +36,8 @@ struct Fixture {
 
 TEST(Visibility, UnoccludedIsOneAndHiddenBehindLabelledIsZero) {
   Fixture f;
-  f.addInstance(1, at(0, 0, 1.0));   // front, big
-  f.addInstance(2, at(0, 0, 1.5));   // small, right behind it
+  f.addInstance(1, at(0, 0, 1.0));  // front, big
+  f.addInstance(2, at(0, 0, 1.5));  // small, right behind it
   f.observe({{f.big, at(0, 0, 1.0)}, {f.box, at(0, 0, 1.5)}});
   const auto vis = computeVisibility(f.renderer, f.view, {f.big, f.box});
   ASSERT_EQ(vis.instances.size(), 2u);
@@ -75,7 +75,8 @@ TEST(Visibility, UnlabelledOccluderAndDeltaThreshold) {
   EXPECT_EQ(vis.instances[0].bop.pxCountVisib, 0) << "10 mm > delta 5 mm";
   EXPECT_EQ(vis.instances[0].pxOccludedByUnlabelled, vis.instances[0].bop.pxCountAll);
   const cv::Mat& c = vis.instances[0].classes;
-  EXPECT_EQ(c.at<unsigned char>(240, 320), static_cast<unsigned char>(PixelClass::OccludedByUnlabelled));
+  EXPECT_EQ(c.at<unsigned char>(240, 320),
+            static_cast<unsigned char>(PixelClass::OccludedByUnlabelled));
   EXPECT_EQ(c.at<unsigned char>(0, 0), static_cast<unsigned char>(PixelClass::Outside));
 }
 
@@ -94,6 +95,23 @@ TEST(Visibility, OffImagePartCountsInPxCountAll) {
   EXPECT_EQ(cv::countNonZero(vis.instances[0].mask), s.pxCountVisib);
 }
 
+TEST(Visibility, CroppedCanvasCountsExactlyLikeBopsFullCanvas) {
+  Fixture f;
+  // Partly off the right and bottom border, and close enough to be large.
+  const Eigen::Isometry3d pose =
+      at(0.32, 0.2, 0.6) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized());
+  f.addInstance(2, pose);
+  f.observe({{f.box, pose}});
+  const auto vis = computeVisibility(f.renderer, f.view, {f.box});
+  const CameraIntrinsics& k = f.view.intrinsics;
+  const CameraIntrinsics large{k.fx,        k.fy,        k.cx + k.width, k.cy + k.height,
+                               3 * k.width, 3 * k.height};
+  const cv::Mat full = f.renderer.render(large, {{f.box, pose}}).depth;
+  EXPECT_EQ(vis.instances[0].bop.pxCountAll, cv::countNonZero(full > 0));
+  EXPECT_LT(vis.instances[0].bop.visibFract, 1.0);
+  EXPECT_GT(vis.instances[0].bop.visibFract, 0.05);
+}
+
 TEST(Visibility, BadInputThrows) {
   Fixture f;
   f.addInstance(2, at(0, 0, 1.5));
@@ -101,7 +119,7 @@ TEST(Visibility, BadInputThrows) {
   f.view.depth = cv::Mat::zeros(240, 320, CV_32F);
   EXPECT_THROW(computeVisibility(f.renderer, f.view, {f.box}), Error);  // wrong size
   f.view.depth = cv::Mat::zeros(480, 640, CV_32F);
-  EXPECT_THROW(computeVisibility(f.renderer, f.view, {}), Error);       // no mesh handle
+  EXPECT_THROW(computeVisibility(f.renderer, f.view, {}), Error);  // no mesh handle
 }
 
 }  // namespace

@@ -31,19 +31,19 @@ struct TrainingView {
 };
 
 struct ObjectModel {
-  int id = 0;                            // object_NN / obj_id
-  std::string name;                      // human name, e.g. "object_07" or "cereal_box"
-  std::filesystem::path meshFile;        // PLY / OBJ, or empty
-  std::filesystem::path cloudFile;       // 3D_model.pcd, or empty
+  int id = 0;                       // object_NN / obj_id
+  std::string name;                 // human name, e.g. "object_07" or "cereal_box"
+  std::filesystem::path meshFile;   // PLY / OBJ, or empty
+  std::filesystem::path cloudFile;  // 3D_model.pcd, or empty
   std::vector<TrainingView> trainingViews;
-  double diameter = 0.0;                 // metres, 0 when unknown
+  double diameter = 0.0;  // metres, 0 when unknown
 };
 
 // BOP-style visibility statistics of one instance in one view.
 struct VisibilityStats {
   int pxCountAll = 0, pxCountValid = 0, pxCountVisib = 0;
   double visibFract = 0.0;
-  Eigen::Vector4i bboxObj{-1, -1, 0, 0};    // x, y, w, h (BOP)
+  Eigen::Vector4i bboxObj{-1, -1, 0, 0};  // x, y, w, h (BOP)
   Eigen::Vector4i bboxVisib{-1, -1, 0, 0};
 };
 
@@ -54,23 +54,23 @@ struct GtInstance {
   VisibilityLabel label = VisibilityLabel::Unknown;
   std::optional<double> visibleFraction;  // in [0, 1] when known
   Provenance provenance = Provenance::Source;
-  std::optional<VisibilityStats> stats;   // when the dataset carries BOP-style info
+  std::optional<VisibilityStats> stats;  // when the dataset carries BOP-style info
 };
 
 // Where a view's data lives on disk; cheap to hold for every view of a dataset.
 struct ViewInfo {
-  int id = 0;                      // 10-digit TUW cloud number / BOP im_id
-  std::filesystem::path cloud;     // organized PCD (TUW, PCD folder)
-  std::filesystem::path color;     // colour image (BOP)
-  std::filesystem::path depth;     // depth image (BOP)
+  int id = 0;                                      // 10-digit TUW cloud number / BOP im_id
+  std::filesystem::path cloud;                     // organized PCD (TUW, PCD folder)
+  std::filesystem::path color;                     // colour image (BOP)
+  std::filesystem::path depth;                     // depth image (BOP)
   std::optional<CameraIntrinsics> intrinsics;      // when known without loading the view
   std::optional<Eigen::Isometry3d> cameraToScene;  // camera pose in the scene frame
   double depthScale = 1.0;                         // BOP: depth unit in mm
 };
 
 struct SceneInfo {
-  int id = 0;            // T_NN / BOP scene id
-  std::string name;      // folder name, e.g. "T_01_willow_dataset" or "000001"
+  int id = 0;        // T_NN / BOP scene id
+  std::string name;  // folder name, e.g. "T_01_willow_dataset" or "000001"
   std::filesystem::path folder;
   std::vector<ViewInfo> views;
 };
@@ -79,9 +79,9 @@ struct SceneInfo {
 struct View {
   int sceneId = 0, viewId = 0;
   CameraIntrinsics intrinsics;
-  cv::Mat color;   // BGR8, height x width
-  cv::Mat depth;   // CV_32F metres, 0 = no measurement
-  cv::Mat cloud;   // CV_32FC3 camera-frame XYZ, NaN = no measurement
+  cv::Mat color;  // BGR8, height x width
+  cv::Mat depth;  // CV_32F metres, 0 = no measurement
+  cv::Mat cloud;  // CV_32FC3 camera-frame XYZ, NaN = no measurement
   std::optional<Eigen::Isometry3d> cameraToScene;
   std::vector<GtInstance> instances;
   std::vector<cv::Mat> masks;       // per instance CV_8U (BOP mask/), when present

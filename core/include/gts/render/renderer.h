@@ -46,6 +46,8 @@ class Renderer {
   // vertex indices. Safe to call while other threads render.
   int addMesh(std::shared_ptr<const Mesh> mesh);
   std::size_t meshCount() const;
+  // The mesh behind a handle; throws gts::Error for an unknown handle.
+  std::shared_ptr<const Mesh> mesh(int handle) const;
 
   RenderOutput render(const CameraIntrinsics& camera, const std::vector<RenderInstance>& instances,
                       const RenderOptions& options = {}) const;

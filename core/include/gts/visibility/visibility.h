@@ -19,32 +19,32 @@
 namespace gts {
 
 struct VisibilityOptions {
-  double delta = 0.015;  // metres (BOP: 15 mm)
+  double delta = 0.015;   // metres (BOP: 15 mm)
   bool keepMasks = true;  // fill the per-instance masks and pixel classes
 };
 
 // Pixel classes of the occluder-aware rule (values of InstanceVisibility::classes).
 enum class PixelClass : unsigned char {
-  Outside = 0,             // not on the instance's silhouette
+  Outside = 0,  // not on the instance's silhouette
   Visible = 1,
   OccludedByLabelled = 2,  // another ground-truth instance renders in front
   OccludedByUnlabelled = 3,
-  NoDepth = 4,             // nothing in front among the labels, and no observed depth
+  NoDepth = 4,  // nothing in front among the labels, and no observed depth
 };
 
 struct InstanceVisibility {
-  VisibilityStats bop;          // the BOP rule's counts, bboxes and visib_fract
+  VisibilityStats bop;               // the BOP rule's counts, bboxes and visib_fract
   double occluderAwareFraction = 0;  // (visible + no-depth pixels) / px_count_all
   int pxOccludedByLabelled = 0, pxOccludedByUnlabelled = 0, pxNoDepth = 0, pxVisible = 0;
-  cv::Mat mask;        // CV_8U 255 where the object alone renders inside the image (BOP mask)
-  cv::Mat maskVisib;   // CV_8U 255 where BOP counts it visible (BOP mask_visib)
-  cv::Mat classes;     // CV_8U PixelClass per image pixel
+  cv::Mat mask;       // CV_8U 255 where the object alone renders inside the image (BOP mask)
+  cv::Mat maskVisib;  // CV_8U 255 where BOP counts it visible (BOP mask_visib)
+  cv::Mat classes;    // CV_8U PixelClass per image pixel
 };
 
 struct ViewVisibility {
   std::vector<InstanceVisibility> instances;  // in the order of View::instances
-  cv::Mat renderedDepth;  // CV_32F all instances together (0 = none)
-  cv::Mat renderedId;     // CV_32S front-most instance index, -1 = none
+  cv::Mat renderedDepth;                      // CV_32F all instances together (0 = none)
+  cv::Mat renderedId;                         // CV_32S front-most instance index, -1 = none
 };
 
 // `meshOfInstance[i]` is the renderer's mesh handle for view.instances[i]. The view's observed

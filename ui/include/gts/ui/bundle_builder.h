@@ -2,9 +2,12 @@
 // Builds ViewBundles off the GUI thread: loads the view through the dataset's cache, its
 // instances' meshes, renders their visibility with one shared Embree renderer (meshes are added
 // once per dataset), and matches the loaded hypotheses against the view's labels.
+#include <deque>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <tuple>
 
 #include "gts/dataset/dataset.h"
 #include "gts/detect/hypothesis.h"
@@ -31,14 +34,26 @@ class BundleBuilder {
   std::shared_ptr<ViewBundle> build(int sceneIndex, int viewIndex, const HypothesisInput& input,
                                     std::vector<std::string>* warnings = nullptr);
 
+  // build() through a small cache of recent bundles; a request for a bundle that another thread
+  // is building (a prefetch of the next view, say) waits for that build instead of repeating it.
+  std::shared_ptr<const ViewBundle> cached(int sceneIndex, int viewIndex,
+                                           const HypothesisInput& input);
+
  private:
   // The renderer handle of an object's mesh, adding it on first use; -1 when it has none.
-  int meshHandle(int objectId, std::shared_ptr<const Mesh>* mesh, std::vector<std::string>* warnings);
+  int meshHandle(int objectId, std::shared_ptr<const Mesh>* mesh,
+                 std::vector<std::string>* warnings);
 
   std::shared_ptr<const Dataset> dataset_;
   Renderer renderer_;
   std::mutex mutex_;  // guards renderer_.addMesh and handles_
   std::map<int, std::pair<int, std::shared_ptr<const Mesh>>> handles_;
+
+  using CacheKey = std::tuple<int, int, const HypothesisSet*, double, int>;
+  std::mutex cacheMutex_;
+  std::map<CacheKey, std::shared_future<std::shared_ptr<const ViewBundle>>> cache_;
+  std::deque<CacheKey> cacheOrder_;  // oldest first
+  static constexpr std::size_t kCacheSize = 6;
 };
 
 }  // namespace gts::ui

@@ -27,7 +27,8 @@ class GuiProgress : public ProgressSink {
     QPointer<QProgressBar> bar = bar_;
     const QString text = QString::fromStdString(stage);
     QMetaObject::invokeMethod(
-        bar_, [bar, value, text] {
+        bar_,
+        [bar, value, text] {
           if (!bar) return;
           bar->setRange(0, 1000);
           bar->setValue(value);

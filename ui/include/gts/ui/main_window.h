@@ -6,6 +6,8 @@
 #include <QString>
 #include <memory>
 
+#include "gts/ui/bundle_builder.h"
+
 class QAction;
 class QLabel;
 class QMenu;
@@ -23,7 +25,6 @@ struct View;
 struct DatasetSummary;
 namespace ui {
 
-class BundleBuilder;
 class CloudView;
 class HypothesisTable;
 class ImageView;
@@ -97,6 +98,7 @@ class MainWindow : public QMainWindow {
   void stepView(int step);
   void stepScene(int step);
   void rebuildCurrentView();
+  void prefetchNext(const BundleBuilder::HypothesisInput& input);
   void applyBundle(std::shared_ptr<const ViewBundle> bundle);
   void addRecent(const QString& path);
   void refreshRecentMenu();

@@ -20,8 +20,8 @@ struct HypothesisOverlay {
   double score = 0;
   bool declared = true;  // false: below the score threshold, drawn dimmed
   HypothesisStatus status = HypothesisStatus::FalsePositive;  // against the current labels
-  double translationError = 0;  // metres, to the matched or nearest instance (inf: none)
-  int matchedInstance = -1;  // index into view->instances when a true positive
+  double translationError = 0;       // metres, to the matched or nearest instance (inf: none)
+  int matchedInstance = -1;          // index into view->instances when a true positive
   std::shared_ptr<const Mesh> mesh;  // null when the object has no mesh
 };
 
