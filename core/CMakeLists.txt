@@ -31,8 +31,9 @@ gts_core_module(synth PUBLIC_DEPS gts_io gts_render
 
 gts_core_module(visibility PUBLIC_DEPS gts_render gts_dataset)
 gts_core_module(detect PUBLIC_DEPS gts_dataset)
+gts_core_module(annotate PUBLIC_DEPS gts_dataset gts_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
 gts_core_module(eval PUBLIC_DEPS gts_detect gts_dataset)
 
 add_library(gts_core INTERFACE)
 target_link_libraries(gts_core INTERFACE gts_common gts_dataset gts_io gts_render gts_synth
-  gts_visibility gts_detect gts_eval)
+  gts_visibility gts_detect gts_eval gts_annotate)

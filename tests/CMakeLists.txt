@@ -21,7 +21,7 @@ function(gts_core_tests module)
   gtest_discover_tests(gts_${module}_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(m dataset io render visibility synth detect eval)
+foreach(m dataset io render visibility synth detect eval annotate)
   gts_core_tests(${m})
 endforeach()
 

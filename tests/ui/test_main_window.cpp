@@ -287,6 +287,34 @@ class MainWindowTest : public QObject {
     QVERIFY(failed.wait(20000));
     QVERIFY(w.lastError().contains("broken_results.csv"));
     QCOMPARE(int(w.hypotheses()->size()), 3);
+
+    // Save the project, open it in a new window: same dataset, results, threshold and view.
+    const QString project = QString(GTS_TEST_TMP) + "/session.gtsproj";
+    QVERIFY(w.saveProject(project));
+    MainWindow again;
+    again.setErrorDialogsEnabled(false);
+    again.show();
+    QSignalSpy projectOpened(&again, &MainWindow::projectOpened);
+    QSignalSpy importedAgain(&again, &MainWindow::hypothesesImported);
+    QSignalSpy shownAgain(&again, &MainWindow::viewShown);
+    again.openProject(project);
+    QVERIFY(projectOpened.wait(30000));
+    QVERIFY(importedAgain.count() > 0 || importedAgain.wait(20000));
+    QTRY_VERIFY_WITH_TIMEOUT(again.currentBundle() && again.currentBundle()->sceneIndex == scene &&
+                                 again.currentBundle()->viewIndex == view &&
+                                 again.currentBundle()->hypotheses.size() == 3,
+                             30000);
+    QCOMPARE(again.scoreThreshold(), 0.85);
+    QCOMPARE(again.projectFile(), project);
+
+    // A broken project file is reported naming it; nothing else changes.
+    const QString broken = QString(GTS_TEST_TMP) + "/broken.gtsproj";
+    std::ofstream(broken.toStdString()) << "{ not json";
+    QSignalSpy failedProject(&again, &MainWindow::openFailed);
+    again.openProject(broken);
+    QCOMPARE(failedProject.count(), 1);
+    QVERIFY(again.lastError().contains("broken.gtsproj"));
+    QCOMPARE(again.projectFile(), project);
   }
 };
 

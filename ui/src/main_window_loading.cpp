@@ -98,7 +98,10 @@ void MainWindow::openDataset(const QString& path) {
                                   .arg(dataset_->viewCount()));
         setWindowTitle("GT Studio — " + path);
         addRecent(path);
+        hypotheses_.reset();
+        resultFiles_.clear();
         Q_EMIT datasetOpened(path);
+        if (restorePendingProject()) return;
         if (!dataset_->scenes().empty() && !dataset_->scenes()[0].views.empty()) showView(0, 0);
       });
 }
@@ -120,6 +123,7 @@ void MainWindow::importResults(const QString& file) {
           return;
         }
         hypotheses_ = result.value;
+        resultFiles_ = QStringList{file};
         statusBar()->showMessage(
             QString("Imported %1 hypotheses from %2").arg(hypotheses_->size()).arg(file), 8000);
         rebuildCurrentView();

@@ -41,6 +41,29 @@ void MainWindow::buildMenus() {
             if (!dir.isEmpty()) openDataset(dir);
           });
   recentMenu_ = file->addMenu("Open &recent");
+  file->addSeparator();
+  connect(makeAction(file, "actionOpenProject", "Open &project…", Qt::CTRL | Qt::SHIFT | Qt::Key_O),
+          &QAction::triggered, this, [this] {
+            const QString f = QFileDialog::getOpenFileName(this, "Open project", {},
+                                                           "GT Studio projects (*.gtsproj)");
+            if (!f.isEmpty()) openProject(f);
+          });
+  auto saveAs = [this] {
+    QString f = QFileDialog::getSaveFileName(this, "Save project as", projectFile_,
+                                             "GT Studio projects (*.gtsproj)");
+    if (f.isEmpty()) return;
+    if (!f.endsWith(".gtsproj")) f += ".gtsproj";
+    saveProject(f);
+  };
+  connect(makeAction(file, "actionSaveProject", "&Save project", QKeySequence::Save),
+          &QAction::triggered, this, [this, saveAs] {
+            if (projectFile_.isEmpty())
+              saveAs();
+            else
+              saveProject(projectFile_);
+          });
+  connect(makeAction(file, "actionSaveProjectAs", "Save project &as…", QKeySequence::SaveAs),
+          &QAction::triggered, this, saveAs);
   refreshRecentMenu();
   file->addSeparator();
   connect(makeAction(file, "actionQuit", "&Quit", QKeySequence::Quit), &QAction::triggered, this,
@@ -175,6 +198,7 @@ void MainWindow::buildMenus() {
   connect(makeAction(detection, "actionClearHypotheses", "&Clear hypotheses", {}),
           &QAction::triggered, this, [this] {
             hypotheses_.reset();
+            resultFiles_.clear();
             rebuildCurrentView();
           });
 

@@ -44,6 +44,13 @@ class MainWindow : public QMainWindow {
   // Starts importing a BOP results file (Detection -> Import results uses this);
   // hypothesesImported or importFailed follows.
   void importResults(const QString& file);
+  // Opens a project: its dataset, results and last view (File -> Open project uses this);
+  // projectOpened or openFailed follows. Saving writes atomically; false (with the error
+  // reported) when it fails.
+  void openProject(const QString& file);
+  bool saveProject(const QString& file);
+  QString projectFile() const { return projectFile_; }
+
   // Selects (and loads in the background) the view at the given indices; viewShown follows.
   void showView(int sceneIndex, int viewIndex);
   // Selects a ground-truth instance of the current view in every view and dock (-1: none).
@@ -80,6 +87,7 @@ class MainWindow : public QMainWindow {
   void openFailed(const QString& message);
   void viewShown(int sceneIndex, int viewIndex);
   void hypothesesImported(int count);
+  void projectOpened(const QString& file);
   void importFailed(const QString& message);
   void selectionChanged(int instanceIndex);
 
@@ -98,6 +106,7 @@ class MainWindow : public QMainWindow {
   void stepView(int step);
   void stepScene(int step);
   void rebuildCurrentView();
+  bool restorePendingProject();
   void prefetchNext(const BundleBuilder::HypothesisInput& input);
   void applyBundle(std::shared_ptr<const ViewBundle> bundle);
   void addRecent(const QString& path);
@@ -131,6 +140,9 @@ class MainWindow : public QMainWindow {
   QPushButton* cancel_ = nullptr;
   std::shared_ptr<struct CancelToken> cancelToken_;
 
+  QString projectFile_;
+  QStringList resultFiles_;                         // the results files loaded, for the project
+  std::shared_ptr<struct PendingProject> pending_;  // a project whose dataset is being opened
   QString lastError_;
   bool errorDialogs_ = true;
   quint64 openRequest_ = 0, viewRequest_ = 0, importRequest_ = 0;  // newest request ids
