@@ -11,5 +11,6 @@ void addSynthCommand(CLI::App& app, int& exitCode);
 void addInfoCommand(CLI::App& app, int& exitCode);
 void addConvertCommand(CLI::App& app, int& exitCode);
 void addDiffCommand(CLI::App& app, int& exitCode);
+void addVisibilityCommand(CLI::App& app, int& exitCode);
 
 }  // namespace gts::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   addInfoCommand(app, exitCode);
   addConvertCommand(app, exitCode);
   addDiffCommand(app, exitCode);
+  addVisibilityCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
