@@ -1,8 +1,162 @@
-// gtstudio-cli visibility: placeholder until the visibility labeller lands.
+// gtstudio-cli visibility: automatic visibility of every ground-truth instance of a dataset
+// (rendered models vs observed depth), auto labels under a policy, the instances that need
+// review, and - when the dataset carries its own visible fractions, as synthetic ones do - the
+// accuracy against them. Only reports: the dataset's labels on disk are not changed.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
 #include "commands.h"
+#include "gts/io/atomic_file.h"
+#include "gts/io/open_dataset.h"
+#include "gts/visibility/accuracy.h"
+#include "stderr_progress.h"
+#include "visibility_report.h"
 
 namespace gts::cli {
 
-void addVisibilityCommand(CLI::App&, int&) {}
+namespace {
+
+const VisibilityLabel kLabels[] = {VisibilityLabel::Visible, VisibilityLabel::Partial,
+                                   VisibilityLabel::FullyOccluded, VisibilityLabel::Ignore};
+
+std::string format(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+std::string percent(double fraction) {
+  return format("%.1f %%", fraction * 100);
+}
+
+void printSummary(const Dataset& d, const DatasetVisibility& r) {
+  std::map<VisibilityLabel, int> labels;
+  int skipped = 0;
+  double compute = 0;
+  for (const ViewResult& v : r.views) {
+    compute += v.computeSeconds;
+    for (const InstanceResult& i : v.instances)
+      i.computed ? ++labels[i.autoLabel] : ++skipped;
+  }
+  const double views = std::max<double>(1, r.views.size());
+  std::cout << "dataset:      " << d.root().string() << " (" << d.format() << ")\n"
+            << "rule:         " << toString(r.options.rule) << " (no-depth fill "
+            << r.options.fillRadius << " px), delta "
+            << format("%g", r.options.delta * 1000) << " mm, sensitivity at";
+  for (double delta : r.options.sensitivityDeltas)
+    std::cout << " " << format("%g", delta * 1000);
+  std::cout << " mm\n"
+            << "views:        " << r.views.size() << " in " << format("%.2f", r.seconds)
+            << " s on " << r.threads << " thread(s): " << format("%.1f", r.seconds / views * 1000)
+            << " ms per view wall, " << format("%.1f", compute / views * 1000)
+            << " ms per view computing\n"
+            << "instances:    " << r.instanceCount() << " computed";
+  if (skipped > 0) std::cout << ", " << skipped << " skipped (no mesh)";
+  std::cout << "\nauto labels: ";
+  for (VisibilityLabel l : kLabels)
+    std::cout << " " << toString(l) << "=" << labels[l];
+  std::cout << "\nneeds review: " << r.needsReviewCount() << "\n";
+  for (const std::string& n : r.notes)
+    std::cout << "note:         " << n << "\n";
+}
+
+void printAccuracy(const AccuracyReport& a) {
+  std::cout << "accuracy against the dataset's own visible fractions (" << a.instances
+            << " instances):\n";
+  auto row = [](const char* name, const RuleAccuracy& r) {
+    std::cout << "  " << name << " MAE " << format("%.4f", r.meanAbsError) << ", max error "
+              << format("%.3f", r.maxAbsError) << ", fully-occluded "
+              << percent(r.fullyOccluded.accuracy()) << " (" << r.fullyOccluded.falsePositive
+              << " false, " << r.fullyOccluded.falseNegative << " missed), Willow-20 "
+              << percent(r.willow20.accuracy()) << " (" << r.willow20.falsePositive
+              << " wrongly in, " << r.willow20.falseNegative << " wrongly out)\n";
+  };
+  row("bop:           ", a.bop);
+  row("occluder-aware:", a.occluderAware);
+  const RuleAccuracy& r = a.ofRule();
+  auto met = [](bool ok) { return ok ? "met" : "NOT met"; };
+  std::cout << "target MAE <= " << format("%g", a.targets.maxMeanAbsError) << ": "
+            << format("%.4f", r.meanAbsError) << " " << met(a.maeMet()) << "\n"
+            << "target fully-occluded >= " << percent(a.targets.minFullyOccludedAccuracy) << ": "
+            << percent(r.fullyOccluded.accuracy()) << " " << met(a.fullyOccludedMet()) << "\n"
+            << "target Willow-20 >= " << percent(a.targets.minWillow20Accuracy) << ": "
+            << percent(r.willow20.accuracy()) << " " << met(a.willow20Met()) << "\n";
+}
+
+}  // namespace
+
+void addVisibilityCommand(CLI::App& app, int& exitCode) {
+  struct Args {
+    std::string dataset, rule = "occluder-aware", report;
+    double deltaMm = 15.0;
+    int threads = 0, fillRadius = 3;
+    double fullyBelow = 0.01, partialBelow = 0.95, twenty = 0.2, margin = 0.03;
+    std::vector<double> ignoreBand;
+    bool quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "visibility",
+      "Compute every ground-truth instance's visibility from its rendered model and the "
+      "observed depth; print auto-label counts, instances needing review and (when the dataset "
+      "has its own fractions) the accuracy. The dataset is not changed.");
+  cmd->add_option("DATASET", args->dataset, "Dataset folder (Willow/Challenge, BOP)")->required();
+  cmd->add_option("--delta", args->deltaMm, "Depth tolerance in mm (BOP: 15)")
+      ->check(CLI::Range(0.1, 1000.0));
+  cmd->add_option("--rule", args->rule, "The fraction that drives the auto label")
+      ->check(CLI::IsMember({"bop", "occluder-aware"}));
+  cmd->add_option("--report", args->report, "Write per-instance rows to FILE.csv or FILE.json");
+  cmd->add_option("--threads", args->threads, "Views computed at once (0 = all cores)")
+      ->check(CLI::Range(0, 256));
+  cmd->add_option("--fill-radius", args->fillRadius,
+                  "Occluder-aware rule: resolve a pixel without depth from its neighbours up to "
+                  "this many pixels away (0 = count it visible)")
+      ->check(CLI::Range(0, 50));
+  cmd->add_option("--fully-occluded-below", args->fullyBelow,
+                  "Policy: FullyOccluded below this visible fraction");
+  cmd->add_option("--partial-below", args->partialBelow,
+                  "Policy: Partial below this fraction, Visible at or above");
+  cmd->add_option("--ignore-band", args->ignoreBand, "Policy: Ignore for fractions in [FROM, TO)")
+      ->expected(2);
+  cmd->add_option("--willow20", args->twenty, "Willow-20 threshold");
+  cmd->add_option("--review-margin", args->margin, "Review fractions this close to a threshold");
+  cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
+  cmd->callback([args, &exitCode]() {
+    const std::filesystem::path report = args->report;
+    if (!report.empty() && report.extension() != ".csv" && report.extension() != ".json")
+      throw Error(report, "a report must be a .csv or .json file");
+    DatasetVisibilityOptions o;
+    o.delta = args->deltaMm / 1000.0;
+    o.rule = visibilityRuleFromString(args->rule);
+    o.threads = args->threads;
+    o.fillRadius = args->fillRadius;
+    o.policy.fullyOccludedBelow = args->fullyBelow;
+    o.policy.partialBelow = args->partialBelow;
+    o.policy.twentyThreshold = args->twenty;
+    o.policy.reviewMargin = args->margin;
+    if (args->ignoreBand.size() == 2)
+      o.policy.ignore = LabelPolicy::Band{args->ignoreBand[0], args->ignoreBand[1]};
+    o.policy.validate();
+
+    auto dataset = openDataset(args->dataset);
+    StderrProgress progress(args->quiet);
+    const DatasetVisibility result = computeDatasetVisibility(*dataset, o, progress);
+    progress.done();
+    const AccuracyReport accuracy = scoreAccuracy(result);
+    printSummary(*dataset, result);
+    if (accuracy.instances > 0)
+      printAccuracy(accuracy);
+    else
+      std::cout << "accuracy:     not scored (the dataset has no visible fractions of its own)\n";
+    if (!report.empty()) {
+      writeTextAtomically(report, report.extension() == ".csv"
+                                      ? visibilityReportCsv(*dataset, result)
+                                      : visibilityReportJson(*dataset, result, accuracy));
+      std::cout << "report:       " << report.string() << "\n";
+    }
+    exitCode = kOk;
+  });
+}
 
 }  // namespace gts::cli

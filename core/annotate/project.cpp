@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "corrections_json.h"
+
 #include "gts/common/error.h"
 #include "gts/io/atomic_file.h"
 
@@ -46,6 +48,8 @@ Project readProject(const fs::path& file) {
       p.sceneIndex = j.at("view").at("scene_index").get<int>();
       p.viewIndex = j.at("view").at("view_index").get<int>();
     }
+    if (version >= 2 && j.contains("corrections"))
+      p.corrections = detail::correctionsFromJson(j.at("corrections"), file);
   } catch (const json::exception& e) {
     throw Error(file, std::string("invalid project file: ") + e.what());
   }
@@ -66,6 +70,7 @@ void writeProject(const fs::path& file, const Project& project) {
   j["score_threshold"] = project.scoreThreshold ? json(*project.scoreThreshold) : json(nullptr);
   if (project.sceneIndex >= 0)
     j["view"] = {{"scene_index", project.sceneIndex}, {"view_index", project.viewIndex}};
+  j["corrections"] = detail::correctionsToJson(project.corrections);
   writeTextAtomically(file, j.dump(2) + "\n");
 }
 

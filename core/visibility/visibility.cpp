@@ -75,6 +75,44 @@ CameraIntrinsics silhouetteCrop(const CameraIntrinsics& k, const Mesh& mesh,
       k.fx, k.fy, k.cx - bx0, k.cy - by0, std::max(1, bx1 - bx0), std::max(1, by1 - by0)};
 }
 
+// What the first pass leaves, per in-image pixel of the crop, for the no-depth fill.
+enum Code : unsigned char { kOff = 0, kLabelledFront, kNoDepth, kDepth };
+
+// Up to this many deltas (the main one first, then the sensitivity ones) are counted per pass;
+// a fixed bound keeps the per-pixel counters in registers-friendly arrays.
+constexpr int kMaxDeltas = 16;
+
+// Resolves a no-depth pixel at (x, y) of the crop-in-image rectangle: for each delta, whether the
+// nearest ring of same-silhouette pixels with depth (and no labelled instance in front) mostly
+// shows an occluder. Returns false (and leaves `occluded` alone) when no such pixel is near.
+bool resolveNoDepth(const cv::Mat& code, const cv::Mat& diff, int x, int y, int radius,
+                    const float* deltas, int nDeltas, bool* occluded) {
+  for (int r = 1; r <= radius; ++r) {
+    int votes[kMaxDeltas] = {}, seen = 0;
+    auto visit = [&](int xx, int yy) {
+      if (xx < 0 || yy < 0 || xx >= code.cols || yy >= code.rows) return;
+      if (code.at<unsigned char>(yy, xx) != kDepth) return;
+      ++seen;
+      const float d = diff.at<float>(yy, xx);
+      for (int k = 0; k < nDeltas; ++k)
+        votes[k] += d > deltas[k] ? 1 : -1;
+    };
+    for (int xx = x - r; xx <= x + r; ++xx) {
+      visit(xx, y - r);
+      visit(xx, y + r);
+    }
+    for (int yy = y - r + 1; yy < y + r; ++yy) {
+      visit(x - r, yy);
+      visit(x + r, yy);
+    }
+    if (seen == 0) continue;
+    for (int k = 0; k < nDeltas; ++k)
+      occluded[k] = votes[k] > 0;
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
@@ -88,24 +126,41 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
                 std::to_string(k.width) + "x" + std::to_string(k.height) + " CV_32F");
   if (meshOfInstance.size() != view.instances.size())
     throw Error("computeVisibility: one mesh handle per instance is needed");
+  const int nDeltas = 1 + static_cast<int>(options.sensitivityDeltas.size());
+  if (nDeltas > kMaxDeltas)
+    throw Error("computeVisibility: at most " + std::to_string(kMaxDeltas - 1) +
+                " sensitivity deltas");
+  float deltas[kMaxDeltas];
+  deltas[0] = static_cast<float>(options.delta);
+  for (int d = 1; d < nDeltas; ++d)
+    deltas[d] = static_cast<float>(options.sensitivityDeltas[d - 1]);
 
   ViewVisibility out;
   std::vector<RenderInstance> all;
   for (std::size_t i = 0; i < view.instances.size(); ++i)
     all.push_back({meshOfInstance[i], view.instances[i].pose});
-  RenderOptions idOnly;
-  const RenderOutput together = renderer.render(k, all, idOnly);
+  RenderOptions depthAndId;
+  depthAndId.threads = options.renderThreads;
+  const RenderOutput together = renderer.render(k, all, depthAndId);
   out.renderedDepth = together.depth;
   out.renderedId = together.instanceId;
+  RenderOptions depthOnly = depthAndId;
+  depthOnly.instanceId = false;
 
   const cv::Mat scale = rayScale(k);
-  const float delta = static_cast<float>(options.delta);
+  const cv::Rect image(0, 0, k.width, k.height);
   for (std::size_t i = 0; i < view.instances.size(); ++i) {
     int cropX = 0, cropY = 0;
     const CameraIntrinsics canvas =
         silhouetteCrop(k, *renderer.mesh(all[i].mesh), all[i].pose, &cropX, &cropY);
-    const RenderOutput alone = renderer.render(canvas, {all[i]}, idOnly);
-    const int offsetX = -cropX, offsetY = -cropY;
+    const RenderOutput alone = renderer.render(canvas, {all[i]}, depthOnly);
+    // The crop's part inside the image, where the observed depth can be compared; `code` and
+    // `diff` (model minus observed distance along the ray) cover just that part.
+    const cv::Rect inImage = cv::Rect(cropX, cropY, canvas.width, canvas.height) & image;
+    cv::Mat code = cv::Mat::zeros(std::max(1, inImage.height), std::max(1, inImage.width), CV_8U);
+    cv::Mat diff(code.size(), CV_32F);
+    std::vector<cv::Point> noDepth;  // in `code` coordinates
+
     InstanceVisibility iv;
     if (options.keepMasks) {
       iv.mask = cv::Mat::zeros(k.height, k.width, CV_8U);
@@ -113,49 +168,46 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
       iv.classes = cv::Mat::zeros(k.height, k.width, CV_8U);
     }
     BoxAccumulator boxAll, boxVisib;
-    int countAll = 0, countValid = 0, countVisib = 0;
+    int countAll = 0, countValid = 0;
+    int bopVisib[kMaxDeltas] = {}, awareVisib[kMaxDeltas] = {};
     for (int y = 0; y < canvas.height; ++y) {
       const float* dm = alone.depth.ptr<float>(y);
-      const int v = y - offsetY;
+      const int v = y + cropY;
       const bool rowInside = v >= 0 && v < k.height;
       for (int x = 0; x < canvas.width; ++x) {
         if (dm[x] <= 0) continue;
         ++countAll;
-        const int u = x - offsetX;
+        const int u = x + cropX;
         boxAll.add(u, v);
         if (!rowInside || u < 0 || u >= k.width) continue;
         const float observed = view.depth.at<float>(v, u);
         const bool valid = observed > 0 && std::isfinite(observed);
-        const float s = scale.at<float>(v, u);
-        const bool bopVisible = !valid || (dm[x] - observed) * s <= delta;
-        if (valid) ++countValid;
-        if (bopVisible) {
-          ++countVisib;
-          boxVisib.add(u, v);
-        }
+        const float d = valid ? (dm[x] - observed) * scale.at<float>(v, u) : 0.0f;
+        countValid += valid;
+        for (int j = 0; j < nDeltas; ++j)
+          bopVisib[j] += !valid || d <= deltas[j];
+        const bool bopVisible = !valid || d <= deltas[0];
+        if (bopVisible) boxVisib.add(u, v);
+
         const int front = together.instanceId.at<int>(v, u);
+        const int cx = u - inImage.x, cy = v - inImage.y;
         PixelClass c;
-        if (front != static_cast<int>(i) && front >= 0)
+        if (front != static_cast<int>(i) && front >= 0) {
           c = PixelClass::OccludedByLabelled;
-        else if (!valid)
+          code.at<unsigned char>(cy, cx) = kLabelledFront;
+          ++iv.pxOccludedByLabelled;
+        } else if (!valid) {
           c = PixelClass::NoDepth;
-        else if ((dm[x] - observed) * s > delta)
-          c = PixelClass::OccludedByUnlabelled;
-        else
-          c = PixelClass::Visible;
-        switch (c) {
-          case PixelClass::OccludedByLabelled:
-            ++iv.pxOccludedByLabelled;
-            break;
-          case PixelClass::OccludedByUnlabelled:
-            ++iv.pxOccludedByUnlabelled;
-            break;
-          case PixelClass::NoDepth:
-            ++iv.pxNoDepth;
-            break;
-          default:
-            ++iv.pxVisible;
-            break;
+          code.at<unsigned char>(cy, cx) = kNoDepth;
+          noDepth.emplace_back(cx, cy);
+          ++iv.pxNoDepth;
+        } else {
+          code.at<unsigned char>(cy, cx) = kDepth;
+          diff.at<float>(cy, cx) = d;
+          for (int j = 0; j < nDeltas; ++j)
+            awareVisib[j] += d <= deltas[j];
+          c = d > deltas[0] ? PixelClass::OccludedByUnlabelled : PixelClass::Visible;
+          ++(c == PixelClass::Visible ? iv.pxVisible : iv.pxOccludedByUnlabelled);
         }
         if (options.keepMasks) {
           iv.mask.at<unsigned char>(v, u) = 255;
@@ -164,13 +216,28 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
         }
       }
     }
+    // No-depth pixels count visible for the occluder-aware rule unless their neighbours say
+    // otherwise (see VisibilityOptions::fillRadius).
+    for (const cv::Point& p : noDepth) {
+      bool occluded[kMaxDeltas] = {};
+      if (options.fillRadius > 0)
+        resolveNoDepth(code, diff, p.x, p.y, options.fillRadius, deltas, nDeltas, occluded);
+      for (int j = 0; j < nDeltas; ++j)
+        awareVisib[j] += !occluded[j];
+      iv.pxNoDepthOccluded += occluded[0];
+    }
+
+    auto fraction = [countAll](int n) { return countAll > 0 ? double(n) / countAll : 0.0; };
     iv.bop.pxCountAll = countAll;
     iv.bop.pxCountValid = countValid;
-    iv.bop.pxCountVisib = countVisib;
-    iv.bop.visibFract = countAll > 0 ? double(countVisib) / countAll : 0.0;
+    iv.bop.pxCountVisib = bopVisib[0];
+    iv.bop.visibFract = fraction(bopVisib[0]);
     iv.bop.bboxObj = boxAll.box();
     iv.bop.bboxVisib = boxVisib.box();
-    iv.occluderAwareFraction = countAll > 0 ? double(iv.pxVisible + iv.pxNoDepth) / countAll : 0.0;
+    iv.occluderAwareFraction = fraction(awareVisib[0]);
+    for (int j = 1; j < nDeltas; ++j)
+      iv.sensitivity.push_back({options.sensitivityDeltas[j - 1], bopVisib[j], awareVisib[j],
+                                fraction(bopVisib[j]), fraction(awareVisib[j])});
     out.instances.push_back(std::move(iv));
   }
   return out;

@@ -16,9 +16,11 @@
 #include <set>
 
 #include "gts/common/progress.h"
+#include "gts/dataset/compare.h"
 #include "gts/dataset/dataset.h"
 #include "gts/detect/hypothesis.h"
 #include "gts/io/bop_results.h"
+#include "gts/io/open_dataset.h"
 #include "gts/synth/synthesize.h"
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/hypothesis_table.h"
@@ -196,6 +198,28 @@ class MainWindowTest : public QObject {
     QVERIFY(w.lastError().contains("not_a_dataset"));
     QCOMPARE(w.dataset(), before);
     QCOMPARE(w.browser()->topLevelItemCount(), 3);
+  }
+
+  void exportsAndReloadsIdentically() {
+    MainWindow w;
+    w.setErrorDialogsEnabled(false);
+    w.show();
+    open(w);
+    const fs::path out = fs::path(GTS_TEST_TMP) / "exported_bop";
+    fs::remove_all(out);
+    QSignalSpy exported(&w, &MainWindow::exported);
+    w.exportDataset("bop", QString::fromStdString(out.string()), false);
+    QVERIFY(exported.wait(60000));
+    auto reloaded = gts::openDataset(out);
+    gts::NullProgress quiet;
+    const auto cmp = gts::compareGroundTruth(*w.dataset(), *reloaded, {}, quiet);
+    QVERIFY2(cmp.equal(), cmp.differences.empty() ? "" : cmp.differences.front().c_str());
+    QCOMPARE(cmp.viewsCompared, int(w.dataset()->viewCount()));
+    // The folder is not empty now: without force the export refuses and keeps it.
+    QSignalSpy failed(&w, &MainWindow::exportFailed);
+    w.exportDataset("bop", QString::fromStdString(out.string()), false);
+    QVERIFY(failed.wait(20000));
+    QVERIFY(fs::exists(out / "test"));
   }
 
   void importedHypothesesAreMatched() {

@@ -66,6 +66,9 @@ void MainWindow::buildMenus() {
           &QAction::triggered, this, saveAs);
   refreshRecentMenu();
   file->addSeparator();
+  connect(makeAction(file, "actionExport", "&Export…", Qt::CTRL | Qt::Key_E), &QAction::triggered,
+          this, &MainWindow::showExportDialog);
+  file->addSeparator();
   connect(makeAction(file, "actionQuit", "&Quit", QKeySequence::Quit), &QAction::triggered, this,
           &MainWindow::close);
 

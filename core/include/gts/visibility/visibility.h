@@ -8,7 +8,11 @@
 //   counted on a canvas three times the image size so off-image parts of the silhouette count;
 // - an occluder-aware rule: every silhouette pixel is classed as visible, occluded by another
 //   labelled instance (which renders in front, whether or not the sensor saw it), occluded by
-//   something unlabelled (observed surface more than delta in front), or without depth.
+//   something unlabelled (observed surface more than delta in front), or without depth. Its
+//   fraction counts a pixel without depth as visible unless its nearest pixels with depth on the
+//   same silhouette mostly show an unlabelled occluder (see VisibilityOptions::fillRadius).
+// Both rules can also be counted at further deltas in the same pass over the pixels
+// (VisibilityOptions::sensitivityDeltas), which is how the sensitivity to delta is measured.
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -21,6 +25,16 @@ namespace gts {
 struct VisibilityOptions {
   double delta = 0.015;   // metres (BOP: 15 mm)
   bool keepMasks = true;  // fill the per-instance masks and pixel classes
+  // Further deltas (metres) at which both rules' visible pixels are counted as well, in the same
+  // pass: InstanceVisibility::sensitivity holds one entry per delta, in this order.
+  std::vector<double> sensitivityDeltas;
+  // A silhouette pixel without observed depth and no labelled instance in front is resolved by
+  // the nearest ring (up to this many pixels away) of the silhouette's pixels that have depth and
+  // no labelled instance in front: occluded when most of them are. A sensor loses depth along
+  // every depth edge, so without this an object hidden behind an unlabelled occluder keeps a
+  // visible rim there. 0 = off (no depth counts visible, as in BOP).
+  int fillRadius = 3;
+  int renderThreads = 0;  // per render() call; 0 = all hardware threads
 };
 
 // Pixel classes of the occluder-aware rule (values of InstanceVisibility::classes).
@@ -32,10 +46,20 @@ enum class PixelClass : unsigned char {
   NoDepth = 4,  // nothing in front among the labels, and no observed depth
 };
 
+// Visible pixels of both rules at one of the sensitivity deltas.
+struct DeltaCounts {
+  double delta = 0;
+  int bopVisib = 0, occluderAwareVisib = 0;
+  double bopFraction = 0, occluderAwareFraction = 0;  // over px_count_all
+};
+
 struct InstanceVisibility {
-  VisibilityStats bop;               // the BOP rule's counts, bboxes and visib_fract
-  double occluderAwareFraction = 0;  // (visible + no-depth pixels) / px_count_all
+  VisibilityStats bop;  // the BOP rule's counts, bboxes and visib_fract
+  // (visible + no-depth - no-depth resolved as occluded) / px_count_all
+  double occluderAwareFraction = 0;
   int pxOccludedByLabelled = 0, pxOccludedByUnlabelled = 0, pxNoDepth = 0, pxVisible = 0;
+  int pxNoDepthOccluded = 0;  // of pxNoDepth: resolved as occluded by their neighbours
+  std::vector<DeltaCounts> sensitivity;  // one per VisibilityOptions::sensitivityDeltas
   cv::Mat mask;       // CV_8U 255 where the object alone renders inside the image (BOP mask)
   cv::Mat maskVisib;  // CV_8U 255 where BOP counts it visible (BOP mask_visib)
   cv::Mat classes;    // CV_8U PixelClass per image pixel

@@ -51,6 +51,11 @@ class MainWindow : public QMainWindow {
   bool saveProject(const QString& file);
   QString projectFile() const { return projectFile_; }
 
+  // Writes the open dataset to `folder` in `format` ("bop" or "willow") in the background
+  // (File -> Export uses this); exported or exportFailed follows. Refuses a non-empty folder
+  // unless `force`.
+  void exportDataset(const QString& format, const QString& folder, bool force);
+
   // Selects (and loads in the background) the view at the given indices; viewShown follows.
   void showView(int sceneIndex, int viewIndex);
   // Selects a ground-truth instance of the current view in every view and dock (-1: none).
@@ -88,6 +93,8 @@ class MainWindow : public QMainWindow {
   void viewShown(int sceneIndex, int viewIndex);
   void hypothesesImported(int count);
   void projectOpened(const QString& file);
+  void exported(const QString& folder);
+  void exportFailed(const QString& message);
   void importFailed(const QString& message);
   void selectionChanged(int instanceIndex);
 
@@ -107,6 +114,7 @@ class MainWindow : public QMainWindow {
   void stepScene(int step);
   void rebuildCurrentView();
   bool restorePendingProject();
+  void showExportDialog();
   void prefetchNext(const BundleBuilder::HypothesisInput& input);
   void applyBundle(std::shared_ptr<const ViewBundle> bundle);
   void addRecent(const QString& path);
@@ -145,6 +153,7 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<struct PendingProject> pending_;  // a project whose dataset is being opened
   QString lastError_;
   bool errorDialogs_ = true;
+  bool exporting_ = false;
   quint64 openRequest_ = 0, viewRequest_ = 0, importRequest_ = 0;  // newest request ids
 };
 

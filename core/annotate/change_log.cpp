@@ -1,0 +1,39 @@
+#include "gts/annotate/change_log.h"
+
+#include <ctime>
+
+namespace gts {
+
+namespace {
+// RFC 4180: a field with a comma, quote or line break is quoted, quotes doubled.
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s)
+    out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+}  // namespace
+
+std::string ChangeLog::toCsv() const {
+  std::string out = "time,action,scene,view,object,index,field,old,new,reason,command\n";
+  for (const ChangeEntry& e : entries_) {
+    const Change& c = e.change;
+    out += csvField(e.time) + "," + csvField(e.action) + "," + std::to_string(c.sceneId) + "," +
+           std::to_string(c.viewId) + "," + std::to_string(c.objectId) + "," +
+           std::to_string(c.index) + "," + csvField(c.field) + "," + csvField(c.oldValue) + "," +
+           csvField(c.newValue) + "," + csvField(e.reason) + "," + csvField(e.command) + "\n";
+  }
+  return out;
+}
+
+std::string isoUtc(std::chrono::system_clock::time_point t) {
+  const std::time_t seconds = std::chrono::system_clock::to_time_t(t);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);  // POSIX; thread-safe unlike std::gmtime
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return buf;
+}
+
+}  // namespace gts

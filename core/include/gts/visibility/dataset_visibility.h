@@ -1,0 +1,84 @@
+#pragma once
+// Visibility of every ground-truth instance of a whole dataset: computeVisibility per view on a
+// pool of threads sharing one Renderer (each mesh added once), the sensitivity to delta, the
+// auto label under a LabelPolicy and the "needs review" flag. The dataset itself is not changed:
+// applyAutoLabels() turns a view's results into labels when a caller wants them.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gts/common/progress.h"
+#include "gts/dataset/dataset.h"
+#include "gts/visibility/label_policy.h"
+#include "gts/visibility/sensitivity.h"
+#include "gts/visibility/visibility.h"
+
+namespace gts {
+
+struct DatasetVisibilityOptions {
+  double delta = 0.015;  // metres: the main delta, for the stats and the auto label
+  // The fraction that drives the auto label. Occluder-aware by default: on the synthetic data
+  // it is several times closer to the exact fractions than BOP's rule (see README.md).
+  VisibilityRule rule = VisibilityRule::OccluderAware;
+  std::vector<double> sensitivityDeltas = defaultSensitivityDeltas();
+  int fillRadius = 3;  // VisibilityOptions::fillRadius
+  LabelPolicy policy;
+  int threads = 0;  // views computed at once; 0 = hardware threads
+};
+
+struct InstanceResult {
+  int objectId = 0, instanceIndex = 0;
+  bool computed = false;  // false when the object has no mesh (then only the source is set)
+  // What the dataset says.
+  std::optional<double> sourceFraction;
+  VisibilityLabel sourceLabel = VisibilityLabel::Unknown;
+  Provenance sourceProvenance = Provenance::Source;
+  // What was computed.
+  VisibilityStats bop;
+  double occluderAwareFraction = 0;
+  int pxVisible = 0, pxOccludedByLabelled = 0, pxOccludedByUnlabelled = 0, pxNoDepth = 0,
+      pxNoDepthOccluded = 0;
+  double fraction = 0;                  // the rule's fraction at the main delta
+  std::vector<double> fractionAtDelta;  // the rule's fraction at each sensitivity delta
+  std::vector<double> bopFractionAtDelta, occluderAwareFractionAtDelta;
+  VisibilityLabel autoLabel = VisibilityLabel::Unknown;
+  bool needsReview = false;
+  std::string reviewReason;
+};
+
+struct ViewResult {
+  std::size_t sceneIndex = 0, viewIndex = 0;
+  int sceneId = 0, viewId = 0;
+  std::vector<InstanceResult> instances;  // in the order of the view's instances
+  double loadSeconds = 0, computeSeconds = 0;
+};
+
+struct DatasetVisibility {
+  DatasetVisibilityOptions options;
+  std::vector<ViewResult> views;  // in dataset order (scene by scene)
+  int threads = 1;
+  double seconds = 0;              // wall time of the whole run
+  std::vector<std::string> notes;  // e.g. objects without a mesh, whose instances were skipped
+
+  int instanceCount() const;  // computed instances
+  int needsReviewCount() const;
+};
+
+// Runs over every view. Reports progress per view and checks for cancel between views (throws
+// gts::Cancelled). Throws gts::Error naming the file when a view cannot be loaded.
+DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
+                                           const DatasetVisibilityOptions& options,
+                                           ProgressSink& progress);
+
+// The per-instance result of one view's visibility (exposed so the GUI and tests can derive
+// the same result from one computeVisibility call).
+InstanceResult makeInstanceResult(const GtInstance& source, const InstanceVisibility& v,
+                                  const DatasetVisibilityOptions& options);
+
+// Sets the auto label and fraction of each computed instance (matched by position) under the
+// policy; Manual labels stay. Returns how many instances changed.
+int applyAutoLabels(std::vector<GtInstance>& instances, const ViewResult& result,
+                    const LabelPolicy& policy);
+
+}  // namespace gts

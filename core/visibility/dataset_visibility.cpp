@@ -1,0 +1,227 @@
+#include "gts/visibility/dataset_visibility.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "gts/common/error.h"
+
+namespace gts {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+struct ViewTask {
+  std::size_t scene = 0, view = 0;
+};
+
+// The meshes of every model that has one, added once to the renderer that all threads share.
+std::map<int, int> addMeshes(const Dataset& dataset, Renderer& renderer,
+                             std::vector<std::string>& notes) {
+  std::map<int, int> handles;
+  for (const ObjectModel& m : dataset.models()) {
+    try {
+      handles[m.id] = renderer.addMesh(dataset.mesh(m.id));
+    } catch (const Error& e) {
+      notes.push_back("object " + std::to_string(m.id) + " (" + m.name +
+                      ") has no usable mesh, its instances are skipped: " + e.what());
+    }
+  }
+  return handles;
+}
+
+ViewResult computeView(const Dataset& dataset, const Renderer& renderer,
+                       const std::map<int, int>& handles, const ViewTask& task,
+                       const DatasetVisibilityOptions& options, int renderThreads) {
+  const Clock::time_point start = Clock::now();
+  const std::shared_ptr<const View> view = dataset.view(task.scene, task.view);
+  ViewResult r;
+  r.sceneIndex = task.scene;
+  r.viewIndex = task.view;
+  r.sceneId = view->sceneId;
+  r.viewId = view->viewId;
+  r.loadSeconds = secondsSince(start);
+
+  const Clock::time_point computeStart = Clock::now();
+  // Only the instances with a mesh take part (as occluders too), as in the GUI.
+  View withMeshes;
+  withMeshes.sceneId = view->sceneId;
+  withMeshes.viewId = view->viewId;
+  withMeshes.intrinsics = view->intrinsics;
+  withMeshes.depth = view->depth;
+  std::vector<int> meshOf, indexOf;
+  for (std::size_t i = 0; i < view->instances.size(); ++i) {
+    const GtInstance& g = view->instances[i];
+    InstanceResult ir;
+    ir.objectId = g.objectId;
+    ir.instanceIndex = g.instanceIndex;
+    ir.sourceFraction = g.visibleFraction;
+    ir.sourceLabel = g.label;
+    ir.sourceProvenance = g.provenance;
+    r.instances.push_back(ir);
+    auto it = handles.find(g.objectId);
+    if (it == handles.end()) continue;
+    meshOf.push_back(it->second);
+    indexOf.push_back(static_cast<int>(i));
+    withMeshes.instances.push_back(g);
+  }
+  if (!meshOf.empty()) {
+    VisibilityOptions vo;
+    vo.delta = options.delta;
+    vo.keepMasks = false;
+    vo.sensitivityDeltas = options.sensitivityDeltas;
+    vo.fillRadius = options.fillRadius;
+    vo.renderThreads = renderThreads;
+    const ViewVisibility vis = computeVisibility(renderer, withMeshes, meshOf, vo);
+    for (std::size_t k = 0; k < indexOf.size(); ++k)
+      r.instances[indexOf[k]] =
+          makeInstanceResult(view->instances[indexOf[k]], vis.instances[k], options);
+  }
+  r.computeSeconds = secondsSince(computeStart);
+  return r;
+}
+
+}  // namespace
+
+int DatasetVisibility::instanceCount() const {
+  int n = 0;
+  for (const ViewResult& v : views)
+    for (const InstanceResult& i : v.instances)
+      n += i.computed;
+  return n;
+}
+
+int DatasetVisibility::needsReviewCount() const {
+  int n = 0;
+  for (const ViewResult& v : views)
+    for (const InstanceResult& i : v.instances)
+      n += i.computed && i.needsReview;
+  return n;
+}
+
+InstanceResult makeInstanceResult(const GtInstance& source, const InstanceVisibility& v,
+                                  const DatasetVisibilityOptions& options) {
+  InstanceResult r;
+  r.objectId = source.objectId;
+  r.instanceIndex = source.instanceIndex;
+  r.sourceFraction = source.visibleFraction;
+  r.sourceLabel = source.label;
+  r.sourceProvenance = source.provenance;
+  r.computed = true;
+  r.bop = v.bop;
+  r.occluderAwareFraction = v.occluderAwareFraction;
+  r.pxVisible = v.pxVisible;
+  r.pxOccludedByLabelled = v.pxOccludedByLabelled;
+  r.pxOccludedByUnlabelled = v.pxOccludedByUnlabelled;
+  r.pxNoDepth = v.pxNoDepth;
+  r.pxNoDepthOccluded = v.pxNoDepthOccluded;
+  r.fraction = fractionOf(v, options.rule);
+  r.fractionAtDelta = fractionsAtDeltas(v, options.rule);
+  r.bopFractionAtDelta = fractionsAtDeltas(v, VisibilityRule::Bop);
+  r.occluderAwareFractionAtDelta = fractionsAtDeltas(v, VisibilityRule::OccluderAware);
+  r.autoLabel = options.policy.labelFor(r.fraction);
+  const ReviewDecision review =
+      reviewInstance(r.fraction, options.sensitivityDeltas, r.fractionAtDelta, options.policy);
+  r.needsReview = review.needsReview;
+  r.reviewReason = review.reason;
+  return r;
+}
+
+int applyAutoLabels(std::vector<GtInstance>& instances, const ViewResult& result,
+                    const LabelPolicy& policy) {
+  if (instances.size() != result.instances.size())
+    throw Error("applyAutoLabels: the view has " + std::to_string(instances.size()) +
+                " instances but the result " + std::to_string(result.instances.size()));
+  int changed = 0;
+  for (std::size_t i = 0; i < instances.size(); ++i)
+    if (result.instances[i].computed)
+      changed += applyPolicy(instances[i], result.instances[i].fraction, policy);
+  return changed;
+}
+
+DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
+                                           const DatasetVisibilityOptions& options,
+                                           ProgressSink& progress) {
+  options.policy.validate();
+  if (!(options.delta > 0)) throw Error("visibility: delta must be positive");
+  const Clock::time_point start = Clock::now();
+  DatasetVisibility out;
+  out.options = options;
+  progress.report(0.0, "loading meshes");
+  Renderer renderer;
+  const std::map<int, int> handles = addMeshes(dataset, renderer, out.notes);
+
+  std::vector<ViewTask> tasks;
+  for (std::size_t s = 0; s < dataset.scenes().size(); ++s)
+    for (std::size_t v = 0; v < dataset.scenes()[s].views.size(); ++v)
+      tasks.push_back({s, v});
+  out.views.resize(tasks.size());
+  const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = std::clamp(options.threads > 0 ? options.threads : hardware, 1,
+                                 std::max(1, static_cast<int>(tasks.size())));
+  out.threads = threads;
+  // Views in parallel, each render single-threaded: one view's renders are too small to share.
+  const int renderThreads = threads > 1 ? std::max(1, hardware / threads) : 0;
+
+  // Workers take views from a shared counter; this thread reports progress and watches for
+  // cancel, since a ProgressSink need not be thread-safe.
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::size_t done = 0;
+  std::exception_ptr failure;
+  auto work = [&]() {
+    for (;;) {
+      if (stop.load()) return;
+      const std::size_t t = next.fetch_add(1);
+      if (t >= tasks.size()) return;
+      try {
+        out.views[t] = computeView(dataset, renderer, handles, tasks[t], options, renderThreads);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+        stop.store(true);
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      ++done;
+      wake.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back(work);
+  bool cancelled = false;
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    while (done < tasks.size() && !failure) {
+      wake.wait_for(lock, std::chrono::milliseconds(50));
+      if ((cancelled = progress.cancelled())) break;
+      const std::size_t d = done;
+      lock.unlock();
+      progress.report(tasks.empty() ? 1.0 : double(d) / tasks.size(),
+                      "visibility: view " + std::to_string(d) + "/" + std::to_string(tasks.size()));
+      lock.lock();
+    }
+  }
+  stop.store(true);
+  for (auto& t : pool)
+    t.join();
+  if (failure) std::rethrow_exception(failure);
+  if (cancelled) throw Cancelled();
+  out.seconds = secondsSince(start);
+  progress.report(1.0, "visibility: done");
+  return out;
+}
+
+}  // namespace gts
