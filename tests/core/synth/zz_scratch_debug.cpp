@@ -26,7 +26,7 @@ TEST(ZZScratch, ErrorPixels) {
       for (std::size_t i = 0; i < view->instances.size(); ++i) {
         const auto& iv = vis.instances[i];
         double err = iv.occluderAwareFraction - *view->instances[i].visibleFraction;
-        if (std::fabs(err) < 0.01) continue;
+        if (std::fabs(err) < 0.1) continue;
         // per class: exact visible vs not
         int cnt[5][2] = {};
         const cv::Mat& ex = view->masksVisib[i];
