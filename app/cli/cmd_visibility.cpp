@@ -42,7 +42,8 @@ void printSummary(const Dataset& d, const DatasetVisibility& r) {
   const double views = std::max<double>(1, r.views.size());
   std::cout << "dataset:      " << d.root().string() << " (" << d.format() << ")\n"
             << "rule:         " << toString(r.options.rule) << " (no-depth fill "
-            << r.options.fillRadius << " px), delta "
+            << r.options.fillRadius << " px, grazing "
+            << format("%g", r.options.grazingDeg) << " deg), delta "
             << format("%g", r.options.delta * 1000) << " mm, sensitivity at";
   for (double delta : r.options.sensitivityDeltas)
     std::cout << " " << format("%g", delta * 1000);
@@ -90,7 +91,8 @@ void addVisibilityCommand(CLI::App& app, int& exitCode) {
   struct Args {
     std::string dataset, rule = "occluder-aware", report;
     double deltaMm = 15.0;
-    int threads = 0, fillRadius = 3;
+    int threads = 0, fillRadius = 16;
+    double grazingDeg = 75.0;
     double fullyBelow = 0.01, partialBelow = 0.95, twenty = 0.2, margin = 0.03;
     std::vector<double> ignoreBand;
     bool quiet = false;
@@ -112,7 +114,11 @@ void addVisibilityCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--fill-radius", args->fillRadius,
                   "Occluder-aware rule: resolve a pixel without depth from its neighbours up to "
                   "this many pixels away (0 = count it visible)")
-      ->check(CLI::Range(0, 50));
+      ->check(CLI::Range(0, 200));
+  cmd->add_option("--grazing", args->grazingDeg,
+                  "Occluder-aware rule: a pixel without depth where the model is steeper than "
+                  "this many degrees to the ray counts visible")
+      ->check(CLI::Range(0.0, 90.0));
   cmd->add_option("--fully-occluded-below", args->fullyBelow,
                   "Policy: FullyOccluded below this visible fraction");
   cmd->add_option("--partial-below", args->partialBelow,
@@ -131,6 +137,7 @@ void addVisibilityCommand(CLI::App& app, int& exitCode) {
     o.rule = visibilityRuleFromString(args->rule);
     o.threads = args->threads;
     o.fillRadius = args->fillRadius;
+    o.grazingDeg = args->grazingDeg;
     o.policy.fullyOccludedBelow = args->fullyBelow;
     o.policy.partialBelow = args->partialBelow;
     o.policy.twentyThreshold = args->twenty;

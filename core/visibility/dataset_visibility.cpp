@@ -81,6 +81,7 @@ ViewResult computeView(const Dataset& dataset, const Renderer& renderer,
     vo.keepMasks = false;
     vo.sensitivityDeltas = options.sensitivityDeltas;
     vo.fillRadius = options.fillRadius;
+    vo.grazingDeg = options.grazingDeg;
     vo.renderThreads = renderThreads;
     const ViewVisibility vis = computeVisibility(renderer, withMeshes, meshOf, vo);
     for (std::size_t k = 0; k < indexOf.size(); ++k)
@@ -157,9 +158,10 @@ DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
   const Clock::time_point start = Clock::now();
   DatasetVisibility out;
   out.options = options;
-  progress.report(0.0, "loading meshes");
+  progress.report(0.0, "visibility: loading meshes");
   Renderer renderer;
   const std::map<int, int> handles = addMeshes(dataset, renderer, out.notes);
+  progress.throwIfCancelled();
 
   std::vector<ViewTask> tasks;
   for (std::size_t s = 0; s < dataset.scenes().size(); ++s)
@@ -201,15 +203,18 @@ DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t)
     pool.emplace_back(work);
+  // Cancel is checked before completion on every round, so a request seen before this returns
+  // always ends in gts::Cancelled, never in a partial result.
   bool cancelled = false;
   {
     std::unique_lock<std::mutex> lock(mutex);
-    while (done < tasks.size() && !failure) {
-      wake.wait_for(lock, std::chrono::milliseconds(50));
+    for (;;) {
       if ((cancelled = progress.cancelled())) break;
+      if (done == tasks.size() || failure) break;
+      wake.wait_for(lock, std::chrono::milliseconds(50));
       const std::size_t d = done;
       lock.unlock();
-      progress.report(tasks.empty() ? 1.0 : double(d) / tasks.size(),
+      progress.report(double(d) / double(tasks.size()),
                       "visibility: view " + std::to_string(d) + "/" + std::to_string(tasks.size()));
       lock.lock();
     }
@@ -217,8 +222,8 @@ DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
   stop.store(true);
   for (auto& t : pool)
     t.join();
-  if (failure) std::rethrow_exception(failure);
   if (cancelled) throw Cancelled();
+  if (failure) std::rethrow_exception(failure);
   out.seconds = secondsSince(start);
   progress.report(1.0, "visibility: done");
   return out;

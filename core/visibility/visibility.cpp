@@ -4,10 +4,15 @@
 #include <cmath>
 
 #include "gts/common/error.h"
+#include "no_depth.h"
 
 namespace gts {
 
+using namespace visibility_detail;
+
 namespace {
+
+constexpr int kSmallCrop = 128 * 128;
 
 // BOP's bounding box of a pixel set: [x, y, w, h] with w = max - min (no +1), as in its toolkit.
 struct BoxAccumulator {
@@ -75,42 +80,12 @@ CameraIntrinsics silhouetteCrop(const CameraIntrinsics& k, const Mesh& mesh,
       k.fx, k.fy, k.cx - bx0, k.cy - by0, std::max(1, bx1 - bx0), std::max(1, by1 - by0)};
 }
 
-// What the first pass leaves, per in-image pixel of the crop, for the no-depth fill.
-enum Code : unsigned char { kOff = 0, kLabelledFront, kNoDepth, kDepth };
-
-// Up to this many deltas (the main one first, then the sensitivity ones) are counted per pass;
-// a fixed bound keeps the per-pixel counters in registers-friendly arrays.
-constexpr int kMaxDeltas = 16;
-
-// Resolves a no-depth pixel at (x, y) of the crop-in-image rectangle: for each delta, whether the
-// nearest ring of same-silhouette pixels with depth (and no labelled instance in front) mostly
-// shows an occluder. Returns false (and leaves `occluded` alone) when no such pixel is near.
-bool resolveNoDepth(const cv::Mat& code, const cv::Mat& diff, int x, int y, int radius,
-                    const float* deltas, int nDeltas, bool* occluded) {
-  for (int r = 1; r <= radius; ++r) {
-    int votes[kMaxDeltas] = {}, seen = 0;
-    auto visit = [&](int xx, int yy) {
-      if (xx < 0 || yy < 0 || xx >= code.cols || yy >= code.rows) return;
-      if (code.at<unsigned char>(yy, xx) != kDepth) return;
-      ++seen;
-      const float d = diff.at<float>(yy, xx);
-      for (int k = 0; k < nDeltas; ++k)
-        votes[k] += d > deltas[k] ? 1 : -1;
-    };
-    for (int xx = x - r; xx <= x + r; ++xx) {
-      visit(xx, y - r);
-      visit(xx, y + r);
-    }
-    for (int yy = y - r + 1; yy < y + r; ++yy) {
-      visit(x - r, yy);
-      visit(x + r, yy);
-    }
-    if (seen == 0) continue;
-    for (int k = 0; k < nDeltas; ++k)
-      occluded[k] = votes[k] > 0;
-    return true;
-  }
-  return false;
+// Whether a surface with camera-frame normal n at pixel (u, v) is steeper than the angle whose
+// cosine is cosLimit to the pixel's ray.
+bool grazing(const cv::Vec3f& n, const CameraIntrinsics& k, int u, int v, float cosLimit) {
+  const float rx = static_cast<float>((u - k.cx) / k.fx), ry = static_cast<float>((v - k.cy) / k.fy);
+  const float dot = std::fabs(n[0] * rx + n[1] * ry + n[2]);
+  return dot < cosLimit * std::sqrt(rx * rx + ry * ry + 1.0f);
 }
 
 }  // namespace
@@ -146,6 +121,10 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
   out.renderedId = together.instanceId;
   RenderOptions depthOnly = depthAndId;
   depthOnly.instanceId = false;
+  // The instance's own normals tell whether its surface explains a pixel's missing depth.
+  const bool resolve = options.fillRadius > 0;
+  depthOnly.normals = resolve;
+  const float cosGrazing = static_cast<float>(std::cos(options.grazingDeg * M_PI / 180.0));
 
   const cv::Mat scale = rayScale(k);
   const cv::Rect image(0, 0, k.width, k.height);
@@ -153,13 +132,19 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
     int cropX = 0, cropY = 0;
     const CameraIntrinsics canvas =
         silhouetteCrop(k, *renderer.mesh(all[i].mesh), all[i].pose, &cropX, &cropY);
-    const RenderOutput alone = renderer.render(canvas, {all[i]}, depthOnly);
+    // Starting threads costs more than a small crop's rays: those render on this thread.
+    RenderOptions cropOptions = depthOnly;
+    if (canvas.width * canvas.height < kSmallCrop) cropOptions.threads = 1;
+    const RenderOutput alone = renderer.render(canvas, {all[i]}, cropOptions);
     // The crop's part inside the image, where the observed depth can be compared; `code` and
     // `diff` (model minus observed distance along the ray) cover just that part.
-    const cv::Rect inImage = cv::Rect(cropX, cropY, canvas.width, canvas.height) & image;
-    cv::Mat code = cv::Mat::zeros(std::max(1, inImage.height), std::max(1, inImage.width), CV_8U);
-    cv::Mat diff(code.size(), CV_32F);
-    std::vector<cv::Point> noDepth;  // in `code` coordinates
+    SilhouetteGrid grid;
+    grid.rect = cv::Rect(cropX, cropY, canvas.width, canvas.height) & image;
+    const cv::Size gridSize(std::max(1, grid.rect.width), std::max(1, grid.rect.height));
+    grid.code = cv::Mat::zeros(gridSize, CV_8U);
+    grid.model.create(gridSize, CV_32F);
+    grid.diff.create(gridSize, CV_32F);
+    std::vector<cv::Point> noDepth;  // image coordinates
 
     InstanceVisibility iv;
     if (options.keepMasks) {
@@ -190,20 +175,25 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
         if (bopVisible) boxVisib.add(u, v);
 
         const int front = together.instanceId.at<int>(v, u);
-        const int cx = u - inImage.x, cy = v - inImage.y;
+        const int gx = u - grid.rect.x, gy = v - grid.rect.y;
+        unsigned char& code = grid.code.at<unsigned char>(gy, gx);
+        grid.model.at<float>(gy, gx) = dm[x];
         PixelClass c;
         if (front != static_cast<int>(i) && front >= 0) {
           c = PixelClass::OccludedByLabelled;
-          code.at<unsigned char>(cy, cx) = kLabelledFront;
+          code = kLabelledFront;
           ++iv.pxOccludedByLabelled;
         } else if (!valid) {
           c = PixelClass::NoDepth;
-          code.at<unsigned char>(cy, cx) = kNoDepth;
-          noDepth.emplace_back(cx, cy);
+          code = kNoDepth;
+          for (int j = 0; j < nDeltas; ++j)
+            ++awareVisib[j];  // until resolved otherwise below
+          if (resolve && !grazing(alone.normals.at<cv::Vec3f>(y, x), k, u, v, cosGrazing))
+            noDepth.emplace_back(u, v);
           ++iv.pxNoDepth;
         } else {
-          code.at<unsigned char>(cy, cx) = kDepth;
-          diff.at<float>(cy, cx) = d;
+          code = kDepth;
+          grid.diff.at<float>(gy, gx) = d;
           for (int j = 0; j < nDeltas; ++j)
             awareVisib[j] += d <= deltas[j];
           c = d > deltas[0] ? PixelClass::OccludedByUnlabelled : PixelClass::Visible;
@@ -218,12 +208,12 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
     }
     // No-depth pixels count visible for the occluder-aware rule unless their neighbours say
     // otherwise (see VisibilityOptions::fillRadius).
+    const ViewRefs refs{view.depth, together.instanceId, scale, static_cast<int>(i)};
     for (const cv::Point& p : noDepth) {
       bool occluded[kMaxDeltas] = {};
-      if (options.fillRadius > 0)
-        resolveNoDepth(code, diff, p.x, p.y, options.fillRadius, deltas, nDeltas, occluded);
+      resolveNoDepth(grid, refs, p, options.fillRadius, deltas, nDeltas, occluded);
       for (int j = 0; j < nDeltas; ++j)
-        awareVisib[j] += !occluded[j];
+        awareVisib[j] -= occluded[j];
       iv.pxNoDepthOccluded += occluded[0];
     }
 

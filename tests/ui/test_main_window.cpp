@@ -9,6 +9,7 @@
 #include <QSurfaceFormat>
 #include <QTableView>
 #include <QTreeWidget>
+#include <QUndoStack>
 #include <QtTest>
 #include <filesystem>
 #include <fstream>
@@ -182,6 +183,55 @@ class MainWindowTest : public QObject {
     QVERIFY(w.imageView()->isVisibleTo(&w) || w.cloudView()->isVisibleTo(&w));
     w.setTabbedViews(false);
     QVERIFY(w.imageView()->isVisibleTo(&w) && w.cloudView()->isVisibleTo(&w));
+  }
+
+  void labelEditsUndoRedoAndTravelWithTheProject() {
+    MainWindow w;
+    w.setErrorDialogsEnabled(false);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QApplication::setActiveWindow(&w);
+    open(w);
+    w.selectInstance(0);
+    const auto before = w.currentBundle()->view->instances[0];
+    const gts::VisibilityLabel target = before.label == gts::VisibilityLabel::Ignore
+                                            ? gts::VisibilityLabel::Visible
+                                            : gts::VisibilityLabel::Ignore;
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    QTest::keyClick(&w, target == gts::VisibilityLabel::Ignore ? Qt::Key_4 : Qt::Key_1);
+    QVERIFY(shown.wait(20000));
+    QVERIFY(w.currentBundle()->view->instances[0].label == target);
+    QVERIFY(w.currentBundle()->view->instances[0].provenance == gts::Provenance::Manual);
+    QVERIFY(w.currentBundle()->edited[0]);
+    QCOMPARE(
+        w.instanceTable()->model()->index(0, gts::ui::InstanceTableModel::Edited).data().toString(),
+        QString("edited"));
+    QVERIFY(w.undoStack()->canUndo());
+
+    shown.clear();
+    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);  // undo
+    QVERIFY(shown.wait(20000));
+    QVERIFY(w.currentBundle()->view->instances[0].label == before.label);
+    QVERIFY(!w.currentBundle()->edited[0]);
+    shown.clear();
+    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);  // redo
+    QVERIFY(shown.wait(20000));
+    QVERIFY(w.currentBundle()->view->instances[0].label == target);
+
+    // Saved with the project, the edit comes back in a new window; the source is untouched.
+    const QString project = QString(GTS_TEST_TMP) + "/edits.gtsproj";
+    QVERIFY(w.saveProject(project));
+    QVERIFY(w.undoStack()->isClean());
+    MainWindow again;
+    again.setErrorDialogsEnabled(false);
+    again.show();
+    QSignalSpy opened(&again, &MainWindow::projectOpened);
+    again.openProject(project);
+    QVERIFY(opened.wait(30000));
+    QTRY_VERIFY_WITH_TIMEOUT(again.currentBundle() != nullptr, 30000);
+    QVERIFY(again.currentBundle()->view->instances[0].label == target);
+    QVERIFY(again.currentBundle()->edited[0]);
+    QVERIFY(again.dataset()->instances(0, 0)[0].label == before.label);
   }
 
   void badFolderKeepsDataset() {

@@ -37,6 +37,14 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
   bundle->sceneIndex = sceneIndex;
   bundle->viewIndex = viewIndex;
   bundle->view = dataset_->view(sceneIndex, viewIndex);
+  if (input.instances) {
+    // A shallow copy (images are shared) carrying the corrected ground truth.
+    auto corrected = std::make_shared<View>(*bundle->view);
+    corrected->instances = *input.instances;
+    corrected->masks.clear();  // the source's masks belong to the source's instances
+    corrected->masksVisib.clear();
+    bundle->view = corrected;
+  }
   const View& view = *bundle->view;
 
   // Visibility is rendered for the instances that have meshes, in a view made of just those.
@@ -71,6 +79,8 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
     bundle->visibility = std::make_shared<const ViewVisibility>(std::move(full));
   }
   bundle->missed.assign(view.instances.size(), false);
+  bundle->edited = input.edited;
+  bundle->edited.resize(view.instances.size(), false);
   if (input.hypotheses) {
     const std::vector<Hypothesis>& hyps = input.hypotheses->forView(view.sceneId, view.viewId);
     MatchOptions options = input.match;
@@ -115,8 +125,8 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
 
 std::shared_ptr<const ViewBundle> BundleBuilder::cached(int sceneIndex, int viewIndex,
                                                         const HypothesisInput& input) {
-  const CacheKey key{sceneIndex, viewIndex, input.hypotheses.get(), input.match.minScore,
-                     int(input.labels)};
+  const CacheKey key{sceneIndex,           viewIndex,         input.hypotheses.get(),
+                     input.match.minScore, int(input.labels), input.revision};
   std::promise<std::shared_ptr<const ViewBundle>> promise;
   std::shared_future<std::shared_ptr<const ViewBundle>> future;
   bool owner = false;

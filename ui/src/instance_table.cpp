@@ -122,7 +122,9 @@ QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
     case Provenance:
       return QString(toString(g.provenance));
     case Edited:
-      return QString();
+      return index.row() < int(bundle_->edited.size()) && bundle_->edited[index.row()]
+                 ? QString("edited")
+                 : QString();
   }
   return {};
 }

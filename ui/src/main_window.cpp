@@ -16,6 +16,8 @@
 #include <QTreeWidget>
 #include <QUndoStack>
 
+#include "gts/annotate/document.h"
+#include "gts/annotate/history.h"
 #include "gts/dataset/dataset.h"
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/gui_progress.h"
@@ -23,6 +25,7 @@
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_table.h"
 #include "gts/ui/properties_panel.h"
+#include "gts/ui/undo_adapter.h"
 #include "gts/ui/view_bundle.h"
 
 namespace gts::ui {
@@ -80,6 +83,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
 MainWindow::~MainWindow() {
   cancelToken_->cancelled = true;
+  delete undoAdapter_;  // before the history it observes is destroyed with the members
+  undoAdapter_ = nullptr;
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

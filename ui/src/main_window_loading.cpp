@@ -10,6 +10,7 @@
 #include <QTreeWidget>
 #include <QtConcurrent/QtConcurrent>
 
+#include "gts/annotate/document.h"
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
 #include "gts/dataset/summary.h"
@@ -83,6 +84,7 @@ void MainWindow::openDataset(const QString& path) {
         }
         dataset_ = result.value->dataset;
         builder_ = std::make_shared<BundleBuilder>(dataset_);
+        resetDocument();
         bundle_.reset();
         currentScene_ = currentViewIndex_ = -1;
         selectedInstance_ = selectedHypothesis_ = -1;
@@ -191,7 +193,22 @@ void MainWindow::stepScene(int step) {
   if (!dataset_->scenes()[s].views.empty()) showView(s, 0);
 }
 
-void MainWindow::prefetchNext(const BundleBuilder::HypothesisInput& input) {
+BundleBuilder::HypothesisInput MainWindow::inputFor(int sceneIndex, int viewIndex) const {
+  BundleBuilder::HypothesisInput input;
+  input.hypotheses = hypotheses_;
+  input.match.minScore = scoreThreshold_;
+  if (document_) {
+    // The document lives on the GUI thread: its view of the ground truth is taken here and
+    // handed to the worker by value.
+    input.instances = document_->instances(sceneIndex, viewIndex);
+    for (const auto& key : document_->keys(sceneIndex, viewIndex))
+      input.edited.push_back(document_->isEdited(key));
+    input.revision = revision_;
+  }
+  return input;
+}
+
+void MainWindow::prefetchNext() {
   // Most people step forward through a scene: build the next view while they look at this one.
   if (!dataset_ || currentScene_ < 0) return;
   int s = currentScene_, v = currentViewIndex_ + 1;
@@ -201,6 +218,7 @@ void MainWindow::prefetchNext(const BundleBuilder::HypothesisInput& input) {
   }
   if (dataset_->scenes()[s].views.empty()) return;
   auto builder = builder_;
+  const BundleBuilder::HypothesisInput input = inputFor(s, v);
   (void)QtConcurrent::run([builder, input, s, v] {
     try {
       builder->cached(s, v, input);
@@ -238,9 +256,7 @@ void MainWindow::showView(int sceneIndex, int viewIndex) {
               .arg(dataset_->scenes()[sceneIndex].views[viewIndex].id),
           false);
   auto builder = builder_;
-  BundleBuilder::HypothesisInput input;
-  input.hypotheses = hypotheses_;
-  input.match.minScore = scoreThreshold_;
+  const BundleBuilder::HypothesisInput input = inputFor(sceneIndex, viewIndex);
   auto timer = std::make_shared<QElapsedTimer>();
   timer->start();
   runInBackground<ViewBundle>(
@@ -248,7 +264,7 @@ void MainWindow::showView(int sceneIndex, int viewIndex) {
       [builder, input, sceneIndex, viewIndex] {
         return std::const_pointer_cast<ViewBundle>(builder->cached(sceneIndex, viewIndex, input));
       },
-      [this, request, timer, input](const Outcome<ViewBundle>& result) {
+      [this, request, timer](const Outcome<ViewBundle>& result) {
         if (request != viewRequest_) return;  // the user moved on: drop the stale view
         setIdle();
         if (!result.value) {
@@ -265,7 +281,7 @@ void MainWindow::showView(int sceneIndex, int viewIndex) {
                                   .arg(bundle_->hypotheses.size())
                                   .arg(timer->elapsed()));
         Q_EMIT viewShown(bundle_->sceneIndex, bundle_->viewIndex);
-        prefetchNext(input);
+        prefetchNext();
       });
 }
 

@@ -81,6 +81,20 @@ void MainWindow::buildMenus() {
   redo->setShortcut(QKeySequence::Redo);
   edit->addAction(undo);
   edit->addAction(redo);
+  edit->addSeparator();
+  // Keys 1-4 set the selected instance's visibility label (a manual, undoable edit).
+  const std::pair<const char*, VisibilityLabel> labels[] = {
+      {"Label &visible", VisibilityLabel::Visible},
+      {"Label &partly visible", VisibilityLabel::Partial},
+      {"Label &fully occluded", VisibilityLabel::FullyOccluded},
+      {"Label &ignore", VisibilityLabel::Ignore}};
+  const char* names[] = {"actionLabelVisible", "actionLabelPartial", "actionLabelOccluded",
+                         "actionLabelIgnore"};
+  for (int i = 0; i < 4; ++i) {
+    const VisibilityLabel label = labels[i].second;
+    connect(makeAction(edit, names[i], labels[i].first, Qt::Key_1 + i), &QAction::triggered, this,
+            [this, label] { setSelectedLabel(label); });
+  }
 
   viewMenu_ = menuBar()->addMenu("&View");
   connect(makeAction(viewMenu_, "actionNextView", "&Next view", Qt::Key_PageDown),

@@ -2,10 +2,16 @@
 // opening one opens its dataset in the background and, once that is open, restores the rest.
 #include <QStatusBar>
 
+#include <QUndoStack>
+
+#include "gts/annotate/commands.h"
+#include "gts/annotate/document.h"
+#include "gts/annotate/history.h"
 #include "gts/annotate/project.h"
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
 #include "gts/ui/main_window.h"
+#include "gts/ui/undo_adapter.h"
 
 namespace gts::ui {
 
@@ -13,6 +19,39 @@ struct PendingProject {
   QString file;
   Project project;
 };
+
+void MainWindow::resetDocument() {
+  // The adapter observes the history, and the history edits the document: tear down in order.
+  delete undoAdapter_;
+  undoAdapter_ = nullptr;
+  history_.reset();
+  document_.reset();
+  if (!dataset_) return;
+  document_ = pending_ ? std::make_shared<AnnotationDocument>(
+                             AnnotationDocument::fromProject(dataset_, pending_->project))
+                       : std::make_shared<AnnotationDocument>(dataset_);
+  history_ = std::make_unique<History>(*document_);
+  undoAdapter_ = new UndoAdapter(
+      *history_, undoStack_,
+      [this] {
+        ++revision_;
+        rebuildCurrentView();
+      },
+      this);
+  ++revision_;
+}
+
+void MainWindow::setSelectedLabel(VisibilityLabel label) {
+  if (!document_ || !bundle_ || selectedInstance_ < 0) return;
+  const auto keys = document_->keys(bundle_->sceneIndex, bundle_->viewIndex);
+  if (selectedInstance_ >= int(keys.size())) return;
+  try {
+    history_->execute(
+        std::make_unique<SetLabelCommand>(keys[selectedInstance_], label, Provenance::Manual));
+  } catch (const Error& e) {
+    reportError("Cannot change the label: " + QString::fromUtf8(e.what()));
+  }
+}
 
 void MainWindow::openProject(const QString& file) {
   Project project;
@@ -54,6 +93,7 @@ bool MainWindow::saveProject(const QString& file) {
   }
   Project p;
   p.dataset = dataset_->root();
+  if (document_) document_->storeIn(p);  // the corrections travel with the project
   for (const QString& r : resultFiles_)
     p.resultFiles.push_back(r.toStdString());
   if (scoreThreshold_ > -1e299) p.scoreThreshold = scoreThreshold_;
@@ -66,6 +106,8 @@ bool MainWindow::saveProject(const QString& file) {
     return false;
   }
   projectFile_ = file;
+  if (history_) history_->setClean();
+  undoStack_->setClean();
   setWindowTitle("GT Studio — " + projectFile_);
   statusBar()->showMessage("Saved " + file, 5000);
   return true;

@@ -22,7 +22,8 @@ struct DatasetVisibilityOptions {
   // it is several times closer to the exact fractions than BOP's rule (see README.md).
   VisibilityRule rule = VisibilityRule::OccluderAware;
   std::vector<double> sensitivityDeltas = defaultSensitivityDeltas();
-  int fillRadius = 3;  // VisibilityOptions::fillRadius
+  int fillRadius = 16;       // VisibilityOptions::fillRadius
+  double grazingDeg = 75.0;  // VisibilityOptions::grazingDeg
   LabelPolicy policy;
   int threads = 0;  // views computed at once; 0 = hardware threads
 };

@@ -28,12 +28,15 @@ struct VisibilityOptions {
   // Further deltas (metres) at which both rules' visible pixels are counted as well, in the same
   // pass: InstanceVisibility::sensitivity holds one entry per delta, in this order.
   std::vector<double> sensitivityDeltas;
-  // A silhouette pixel without observed depth and no labelled instance in front is resolved by
-  // the nearest ring (up to this many pixels away) of the silhouette's pixels that have depth and
-  // no labelled instance in front: occluded when most of them are. A sensor loses depth along
-  // every depth edge, so without this an object hidden behind an unlabelled occluder keeps a
-  // visible rim there. 0 = off (no depth counts visible, as in BOP).
-  int fillRadius = 3;
+  // A silhouette pixel without observed depth and no labelled instance in front counts visible
+  // for the occluder-aware rule when the model's own surface there is steeper than grazingDeg
+  // to the ray (a depth sensor loses such surfaces, so the missing depth is explained). Else it
+  // is resolved from the first observations met in 8 directions within fillRadius pixels (see
+  // no_depth.h): a sensor loses depth along every depth edge and on an occluder's steep or too
+  // close faces, so without this an object hidden behind an unlabelled occluder keeps a visible
+  // rim or patch there. fillRadius 0 = off (no depth counts visible, as in BOP).
+  int fillRadius = 16;
+  double grazingDeg = 75.0;  // 90 = never explained by the model's steepness
   int renderThreads = 0;  // per render() call; 0 = all hardware threads
 };
 

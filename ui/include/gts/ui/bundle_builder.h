@@ -27,6 +27,12 @@ class BundleBuilder {
     std::shared_ptr<const HypothesisSet> hypotheses;
     MatchOptions match;
     LabelSet labels = LabelSet::Original;
+    // The corrected ground truth of the view (from the annotation document), replacing the
+    // dataset's own when set; `edited` flags them. `revision` names the document state so that
+    // cached bundles of older states are not reused.
+    std::optional<std::vector<GtInstance>> instances;
+    std::vector<bool> edited;
+    long revision = 0;
   };
 
   // Thread-safe. Throws gts::Error when the view cannot be loaded; a mesh that cannot be loaded
@@ -49,7 +55,7 @@ class BundleBuilder {
   std::mutex mutex_;  // guards renderer_.addMesh and handles_
   std::map<int, std::pair<int, std::shared_ptr<const Mesh>>> handles_;
 
-  using CacheKey = std::tuple<int, int, const HypothesisSet*, double, int>;
+  using CacheKey = std::tuple<int, int, const HypothesisSet*, double, int, long>;
   std::mutex cacheMutex_;
   std::map<CacheKey, std::shared_future<std::shared_ptr<const ViewBundle>>> cache_;
   std::deque<CacheKey> cacheOrder_;  // oldest first

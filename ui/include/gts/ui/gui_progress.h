@@ -2,6 +2,7 @@
 // Progress of background work shown in the status bar: the worker thread reports through a
 // ProgressSink; updates reach the GUI thread as queued calls, and Cancel sets a shared flag the
 // worker polls.
+#include <QCoreApplication>
 #include <QMetaObject>
 #include <QPointer>
 #include <QProgressBar>

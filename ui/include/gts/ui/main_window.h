@@ -6,6 +6,7 @@
 #include <QString>
 #include <memory>
 
+#include "gts/dataset/types.h"
 #include "gts/ui/bundle_builder.h"
 
 class QAction;
@@ -19,6 +20,8 @@ class QTreeWidget;
 class QUndoStack;
 
 namespace gts {
+class AnnotationDocument;
+class History;
 class Dataset;
 class HypothesisSet;
 struct View;
@@ -61,6 +64,10 @@ class MainWindow : public QMainWindow {
   // Selects a ground-truth instance of the current view in every view and dock (-1: none).
   void selectInstance(int index);
   void selectHypothesis(int index);
+  // Sets the selected instance's visibility label as a manual, undoable edit (keys 1-4).
+  void setSelectedLabel(VisibilityLabel label);
+  const AnnotationDocument* document() const { return document_.get(); }
+  History* history() const { return history_.get(); }
 
   const Dataset* dataset() const { return dataset_.get(); }
   std::shared_ptr<const ViewBundle> currentBundle() const { return bundle_; }
@@ -114,8 +121,10 @@ class MainWindow : public QMainWindow {
   void stepScene(int step);
   void rebuildCurrentView();
   bool restorePendingProject();
+  void resetDocument();
   void showExportDialog();
-  void prefetchNext(const BundleBuilder::HypothesisInput& input);
+  void prefetchNext();
+  BundleBuilder::HypothesisInput inputFor(int sceneIndex, int viewIndex) const;
   void applyBundle(std::shared_ptr<const ViewBundle> bundle);
   void addRecent(const QString& path);
   void refreshRecentMenu();
@@ -125,6 +134,10 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<Dataset> dataset_;
   std::shared_ptr<BundleBuilder> builder_;
   std::shared_ptr<const HypothesisSet> hypotheses_;
+  std::shared_ptr<AnnotationDocument> document_;  // the corrections; GUI thread only
+  std::unique_ptr<History> history_;
+  class UndoAdapter* undoAdapter_ = nullptr;
+  long revision_ = 0;  // bumped on every edit, undo and redo
   std::shared_ptr<const ViewBundle> bundle_;
   int currentScene_ = -1, currentViewIndex_ = -1;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;

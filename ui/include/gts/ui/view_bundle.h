@@ -36,6 +36,7 @@ struct ViewBundle {
   // Per hypothesis: CV_8U 255 where it renders alone (empty when it has no mesh).
   std::vector<cv::Mat> hypothesisMasks;
   std::vector<bool> missed;  // per instance: counted but matched by no declared hypothesis
+  std::vector<bool> edited;  // per instance: changed by the user in this project
   // The supporting plane in the camera frame (n.x + d = 0, n towards the camera), when known.
   std::optional<Eigen::Vector4d> tablePlane;
 };

@@ -1,0 +1,62 @@
+#include "no_depth.h"
+
+#include <cmath>
+
+namespace gts::visibility_detail {
+
+namespace {
+
+struct Evidence {
+  bool onSilhouette = false;
+  float value = 0;  // own diff (on the silhouette), or model at p minus observed there
+  float weight = 0;
+};
+
+}  // namespace
+
+void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point p,
+                    int maxDistance, const float* deltas, int nDeltas, bool* occluded) {
+  static const int kDirs[8][2] = {{1, 0}, {-1, 0}, {0, 1},  {0, -1},
+                                  {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
+  const int gx = p.x - grid.rect.x, gy = p.y - grid.rect.y;
+  const float modelAtP = grid.model.at<float>(gy, gx);
+  const float scaleAtP = view.rayScale.at<float>(p.y, p.x);
+  Evidence found[8];
+  int nFound = 0;
+  for (int d = 0; d < 8; ++d) {
+    const int dx = kDirs[d][0], dy = kDirs[d][1];
+    const float stepLength = (dx != 0 && dy != 0) ? 1.41421356f : 1.0f;
+    for (int s = 1; s <= maxDistance; ++s) {
+      const int u = p.x + s * dx, v = p.y + s * dy;
+      if (u < 0 || v < 0 || u >= view.observed.cols || v >= view.observed.rows) break;
+      const int front = view.frontId.at<int>(v, u);
+      if (front >= 0 && front != view.self) break;
+      const int qx = u - grid.rect.x, qy = v - grid.rect.y;
+      const bool inGrid = qx >= 0 && qy >= 0 && qx < grid.rect.width && qy < grid.rect.height;
+      const unsigned char c = inGrid ? grid.code.at<unsigned char>(qy, qx)
+                                      : static_cast<unsigned char>(kOff);
+      if (c == kNoDepth) continue;
+      if (c == kDepth) {
+        found[nFound++] = {true, grid.diff.at<float>(qy, qx), 1.0f / (s * stepLength)};
+        break;
+      }
+      if (c == kLabelledFront) break;  // not reached: frontId covers it; kept for clarity
+      const float observed = view.observed.at<float>(v, u);
+      if (!(observed > 0) || !std::isfinite(observed)) continue;
+      found[nFound++] = {false, (modelAtP - observed) * scaleAtP, 1.0f / (s * stepLength)};
+      break;
+    }
+  }
+  for (int k = 0; k < nDeltas; ++k) {
+    float forOccluded = 0, forVisible = 0;
+    for (int e = 0; e < nFound; ++e) {
+      if (found[e].value > deltas[k])
+        forOccluded += found[e].weight;
+      else if (found[e].onSilhouette)
+        forVisible += found[e].weight;
+    }
+    occluded[k] = forOccluded > forVisible;
+  }
+}
+
+}  // namespace gts::visibility_detail

@@ -1,0 +1,41 @@
+#pragma once
+// Internal to computeVisibility: resolving the occluder-aware rule's pixels without observed
+// depth from the observations around them.
+#include <opencv2/core/mat.hpp>
+
+namespace gts::visibility_detail {
+
+// Up to this many deltas (the main one first, then the sensitivity ones) are counted per pass.
+constexpr int kMaxDeltas = 16;
+
+// One instance's silhouette pixels inside the image, as the first pass leaves them.
+enum Code : unsigned char { kOff = 0, kLabelledFront, kNoDepth, kDepth };
+struct SilhouetteGrid {
+  cv::Rect rect;  // image coordinates of the grid
+  cv::Mat code;   // CV_8U Code
+  cv::Mat model;  // CV_32F rendered z of the instance alone, where code != kOff
+  cv::Mat diff;   // CV_32F model minus observed distance along the ray, where code == kDepth
+};
+
+// What the rest of the view shows.
+struct ViewRefs {
+  const cv::Mat& observed;  // CV_32F z, 0 = none
+  const cv::Mat& frontId;   // CV_32S front-most labelled instance, -1 = none
+  const cv::Mat& rayScale;  // CV_32F ray length per unit z
+  int self;                 // this instance's index
+};
+
+// Decides, for each delta, whether the silhouette pixel `p` (image coordinates; no observed
+// depth, no labelled instance in front) is occluded. The evidence is the first observation met
+// in each of 8 directions within maxDistance pixels, weighted by 1 / distance:
+// - a pixel of the same silhouette with depth votes visible or occluded by its own comparison;
+// - a pixel off the silhouette votes occluded when its surface is more than delta in front of
+//   the model at `p`, and not at all otherwise: a background behind the model looks the same
+//   whether `p` is hidden or not;
+// - a pixel under another labelled instance ends the search in that direction (that occluder
+//   does not cover `p`, so it says nothing about it).
+// Without any vote `p` stays visible, as in BOP.
+void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point p,
+                    int maxDistance, const float* deltas, int nDeltas, bool* occluded);
+
+}  // namespace gts::visibility_detail
