@@ -33,25 +33,26 @@ std::string percent(double fraction) {
 void printSummary(const Dataset& d, const DatasetVisibility& r) {
   std::map<VisibilityLabel, int> labels;
   int skipped = 0;
-  double compute = 0;
+  double compute = 0, load = 0;
   for (const ViewResult& v : r.views) {
     compute += v.computeSeconds;
+    load += v.loadSeconds;
     for (const InstanceResult& i : v.instances)
       i.computed ? ++labels[i.autoLabel] : ++skipped;
   }
   const double views = std::max<double>(1, r.views.size());
   std::cout << "dataset:      " << d.root().string() << " (" << d.format() << ")\n"
             << "rule:         " << toString(r.options.rule) << " (no-depth fill "
-            << r.options.fillRadius << " px, grazing "
-            << format("%g", r.options.grazingDeg) << " deg), delta "
-            << format("%g", r.options.delta * 1000) << " mm, sensitivity at";
+            << r.options.fillRadius << " px, grazing " << format("%g", r.options.grazingDeg)
+            << " deg), delta " << format("%g", r.options.delta * 1000) << " mm, sensitivity at";
   for (double delta : r.options.sensitivityDeltas)
     std::cout << " " << format("%g", delta * 1000);
   std::cout << " mm\n"
-            << "views:        " << r.views.size() << " in " << format("%.2f", r.seconds)
-            << " s on " << r.threads << " thread(s): " << format("%.1f", r.seconds / views * 1000)
-            << " ms per view wall, " << format("%.1f", compute / views * 1000)
-            << " ms per view computing\n"
+            << "views:        " << r.views.size() << " in " << format("%.2f", r.seconds) << " s on "
+            << r.threads << " thread(s), " << format("%.1f", r.seconds / views * 1000)
+            << " ms per view overall; per view and thread: computing "
+            << format("%.1f", compute / views * 1000) << " ms, loading "
+            << format("%.1f", load / views * 1000) << " ms\n"
             << "instances:    " << r.instanceCount() << " computed";
   if (skipped > 0) std::cout << ", " << skipped << " skipped (no mesh)";
   std::cout << "\nauto labels: ";
@@ -105,28 +106,36 @@ void addVisibilityCommand(CLI::App& app, int& exitCode) {
       "has its own fractions) the accuracy. The dataset is not changed.");
   cmd->add_option("DATASET", args->dataset, "Dataset folder (Willow/Challenge, BOP)")->required();
   cmd->add_option("--delta", args->deltaMm, "Depth tolerance in mm (BOP: 15)")
-      ->check(CLI::Range(0.1, 1000.0));
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
   cmd->add_option("--rule", args->rule, "The fraction that drives the auto label")
-      ->check(CLI::IsMember({"bop", "occluder-aware"}));
+      ->check(CLI::IsMember({"bop", "occluder-aware"}))
+      ->capture_default_str();
   cmd->add_option("--report", args->report, "Write per-instance rows to FILE.csv or FILE.json");
   cmd->add_option("--threads", args->threads, "Views computed at once (0 = all cores)")
-      ->check(CLI::Range(0, 256));
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
   cmd->add_option("--fill-radius", args->fillRadius,
                   "Occluder-aware rule: resolve a pixel without depth from its neighbours up to "
                   "this many pixels away (0 = count it visible)")
-      ->check(CLI::Range(0, 200));
+      ->check(CLI::Range(0, 200))
+      ->capture_default_str();
   cmd->add_option("--grazing", args->grazingDeg,
                   "Occluder-aware rule: a pixel without depth where the model is steeper than "
                   "this many degrees to the ray counts visible")
-      ->check(CLI::Range(0.0, 90.0));
+      ->check(CLI::Range(0.0, 90.0))
+      ->capture_default_str();
   cmd->add_option("--fully-occluded-below", args->fullyBelow,
-                  "Policy: FullyOccluded below this visible fraction");
+                  "Policy: FullyOccluded below this visible fraction")
+      ->capture_default_str();
   cmd->add_option("--partial-below", args->partialBelow,
-                  "Policy: Partial below this fraction, Visible at or above");
+                  "Policy: Partial below this fraction, Visible at or above")
+      ->capture_default_str();
   cmd->add_option("--ignore-band", args->ignoreBand, "Policy: Ignore for fractions in [FROM, TO)")
       ->expected(2);
-  cmd->add_option("--willow20", args->twenty, "Willow-20 threshold");
-  cmd->add_option("--review-margin", args->margin, "Review fractions this close to a threshold");
+  cmd->add_option("--willow20", args->twenty, "Willow-20 threshold")->capture_default_str();
+  cmd->add_option("--review-margin", args->margin, "Review fractions this close to a threshold")
+      ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
     const std::filesystem::path report = args->report;

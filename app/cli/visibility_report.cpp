@@ -88,9 +88,9 @@ std::string visibilityReportJson(const Dataset& dataset, const DatasetVisibility
   nlohmann::json rows = nlohmann::json::array();
   for (const ViewResult& v : result.views) {
     for (const InstanceResult& i : v.instances) {
-      nlohmann::json row = {{"scene", v.sceneId},     {"scene_name", sceneName(dataset, v)},
-                            {"view", v.viewId},       {"object", i.objectId},
-                            {"k", i.instanceIndex},   {"computed", i.computed},
+      nlohmann::json row = {{"scene", v.sceneId},        {"scene_name", sceneName(dataset, v)},
+                            {"view", v.viewId},          {"object", i.objectId},
+                            {"k", i.instanceIndex},      {"computed", i.computed},
                             {"source_fraction", nullptr}};
       if (i.sourceFraction) row["source_fraction"] = *i.sourceFraction;
       if (i.computed) {

@@ -172,7 +172,8 @@ DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
   const int threads = std::clamp(options.threads > 0 ? options.threads : hardware, 1,
                                  std::max(1, static_cast<int>(tasks.size())));
   out.threads = threads;
-  // Views in parallel, each render single-threaded: one view's renders are too small to share.
+  // Views in parallel share the cores: each view's renders get what is left per worker (one
+  // core when there are as many workers as cores; threads within a view would only contend).
   const int renderThreads = threads > 1 ? std::max(1, hardware / threads) : 0;
 
   // Workers take views from a shared counter; this thread reports progress and watches for
@@ -200,9 +201,18 @@ DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
       wake.notify_all();
     }
   };
-  std::vector<std::thread> pool;
+  // Joins the workers however this function is left (a sink's report() may throw too).
+  struct Pool {
+    std::atomic<bool>& stop;
+    std::vector<std::thread> threads;
+    ~Pool() {
+      stop.store(true);
+      for (auto& t : threads)
+        t.join();
+    }
+  } pool{stop, {}};
   for (int t = 0; t < threads; ++t)
-    pool.emplace_back(work);
+    pool.threads.emplace_back(work);
   // Cancel is checked before completion on every round, so a request seen before this returns
   // always ends in gts::Cancelled, never in a partial result.
   bool cancelled = false;
@@ -220,8 +230,9 @@ DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
     }
   }
   stop.store(true);
-  for (auto& t : pool)
+  for (auto& t : pool.threads)
     t.join();
+  pool.threads.clear();
   if (cancelled) throw Cancelled();
   if (failure) std::rethrow_exception(failure);
   out.seconds = secondsSince(start);

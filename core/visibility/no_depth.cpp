@@ -14,13 +14,13 @@ struct Evidence {
 
 }  // namespace
 
-void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point p,
-                    int maxDistance, const float* deltas, int nDeltas, bool* occluded) {
+void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point p, int maxDistance,
+                    const float* deltas, int nDeltas, bool* occluded) {
   static const int kDirs[8][2] = {{1, 0}, {-1, 0}, {0, 1},  {0, -1},
                                   {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
   const int gx = p.x - grid.rect.x, gy = p.y - grid.rect.y;
   const float modelAtP = grid.model.at<float>(gy, gx);
-  const float scaleAtP = view.rayScale.at<float>(p.y, p.x);
+  const float scaleAtP = view.rayScale(p.x, p.y);
   Evidence found[8];
   int nFound = 0;
   for (int d = 0; d < 8; ++d) {
@@ -33,8 +33,8 @@ void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point 
       if (front >= 0 && front != view.self) break;
       const int qx = u - grid.rect.x, qy = v - grid.rect.y;
       const bool inGrid = qx >= 0 && qy >= 0 && qx < grid.rect.width && qy < grid.rect.height;
-      const unsigned char c = inGrid ? grid.code.at<unsigned char>(qy, qx)
-                                      : static_cast<unsigned char>(kOff);
+      const unsigned char c =
+          inGrid ? grid.code.at<unsigned char>(qy, qx) : static_cast<unsigned char>(kOff);
       if (c == kNoDepth) continue;
       if (c == kDepth) {
         found[nFound++] = {true, grid.diff.at<float>(qy, qx), 1.0f / (s * stepLength)};

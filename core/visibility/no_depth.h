@@ -1,9 +1,32 @@
 #pragma once
 // Internal to computeVisibility: resolving the occluder-aware rule's pixels without observed
 // depth from the observations around them.
+#include <cmath>
+#include <vector>
+
 #include <opencv2/core/mat.hpp>
 
+#include "gts/dataset/camera.h"
+
 namespace gts::visibility_detail {
+
+// Ray length of a pixel per unit of z, so distances compare like the BOP toolkit's. Evaluated
+// only at the pixels that need it (a whole image's square roots would cost more than the rest).
+class RayScale {
+ public:
+  explicit RayScale(const CameraIntrinsics& k) : x2_(k.width), y2_(k.height) {
+    for (int u = 0; u < k.width; ++u)
+      x2_[u] = ((u - k.cx) / k.fx) * ((u - k.cx) / k.fx);
+    for (int v = 0; v < k.height; ++v)
+      y2_[v] = ((v - k.cy) / k.fy) * ((v - k.cy) / k.fy);
+  }
+  float operator()(int u, int v) const {
+    return static_cast<float>(std::sqrt(1.0 + x2_[u] + y2_[v]));
+  }
+
+ private:
+  std::vector<double> x2_, y2_;
+};
 
 // Up to this many deltas (the main one first, then the sensitivity ones) are counted per pass.
 constexpr int kMaxDeltas = 16;
@@ -21,8 +44,8 @@ struct SilhouetteGrid {
 struct ViewRefs {
   const cv::Mat& observed;  // CV_32F z, 0 = none
   const cv::Mat& frontId;   // CV_32S front-most labelled instance, -1 = none
-  const cv::Mat& rayScale;  // CV_32F ray length per unit z
-  int self;                 // this instance's index
+  const RayScale& rayScale;
+  int self;  // this instance's index
 };
 
 // Decides, for each delta, whether the silhouette pixel `p` (image coordinates; no observed
@@ -35,7 +58,7 @@ struct ViewRefs {
 // - a pixel under another labelled instance ends the search in that direction (that occluder
 //   does not cover `p`, so it says nothing about it).
 // Without any vote `p` stays visible, as in BOP.
-void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point p,
-                    int maxDistance, const float* deltas, int nDeltas, bool* occluded);
+void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point p, int maxDistance,
+                    const float* deltas, int nDeltas, bool* occluded);
 
 }  // namespace gts::visibility_detail

@@ -13,6 +13,7 @@ using namespace visibility_detail;
 namespace {
 
 constexpr int kSmallCrop = 128 * 128;
+constexpr double kPi = 3.14159265358979323846;
 
 // BOP's bounding box of a pixel set: [x, y, w, h] with w = max - min (no +1), as in its toolkit.
 struct BoxAccumulator {
@@ -28,20 +29,6 @@ struct BoxAccumulator {
     return {minX, minY, maxX - minX, maxY - minY};
   }
 };
-
-// Ray length of a pixel per unit of z: distances compare like the BOP toolkit's.
-cv::Mat rayScale(const CameraIntrinsics& k) {
-  cv::Mat s(k.height, k.width, CV_32F);
-  for (int v = 0; v < k.height; ++v) {
-    float* row = s.ptr<float>(v);
-    const double y = (v - k.cy) / k.fy;
-    for (int u = 0; u < k.width; ++u) {
-      const double x = (u - k.cx) / k.fx;
-      row[u] = static_cast<float>(std::sqrt(1.0 + x * x + y * y));
-    }
-  }
-  return s;
-}
 
 // The part of BOP's canvas (three times the image, the image in the middle) that can hold the
 // instance's silhouette: the projection of its mesh's bounding box, clipped to the canvas.
@@ -83,7 +70,8 @@ CameraIntrinsics silhouetteCrop(const CameraIntrinsics& k, const Mesh& mesh,
 // Whether a surface with camera-frame normal n at pixel (u, v) is steeper than the angle whose
 // cosine is cosLimit to the pixel's ray.
 bool grazing(const cv::Vec3f& n, const CameraIntrinsics& k, int u, int v, float cosLimit) {
-  const float rx = static_cast<float>((u - k.cx) / k.fx), ry = static_cast<float>((v - k.cy) / k.fy);
+  const float rx = static_cast<float>((u - k.cx) / k.fx),
+              ry = static_cast<float>((v - k.cy) / k.fy);
   const float dot = std::fabs(n[0] * rx + n[1] * ry + n[2]);
   return dot < cosLimit * std::sqrt(rx * rx + ry * ry + 1.0f);
 }
@@ -124,9 +112,9 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
   // The instance's own normals tell whether its surface explains a pixel's missing depth.
   const bool resolve = options.fillRadius > 0;
   depthOnly.normals = resolve;
-  const float cosGrazing = static_cast<float>(std::cos(options.grazingDeg * M_PI / 180.0));
+  const float cosGrazing = static_cast<float>(std::cos(options.grazingDeg * kPi / 180.0));
 
-  const cv::Mat scale = rayScale(k);
+  const RayScale scale(k);
   const cv::Rect image(0, 0, k.width, k.height);
   for (std::size_t i = 0; i < view.instances.size(); ++i) {
     int cropX = 0, cropY = 0;
@@ -136,8 +124,8 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
     RenderOptions cropOptions = depthOnly;
     if (canvas.width * canvas.height < kSmallCrop) cropOptions.threads = 1;
     const RenderOutput alone = renderer.render(canvas, {all[i]}, cropOptions);
-    // The crop's part inside the image, where the observed depth can be compared; `code` and
-    // `diff` (model minus observed distance along the ray) cover just that part.
+    // The crop's part inside the image, where the observed depth can be compared: what each
+    // pixel there showed, for resolving the pixels without depth afterwards.
     SilhouetteGrid grid;
     grid.rect = cv::Rect(cropX, cropY, canvas.width, canvas.height) & image;
     const cv::Size gridSize(std::max(1, grid.rect.width), std::max(1, grid.rect.height));
@@ -167,7 +155,7 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
         if (!rowInside || u < 0 || u >= k.width) continue;
         const float observed = view.depth.at<float>(v, u);
         const bool valid = observed > 0 && std::isfinite(observed);
-        const float d = valid ? (dm[x] - observed) * scale.at<float>(v, u) : 0.0f;
+        const float d = valid ? (dm[x] - observed) * scale(u, v) : 0.0f;
         countValid += valid;
         for (int j = 0; j < nDeltas; ++j)
           bopVisib[j] += !valid || d <= deltas[j];
@@ -206,8 +194,8 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
         }
       }
     }
-    // No-depth pixels count visible for the occluder-aware rule unless their neighbours say
-    // otherwise (see VisibilityOptions::fillRadius).
+    // No-depth pixels count visible for the occluder-aware rule unless the model's steepness
+    // explains them or the observations around them say otherwise (VisibilityOptions).
     const ViewRefs refs{view.depth, together.instanceId, scale, static_cast<int>(i)};
     for (const cv::Point& p : noDepth) {
       bool occluded[kMaxDeltas] = {};

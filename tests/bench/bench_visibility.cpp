@@ -1,6 +1,7 @@
 // Visibility speed. Targets: all instances of one 640 x 480 view in <= 30 ms; the whole default
 // synthetic dataset (368 views) in a few seconds.
-// - BM_DefaultView/<scene>/<render threads>: computeVisibility for every instance of view 0 of a default-preset
+// - BM_DefaultView/<scene>/<render threads>: computeVisibility for every instance of view 0 of a
+// default-preset
 //   scene (rendered in memory by the generator, with its sensor model), with the sensitivity
 //   deltas, as the dataset run does; scene 0 and the busiest of the 24 scenes (-1), rendering
 //   on all cores (0) and on one (1, as each worker of a dataset run does).
@@ -70,7 +71,8 @@ BENCHMARK(BM_DefaultView)
     ->Args({0, 0})
     ->Args({-1, 0})
     ->Args({-1, 1})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void runDataset(benchmark::State& state, const fs::path& root) {
   const auto dataset = openDataset(root);
@@ -86,16 +88,24 @@ void runDataset(benchmark::State& state, const fs::path& root) {
   state.counters["s_for_368_views"] = 368.0 * r.seconds / views;
 }
 
-void BM_DemoDataset(benchmark::State& state) {
-  static const fs::path root = [] {
-    const fs::path out = fs::temp_directory_path() / "gts_bench_visibility_demo";
+// The demo preset, written once per process to a temp folder that is removed at exit.
+struct DemoDataset {
+  fs::path root = fs::temp_directory_path() / "gts_bench_visibility_demo";
+  DemoDataset() {
     SynthOptions o = SynthOptions::preset("demo");
     o.force = true;
     NullProgress progress;
-    synthesizeDataset(o, out, progress);
-    return out;
-  }();
-  runDataset(state, root);
+    synthesizeDataset(o, root, progress);
+  }
+  ~DemoDataset() {
+    std::error_code ignored;
+    fs::remove_all(root, ignored);
+  }
+};
+
+void BM_DemoDataset(benchmark::State& state) {
+  static const DemoDataset demo;
+  runDataset(state, demo.root);
 }
 BENCHMARK(BM_DemoDataset)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 

@@ -39,7 +39,7 @@ TEST(VisibilityAccuracy, SmallSyntheticDatasetMeetsTheTargets) {
       EXPECT_EQ(i.fractionAtDelta.size(), 4u);
       review += i.needsReview;
       fully += i.autoLabel == VisibilityLabel::FullyOccluded;
-      if (i.needsReview) EXPECT_FALSE(i.reviewReason.empty());
+      EXPECT_EQ(i.needsReview, !i.reviewReason.empty());
     }
   EXPECT_EQ(fully, made.fullyOccluded);
   EXPECT_GT(review, 0) << "some instances of a cluttered scene sit near a threshold";

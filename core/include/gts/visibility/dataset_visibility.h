@@ -18,8 +18,12 @@ namespace gts {
 
 struct DatasetVisibilityOptions {
   double delta = 0.015;  // metres: the main delta, for the stats and the auto label
-  // The fraction that drives the auto label. Occluder-aware by default: on the synthetic data
-  // it is several times closer to the exact fractions than BOP's rule (see README.md).
+  // The fraction that drives the auto label. Occluder-aware by default: measured against the
+  // generator's exact fractions on the default synthetic dataset (2580 instances) it has a mean
+  // absolute error of 0.0013 against BOP's 0.021, classifies 99.7 % of fully occluded instances
+  // right (BOP 95.2 %: pixels without depth, as along every occluder's edges, count visible, and
+  // so do hidden parts less than delta behind their occluder) and 99.8 % of Willow-20
+  // membership (BOP 97.7 %). BOP's rule misses all three targets there; `--rule bop` keeps it.
   VisibilityRule rule = VisibilityRule::OccluderAware;
   std::vector<double> sensitivityDeltas = defaultSensitivityDeltas();
   int fillRadius = 16;       // VisibilityOptions::fillRadius

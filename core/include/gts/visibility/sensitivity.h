@@ -15,7 +15,7 @@ std::vector<double> defaultSensitivityDeltas();
 
 // Which of the two rules gives the fraction that drives the auto label.
 enum class VisibilityRule { Bop, OccluderAware };
-const char* toString(VisibilityRule r);                  // "bop", "occluder-aware"
+const char* toString(VisibilityRule r);                         // "bop", "occluder-aware"
 VisibilityRule visibilityRuleFromString(const std::string& s);  // throws gts::Error
 
 // The rule's fraction at the main delta, and at each sensitivity delta (in their order).

@@ -9,8 +9,8 @@
 // - an occluder-aware rule: every silhouette pixel is classed as visible, occluded by another
 //   labelled instance (which renders in front, whether or not the sensor saw it), occluded by
 //   something unlabelled (observed surface more than delta in front), or without depth. Its
-//   fraction counts a pixel without depth as visible unless its nearest pixels with depth on the
-//   same silhouette mostly show an unlabelled occluder (see VisibilityOptions::fillRadius).
+//   fraction counts a pixel without depth as visible unless the observations around it show an
+//   unlabelled occluder (see VisibilityOptions::fillRadius).
 // Both rules can also be counted at further deltas in the same pass over the pixels
 // (VisibilityOptions::sensitivityDeltas), which is how the sensitivity to delta is measured.
 #include <vector>
@@ -31,13 +31,17 @@ struct VisibilityOptions {
   // A silhouette pixel without observed depth and no labelled instance in front counts visible
   // for the occluder-aware rule when the model's own surface there is steeper than grazingDeg
   // to the ray (a depth sensor loses such surfaces, so the missing depth is explained). Else it
-  // is resolved from the first observations met in 8 directions within fillRadius pixels (see
-  // no_depth.h): a sensor loses depth along every depth edge and on an occluder's steep or too
-  // close faces, so without this an object hidden behind an unlabelled occluder keeps a visible
-  // rim or patch there. fillRadius 0 = off (no depth counts visible, as in BOP).
+  // is resolved from the first observation met in each of 8 directions within fillRadius
+  // pixels, weighted by 1 / distance: a pixel of the same silhouette votes by its own
+  // comparison, one off the silhouette votes occluded when it is more than delta in front of the
+  // model there, and one under another labelled instance ends that direction (details in
+  // core/visibility/no_depth.h). A sensor loses depth along every depth edge and on an
+  // occluder's steep or too close faces, so without this an object hidden behind an unlabelled
+  // occluder keeps a visible rim or patch there. fillRadius 0 = off (no depth counts visible,
+  // as in BOP).
   int fillRadius = 16;
   double grazingDeg = 75.0;  // 90 = never explained by the model's steepness
-  int renderThreads = 0;  // per render() call; 0 = all hardware threads
+  int renderThreads = 0;     // per render() call; 0 = all hardware threads
 };
 
 // Pixel classes of the occluder-aware rule (values of InstanceVisibility::classes).
@@ -61,7 +65,7 @@ struct InstanceVisibility {
   // (visible + no-depth - no-depth resolved as occluded) / px_count_all
   double occluderAwareFraction = 0;
   int pxOccludedByLabelled = 0, pxOccludedByUnlabelled = 0, pxNoDepth = 0, pxVisible = 0;
-  int pxNoDepthOccluded = 0;  // of pxNoDepth: resolved as occluded by their neighbours
+  int pxNoDepthOccluded = 0;             // of pxNoDepth: resolved as occluded by their neighbours
   std::vector<DeltaCounts> sensitivity;  // one per VisibilityOptions::sensitivityDeltas
   cv::Mat mask;       // CV_8U 255 where the object alone renders inside the image (BOP mask)
   cv::Mat maskVisib;  // CV_8U 255 where BOP counts it visible (BOP mask_visib)
