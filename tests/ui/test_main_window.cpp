@@ -234,6 +234,41 @@ class MainWindowTest : public QObject {
     QVERIFY(again.dataset()->instances(0, 0)[0].label == before.label);
   }
 
+  void autoLabelsAndReviewWalk() {
+    MainWindow w;
+    w.setErrorDialogsEnabled(false);
+    w.show();
+    open(w);
+    const auto b = w.currentBundle();
+    QCOMPARE(b->autoLabel.size(), b->view->instances.size());
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.applyAutoLabels();
+    QVERIFY(shown.wait(20000));
+    const auto after = w.currentBundle();
+    int changed = 0;
+    for (std::size_t i = 0; i < after->view->instances.size(); ++i) {
+      if (b->autoLabel[i] == gts::VisibilityLabel::Unknown) continue;
+      QVERIFY(after->view->instances[i].label == b->autoLabel[i]);
+      if (b->view->instances[i].label != b->autoLabel[i] ||
+          b->view->instances[i].provenance != gts::Provenance::Auto)
+        ++changed;
+      QVERIFY(after->view->instances[i].provenance == gts::Provenance::Auto);
+    }
+    QVERIFY(changed > 0);
+    QVERIFY(w.undoStack()->canUndo());
+    shown.clear();
+    w.undoStack()->undo();
+    QVERIFY(shown.wait(20000));
+    for (std::size_t i = 0; i < b->view->instances.size(); ++i)
+      QVERIFY(w.currentBundle()->view->instances[i].label == b->view->instances[i].label);
+
+    // The review walk lands on an instance flagged for review, in this view or a later one.
+    w.selectInstance(-1);
+    w.selectNextNeedingReview();
+    QTRY_VERIFY_WITH_TIMEOUT(w.selectedInstance() >= 0, 60000);
+    QVERIFY(w.currentBundle()->needsReview[w.selectedInstance()]);
+  }
+
   void badFolderKeepsDataset() {
     MainWindow w;
     w.setErrorDialogsEnabled(false);

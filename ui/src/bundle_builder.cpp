@@ -3,6 +3,8 @@
 #include <opencv2/core.hpp>
 
 #include "gts/common/error.h"
+#include "gts/visibility/label_policy.h"
+#include "gts/visibility/sensitivity.h"
 
 namespace gts::ui {
 
@@ -63,7 +65,9 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
     withMeshes.instances.push_back(view.instances[i]);
   }
   if (!handles.empty() && !view.depth.empty()) {
-    ViewVisibility vis = computeVisibility(renderer_, withMeshes, handles);
+    VisibilityOptions options;
+    options.sensitivityDeltas = defaultSensitivityDeltas();
+    ViewVisibility vis = computeVisibility(renderer_, withMeshes, handles, options);
     // Back to one entry per instance of the view; instances without a mesh get empty entries.
     ViewVisibility full;
     full.renderedDepth = vis.renderedDepth;
@@ -77,6 +81,27 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
     for (std::size_t k = 0; k < indexOf.size(); ++k)
       full.instances[indexOf[k]] = std::move(vis.instances[k]);
     bundle->visibility = std::make_shared<const ViewVisibility>(std::move(full));
+  }
+  // What the automatic labeller says of each instance, for the Instances dock and "apply auto
+  // labels"; the same rule and policy as `gtstudio-cli visibility` uses by default.
+  const LabelPolicy policy;
+  const std::vector<double> deltas = defaultSensitivityDeltas();
+  bundle->autoLabel.assign(view.instances.size(), VisibilityLabel::Unknown);
+  bundle->autoFraction.assign(view.instances.size(), -1.0);
+  bundle->needsReview.assign(view.instances.size(), false);
+  bundle->reviewReason.assign(view.instances.size(), std::string());
+  if (bundle->visibility) {
+    for (std::size_t i = 0; i < view.instances.size(); ++i) {
+      const InstanceVisibility& iv = bundle->visibility->instances[i];
+      if (iv.bop.pxCountAll <= 0 && !bundle->meshes[i]) continue;
+      const double f = fractionOf(iv, VisibilityRule::OccluderAware);
+      bundle->autoFraction[i] = f;
+      bundle->autoLabel[i] = policy.labelFor(f);
+      const ReviewDecision review =
+          reviewInstance(f, deltas, fractionsAtDeltas(iv, VisibilityRule::OccluderAware), policy);
+      bundle->needsReview[i] = review.needsReview;
+      bundle->reviewReason[i] = review.reason;
+    }
   }
   bundle->missed.assign(view.instances.size(), false);
   bundle->edited = input.edited;

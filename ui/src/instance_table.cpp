@@ -99,6 +99,11 @@ QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
         .arg(v.bop.pxCountAll)
         .arg(v.occluderAwareFraction * 100.0, 0, 'f', 1);
   }
+  const bool review =
+      index.row() < int(bundle_->needsReview.size()) && bundle_->needsReview[index.row()];
+  if (role == Qt::ToolTipRole && index.column() == Label && review)
+    return "needs review: " + QString::fromStdString(bundle_->reviewReason[index.row()]);
+  if (role == Qt::ForegroundRole && index.column() == Label && review) return QColor(230, 140, 0);
   if (role == Qt::TextAlignmentRole && (index.column() == Fraction || index.column() == Rendered))
     return int(Qt::AlignRight | Qt::AlignVCenter);
   if (role != Qt::DisplayRole) return {};
@@ -110,7 +115,7 @@ QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
                  ? QString("%1  %2").arg(g.objectId).arg(QString::fromStdString(m->name))
                  : QString::number(g.objectId);
     case Label:
-      return labelText(g.label);
+      return review ? labelText(g.label) + "  (review)" : labelText(g.label);
     case Fraction:
       return g.visibleFraction ? QString("%1 %").arg(*g.visibleFraction * 100.0, 0, 'f', 1)
                                : QString("—");

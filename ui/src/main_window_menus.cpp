@@ -95,6 +95,13 @@ void MainWindow::buildMenus() {
     connect(makeAction(edit, names[i], labels[i].first, Qt::Key_1 + i), &QAction::triggered, this,
             [this, label] { setSelectedLabel(label); });
   }
+  edit->addSeparator();
+  connect(makeAction(edit, "actionApplyAutoLabels", "Apply &automatic labels to this view",
+                     Qt::CTRL | Qt::Key_L),
+          &QAction::triggered, this, &MainWindow::applyAutoLabels);
+  connect(
+      makeAction(edit, "actionNextReview", "Next instance needing &review", Qt::CTRL | Qt::Key_R),
+      &QAction::triggered, this, &MainWindow::selectNextNeedingReview);
 
   viewMenu_ = menuBar()->addMenu("&View");
   connect(makeAction(viewMenu_, "actionNextView", "&Next view", Qt::Key_PageDown),

@@ -53,6 +53,33 @@ void MainWindow::setSelectedLabel(VisibilityLabel label) {
   }
 }
 
+void MainWindow::applyAutoLabels() {
+  if (!document_ || !bundle_) return;
+  const auto keys = document_->keys(bundle_->sceneIndex, bundle_->viewIndex);
+  std::vector<AutoLabel> labels;
+  for (std::size_t i = 0; i < keys.size() && i < bundle_->autoLabel.size(); ++i)
+    if (bundle_->autoLabel[i] != VisibilityLabel::Unknown)
+      labels.push_back({keys[i], bundle_->autoLabel[i], bundle_->autoFraction[i]});
+  try {
+    history_->execute(makeAutoLabelCommand(*document_, labels, "automatic visibility"));
+  } catch (const Error& e) {
+    reportError("Cannot apply the automatic labels: " + QString::fromUtf8(e.what()));
+  }
+}
+
+void MainWindow::selectNextNeedingReview() {
+  if (!bundle_) return;
+  for (int i = selectedInstance_ + 1; i < int(bundle_->needsReview.size()); ++i)
+    if (bundle_->needsReview[i]) {
+      selectInstance(i);
+      reviewSearchLeft_ = 0;
+      return;
+    }
+  // None left here: look through the following views as they are shown (see viewShown).
+  reviewSearchLeft_ = dataset_ ? int(dataset_->viewCount()) : 0;
+  if (reviewSearchLeft_ > 0) stepView(+1);
+}
+
 void MainWindow::openProject(const QString& file) {
   Project project;
   try {

@@ -66,6 +66,11 @@ class MainWindow : public QMainWindow {
   void selectHypothesis(int index);
   // Sets the selected instance's visibility label as a manual, undoable edit (keys 1-4).
   void setSelectedLabel(VisibilityLabel label);
+  // Applies the automatic labels of the current view (one undoable step; manual labels stay).
+  void applyAutoLabels();
+  // Selects the next instance that needs review, moving on through the views when this one has
+  // none left.
+  void selectNextNeedingReview();
   const AnnotationDocument* document() const { return document_.get(); }
   History* history() const { return history_.get(); }
 
@@ -137,7 +142,8 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<AnnotationDocument> document_;  // the corrections; GUI thread only
   std::unique_ptr<History> history_;
   class UndoAdapter* undoAdapter_ = nullptr;
-  long revision_ = 0;  // bumped on every edit, undo and redo
+  long revision_ = 0;         // bumped on every edit, undo and redo
+  int reviewSearchLeft_ = 0;  // views still to look through for "next needing review"
   std::shared_ptr<const ViewBundle> bundle_;
   int currentScene_ = -1, currentViewIndex_ = -1;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;

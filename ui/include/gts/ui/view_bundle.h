@@ -5,6 +5,7 @@
 // with their match status against the current labels.
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "gts/dataset/mesh.h"
@@ -37,6 +38,12 @@ struct ViewBundle {
   std::vector<cv::Mat> hypothesisMasks;
   std::vector<bool> missed;  // per instance: counted but matched by no declared hypothesis
   std::vector<bool> edited;  // per instance: changed by the user in this project
+  // Per instance, from the rendered visibility (occluder-aware rule, default label policy): the
+  // label the policy gives, whether it needs review and why. Unknown / false without a mesh.
+  std::vector<VisibilityLabel> autoLabel;
+  std::vector<double> autoFraction;
+  std::vector<bool> needsReview;
+  std::vector<std::string> reviewReason;
   // The supporting plane in the camera frame (n.x + d = 0, n towards the camera), when known.
   std::optional<Eigen::Vector4d> tablePlane;
 };
