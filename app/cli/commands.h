@@ -12,5 +12,6 @@ void addInfoCommand(CLI::App& app, int& exitCode);
 void addConvertCommand(CLI::App& app, int& exitCode);
 void addDiffCommand(CLI::App& app, int& exitCode);
 void addVisibilityCommand(CLI::App& app, int& exitCode);
+void addScoreCommand(CLI::App& app, int& exitCode);
 
 }  // namespace gts::cli

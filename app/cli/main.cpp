@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   addConvertCommand(app, exitCode);
   addDiffCommand(app, exitCode);
   addVisibilityCommand(app, exitCode);
+  addScoreCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -69,8 +69,10 @@ GtRole gtRole(const GtInstance& instance, LabelSet labels, const MatchOptions& o
   const bool fullyOccluded = instance.label == VisibilityLabel::FullyOccluded ||
                              (instance.label == VisibilityLabel::Unknown &&
                               instance.visibleFraction && *instance.visibleFraction <= 0.0);
-  if (fullyOccluded) return GtRole::Absent;
-  if (labels == LabelSet::Vis || !instance.visibleFraction) return GtRole::Counted;
+  if (labels == LabelSet::Vis) return fullyOccluded ? GtRole::Absent : GtRole::Counted;
+  // Twenty: below 20 % visible, fully occluded included, is don't-care (Table IX).
+  if (fullyOccluded) return GtRole::DontCare;
+  if (!instance.visibleFraction) return GtRole::Counted;
   return *instance.visibleFraction >= options.minVisibleFraction ? GtRole::Counted
                                                                  : GtRole::DontCare;
 }

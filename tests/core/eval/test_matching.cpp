@@ -162,18 +162,19 @@ TEST(Matching, WillowTwentyIgnoresDetectionsOfBarelyVisibleObjects) {
   EXPECT_EQ(m.instances[1].role, GtRole::DontCare);
   EXPECT_EQ(m.instances[2].role, GtRole::Counted);
   EXPECT_EQ(m.instances[3].role, GtRole::Counted);
-  EXPECT_EQ(m.instances[4].role, GtRole::Absent);
+  EXPECT_EQ(m.instances[4].role, GtRole::DontCare) << "0 % is below 20 % too (Table IX)";
 
   EXPECT_EQ(m.hypotheses[0].status, HypothesisStatus::Ignored);
   EXPECT_EQ(m.hypotheses[0].matchedGt, 0);
   EXPECT_EQ(m.hypotheses[1].status, HypothesisStatus::TruePositive);
-  EXPECT_EQ(m.hypotheses[2].status, HypothesisStatus::FalsePositive) << "as in Vis";
+  EXPECT_EQ(m.hypotheses[2].status, HypothesisStatus::Ignored)
+      << "a detection of a fully occluded object is neither TP nor FP under the 20 labels";
   EXPECT_EQ(m.hypotheses[3].status, HypothesisStatus::FalsePositive) << "a duplicate";
   EXPECT_EQ(m.instances[1].status, GtStatus::NotCounted);
   EXPECT_EQ(m.counts.truePositives, 1);
-  EXPECT_EQ(m.counts.falsePositives, 2);
+  EXPECT_EQ(m.counts.falsePositives, 1);
   EXPECT_EQ(m.counts.falseNegatives, 1);
-  EXPECT_EQ(m.counts.ignored, 1);
+  EXPECT_EQ(m.counts.ignored, 2);
 
   MatchOptions lower;
   lower.minVisibleFraction = 0.1;

@@ -7,11 +7,11 @@
 //   label Ignore                 DontCare in every label set.
 //   Original                     every other instance is Counted.
 //   Vis                          fully occluded instances are Absent, the rest Counted.
-//   Twenty                       fully occluded instances are Absent; otherwise, when the
-//                                visible fraction is known, Counted if it is >= 20 %
-//                                (MatchOptions::minVisibleFraction) and DontCare if below; with
-//                                no fraction the instance is Counted (the label alone cannot say
-//                                whether a partly visible object reaches 20 %).
+//   Twenty                       instances below 20 % visible (MatchOptions::minVisibleFraction),
+//                                fully occluded ones included, are DontCare; the others are
+//                                Counted. With no fraction an instance is Counted unless labelled
+//                                fully occluded (the label alone cannot say whether a partly
+//                                visible object reaches 20 %).
 // "Fully occluded" is the label FullyOccluded, or label Unknown with a known visible fraction of
 // 0. An explicit Visible / Partial label says the object is present even if the computed fraction
 // is 0 (the user overrides the computation); for the 20 % rule the fraction is the measure.
@@ -19,9 +19,9 @@
 // Why Absent and DontCare differ: the paper's Willow-Vis removes fully occluded objects from the
 // labels because they are not in the image at all, so a detection there is a claim the data
 // cannot support - a false positive, exactly as if the label had never existed. Willow-20 stops
-// requiring objects that are present but less than 20 % visible; finding one anyway is not
-// wrong, so such a detection is neither TP nor FP (Ignored) rather than penalised. A fully
-// occluded object is Absent in Twenty as in Vis, so Twenty never forgives what Vis penalises.
+// requiring objects that are less than 20 % visible; as the paper's Table IX is scored (and the
+// issue states), a detection of any instance below 20 % visible - 0 % included - is neither a
+// true nor a false positive (Ignored).
 //
 // Matching is greedy: declared hypotheses in descending score (ties: file order) each take the
 // not yet matched, non-Absent instance of the same object with the smallest translation error

@@ -1,0 +1,73 @@
+// gtstudio-cli score: precision / recall / F of a detector's results against the dataset's labels
+// under the three label sets of the paper's Table IX, side by side: Original (every labelled
+// instance counts), Vis (fully occluded instances are not present) and Twenty (instances below
+// 20 % visible are don't-care: detecting them is neither a true nor a false positive).
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "gts/eval/evaluate.h"
+#include "gts/io/bop_results.h"
+#include "gts/io/open_dataset.h"
+#include "stderr_progress.h"
+
+namespace gts::cli {
+
+void addScoreCommand(CLI::App& app, int& exitCode) {
+  struct Args {
+    std::string dataset, results;
+    double translationTol = 0.03, minScore = -1e300, minVisible = 0.2;
+    bool perScene = false, quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "score",
+      "Precision, recall and F of detection results (BOP CSV) against the dataset's "
+      "labels, as Willow / Willow-Vis / Willow-20 side by side");
+  cmd->add_option("DATASET", args->dataset, "Dataset folder")->required();
+  cmd->add_option("--results,-r", args->results, "BOP results file (scene_id,im_id,obj_id,...)")
+      ->required();
+  cmd->add_option("--translation-tol", args->translationTol,
+                  "Largest distance of the model centres for a match, metres (default 0.03)");
+  cmd->add_option("--min-score", args->minScore, "Hypotheses scoring below are not declared");
+  cmd->add_option("--min-visible", args->minVisible,
+                  "Twenty: the visible fraction an instance needs to count (default 0.2)");
+  cmd->add_flag("--scenes", args->perScene, "Also print the figures of every scene");
+  cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
+  cmd->callback([args, &exitCode]() {
+    auto dataset = openDataset(args->dataset);
+    const BopResults results = readBopResults(args->results);
+    for (const auto& note : results.notes)
+      std::cerr << "note: " << note << "\n";
+    MatchOptions options;
+    options.translationTolerance = args->translationTol;
+    options.minScore = args->minScore;
+    options.minVisibleFraction = args->minVisible;
+    StderrProgress progress(args->quiet);
+    std::printf("%-10s %7s %7s %7s %8s %10s %8s %8s\n", "labels", "TP", "FP", "FN", "ignored",
+                "precision", "recall", "F");
+    std::vector<std::pair<LabelSet, Evaluation>> all;
+    for (LabelSet set : {LabelSet::Original, LabelSet::Vis, LabelSet::Twenty}) {
+      SubProgress part(progress, all.size() / 3.0, (all.size() + 1) / 3.0);
+      all.emplace_back(set, evaluate(*dataset, results.hypotheses, options, set, part));
+    }
+    progress.done();
+    for (const auto& [set, e] : all) {
+      const Counts& c = e.total;
+      std::printf("%-10s %7d %7d %7d %8d %10.4f %8.4f %8.4f\n", toString(set), c.truePositives,
+                  c.falsePositives, c.falseNegatives, c.ignored, c.precision(), c.recall(), c.f1());
+    }
+    if (args->perScene) {
+      for (const auto& [set, e] : all)
+        for (const auto& s : e.scenes)
+          std::printf("  %-8s scene %-4d P %.4f  R %.4f  F %.4f\n", toString(set), s.sceneId,
+                      s.counts.precision(), s.counts.recall(), s.counts.f1());
+    }
+    if (!all.front().second.unknownViews.empty())
+      std::cerr << "warning: " << all.front().second.unknownViews.size()
+                << " views in the results are not in the dataset and were not scored\n";
+    exitCode = kOk;
+  });
+}
+
+}  // namespace gts::cli
