@@ -12,13 +12,13 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QStatusBar>
-#include <QtConcurrent/QtConcurrent>
 
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
 #include "gts/io/convert.h"
 #include "gts/ui/gui_progress.h"
 #include "gts/ui/main_window.h"
+#include "run_in_background.h"
 
 namespace gts::ui {
 
@@ -35,31 +35,28 @@ void MainWindow::exportDataset(const QString& format, const QString& folder, boo
   auto progress = std::make_shared<GuiProgress>(progress_, token);
   setBusy("Exporting to " + folder + " …", true);
   auto dataset = dataset_;
-  auto* watcher = new QFutureWatcher<QString>(this);
-  connect(watcher, &QFutureWatcher<QString>::finished, this, [this, watcher, folder] {
-    const QString error = watcher->result();
-    watcher->deleteLater();
-    exporting_ = false;
-    setIdle();
-    if (!error.isEmpty()) {
-      reportError("Export failed: " + error);
-      Q_EMIT exportFailed(error);
-      return;
-    }
-    statusBar()->showMessage("Exported to " + folder, 8000);
-    Q_EMIT exported(folder);
-  });
-  watcher->setFuture(QtConcurrent::run([dataset, format, folder, force, progress]() -> QString {
-    try {
-      convertDataset(*dataset, datasetFormatFromString(format.toStdString()), folder.toStdString(),
-                     WriterOptions{force}, *progress);
-      return {};
-    } catch (const Cancelled&) {
-      return "cancelled (the output folder is incomplete)";
-    } catch (const std::exception& e) {
-      return QString::fromUtf8(e.what());
-    }
-  }));
+  runInBackground<QString>(
+      this,
+      [dataset, format, folder, force, progress] {
+        try {
+          convertDataset(*dataset, datasetFormatFromString(format.toStdString()),
+                         folder.toStdString(), WriterOptions{force}, *progress);
+        } catch (const Cancelled&) {
+          throw Error("cancelled (the output folder is incomplete)");
+        }
+        return std::make_shared<QString>(folder);
+      },
+      [this, folder](const Outcome<QString>& result) {
+        exporting_ = false;
+        setIdle();
+        if (!result.value) {
+          reportError("Export failed: " + result.error);
+          Q_EMIT exportFailed(result.error);
+          return;
+        }
+        statusBar()->showMessage("Exported to " + folder, 8000);
+        Q_EMIT exported(folder);
+      });
 }
 
 void MainWindow::showExportDialog() {

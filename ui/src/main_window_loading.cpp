@@ -2,7 +2,6 @@
 // Each request gets an id; a result whose id is no longer the newest is dropped, so a slow load
 // can never overwrite what the user moved on to.
 #include <QElapsedTimer>
-#include <QFutureWatcher>
 #include <QLabel>
 #include <QProgressBar>
 #include <QSignalBlocker>
@@ -21,41 +20,15 @@
 #include "gts/ui/gui_progress.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/main_window.h"
+#include "run_in_background.h"
 
 namespace gts::ui {
 
 namespace {
-// The outcome of background work: a value or the error message.
-template <typename T>
-struct Outcome {
-  std::shared_ptr<T> value;
-  QString error;
-};
-
 struct Opened {
   std::shared_ptr<Dataset> dataset;
   DatasetSummary summary;
 };
-
-// Runs `work` on the thread pool and calls `done` with its outcome on the GUI thread.
-template <typename T, typename Work, typename Done>
-void runInBackground(QObject* owner, Work work, Done done) {
-  auto* watcher = new QFutureWatcher<Outcome<T>>(owner);
-  QObject::connect(watcher, &QFutureWatcher<Outcome<T>>::finished, owner, [watcher, done] {
-    const Outcome<T> result = watcher->result();
-    watcher->deleteLater();
-    done(result);
-  });
-  watcher->setFuture(QtConcurrent::run([work]() -> Outcome<T> {
-    try {
-      return {work(), {}};
-    } catch (const Cancelled&) {
-      return {nullptr, "cancelled"};
-    } catch (const std::exception& e) {
-      return {nullptr, QString::fromUtf8(e.what())};
-    }
-  }));
-}
 }  // namespace
 
 void MainWindow::openDataset(const QString& path) {
