@@ -33,7 +33,12 @@ gts_core_module(visibility PUBLIC_DEPS gts_render gts_dataset)
 gts_core_module(detect PUBLIC_DEPS gts_dataset)
 gts_core_module(annotate PUBLIC_DEPS gts_dataset gts_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
 gts_core_module(eval PUBLIC_DEPS gts_detect gts_dataset)
+# Pose alignment (ICP snap, point-pair placement): PCL stays private, as in io.
+gts_core_module(align PUBLIC_DEPS gts_dataset PRIVATE_DEPS gts_pcl)
+# Export of corrected ground truth (Willow / Willow-Vis / Willow-20 / BOP and a change summary).
+gts_core_module(export PUBLIC_DEPS gts_annotate gts_io gts_visibility gts_eval
+  PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_imgproc)
 
 add_library(gts_core INTERFACE)
 target_link_libraries(gts_core INTERFACE gts_common gts_dataset gts_io gts_render gts_synth
-  gts_visibility gts_detect gts_eval gts_annotate)
+  gts_visibility gts_detect gts_eval gts_annotate gts_align gts_export)

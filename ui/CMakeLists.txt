@@ -1,7 +1,7 @@
 # gts_ui: Qt Widgets + VTK views on top of gts_core.
 find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Concurrent)
 find_package(VTK 9 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2 RenderingCore
-  InteractionStyle CommonCore CommonDataModel RenderingAnnotation)
+  InteractionStyle InteractionWidgets CommonCore CommonDataModel RenderingAnnotation)
 
 set(CMAKE_AUTOMOC ON)
 file(GLOB ui_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
