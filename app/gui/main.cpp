@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QDir>
+#include <QFileInfo>
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QSurfaceFormat>
@@ -23,7 +24,8 @@ int main(int argc, char** argv) {
   parser.setApplicationDescription("GT Studio: inspect and correct RGB-D dataset ground truth");
   parser.addHelpOption();
   parser.addVersionOption();
-  parser.addPositionalArgument("dataset", "Dataset folder to open (default: the demo dataset)");
+  parser.addPositionalArgument(
+      "path", "Dataset folder or project (*.gtsproj) to open (default: the demo dataset)");
   QCommandLineOption quitAfter("quit-after-ms", "Quit after N milliseconds (for smoke tests)", "N");
   parser.addOption(quitAfter);
   parser.process(app);
@@ -37,7 +39,14 @@ int main(int argc, char** argv) {
 
   gts::ui::MainWindow window;
   window.show();
-  if (QDir(path).exists())
+  // A session that did not end normally left its unsaved corrections behind: offer them first.
+  // (Not in scripted runs, which have nobody to answer.)
+  const QString crashed = gts::ui::MainWindow::recoverableAutosave();
+  if (!crashed.isEmpty() && !parser.isSet(quitAfter) && window.offerRecovery(crashed)) {
+    // the restored work opens its own dataset
+  } else if (path.endsWith(".gtsproj") && QFileInfo::exists(path))
+    window.openProject(path);
+  else if (QDir(path).exists())
     window.openDataset(path);
   else
     window.statusBar()->showMessage("No dataset at " + path +

@@ -9,11 +9,12 @@ function(gts_ui_test name)
     GTS_SHARED_DIR="${GTS_SHARED_DIR}")
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS ui TIMEOUT 300
-    ENVIRONMENT "QT_QPA_PLATFORM=xcb;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
+    ENVIRONMENT "QT_QPA_PLATFORM=xcb;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config/${name};XDG_DATA_HOME=${CMAKE_CURRENT_BINARY_DIR}/data/${name}")
 endfunction()
 gts_ui_test(test_main_window)
 gts_ui_test(test_image_view)
 gts_ui_test(test_cloud_view)
+gts_ui_test(test_autosave)
 
 # The view-switch benchmark needs a display too; it is a bench, not a ui test.
 add_executable(bench_view_switch bench_view_switch.cpp)

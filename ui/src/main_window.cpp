@@ -3,6 +3,7 @@
 
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QFileDialog>
 #include <QHeaderView>
 #include <QLabel>
 #include <QMessageBox>
@@ -53,6 +54,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   buildStatusBar();
   buildMenus();
 
+  autosaveTimer_ = new QTimer(this);
+  autosaveTimer_->setInterval(30000);
+  connect(autosaveTimer_, &QTimer::timeout, this, &MainWindow::autosaveIfChanged);
+  autosaveTimer_->start();
+  // Every view change is a moment to autosave, too: a natural pause in the work.
+  connect(this, &MainWindow::viewShown, this, &MainWindow::autosaveIfChanged);
+
   connect(cloudView_, &CloudView::instancePicked, this, &MainWindow::selectInstance);
   connect(imageView_, &ImageView::instanceClicked, this, &MainWindow::selectInstance);
   connect(imageView_, &ImageView::hypothesisClicked, this, &MainWindow::selectHypothesis);
@@ -87,7 +95,27 @@ MainWindow::~MainWindow() {
   undoAdapter_ = nullptr;
 }
 
+bool MainWindow::confirmDiscard() {
+  if (!hasUnsavedChanges() || !errorDialogs_) return true;
+  const auto answer = QMessageBox::question(
+      this, "Unsaved corrections",
+      "The corrections have unsaved changes. Save them to the project first?",
+      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  if (answer == QMessageBox::Cancel) return false;
+  if (answer == QMessageBox::Discard) return true;
+  QString file = projectFile_;
+  if (file.isEmpty())
+    file = QFileDialog::getSaveFileName(this, "Save project", {}, "GT Studio project (*.gtsproj)");
+  return !file.isEmpty() && saveProject(file);
+}
+
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!confirmDiscard()) {
+    event->ignore();
+    return;
+  }
+  // A normal exit: the next start must not offer to restore this session.
+  discardAutosave();
   QSettings settings;
   settings.setValue("window/geometry", saveGeometry());
   settings.setValue("window/state", saveState());

@@ -36,6 +36,7 @@ void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu("&File");
   connect(makeAction(file, "actionOpenDataset", "&Open dataset…", QKeySequence::Open),
           &QAction::triggered, this, [this] {
+            if (!confirmDiscard()) return;
             const QString dir = QFileDialog::getExistingDirectory(
                 this, "Open dataset (Willow/Challenge, BOP or a folder of PCD files)");
             if (!dir.isEmpty()) openDataset(dir);
@@ -44,6 +45,7 @@ void MainWindow::buildMenus() {
   file->addSeparator();
   connect(makeAction(file, "actionOpenProject", "Open &project…", Qt::CTRL | Qt::SHIFT | Qt::Key_O),
           &QAction::triggered, this, [this] {
+            if (!confirmDiscard()) return;
             const QString f = QFileDialog::getOpenFileName(this, "Open project", {},
                                                            "GT Studio projects (*.gtsproj)");
             if (!f.isEmpty()) openProject(f);
@@ -268,8 +270,9 @@ void MainWindow::refreshRecentMenu() {
   recentMenu_->clear();
   const QStringList recent = QSettings().value("recentDatasets").toStringList();
   for (const QString& path : recent)
-    connect(recentMenu_->addAction(path), &QAction::triggered, this,
-            [this, path] { openDataset(path); });
+    connect(recentMenu_->addAction(path), &QAction::triggered, this, [this, path] {
+      if (confirmDiscard()) openDataset(path);
+    });
   recentMenu_->setEnabled(!recent.isEmpty());
 }
 

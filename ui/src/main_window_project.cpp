@@ -12,13 +12,9 @@
 #include "gts/dataset/dataset.h"
 #include "gts/ui/main_window.h"
 #include "gts/ui/undo_adapter.h"
+#include "pending_project.h"
 
 namespace gts::ui {
-
-struct PendingProject {
-  QString file;
-  Project project;
-};
 
 void MainWindow::resetDocument() {
   // The adapter observes the history, and the history edits the document: tear down in order.
@@ -89,6 +85,9 @@ void MainWindow::openProject(const QString& file) {
     Q_EMIT openFailed(QString::fromUtf8(e.what()));
     return;
   }
+  // Work autosaved after the project's last save is newer than the project: offer it.
+  const QString sidecar = autosaveOf(file);
+  if (!sidecar.isEmpty() && errorDialogs_ && offerRecovery(sidecar)) return;
   pending_ = std::make_shared<PendingProject>(PendingProject{file, project});
   openDataset(QString::fromStdString(project.dataset.string()));
 }
@@ -98,7 +97,9 @@ bool MainWindow::restorePendingProject() {
   const std::shared_ptr<PendingProject> pending = std::move(pending_);
   const Project& p = pending->project;
   projectFile_ = pending->file;
-  setWindowTitle("GT Studio — " + projectFile_);
+  restoredUnsaved_ = pending->restored;
+  setWindowTitle("GT Studio — " + (projectFile_.isEmpty() ? QString("untitled") : projectFile_) +
+                 (restoredUnsaved_ ? " (restored, not saved)" : ""));
   if (p.scoreThreshold) scoreThreshold_ = *p.scoreThreshold;
   for (const auto& f : p.resultFiles)
     importResults(QString::fromStdString(f.string()));
@@ -113,11 +114,7 @@ bool MainWindow::restorePendingProject() {
   return true;
 }
 
-bool MainWindow::saveProject(const QString& file) {
-  if (!dataset_) {
-    reportError("Nothing to save: open a dataset first");
-    return false;
-  }
+Project MainWindow::currentProject() const {
   Project p;
   p.dataset = dataset_->root();
   if (document_) document_->storeIn(p);  // the corrections travel with the project
@@ -126,13 +123,23 @@ bool MainWindow::saveProject(const QString& file) {
   if (scoreThreshold_ > -1e299) p.scoreThreshold = scoreThreshold_;
   p.sceneIndex = currentScene_;
   p.viewIndex = currentViewIndex_;
+  return p;
+}
+
+bool MainWindow::saveProject(const QString& file) {
+  if (!dataset_) {
+    reportError("Nothing to save: open a dataset first");
+    return false;
+  }
   try {
-    writeProject(file.toStdString(), p);
+    writeProject(file.toStdString(), currentProject());
   } catch (const Error& e) {
     reportError("Cannot save project: " + QString::fromUtf8(e.what()));
     return false;
   }
+  discardAutosave();  // the project now holds the work; the old sidecar is obsolete
   projectFile_ = file;
+  restoredUnsaved_ = false;
   if (history_) history_->setClean();
   undoStack_->setClean();
   setWindowTitle("GT Studio — " + projectFile_);

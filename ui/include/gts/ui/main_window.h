@@ -16,6 +16,7 @@ class QProgressBar;
 class QPushButton;
 class QSplitter;
 class QTabWidget;
+class QTimer;
 class QTreeWidget;
 class QUndoStack;
 
@@ -26,6 +27,7 @@ class Dataset;
 class HypothesisSet;
 struct View;
 struct DatasetSummary;
+struct Project;
 namespace ui {
 
 class CloudView;
@@ -53,6 +55,28 @@ class MainWindow : public QMainWindow {
   void openProject(const QString& file);
   bool saveProject(const QString& file);
   QString projectFile() const { return projectFile_; }
+  // Whether the corrections differ from the last save (or were restored and not yet saved).
+  bool hasUnsavedChanges() const;
+
+  // --- Autosave and crash recovery (main_window_autosave.cpp) ---------------------------------
+  // While there are unsaved changes, the project is written to an autosave sidecar every
+  // interval (30 s) and on every view change; a save or a clean close removes it.
+  void setAutosaveInterval(int ms);
+  int autosaveInterval() const;
+  // Where the current work autosaves: `<project>.autosave`, or for work without a project file
+  // a per-dataset file in the application's data folder.
+  QString autosaveFile() const;
+  // Writes the sidecar now when there are unsaved changes (else removes it); true if written.
+  bool autosaveNow();
+  // The sidecar a previous session left behind (it did not close normally), or empty.
+  static QString recoverableAutosave();
+  // The autosave beside `projectFile` when it is newer than the project, or empty.
+  static QString autosaveOf(const QString& projectFile);
+  // Opens the autosaved work (its dataset, corrections and view) as unsaved changes of the
+  // project it belongs to; projectOpened follows. False (error reported) when unreadable.
+  bool restoreAutosave(const QString& file);
+  // Asks whether to restore `file` (Yes restores, No deletes it); false when nothing restored.
+  bool offerRecovery(const QString& file);
 
   // Writes the open dataset to `folder` in `format` ("bop" or "willow") in the background
   // (File -> Export uses this); exported or exportFailed follows. Refuses a non-empty folder
@@ -107,6 +131,7 @@ class MainWindow : public QMainWindow {
   void projectOpened(const QString& file);
   void exported(const QString& folder);
   void exportFailed(const QString& message);
+  void autosaved(const QString& file);
   void importFailed(const QString& message);
   void selectionChanged(int instanceIndex);
 
@@ -128,6 +153,11 @@ class MainWindow : public QMainWindow {
   bool restorePendingProject();
   void resetDocument();
   void showExportDialog();
+  Project currentProject() const;
+  void autosaveIfChanged();
+  void discardAutosave();
+  // Asks to save unsaved changes before they would be lost; false when the user cancels.
+  bool confirmDiscard();
   void prefetchNext();
   BundleBuilder::HypothesisInput inputFor(int sceneIndex, int viewIndex) const;
   void applyBundle(std::shared_ptr<const ViewBundle> bundle);
@@ -173,6 +203,10 @@ class MainWindow : public QMainWindow {
   QString lastError_;
   bool errorDialogs_ = true;
   bool exporting_ = false;
+  QTimer* autosaveTimer_ = nullptr;
+  QString lastAutosave_;          // the sidecar this session wrote last
+  long autosavedRevision_ = 0;    // revision_ when it was written
+  bool restoredUnsaved_ = false;  // the corrections came from an autosave and are not saved
   quint64 openRequest_ = 0, viewRequest_ = 0, importRequest_ = 0;  // newest request ids
 };
 
