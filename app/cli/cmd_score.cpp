@@ -1,11 +1,14 @@
 // gtstudio-cli score: precision / recall / F of a detector's results against the dataset's labels
 // under the three label sets of the paper's Table IX, side by side: Original (every labelled
 // instance counts), Vis (fully occluded instances are not present) and Twenty (instances below
-// 20 % visible are don't-care: detecting them is neither a true nor a false positive).
+// 20 % visible are don't-care: detecting them is neither a true nor a false positive). Given a
+// project file instead of a dataset, it scores the project's corrected ground truth.
 #include <cstdio>
 #include <iostream>
 
 #include "commands.h"
+#include "gts/annotate/document.h"
+#include "gts/annotate/project.h"
 #include "gts/eval/evaluate.h"
 #include "gts/io/bop_results.h"
 #include "gts/io/open_dataset.h"
@@ -24,7 +27,9 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
       "score",
       "Precision, recall and F of detection results (BOP CSV) against the dataset's "
       "labels, as Willow / Willow-Vis / Willow-20 side by side");
-  cmd->add_option("DATASET", args->dataset, "Dataset folder")->required();
+  cmd->add_option("SOURCE", args->dataset,
+                  "Dataset folder, or a project (*.gtsproj) to score its corrected labels")
+      ->required();
   cmd->add_option("--results,-r", args->results, "BOP results file (scene_id,im_id,obj_id,...)")
       ->required();
   cmd->add_option("--translation-tol", args->translationTol,
@@ -35,7 +40,22 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
   cmd->add_flag("--scenes", args->perScene, "Also print the figures of every scene");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
-    auto dataset = openDataset(args->dataset);
+    // A project: its dataset, with the user's corrections applied to every view's labels.
+    std::shared_ptr<const Dataset> dataset;
+    std::unique_ptr<AnnotationDocument> document;
+    if (std::filesystem::path(args->dataset).extension() == ".gtsproj") {
+      const Project project = readProject(args->dataset);
+      dataset = openDataset(project.dataset);
+      document =
+          std::make_unique<AnnotationDocument>(AnnotationDocument::fromProject(dataset, project));
+      std::cerr << "scoring the corrected labels of " << args->dataset << " ("
+                << project.corrections.log.entries().size() << " logged changes)\n";
+    } else {
+      dataset = openDataset(args->dataset);
+    }
+    const InstancesOf instancesOf = [&](std::size_t s, std::size_t v) {
+      return document ? document->instances(s, v) : dataset->instances(s, v);
+    };
     const BopResults results = readBopResults(args->results);
     for (const auto& note : results.notes)
       std::cerr << "note: " << note << "\n";
@@ -49,7 +69,8 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
     std::vector<std::pair<LabelSet, Evaluation>> all;
     for (LabelSet set : {LabelSet::Original, LabelSet::Vis, LabelSet::Twenty}) {
       SubProgress part(progress, all.size() / 3.0, (all.size() + 1) / 3.0);
-      all.emplace_back(set, evaluate(*dataset, results.hypotheses, options, set, part));
+      all.emplace_back(set,
+                       evaluate(*dataset, instancesOf, results.hypotheses, options, set, part));
     }
     progress.done();
     for (const auto& [set, e] : all) {

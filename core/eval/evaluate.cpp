@@ -7,6 +7,14 @@ namespace gts {
 Evaluation evaluate(const Dataset& dataset, const HypothesisSet& hypotheses,
                     const MatchOptions& options, LabelSet labels, ProgressSink& progress,
                     ViewScope scope) {
+  return evaluate(
+      dataset, [&dataset](std::size_t s, std::size_t v) { return dataset.instances(s, v); },
+      hypotheses, options, labels, progress, scope);
+}
+
+Evaluation evaluate(const Dataset& dataset, const InstancesOf& instancesOf,
+                    const HypothesisSet& hypotheses, const MatchOptions& options, LabelSet labels,
+                    ProgressSink& progress, ViewScope scope) {
   Evaluation out;
   out.labels = labels;
   out.options = options;
@@ -38,8 +46,8 @@ Evaluation evaluate(const Dataset& dataset, const HypothesisSet& hypotheses,
       v.viewIndex = vi;
       v.sceneId = scene.id;
       v.viewId = viewId;
-      v.match = matchView(dataset.instances(si, vi), hypotheses.forView(scene.id, viewId), options,
-                          labels);
+      v.match =
+          matchView(instancesOf(si, vi), hypotheses.forView(scene.id, viewId), options, labels);
       sceneEval.counts += v.match.counts;
       out.views.push_back(std::move(v));
       any = true;

@@ -28,6 +28,27 @@ awk '$1 == "vis" { if ($3 == 0) exit 1 }' "$WORK/out" ||
   fail "vis: detections of fully occluded objects must be false positives"
 awk '$1 == "twenty" { if ($5 == 0 || $3 != 0) exit 1 }' "$WORK/out" ||
   fail "twenty: detections of objects below 20 % visible must be ignored, not false positives"
+
+# A project that removes one labelled instance the results detect: scored on the project, that
+# detection is a false positive under the original labels; the dataset's own score is unchanged.
+first=$(ls "$D"/annotations/T_*/cloud_*_object_*_*.txt | grep -v occlusion | head -n 1)
+name=$(basename "$first" .txt)
+scene=$(basename "$(dirname "$first")" | sed -E 's/^T_0*([0-9]+).*/\1/')
+view=$(echo "$name" | sed -E 's/^cloud_0*([0-9]+)_object_.*/\1/')
+obj=$(echo "$name" | sed -E 's/.*_object_0*([0-9]+)_[0-9]+$/\1/')
+k=$(echo "$name" | sed -E 's/.*_([0-9]+)$/\1/')
+P="$WORK/removed.gtsproj"
+cat > "$P" <<JSON
+{"format": "gtstudio-project", "version": 2, "dataset": "$D",
+ "corrections": {"instances": [{"scene": $scene, "view": $view, "obj": $obj, "k": $k,
+                                "removed": true}]}}
+JSON
+expect_exit 0 "$CLI" score "$P" --results "$R" --quiet
+cat "$WORK/out"
+awk '$1 == "original" { if ($3 != 1 || $8 == "1.0000") exit 1 }' "$WORK/out" ||
+  fail "project: the detection of the removed instance must be the one false positive"
+expect_in "$WORK/err" "corrected labels"
+
 expect_exit 1 "$CLI" score "$D" --results "$WORK/missing.csv"
 expect_in "$WORK/err" "missing.csv"
 echo "e2e score: ok"

@@ -136,6 +136,26 @@ TEST(Evaluate, VisTurnsTheFullyOccludedDetectionIntoAFalsePositive) {
   EXPECT_EQ(e.total, (Counts{3, 2, 7, 0, 0}));
 }
 
+TEST(Evaluate, ScoresCorrectedGroundTruthFromAProvider) {
+  // A project's corrections: object 2 of scene 10's view 1 is moved to where the hypothesis 10 cm
+  // off put it, and object 1 of view 2 is relabelled visible. The provider's labels are scored,
+  // not the dataset's.
+  const Dataset d = makeDataset();
+  const auto corrected = [&d](std::size_t s, std::size_t v) {
+    auto instances = d.instances(s, v);
+    if (s == 0 && v == 1) instances[1].pose.translation().x() += 0.1;
+    if (s == 0 && v == 2) instances[0].label = VisibilityLabel::Visible;
+    return instances;
+  };
+  NullProgress progress;
+  const Evaluation e =
+      evaluate(d, corrected, makeHypotheses(), MatchOptions{}, LabelSet::Vis, progress);
+  EXPECT_EQ(e.views[1].match.counts, (Counts{2, 0, 0, 0, 0}));
+  EXPECT_EQ(e.views[2].match.counts, (Counts{2, 0, 1, 0, 0}));
+  const Evaluation plain = evaluate(d, makeHypotheses(), MatchOptions{}, LabelSet::Vis, progress);
+  EXPECT_EQ(plain.views[1].match.counts, (Counts{1, 1, 1, 0, 0}));
+}
+
 TEST(Evaluate, ViewsWithHypothesesScopeSkipsViewsNeverRun) {
   const Dataset d = makeDataset();
   HypothesisSet set = makeHypotheses();

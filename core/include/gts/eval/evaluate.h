@@ -2,6 +2,7 @@
 // Evaluating a run of hypotheses against a dataset's ground truth: matchView on every view, with
 // per-view results (for the GUI's TP/FP/FN overlay), per-scene and whole-dataset counts.
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -52,5 +53,13 @@ struct Evaluation {
 Evaluation evaluate(const Dataset& dataset, const HypothesisSet& hypotheses,
                     const MatchOptions& options, LabelSet labels, ProgressSink& progress,
                     ViewScope scope = ViewScope::AllViews);
+
+// The ground truth of view (sceneIndex, viewIndex) - the corrected one of a project, say.
+using InstancesOf = std::function<std::vector<GtInstance>(std::size_t, std::size_t)>;
+// As above, with each view's ground truth from `instancesOf` instead of the dataset's files
+// (the scenes and views are still the dataset's). Called from the calling thread only.
+Evaluation evaluate(const Dataset& dataset, const InstancesOf& instancesOf,
+                    const HypothesisSet& hypotheses, const MatchOptions& options, LabelSet labels,
+                    ProgressSink& progress, ViewScope scope = ViewScope::AllViews);
 
 }  // namespace gts
