@@ -15,6 +15,7 @@ gts_ui_test(test_main_window)
 gts_ui_test(test_image_view)
 gts_ui_test(test_cloud_view)
 gts_ui_test(test_autosave)
+gts_ui_test(test_pose_edit)
 
 # The view-switch benchmark needs a display too; it is a bench, not a ui test.
 add_executable(bench_view_switch bench_view_switch.cpp)

@@ -26,6 +26,7 @@
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_table.h"
 #include "gts/ui/properties_panel.h"
+#include "gts/ui/score_panel.h"
 #include "gts/ui/undo_adapter.h"
 #include "gts/ui/view_bundle.h"
 
@@ -153,6 +154,9 @@ void MainWindow::buildDocks() {
   hypothesisTable_ = new HypothesisTable(this);
   hypothesisTable_->setObjectName("HypothesisTable");
   makeDock("Hypotheses", "HypothesesDock", hypothesisTable_, Qt::RightDockWidgetArea);
+  scores_ = new ScorePanel(this);
+  makeDock("Scores", "ScoresDock", scores_, Qt::RightDockWidgetArea);
+  connect(scores_, &ScorePanel::rescoreRequested, this, &MainWindow::rescore);
 }
 
 void MainWindow::buildStatusBar() {

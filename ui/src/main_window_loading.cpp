@@ -76,6 +76,7 @@ void MainWindow::openDataset(const QString& path) {
         addRecent(path);
         hypotheses_.reset();
         resultFiles_.clear();
+        scheduleRescore();  // clears the scores of the previous dataset
         Q_EMIT datasetOpened(path);
         if (restorePendingProject()) return;
         if (!dataset_->scenes().empty() && !dataset_->scenes()[0].views.empty()) showView(0, 0);
@@ -208,6 +209,8 @@ void MainWindow::setScoreThreshold(double minScore) {
 }
 
 void MainWindow::rebuildCurrentView() {
+  // Whatever made the view stale (an edit, undo, new hypotheses, a threshold) moves the scores.
+  scheduleRescore();
   if (currentScene_ >= 0) showView(currentScene_, currentViewIndex_);
 }
 

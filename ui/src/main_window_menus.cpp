@@ -205,6 +205,8 @@ void MainWindow::buildMenus() {
   for (QDockWidget* dock : findChildren<QDockWidget*>())
     viewMenu_->addAction(dock->toggleViewAction());
 
+  buildPoseMenu();
+
   QMenu* detection = menuBar()->addMenu("&Detection");
   connect(makeAction(detection, "actionImportResults", "&Import results (BOP CSV)…",
                      Qt::CTRL | Qt::Key_I),

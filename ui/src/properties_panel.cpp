@@ -1,45 +1,116 @@
 #include "gts/ui/properties_panel.h"
 
+#include <QDoubleSpinBox>
 #include <QFontDatabase>
 #include <QFormLayout>
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QPlainTextEdit>
+#include <QPushButton>
 #include <cmath>
 
 #include "gts/dataset/dataset.h"
 
 namespace gts::ui {
 
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+
+QString matrixText(const Eigen::Isometry3d& pose) {
+  QString text;
+  const Eigen::Matrix4d mat = pose.matrix();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c)
+      text += QString("%1 ").arg(mat(r, c), 9, 'f', 5);
+    text += "\n";
+  }
+  return text.trimmed();
+}
+}  // namespace
+
 PropertiesPanel::PropertiesPanel(QWidget* parent) : QWidget(parent) {
   auto* form = new QFormLayout(this);
   object_ = new QLabel("—", this);
   mesh_ = new QLabel("—", this);
-  mesh_->setWordWrap(true);
   label_ = new QLabel("—", this);
-  translation_ = new QLabel("—", this);
-  rotation_ = new QLabel("—", this);
-  for (QLabel* l : {object_, mesh_, label_, translation_, rotation_})
+  automatic_ = new QLabel("—", this);
+  sensitivity_ = new QLabel("—", this);
+  review_ = new QLabel("—", this);
+  alignment_ = new QLabel(this);
+  for (QLabel* l : {object_, mesh_, label_, automatic_, sensitivity_, review_, alignment_}) {
     l->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    l->setWordWrap(true);
+  }
+  form->addRow("Object", object_);
+  form->addRow("Model", mesh_);
+  form->addRow("Label", label_);
+  form->addRow("Automatic", automatic_);
+  form->addRow("Sensitivity", sensitivity_);
+  form->addRow("Review", review_);
+
+  // Pose fields: Enter or leaving a field applies; the step is the keyboard nudge (1 mm, 1°).
+  const char* names[] = {"x (mm)", "y (mm)", "z (mm)", "about x (°)", "about y (°)", "about z (°)"};
+  for (int i = 0; i < 6; ++i) {
+    auto* f = new QDoubleSpinBox(this);
+    f->setObjectName(QString("poseField%1").arg(i));
+    f->setDecimals(2);
+    f->setSingleStep(1.0);
+    f->setRange(i < 3 ? -1e5 : -360.0, i < 3 ? 1e5 : 360.0);
+    f->setKeyboardTracking(false);  // one edit per number typed, not one per digit
+    connect(f, &QDoubleSpinBox::editingFinished, this, [this, f, i] {
+      if (updating_ || !f->isEnabled()) return;
+      const Eigen::Isometry3d pose = enteredPose(i);
+      if (!pose.isApprox(shown_, 1e-12)) Q_EMIT poseEntered(pose);
+    });
+    fields_[i] = f;
+  }
+  for (int row = 0; row < 2; ++row) {
+    auto* line = new QHBoxLayout;
+    for (int i = 0; i < 3; ++i)
+      line->addWidget(fields_[row * 3 + i]);
+    form->addRow(row == 0 ? "Translation (mm)" : "Rotation (°, XYZ)", line);
+  }
+  snap_ = new QPushButton("Snap (ICP)", this);
+  snap_->setObjectName("snapButton");
+  snap_->setToolTip(
+      "Refine the pose with point-to-plane ICP on the observed points near the model");
+  place_ = new QPushButton("Place by points…", this);
+  place_->setObjectName("placeButton");
+  place_->setToolTip(
+      "Rough placement: click pairs of points, on the model's outline and then where it belongs "
+      "in the image; three pairs or more");
+  auto* buttons = new QHBoxLayout;
+  buttons->addWidget(snap_);
+  buttons->addWidget(place_);
+  form->addRow("Align", buttons);
+  form->addRow("", alignment_);
+  connect(snap_, &QPushButton::clicked, this, &PropertiesPanel::snapRequested);
+  connect(place_, &QPushButton::clicked, this, &PropertiesPanel::placeRequested);
+
   matrix_ = new QPlainTextEdit(this);
   matrix_->setReadOnly(true);
   matrix_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
   matrix_->setLineWrapMode(QPlainTextEdit::NoWrap);
   matrix_->setMaximumHeight(90);
-  form->addRow("Object", object_);
-  form->addRow("Model", mesh_);
-  form->addRow("Visibility", label_);
-  form->addRow("Translation (mm)", translation_);
-  form->addRow("Rotation (°, XYZ)", rotation_);
   form->addRow("Model → camera", matrix_);
   setObjectName("PropertiesPanel");
+  setFieldsEnabled(false);
+}
+
+void PropertiesPanel::setFieldsEnabled(bool on) {
+  for (auto* f : fields_)
+    f->setEnabled(on);
+  snap_->setEnabled(on);
+  place_->setEnabled(on);
 }
 
 void PropertiesPanel::showInstance(std::shared_ptr<const ViewBundle> bundle, const Dataset* dataset,
                                    int index) {
   if (!bundle || !bundle->view || index < 0 || index >= int(bundle->view->instances.size())) {
-    for (QLabel* l : {object_, mesh_, label_, translation_, rotation_})
+    for (QLabel* l : {object_, mesh_, label_, automatic_, sensitivity_, review_})
       l->setText("—");
     matrix_->clear();
+    setFieldsEnabled(false);
     return;
   }
   const GtInstance& g = bundle->view->instances[index];
@@ -58,24 +129,78 @@ void PropertiesPanel::showInstance(std::shared_ptr<const ViewBundle> bundle, con
   QString vis = toString(g.label);
   if (g.visibleFraction) vis += QString(", %1 % visible").arg(*g.visibleFraction * 100, 0, 'f', 1);
   label_->setText(vis + QString(" (%1)").arg(toString(g.provenance)));
-  const Eigen::Vector3d t = g.pose.translation() * 1000.0;
-  translation_->setText(
-      QString("%1, %2, %3").arg(t.x(), 0, 'f', 2).arg(t.y(), 0, 'f', 2).arg(t.z(), 0, 'f', 2));
-  const Eigen::Vector3d e = g.pose.rotation().eulerAngles(0, 1, 2) * (180.0 / M_PI);
-  rotation_->setText(
-      QString("%1, %2, %3").arg(e.x(), 0, 'f', 2).arg(e.y(), 0, 'f', 2).arg(e.z(), 0, 'f', 2));
-  QString text;
-  const Eigen::Matrix4d mat = g.pose.matrix();
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c)
-      text += QString("%1 ").arg(mat(r, c), 9, 'f', 5);
-    text += "\n";
+
+  // What the rendering says now, for the pose as it is (occluder-aware rule, default policy).
+  const std::size_t i = std::size_t(index);
+  if (i < bundle->autoLabel.size() && bundle->autoLabel[i] != VisibilityLabel::Unknown) {
+    automatic_->setText(QString("%1, %2 % visible")
+                            .arg(toString(bundle->autoLabel[i]))
+                            .arg(bundle->autoFraction[i] * 100, 0, 'f', 1));
+    review_->setText(bundle->needsReview[i]
+                         ? "needs review: " + QString::fromStdString(bundle->reviewReason[i])
+                         : QString("no"));
+  } else {
+    automatic_->setText("— (no mesh)");
+    review_->setText("—");
   }
-  matrix_->setPlainText(text.trimmed());
+  QStringList deltas;
+  if (bundle->visibility && i < bundle->visibility->instances.size())
+    for (const DeltaCounts& d : bundle->visibility->instances[i].sensitivity)
+      deltas << QString("%1 mm: %2 %")
+                    .arg(d.delta * 1000, 0, 'f', 0)
+                    .arg(d.occluderAwareFraction * 100, 0, 'f', 1);
+  sensitivity_->setText(deltas.isEmpty() ? QString("—") : deltas.join(" · "));
+  setFieldsEnabled(true);
+  snap_->setEnabled(mesh != nullptr);
+  place_->setEnabled(mesh != nullptr);
+  showPose(g.pose);
+}
+
+void PropertiesPanel::showPose(const Eigen::Isometry3d& pose) {
+  shown_ = pose;
+  updating_ = true;
+  const Eigen::Vector3d t = pose.translation() * 1000.0;
+  const Eigen::Vector3d e = pose.rotation().eulerAngles(0, 1, 2) / kDeg;
+  for (int k = 0; k < 3; ++k) {
+    fields_[k]->setValue(t[k]);
+    fields_[3 + k]->setValue(e[k]);
+  }
+  updating_ = false;
+  matrix_->setPlainText(matrixText(pose));
+}
+
+Eigen::Isometry3d PropertiesPanel::enteredPose(int field) const {
+  // Only the part that was edited comes from the (rounded) fields; the other keeps the shown
+  // pose exactly, so typing a new x does not perturb the rotation by the angles' rounding.
+  Eigen::Isometry3d pose = shown_;
+  if (field < 3) {
+    pose.translation()[field] = fields_[field]->value() / 1000.0;
+    return pose;
+  }
+  // The inverse of eulerAngles(0, 1, 2): R = Rx(a) Ry(b) Rz(c).
+  pose.linear() = (Eigen::AngleAxisd(fields_[3]->value() * kDeg, Eigen::Vector3d::UnitX()) *
+                   Eigen::AngleAxisd(fields_[4]->value() * kDeg, Eigen::Vector3d::UnitY()) *
+                   Eigen::AngleAxisd(fields_[5]->value() * kDeg, Eigen::Vector3d::UnitZ()))
+                      .toRotationMatrix();
+  return pose;
+}
+
+void PropertiesPanel::setAlignmentText(const QString& text) {
+  alignment_->setText(text);
+}
+QString PropertiesPanel::alignmentText() const {
+  return alignment_->text();
 }
 
 QString PropertiesPanel::poseText() const {
-  return translation_->text();
+  return QString("%1, %2, %3")
+      .arg(fields_[0]->value(), 0, 'f', 2)
+      .arg(fields_[1]->value(), 0, 'f', 2)
+      .arg(fields_[2]->value(), 0, 'f', 2);
+}
+
+QString PropertiesPanel::sensitivityText() const {
+  return sensitivity_->text();
 }
 
 }  // namespace gts::ui

@@ -6,6 +6,10 @@
 #include <QString>
 #include <memory>
 
+#include <Eigen/Geometry>
+#include <optional>
+
+#include "gts/annotate/keys.h"
 #include "gts/dataset/types.h"
 #include "gts/ui/bundle_builder.h"
 
@@ -35,6 +39,7 @@ class HypothesisTable;
 class ImageView;
 class InstanceTable;
 class PropertiesPanel;
+class ScorePanel;
 struct ViewBundle;
 
 class MainWindow : public QMainWindow {
@@ -92,6 +97,13 @@ class MainWindow : public QMainWindow {
   void setSelectedLabel(VisibilityLabel label);
   // Applies the automatic labels of the current view (one undoable step; manual labels stay).
   void applyAutoLabels();
+  // --- Pose correction of the selected instance (main_window_pose.cpp) ------------------------
+  // Sets its pose (model -> camera) as one undoable edit, in every view of the scene where the
+  // views have camera poses; false when nothing is selected or the edit failed.
+  bool setSelectedPose(const Eigen::Isometry3d& pose, const QString& why);
+  // Moves it by `translation` (metres) and turns it by `rotation` (axis * angle, radians) about
+  // its centre, both in the camera frame (the keyboard nudges).
+  void nudgeSelected(const Eigen::Vector3d& translation, const Eigen::Vector3d& rotation);
   // Selects the next instance that needs review, moving on through the views when this one has
   // none left.
   void selectNextNeedingReview();
@@ -120,6 +132,10 @@ class MainWindow : public QMainWindow {
   // Hypotheses scoring below are drawn dimmed and not counted (Detection -> Score threshold).
   void setScoreThreshold(double minScore);
   double scoreThreshold() const { return scoreThreshold_; }
+  // Scores the hypotheses again against the corrected labels (the Scores dock); rescored
+  // follows. Runs by itself after every edit, import and threshold change.
+  void rescore();
+  ScorePanel* scorePanel() const { return scores_; }
   // Side by side (splitter) or as tabs.
   void setTabbedViews(bool tabs);
 
@@ -132,6 +148,7 @@ class MainWindow : public QMainWindow {
   void exported(const QString& folder);
   void exportFailed(const QString& message);
   void autosaved(const QString& file);
+  void rescored();
   void importFailed(const QString& message);
   void selectionChanged(int instanceIndex);
 
@@ -154,6 +171,10 @@ class MainWindow : public QMainWindow {
   void resetDocument();
   void showExportDialog();
   Project currentProject() const;
+  void buildPoseMenu();
+  void scheduleRescore();
+  std::optional<InstanceKey> selectedKey() const;
+  Eigen::Vector3d selectedCentre() const;  // the selected instance's posed model centre
   void autosaveIfChanged();
   void discardAutosave();
   // Asks to save unsaved changes before they would be lost; false when the user cancels.
@@ -182,6 +203,9 @@ class MainWindow : public QMainWindow {
   QTreeWidget* browser_ = nullptr;
   InstanceTable* instances_ = nullptr;
   PropertiesPanel* properties_ = nullptr;
+  ScorePanel* scores_ = nullptr;
+  QTimer* scoreTimer_ = nullptr;
+  quint64 scoreRequest_ = 0;
   HypothesisTable* hypothesisTable_ = nullptr;
   CloudView* cloudView_ = nullptr;
   ImageView* imageView_ = nullptr;

@@ -1,0 +1,140 @@
+// Main window: pose correction of the selected ground-truth instance - keyboard nudges, numbers
+// typed into the Properties dock, and the live preview while a pose is dragged. Every change is
+// one SetPoseCommand: undoable, logged, and (where the views have camera poses) applied to the
+// same object in every view of the scene.
+#include <QAction>
+#include <QMenuBar>
+#include <QStatusBar>
+#include <QTimer>
+#include <cmath>
+
+#include "gts/annotate/commands.h"
+#include "gts/annotate/document.h"
+#include "gts/annotate/history.h"
+#include "gts/common/error.h"
+#include "gts/dataset/dataset.h"
+#include "gts/ui/image_view.h"
+#include "gts/ui/instance_table.h"
+#include "gts/ui/main_window.h"
+#include "gts/ui/properties_panel.h"
+#include "gts/ui/view_bundle.h"
+
+namespace gts::ui {
+
+namespace {
+constexpr double kNudgeMetres = 0.001;          // 1 mm
+constexpr double kNudgeRadians = M_PI / 180.0;  // 1 degree
+}  // namespace
+
+std::optional<InstanceKey> MainWindow::selectedKey() const {
+  if (!document_ || !bundle_ || selectedInstance_ < 0) return std::nullopt;
+  const auto keys = document_->keys(bundle_->sceneIndex, bundle_->viewIndex);
+  if (selectedInstance_ >= int(keys.size())) return std::nullopt;
+  return keys[selectedInstance_];
+}
+
+Eigen::Vector3d MainWindow::selectedCentre() const {
+  // The pivot of rotations: the model's bounding-box centre, posed - turning an object about its
+  // middle is what a user means; its model origin may lie anywhere.
+  const GtInstance& g = bundle_->view->instances[selectedInstance_];
+  const auto& mesh = bundle_->meshes[selectedInstance_];
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  if (mesh && !mesh->empty()) centre = 0.5 * (mesh->minCorner() + mesh->maxCorner()).cast<double>();
+  return g.pose * centre;
+}
+
+bool MainWindow::setSelectedPose(const Eigen::Isometry3d& pose, const QString& why) {
+  const auto key = selectedKey();
+  if (!key) return false;
+  auto command = std::make_unique<SetPoseCommand>(*key, pose, why.toStdString());
+  SetPoseCommand* raw = command.get();
+  try {
+    if (!history_->execute(std::move(command))) return false;
+  } catch (const Error& e) {
+    reportError("Cannot change the pose: " + QString::fromUtf8(e.what()));
+    return false;
+  }
+  const int views = int(raw->affected().size());
+  statusBar()->showMessage(views > 1 ? QString("Pose changed in %1 views of the scene").arg(views)
+                                     : QString("Pose changed"),
+                           4000);
+  return true;
+}
+
+void MainWindow::nudgeSelected(const Eigen::Vector3d& translation,
+                               const Eigen::Vector3d& rotation) {
+  if (!selectedKey()) return;
+  const Eigen::Isometry3d pose = bundle_->view->instances[selectedInstance_].pose;
+  // Both in the camera frame, as the user sees the scene through the sensor; rotations about the
+  // object's centre.
+  const Eigen::Vector3d c = selectedCentre();
+  Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+  if (rotation.norm() > 0)
+    delta = Eigen::Translation3d(c) * Eigen::AngleAxisd(rotation.norm(), rotation.normalized()) *
+            Eigen::Translation3d(-c);
+  delta.pretranslate(translation);
+  setSelectedPose(delta * pose, "nudge");
+}
+
+void MainWindow::buildPoseMenu() {
+  QMenu* menu = menuBar()->addMenu("&Pose");
+  menu->setObjectName("menuPose");
+  // Keys: arrows move in the image plane, T/G toward/away from the camera; W/X, A/D and J/K turn
+  // about the camera's x, y and z axes. Shift = 10x, Ctrl = 0.1x. Letters whose Shift and Ctrl
+  // combinations are taken (layers, Save, Quit, ...) are avoided.
+  struct Nudge {
+    const char* name;
+    const char* text;
+    int key;
+    Eigen::Vector3d move, turn;  // unit steps: 1 mm, 1 degree
+  };
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(),
+                        Z = Eigen::Vector3d::UnitZ(), O = Eigen::Vector3d::Zero();
+  const Nudge nudges[] = {
+      {"Left", "Move &left", Qt::Key_Left, -X, O},
+      {"Right", "Move &right", Qt::Key_Right, X, O},
+      {"Up", "Move &up", Qt::Key_Up, -Y, O},
+      {"Down", "Move &down", Qt::Key_Down, Y, O},
+      {"Toward", "Move &toward the camera", Qt::Key_T, -Z, O},
+      {"Away", "Move &away from the camera", Qt::Key_G, Z, O},
+      {"TiltUp", "Tilt (about x) +", Qt::Key_W, O, X},
+      {"TiltDown", "Tilt (about x) −", Qt::Key_X, O, -X},
+      {"TurnLeft", "Turn (about y) −", Qt::Key_A, O, -Y},
+      {"TurnRight", "Turn (about y) +", Qt::Key_D, O, Y},
+      {"RollLeft", "Roll (about z) −", Qt::Key_J, O, -Z},
+      {"RollRight", "Roll (about z) +", Qt::Key_K, O, Z},
+  };
+  const std::pair<Qt::KeyboardModifiers, double> scales[] = {
+      {Qt::NoModifier, 1.0}, {Qt::ShiftModifier, 10.0}, {Qt::ControlModifier, 0.1}};
+  for (const Nudge& n : nudges) {
+    for (const auto& [mods, scale] : scales) {
+      auto* a = new QAction(QString(n.text) + (scale == 1.0 ? ""
+                                               : scale > 1  ? " ×10"
+                                                            : " ×0.1"),
+                            this);
+      a->setObjectName(QString("actionNudge%1%2")
+                           .arg(n.name)
+                           .arg(scale == 1.0 ? ""
+                                : scale > 1  ? "Coarse"
+                                             : "Fine"));
+      a->setShortcut(QKeySequence(int(mods) | n.key));
+      a->setShortcutContext(Qt::WindowShortcut);
+      const Eigen::Vector3d move = n.move * (kNudgeMetres * scale);
+      const Eigen::Vector3d turn = n.turn * (kNudgeRadians * scale);
+      connect(a, &QAction::triggered, this, [this, move, turn] { nudgeSelected(move, turn); });
+      // The 1x steps are listed; the others work from the keyboard without crowding the menu.
+      if (scale == 1.0)
+        menu->addAction(a);
+      else
+        addAction(a);
+    }
+  }
+  menu->addSeparator();
+  connect(menu->addAction("Nudges: Shift = ×10, Ctrl = ×0.1"), &QAction::triggered, this, [] {});
+  menu->actions().back()->setEnabled(false);
+
+  connect(properties_, &PropertiesPanel::poseEntered, this,
+          [this](const Eigen::Isometry3d& pose) { setSelectedPose(pose, "typed"); });
+}
+
+}  // namespace gts::ui
