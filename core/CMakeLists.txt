@@ -34,7 +34,10 @@ gts_core_module(detect PUBLIC_DEPS gts_dataset)
 gts_core_module(annotate PUBLIC_DEPS gts_dataset gts_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
 gts_core_module(eval PUBLIC_DEPS gts_detect gts_dataset)
 # Pose alignment (ICP snap, point-pair placement): PCL stays private, as in io.
-gts_core_module(align PUBLIC_DEPS gts_dataset PRIVATE_DEPS gts_pcl)
+# The project finds PCL's common/io/filters only; registration (ICP) is linked by library name,
+# which resolves to PCL's imported target if that component is ever found too.
+gts_core_module(align PUBLIC_DEPS gts_dataset
+  PRIVATE_DEPS gts_pcl pcl_registration)
 # Export of corrected ground truth (Willow / Willow-Vis / Willow-20 / BOP and a change summary).
 gts_core_module(export PUBLIC_DEPS gts_annotate gts_io gts_visibility gts_eval
   PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_imgproc)
