@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   addDiffCommand(app, exitCode);
   addVisibilityCommand(app, exitCode);
   addScoreCommand(app, exitCode);
+  addExportCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

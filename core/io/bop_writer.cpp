@@ -72,6 +72,8 @@ void requireFinitePose(const Eigen::Isometry3d& p, const std::string& what) {
 class BopWriter : public DatasetWriter {
  public:
   BopWriter(fs::path root, const WriterOptions& options) : root_(std::move(root)) {
+    if (options.groundTruthOnly)
+      throw Error(root_, "the BOP layout cannot be written as ground truth only");
     prepareOutputFolder(root_, options.force);
   }
 

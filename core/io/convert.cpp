@@ -20,19 +20,6 @@ bool isInside(const fs::path& inner, const fs::path& outer) {
   return true;
 }
 
-// The writer empties its output folder when forced, so the two folders must be disjoint: writing
-// into the source would corrupt it, and a source inside the output would be deleted.
-void refuseOverlap(const fs::path& sourceRoot, const fs::path& out) {
-  const fs::path src = fs::weakly_canonical(fs::absolute(sourceRoot)).lexically_normal();
-  const fs::path dst = fs::weakly_canonical(fs::absolute(out)).lexically_normal();
-  if (isInside(dst, src))
-    throw Error(out, "is the source dataset folder or inside it (" + src.string() +
-                         "); choose an output folder outside the source");
-  if (isInside(src, dst))
-    throw Error(out, "contains the source dataset (" + src.string() +
-                         "); choose an output folder outside the source");
-}
-
 // The vertices of a mesh without triangles, which is how point-only models travel in PLY.
 OrganizedCloud verticesAsCloud(const Mesh& mesh) {
   OrganizedCloud c;
@@ -53,20 +40,28 @@ OrganizedCloud verticesAsCloud(const Mesh& mesh) {
 
 }  // namespace
 
-void convertDataset(const Dataset& source, DatasetFormat format, const fs::path& out,
-                    const WriterOptions& options, ProgressSink& progress) {
-  refuseOverlap(source.root(), out);
-  std::unique_ptr<DatasetWriter> writer = makeDatasetWriter(format, out, options);
+// The writer empties its output folder when forced, so the two folders must be disjoint: writing
+// into the source would corrupt it, and a source inside the output would be deleted.
+void refuseOverlap(const fs::path& sourceRoot, const fs::path& out) {
+  const fs::path src = fs::weakly_canonical(fs::absolute(sourceRoot)).lexically_normal();
+  const fs::path dst = fs::weakly_canonical(fs::absolute(out)).lexically_normal();
+  if (isInside(dst, src))
+    throw Error(out, "is the source dataset folder or inside it (" + src.string() +
+                         "); choose an output folder outside the source");
+  if (isInside(src, dst))
+    throw Error(out, "contains the source dataset (" + src.string() +
+                         "); choose an output folder outside the source");
+}
 
-  std::size_t steps = source.viewCount() + 1;  // + the index files at the end
+std::size_t modelPartCount(const Dataset& source) {
+  std::size_t n = 0;
   for (const auto& m : source.models())
-    steps += 1 + m.trainingViews.size();
-  std::size_t done = 0;
-  auto step = [&](const std::string& stage) {
-    progress.throwIfCancelled();
-    progress.report(double(done++) / double(steps), stage);
-  };
+    n += 1 + m.trainingViews.size();
+  return n;
+}
 
+void writeModels(const Dataset& source, DatasetWriter& writer,
+                 const std::function<void(const std::string&)>& step) {
   for (const ObjectModel& model : source.models()) {
     step("model " + model.name);
     const Mesh mesh = model.meshFile.empty() ? Mesh() : *source.mesh(model.id);
@@ -75,13 +70,29 @@ void convertDataset(const Dataset& source, DatasetFormat format, const fs::path&
       cloud = readPcdPoints(model.cloudFile);
     else if (mesh.triangles.empty() && !mesh.vertices.empty())
       cloud = verticesAsCloud(mesh);
-    writer->writeModel(model, mesh, cloud.xyz, cloud.color);
+    writer.writeModel(model, mesh, cloud.xyz, cloud.color);
     for (std::size_t i = 0; i < model.trainingViews.size(); ++i) {
       step("training view " + std::to_string(i + 1) + "/" +
            std::to_string(model.trainingViews.size()) + " of " + model.name);
-      writer->writeTrainingView(model, int(i), readWillowTrainingView(model.trainingViews[i]));
+      writer.writeTrainingView(model, int(i), readWillowTrainingView(model.trainingViews[i]));
     }
   }
+}
+
+void convertDataset(const Dataset& source, DatasetFormat format, const fs::path& out,
+                    const WriterOptions& options, ProgressSink& progress) {
+  refuseOverlap(source.root(), out);
+  std::unique_ptr<DatasetWriter> writer = makeDatasetWriter(format, out, options);
+
+  // + the index files at the end
+  const std::size_t steps = source.viewCount() + modelPartCount(source) + 1;
+  std::size_t done = 0;
+  auto step = [&](const std::string& stage) {
+    progress.throwIfCancelled();
+    progress.report(double(done++) / double(steps), stage);
+  };
+
+  writeModels(source, *writer, step);
 
   const auto& scenes = source.scenes();
   for (std::size_t s = 0; s < scenes.size(); ++s) {

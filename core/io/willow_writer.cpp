@@ -57,7 +57,8 @@ void makeFolder(const fs::path& dir) {
 
 class WillowWriter : public DatasetWriter {
  public:
-  WillowWriter(fs::path root, const WriterOptions& options) : root_(std::move(root)) {
+  WillowWriter(fs::path root, const WriterOptions& options)
+      : root_(std::move(root)), groundTruthOnly_(options.groundTruthOnly) {
     prepareOutputFolder(root_, options.force);
   }
 
@@ -111,12 +112,14 @@ class WillowWriter : public DatasetWriter {
     const std::string stem = detail::testCloudStem(view.viewId);
     const fs::path sceneDir = root_ / "test_set" / folder;
     const fs::path annDir = root_ / "annotations" / folder;
-    const fs::path cloudFile = sceneDir / (stem + ".pcd");
-    writePcd(cloudFile,
-             organizedCloud(cloudFile, view.cloud, view.depth, view.intrinsics, view.color));
-    if (view.cameraToScene)
-      writeTextAtomically(sceneDir / ("pose_" + stem.substr(6) + ".txt"),
-                          detail::poseText(*view.cameraToScene));
+    if (!groundTruthOnly_) {
+      const fs::path cloudFile = sceneDir / (stem + ".pcd");
+      writePcd(cloudFile,
+               organizedCloud(cloudFile, view.cloud, view.depth, view.intrinsics, view.color));
+      if (view.cameraToScene)
+        writeTextAtomically(sceneDir / ("pose_" + stem.substr(6) + ".txt"),
+                            detail::poseText(*view.cameraToScene));
+    }
     makeFolder(annDir);
 
     // K must be unique per object in a view (it is in the file name). Keep the instances' own
@@ -149,6 +152,7 @@ class WillowWriter : public DatasetWriter {
 
  private:
   fs::path root_;
+  bool groundTruthOnly_;
   LabelSidecar sidecar_;
 };
 

@@ -25,70 +25,17 @@ struct ViewTask {
   std::size_t scene = 0, view = 0;
 };
 
-// The meshes of every model that has one, added once to the renderer that all threads share.
-std::map<int, int> addMeshes(const Dataset& dataset, Renderer& renderer,
-                             std::vector<std::string>& notes) {
-  std::map<int, int> handles;
-  for (const ObjectModel& m : dataset.models()) {
-    try {
-      handles[m.id] = renderer.addMesh(dataset.mesh(m.id));
-    } catch (const Error& e) {
-      notes.push_back("object " + std::to_string(m.id) + " (" + m.name +
-                      ") has no usable mesh, its instances are skipped: " + e.what());
-    }
-  }
-  return handles;
-}
-
 ViewResult computeView(const Dataset& dataset, const Renderer& renderer,
                        const std::map<int, int>& handles, const ViewTask& task,
                        const DatasetVisibilityOptions& options, int renderThreads) {
   const Clock::time_point start = Clock::now();
   const std::shared_ptr<const View> view = dataset.view(task.scene, task.view);
-  ViewResult r;
+  const double loadSeconds = secondsSince(start);
+  ViewResult r =
+      computeInstancesVisibility(*view, view->instances, renderer, handles, options, renderThreads);
   r.sceneIndex = task.scene;
   r.viewIndex = task.view;
-  r.sceneId = view->sceneId;
-  r.viewId = view->viewId;
-  r.loadSeconds = secondsSince(start);
-
-  const Clock::time_point computeStart = Clock::now();
-  // Only the instances with a mesh take part (as occluders too), as in the GUI.
-  View withMeshes;
-  withMeshes.sceneId = view->sceneId;
-  withMeshes.viewId = view->viewId;
-  withMeshes.intrinsics = view->intrinsics;
-  withMeshes.depth = view->depth;
-  std::vector<int> meshOf, indexOf;
-  for (std::size_t i = 0; i < view->instances.size(); ++i) {
-    const GtInstance& g = view->instances[i];
-    InstanceResult ir;
-    ir.objectId = g.objectId;
-    ir.instanceIndex = g.instanceIndex;
-    ir.sourceFraction = g.visibleFraction;
-    ir.sourceLabel = g.label;
-    ir.sourceProvenance = g.provenance;
-    r.instances.push_back(ir);
-    auto it = handles.find(g.objectId);
-    if (it == handles.end()) continue;
-    meshOf.push_back(it->second);
-    indexOf.push_back(static_cast<int>(i));
-    withMeshes.instances.push_back(g);
-  }
-  if (!meshOf.empty()) {
-    VisibilityOptions vo;
-    vo.delta = options.delta;
-    vo.keepMasks = false;
-    vo.sensitivityDeltas = options.sensitivityDeltas;
-    vo.fillRadius = options.fillRadius;
-    vo.grazingDeg = options.grazingDeg;
-    vo.renderThreads = renderThreads;
-    const ViewVisibility vis = computeVisibility(renderer, withMeshes, meshOf, vo);
-    for (std::size_t k = 0; k < indexOf.size(); ++k)
-      r.instances[indexOf[k]] =
-          makeInstanceResult(view->instances[indexOf[k]], vis.instances[k], options);
-  }
-  r.computeSeconds = secondsSince(computeStart);
+  r.loadSeconds = loadSeconds;
   return r;
 }
 
@@ -108,6 +55,71 @@ int DatasetVisibility::needsReviewCount() const {
     for (const InstanceResult& i : v.instances)
       n += i.computed && i.needsReview;
   return n;
+}
+
+// The meshes of every model that has one, added once to the renderer that all threads share.
+std::map<int, int> addDatasetMeshes(const Dataset& dataset, Renderer& renderer,
+                                    std::vector<std::string>& notes) {
+  std::map<int, int> handles;
+  for (const ObjectModel& m : dataset.models()) {
+    try {
+      handles[m.id] = renderer.addMesh(dataset.mesh(m.id));
+    } catch (const Error& e) {
+      notes.push_back("object " + std::to_string(m.id) + " (" + m.name +
+                      ") has no usable mesh, its instances are skipped: " + e.what());
+    }
+  }
+  return handles;
+}
+
+ViewResult computeInstancesVisibility(const View& view, const std::vector<GtInstance>& instances,
+                                      const Renderer& renderer, const std::map<int, int>& handles,
+                                      const DatasetVisibilityOptions& options, int renderThreads,
+                                      std::vector<InstanceVisibility>* visibility) {
+  const Clock::time_point start = Clock::now();
+  ViewResult r;
+  r.sceneId = view.sceneId;
+  r.viewId = view.viewId;
+  if (visibility) visibility->assign(instances.size(), InstanceVisibility());
+  // Only the instances with a mesh take part (as occluders too), as in the GUI.
+  View withMeshes;
+  withMeshes.sceneId = view.sceneId;
+  withMeshes.viewId = view.viewId;
+  withMeshes.intrinsics = view.intrinsics;
+  withMeshes.depth = view.depth;
+  std::vector<int> meshOf, indexOf;
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    const GtInstance& g = instances[i];
+    InstanceResult ir;
+    ir.objectId = g.objectId;
+    ir.instanceIndex = g.instanceIndex;
+    ir.sourceFraction = g.visibleFraction;
+    ir.sourceLabel = g.label;
+    ir.sourceProvenance = g.provenance;
+    r.instances.push_back(ir);
+    auto it = handles.find(g.objectId);
+    if (it == handles.end()) continue;
+    meshOf.push_back(it->second);
+    indexOf.push_back(static_cast<int>(i));
+    withMeshes.instances.push_back(g);
+  }
+  if (!meshOf.empty()) {
+    VisibilityOptions vo;
+    vo.delta = options.delta;
+    vo.keepMasks = visibility != nullptr;
+    vo.sensitivityDeltas = options.sensitivityDeltas;
+    vo.fillRadius = options.fillRadius;
+    vo.grazingDeg = options.grazingDeg;
+    vo.renderThreads = renderThreads;
+    ViewVisibility vis = computeVisibility(renderer, withMeshes, meshOf, vo);
+    for (std::size_t k = 0; k < indexOf.size(); ++k) {
+      r.instances[indexOf[k]] =
+          makeInstanceResult(instances[indexOf[k]], vis.instances[k], options);
+      if (visibility) (*visibility)[indexOf[k]] = std::move(vis.instances[k]);
+    }
+  }
+  r.computeSeconds = secondsSince(start);
+  return r;
 }
 
 InstanceResult makeInstanceResult(const GtInstance& source, const InstanceVisibility& v,
@@ -160,7 +172,7 @@ DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
   out.options = options;
   progress.report(0.0, "visibility: loading meshes");
   Renderer renderer;
-  const std::map<int, int> handles = addMeshes(dataset, renderer, out.notes);
+  const std::map<int, int> handles = addDatasetMeshes(dataset, renderer, out.notes);
   progress.throwIfCancelled();
 
   std::vector<ViewTask> tasks;

@@ -45,6 +45,11 @@ class DatasetWriter {
 
 struct WriterOptions {
   bool force = false;  // replace a non-empty output folder
+  // TUW only: writeView writes just the view's ground truth (annotation files; the label sidecar
+  // at finish()), not its cloud and camera pose, so a label-set variant can share the clouds of
+  // a complete copy (gts/export links them). The BOP writer refuses it: its index files need
+  // every image.
+  bool groundTruthOnly = false;
 };
 
 std::unique_ptr<DatasetWriter> makeDatasetWriter(DatasetFormat format,

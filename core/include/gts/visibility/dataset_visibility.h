@@ -4,6 +4,7 @@
 // auto label under a LabelPolicy and the "needs review" flag. The dataset itself is not changed:
 // applyAutoLabels() turns a view's results into labels when a caller wants them.
 #include <cstddef>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,6 +76,24 @@ struct DatasetVisibility {
 DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
                                            const DatasetVisibilityOptions& options,
                                            ProgressSink& progress);
+
+// The renderer handles of `dataset`'s meshes by object id, each mesh added once. A model without
+// a usable mesh gets no handle and a note in `notes` (its instances are then skipped).
+std::map<int, int> addDatasetMeshes(const Dataset& dataset, Renderer& renderer,
+                                    std::vector<std::string>& notes);
+
+// The visibility of `instances` seen in `view` (its depth and intrinsics; the view's own
+// instances are not used), for instances that differ from the dataset's, such as an annotation
+// document's corrected ones; computeDatasetVisibility runs it on each view's own. Instances
+// whose object has no handle in `meshHandles` are not computed and do not occlude, as in the
+// GUI. The result's scene and view indices are left 0. When `visibility` is given it receives
+// one InstanceVisibility per instance, with masks (empty for the ones not computed).
+ViewResult computeInstancesVisibility(const View& view, const std::vector<GtInstance>& instances,
+                                      const Renderer& renderer,
+                                      const std::map<int, int>& meshHandles,
+                                      const DatasetVisibilityOptions& options,
+                                      int renderThreads = 0,
+                                      std::vector<InstanceVisibility>* visibility = nullptr);
 
 // The per-instance result of one view's visibility (exposed so the GUI and tests can derive
 // the same result from one computeVisibility call).

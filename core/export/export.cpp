@@ -1,0 +1,255 @@
+// The export of corrected ground truth (layout and rules in gts/export/export.h): one pass over
+// the views, each loaded once, corrected, and handed to every writer; then the label-set
+// variants share willow/'s clouds and models, the change summary is written, and the finished
+// folder is swapped in.
+#include "gts/export/export.h"
+
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <future>
+#include <memory>
+
+#include "change_recorder.h"
+#include "corrected_view.h"
+#include "gts/common/error.h"
+#include "gts/io/atomic_file.h"
+#include "gts/io/bop_format.h"
+#include "gts/io/convert.h"
+#include "gts/io/willow_format.h"
+#include "staged_folder.h"
+
+namespace fs = std::filesystem;
+
+namespace gts {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Hands every part to each of several writers, so a model or view is read once for all formats.
+// The writers are independent (own folders, own state), so the first writes on this thread and
+// the others on their own: the TUW clouds' compression and BOP's PNG encoding overlap.
+class FanOutWriter : public DatasetWriter {
+ public:
+  void add(DatasetWriter* w) {
+    if (w) writers_.push_back(w);
+  }
+  void writeModel(const ObjectModel& model, const Mesh& mesh, const cv::Mat& xyz,
+                  const cv::Mat& color) override {
+    each([&](DatasetWriter& w) { w.writeModel(model, mesh, xyz, color); });
+  }
+  void writeTrainingView(const ObjectModel& model, int index,
+                         const TrainingViewData& view) override {
+    each([&](DatasetWriter& w) { w.writeTrainingView(model, index, view); });
+  }
+  void writeView(const SceneInfo& scene, const View& view) override {
+    each([&](DatasetWriter& w) { w.writeView(scene, view); });
+  }
+  void setGravity(const Eigen::Vector3d& g) override {
+    for (DatasetWriter* w : writers_)
+      w->setGravity(g);
+  }
+  void finish() override {
+    each([](DatasetWriter& w) { w.finish(); });
+  }
+
+ private:
+  // Runs `f` on every writer, waits for all of them, then rethrows the first failure.
+  void each(const std::function<void(DatasetWriter&)>& f) {
+    std::vector<std::future<void>> others;
+    for (std::size_t i = 1; i < writers_.size(); ++i)
+      others.push_back(std::async(std::launch::async, [&f, w = writers_[i]] { f(*w); }));
+    std::exception_ptr failure;
+    try {
+      if (!writers_.empty()) f(*writers_.front());
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    for (auto& o : others) {
+      try {
+        o.get();
+      } catch (...) {
+        if (!failure) failure = std::current_exception();
+      }
+    }
+    if (failure) std::rethrow_exception(failure);
+  }
+
+  std::vector<DatasetWriter*> writers_;
+};
+
+// A view carrying only ground truth, for the writers of the label-set variants.
+View groundTruthOnly(const View& v) {
+  View out;
+  out.sceneId = v.sceneId;
+  out.viewId = v.viewId;
+  out.intrinsics = v.intrinsics;
+  out.cameraToScene = v.cameraToScene;
+  return out;
+}
+
+std::string number(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+// What changes.md says about where the export came from and how it was made.
+std::vector<std::string> preamble(const AnnotationDocument& doc, const ExportOptions& o,
+                                  const ExportReport& r) {
+  const Dataset& d = doc.dataset();
+  const Corrections& c = doc.corrections();
+  std::vector<std::string> lines;
+  lines.push_back("Source: `" + d.root().string() + "` (" + d.format() + "), " +
+                  std::to_string(d.scenes().size()) + " scenes, " + std::to_string(r.views) +
+                  " views.");
+  lines.push_back(c.empty()
+                      ? std::string("Corrections: none (the source's ground truth).")
+                      : "Corrections: " + std::to_string(c.instances.size()) + " instance edits, " +
+                            std::to_string(c.rejected.size()) + " rejected hypotheses, " +
+                            std::to_string(c.log.size()) + " change-log entries.");
+  const LabelPolicy& p = o.visibility.policy;
+  lines.push_back(
+      o.recomputeVisibility
+          ? "Visibility: recomputed at the corrected poses, rule " +
+                std::string(toString(o.visibility.rule)) + ", delta " +
+                number("%g", o.visibility.delta * 1e3) + " mm; auto labels: fully occluded below " +
+                number("%g", p.fullyOccludedBelow) + ", partial below " +
+                number("%g", p.partialBelow) + "; Willow-20 from " +
+                number("%g", p.twentyThreshold) + "; " + std::to_string(r.computedInstances) +
+                " instances computed, " + std::to_string(r.keptInstances) + " kept as they were."
+          : std::string("Visibility: not recomputed (the document's fractions and labels)."));
+  for (const std::string& n : r.notes)
+    lines.push_back("Note: " + n);
+  return lines;
+}
+
+}  // namespace
+
+bool inExportedLabelSet(const GtInstance& instance, LabelSet set, double twentyThreshold) {
+  MatchOptions o;
+  o.minVisibleFraction = twentyThreshold;
+  const GtRole role = gtRole(instance, set, o);
+  switch (set) {
+    case LabelSet::Original:
+      return true;  // Ignore instances are don't-care there, but still ground truth
+    case LabelSet::Vis:
+      return role != GtRole::Absent;
+    case LabelSet::Twenty:
+      return role == GtRole::Counted;
+  }
+  return true;
+}
+
+ExportReport exportCorrected(const AnnotationDocument& doc, const fs::path& out,
+                             const ExportOptions& options, ProgressSink& progress) {
+  const Clock::time_point start = Clock::now();
+  if (!options.willow && !options.bop)
+    throw Error(out, "nothing to export: choose the willow or the bop format, or both");
+  options.visibility.policy.validate();
+  if (!(options.visibility.delta > 0)) throw Error("export: the visibility delta must be positive");
+  const Dataset& dataset = doc.dataset();
+  refuseOverlap(dataset.root(), out);
+  progress.report(0.0, "export: loading meshes");
+  detail::StagedFolder folder(out, options.force);
+  const fs::path& root = folder.path();
+
+  ExportReport report;
+  const detail::ViewCorrector corrector(doc, options, report.notes);
+  std::unique_ptr<DatasetWriter> willow, vis, twenty, bop;
+  FanOutWriter full, variants;
+  if (options.willow) {
+    WriterOptions gtOnly;
+    gtOnly.groundTruthOnly = true;
+    willow = makeWillowWriter(root / ExportLayout::kWillow);
+    vis = makeWillowWriter(root / ExportLayout::kWillowVis, gtOnly);
+    twenty = makeWillowWriter(root / ExportLayout::kWillow20, gtOnly);
+    full.add(willow.get());
+    variants.add(vis.get());
+    variants.add(twenty.get());
+  }
+  if (options.bop) {
+    bop = makeBopWriter(root / ExportLayout::kBop);
+    full.add(bop.get());
+  }
+
+  // + the index files and links, + the change summary
+  const std::size_t steps = modelPartCount(dataset) + dataset.viewCount() + 2;
+  std::size_t done = 0;
+  auto step = [&](const std::string& stage) {
+    progress.throwIfCancelled();
+    progress.report(double(done++) / double(steps), "export: " + stage);
+  };
+  writeModels(dataset, full, step);
+
+  detail::ChangeRecorder recorder(doc);
+  const double twentyAt = options.visibility.policy.twentyThreshold;
+  const auto& scenes = dataset.scenes();
+  for (std::size_t s = 0; s < scenes.size(); ++s) {
+    for (std::size_t v = 0; v < scenes[s].views.size(); ++v) {
+      step("view " + std::to_string(v + 1) + "/" + std::to_string(scenes[s].views.size()) +
+           " of scene " + scenes[s].name);
+      const detail::CorrectedView corrected = corrector.correct(s, v);
+      full.writeView(scenes[s], corrected.view);
+      View visView = groundTruthOnly(corrected.view), twentyView = visView;
+      std::vector<detail::ExportedInstance> exported;
+      for (std::size_t i = 0; i < corrected.view.instances.size(); ++i) {
+        const GtInstance& g = corrected.view.instances[i];
+        detail::ExportedInstance e{corrected.keys[i], g,
+                                   inExportedLabelSet(g, LabelSet::Vis, twentyAt),
+                                   inExportedLabelSet(g, LabelSet::Twenty, twentyAt)};
+        if (e.inVis) visView.instances.push_back(g);
+        if (e.inTwenty) twentyView.instances.push_back(g);
+        exported.push_back(std::move(e));
+      }
+      if (vis) vis->writeView(scenes[s], visView);
+      if (twenty) twenty->writeView(scenes[s], twentyView);
+      recorder.recordView(s, v, exported);
+      ++report.views;
+      report.computedInstances += corrected.computed;
+      report.keptInstances += int(corrected.view.instances.size()) - corrected.computed;
+    }
+  }
+
+  step("writing index files");
+  if (dataset.gravity) {
+    full.setGravity(*dataset.gravity);
+    variants.setGravity(*dataset.gravity);
+  }
+  full.finish();
+  variants.finish();
+  if (options.willow) {
+    for (const char* part : {"models", "test_set"}) {
+      const fs::path shared = root / ExportLayout::kWillow / part;
+      if (!fs::exists(shared)) continue;
+      for (const char* variant : {ExportLayout::kWillowVis, ExportLayout::kWillow20}) {
+        const detail::LinkCounts n = detail::linkTree(shared, root / variant / part);
+        report.linkedFiles += n.linked;
+        report.copiedFiles += n.copied;
+      }
+    }
+  }
+
+  step("writing the change summary");
+  report.summary = recorder.summary();
+  writeTextAtomically(root / ExportLayout::kChangesMd,
+                      report.summary.toMarkdown(preamble(doc, options, report)));
+  writeTextAtomically(root / ExportLayout::kChangesCsv, report.summary.toCsv());
+
+  // The last point at which a cancel leaves nothing behind.
+  progress.throwIfCancelled();
+  folder.commit();
+  if (options.willow)
+    for (const char* name :
+         {ExportLayout::kWillow, ExportLayout::kWillowVis, ExportLayout::kWillow20})
+      report.written.push_back(folder.out() / name);
+  if (options.bop) report.written.push_back(folder.out() / ExportLayout::kBop);
+  report.written.push_back(folder.out() / ExportLayout::kChangesMd);
+  report.written.push_back(folder.out() / ExportLayout::kChangesCsv);
+  report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  progress.report(1.0, "export: done");
+  return report;
+}
+
+}  // namespace gts
