@@ -1,8 +1,8 @@
 // The 3D view with a real widget under Xvfb: a synthetic tabletop (a table and two boxes
 // ray-cast by the core renderer, back-projected into an organized cloud) with ground-truth
 // meshes and hypotheses. Checks what a user sees in the framebuffer: the cloud, the sensor
-// camera lining up with the image, highlighting, layer toggles, colour modes, and picking by
-// real mouse clicks.
+// camera lining up with the image, highlighting, layer toggles, colour modes, picking by
+// real mouse clicks, and dragging a pose with the gizmo's handles.
 #include <QVTKOpenGLNativeWidget.h>
 #include <QMouseEvent>
 #include <QSignalSpy>
@@ -21,11 +21,13 @@
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/cloud_view_cloud.h"
 #include "gts/ui/object_palette.h"
+#include "gts/ui/pose_gizmo.h"
 #include "gts/ui/view_bundle.h"
 
 using gts::ui::CloudColorMode;
 using gts::ui::CloudPick;
 using gts::ui::CloudView;
+using gts::ui::GizmoHandle;
 using gts::ui::SceneLayer;
 
 namespace {
@@ -91,6 +93,49 @@ void sendMouse(QWidget* w, QEvent::Type type, QPoint pos, Qt::MouseButtons butto
   QApplication::sendEvent(w, &e);
 }
 
+// A hover: a move with no button down.
+void hover(QWidget* w, QPoint pos) {
+  QMouseEvent e(QEvent::MouseMove, pos, w->mapToGlobal(pos), Qt::NoButton, Qt::NoButton,
+                Qt::NoModifier);
+  QApplication::sendEvent(w, &e);
+}
+
+// Whether some pixel within 2 px of `at` satisfies `pred`: the handles' lines are 3 px wide.
+template <typename Pred>
+bool anyPixelNear(const QImage& img, QPointF at, Pred pred) {
+  const int cx = int(std::lround(at.x())), cy = int(std::lround(at.y()));
+  for (int y = cy - 2; y <= cy + 2; ++y)
+    for (int x = cx - 2; x <= cx + 2; ++x)
+      if (img.valid(x, y) && pred(img.pixel(x, y))) return true;
+  return false;
+}
+bool reddish(QRgb p) {
+  return qRed(p) > qGreen(p) + 60 && qRed(p) > qBlue(p) + 60;
+}
+bool greenish(QRgb p) {
+  return qGreen(p) > qRed(p) + 60 && qGreen(p) > qBlue(p) + 40;
+}
+bool bluish(QRgb p) {
+  return qBlue(p) > qRed(p) + 60 && qBlue(p) > qGreen(p) + 30;
+}
+bool yellowish(QRgb p) {
+  return qRed(p) > 200 && qGreen(p) > 170 && qBlue(p) < 120;
+}
+
+// Camera pose as one vector, to tell whether anything moved it.
+Eigen::Matrix<double, 9, 1> cameraState(CloudView* view) {
+  vtkCamera* c = view->renderer()->GetActiveCamera();
+  Eigen::Matrix<double, 9, 1> s;
+  c->GetPosition(s.data());
+  c->GetFocalPoint(s.data() + 3);
+  c->GetViewUp(s.data() + 6);
+  return s;
+}
+
+QString str(const QPointF& p) {
+  return QString("(%1, %2)").arg(p.x()).arg(p.y());
+}
+
 }  // namespace
 
 class CloudViewTest : public QObject {
@@ -104,6 +149,34 @@ class CloudViewTest : public QObject {
   std::shared_ptr<gts::ui::ViewBundle> bundle_;
   std::unique_ptr<CloudView> view_;
   int validPixels_ = 0;
+  // For the gizmo: instance A again, but its model's origin is off its mesh's bounding-box
+  // centre (the mesh shifted by offsetA_, the pose shifted back), so the posed mesh lies where
+  // A's points are while the rotation pivot differs from the pose origin.
+  std::shared_ptr<gts::ui::ViewBundle> gizmoBundle_;
+  Eigen::Vector3d offsetA_ = Eigen::Vector3d(0.03, -0.02, 0.04);
+  Eigen::Isometry3d shiftedA_;
+  double diameterA_ = 0;
+
+  Eigen::Vector3d pivotOf(const Eigen::Isometry3d& pose) const { return pose * offsetA_; }
+
+  // Instance A selected with the gizmo on it, in gizmoBundle_.
+  void showGizmoOnA() {
+    view_->setBundle(gizmoBundle_);
+    view_->setSelectedInstance(0);
+    view_->showPoseGizmo(shiftedA_, diameterA_);
+    view_->renderNow();
+  }
+
+  // Press at `from`, move in `steps` equal steps to `to`, optionally release there.
+  void drag(QPointF from, QPointF to, int steps, bool release = true) {
+    const QPoint p0 = from.toPoint();
+    sendMouse(view_.get(), QEvent::MouseButtonPress, p0, Qt::LeftButton);
+    for (int k = 1; k <= steps; ++k) {
+      const QPointF p = from + (to - from) * (double(k) / steps);
+      sendMouse(view_.get(), QEvent::MouseMove, p.toPoint(), Qt::LeftButton);
+    }
+    if (release) sendMouse(view_.get(), QEvent::MouseButtonRelease, to.toPoint(), Qt::NoButton);
+  }
 
   // The pixel of a camera-frame point in the widget, from the intrinsics alone: looking through
   // the sensor, the image height spans the widget height and the image centre sits at the
@@ -233,6 +306,25 @@ class CloudViewTest : public QObject {
                            hyp(boxB_, wrong, gts::HypothesisStatus::FalsePositive, true),
                            hyp(boxC_, poseC_ * Eigen::Translation3d(0.05, 0, 0),
                                gts::HypothesisStatus::NotDeclared, false)};
+
+    auto shiftedBox = std::make_shared<gts::Mesh>(*boxA_);
+    for (Eigen::Vector3f& v : shiftedBox->vertices)
+      v += offsetA_.cast<float>();
+    shiftedA_ = poseA_ * Eigen::Translation3d(-offsetA_);
+    diameterA_ = Eigen::Vector3d(0.12, 0.08, 0.10).norm();
+    gizmoBundle_ = withPoseOfA(shiftedA_);
+    auto meshes = gizmoBundle_->meshes;
+    meshes[0] = shiftedBox;
+    gizmoBundle_->meshes = meshes;
+  }
+
+  // A refresh of the same view with instance A at `pose` (and the shifted mesh once built).
+  std::shared_ptr<gts::ui::ViewBundle> withPoseOfA(const Eigen::Isometry3d& pose) const {
+    auto b = std::make_shared<gts::ui::ViewBundle>(gizmoBundle_ ? *gizmoBundle_ : *bundle_);
+    auto view = std::make_shared<gts::View>(*b->view);
+    view->instances[0].pose = pose;
+    b->view = view;
+    return b;
   }
 
  private Q_SLOTS:
@@ -246,7 +338,10 @@ class CloudViewTest : public QObject {
     view_->setBundle(bundle_);
   }
 
-  void init() { showAll(); }
+  void init() {
+    view_->hidePoseGizmo();
+    showAll();
+  }
 
   void showsTheCloud() {
     QCOMPARE(view_->pointCount(), validPixels_);
@@ -529,6 +624,286 @@ class CloudViewTest : public QObject {
     }
     QCOMPARE(view_->pointCount(), validPixels_);
     grab("set_view");
+    view_->setBundle(bundle_);
+  }
+
+  void gizmoHandlesWhereTheyShouldBe() {
+    QVERIFY(!view_->isPoseGizmoVisible());
+    QCOMPARE(view_->gizmoHandlePosition(GizmoHandle::TranslateX), QPointF(-1, -1));
+    showGizmoOnA();
+    QVERIFY(view_->isPoseGizmoVisible());
+    QVERIFY(view_->poseGizmoPose().isApprox(shiftedA_));
+    // A's rings are larger than the on-screen minimum here, so the handles are at their
+    // metric size: arrow tips kGizmoArrowLength - half a tip from the pivot, the bounding-box
+    // centre (not the pose origin).
+    const Eigen::Vector3d pivot = pivotOf(shiftedA_);
+    QVERIFY((pivot - poseA_.translation()).norm() < 1e-12);
+    const double along = (gts::ui::kGizmoArrowLength - 0.5 * gts::ui::kGizmoTipLength) * diameterA_;
+    for (int i = 0; i < 3; ++i) {
+      const QPointF got = view_->gizmoHandlePosition(GizmoHandle(i));
+      const QPointF want = view_->projectToWidget(pivot + along * shiftedA_.linear().col(i));
+      QVERIFY2((got - want).manhattanLength() < 1.0,
+               qPrintable(QString("axis %1: %2 vs %3").arg(i).arg(str(got), str(want))));
+    }
+    // A ring's grab point lies on the projected ring.
+    const double r = gts::ui::kGizmoRingRadius * diameterA_;
+    for (int i = 0; i < 3; ++i) {
+      const QPointF got = view_->gizmoHandlePosition(GizmoHandle(3 + i));
+      const Eigen::Vector3d u = shiftedA_.linear().col((i + 1) % 3);
+      const Eigen::Vector3d v = shiftedA_.linear().col((i + 2) % 3);
+      double nearest = 1e9;
+      for (int k = 0; k < 3600; ++k) {
+        const double th = k * M_PI / 1800;
+        const QPointF p = view_->projectToWidget(pivot + r * (std::cos(th) * u + std::sin(th) * v));
+        nearest = std::min(nearest, std::hypot(p.x() - got.x(), p.y() - got.y()));
+      }
+      QVERIFY2(nearest < 1.0, qPrintable(QString("ring %1: %2 px off").arg(i).arg(nearest)));
+    }
+
+    // The handles are drawn in their axis colours on top of the mesh and the cloud: the X
+    // shaft runs inside the box, yet shows red over it.
+    view_->setLayerVisible(SceneLayer::Hypotheses, false);
+    const QImage img = grab("gizmo");
+    const QPointF shaftX = view_->projectToWidget(pivot + 0.3 * along * shiftedA_.linear().col(0));
+    QVERIFY2(anyPixelNear(img, shaftX, reddish), qPrintable(str(shaftX)));
+    QVERIFY(anyPixelNear(img, view_->gizmoHandlePosition(GizmoHandle::TranslateX), reddish));
+    QVERIFY(anyPixelNear(img, view_->gizmoHandlePosition(GizmoHandle::TranslateY), greenish));
+    QVERIFY(anyPixelNear(img, view_->gizmoHandlePosition(GizmoHandle::TranslateZ), bluish));
+    QVERIFY(anyPixelNear(img, view_->gizmoHandlePosition(GizmoHandle::RotateX), reddish));
+    QVERIFY(anyPixelNear(img, view_->gizmoHandlePosition(GizmoHandle::RotateY), greenish));
+    QVERIFY(anyPixelNear(img, view_->gizmoHandlePosition(GizmoHandle::RotateZ), bluish));
+    // Without the gizmo the same shaft pixels are the box's colours.
+    view_->hidePoseGizmo();
+    QVERIFY(!view_->isPoseGizmoVisible());
+    QVERIFY(!anyPixelNear(grab("gizmo_hidden"), shaftX, reddish));
+    view_->setBundle(bundle_);
+  }
+
+  void gizmoKeepsItsSizeOnScreenFarAway() {
+    showGizmoOnA();
+    const auto ringRadius = [this] {
+      const QPointF c = view_->projectToWidget(pivotOf(shiftedA_));
+      const QPointF p = view_->gizmoHandlePosition(GizmoHandle::RotateZ);
+      return std::hypot(p.x() - c.x(), p.y() - c.y());
+    };
+    const double near = ringRadius();
+    // Three times as far, the metric rings would be a third as large: about 25 pixels.
+    vtkCamera* cam = view_->renderer()->GetActiveCamera();
+    cam->SetFocalPoint(pivotOf(shiftedA_).data());
+    cam->Dolly(1.0 / 3.0);
+    view_->renderer()->ResetCameraClippingRange();
+    const double far = ringRadius();
+    QVERIFY2(near > 60 && far > 0.9 * gts::ui::kGizmoMinRingPixels && far < 0.8 * near,
+             qPrintable(QString("%1 px near, %2 px far").arg(near).arg(far)));
+    grab("gizmo_far");
+    view_->setBundle(bundle_);
+  }
+
+  void gizmoHoverHighlights() {
+    showGizmoOnA();
+    const QPointF ring = view_->gizmoHandlePosition(GizmoHandle::RotateY);
+    QVERIFY(!anyPixelNear(grab("gizmo_no_hover"), ring, yellowish));
+    hover(view_.get(), ring.toPoint());
+    const QImage hovered = grab("gizmo_hover_ring_y");
+    QVERIFY(anyPixelNear(hovered, ring, yellowish));
+    QVERIFY(!anyPixelNear(hovered, view_->gizmoHandlePosition(GizmoHandle::RotateX), yellowish));
+    hover(view_.get(), QPoint(8, 8));
+    QVERIFY(!anyPixelNear(grab("gizmo_hover_off"), ring, yellowish));
+    view_->setBundle(bundle_);
+  }
+
+  void gizmoDragTranslatesAlongTheObjectsX() {
+    showGizmoOnA();
+    QSignalSpy started(view_.get(), &CloudView::poseDragStarted);
+    QSignalSpy dragged(view_.get(), &CloudView::poseDragged);
+    QSignalSpy finished(view_.get(), &CloudView::poseDragFinished);
+    QSignalSpy picked(view_.get(), &CloudView::instancePicked);
+    const auto camera = cameraState(view_.get());
+    const Eigen::Vector3d pivot = pivotOf(shiftedA_);
+    const Eigen::Vector3d xAxis = shiftedA_.linear().col(0);
+    // The arrow's direction on screen, and how many pixels a centimetre along it spans there.
+    const QPointF c = view_->projectToWidget(pivot);
+    const QPointF tip = view_->gizmoHandlePosition(GizmoHandle::TranslateX);
+    const QPointF dir = (tip - c) / std::hypot(tip.x() - c.x(), tip.y() - c.y());
+    const QPointF cm = view_->projectToWidget(pivot + 0.01 * xAxis) - c;
+    const double pixelsPerCm = QPointF::dotProduct(cm, dir);
+    QVERIFY(pixelsPerCm > 2);
+
+    const int n = 110;
+    const QPointF to = tip + n * dir;
+    drag(tip, to, 11, false);
+    QCOMPARE(started.count(), 1);
+    QVERIFY(started.first().at(0).value<Eigen::Isometry3d>().isApprox(shiftedA_));
+    QCOMPARE(dragged.count(), 11);
+    QVERIFY(view_->isDraggingPose());
+    const auto end = dragged.last().at(0).value<Eigen::Isometry3d>();
+    QVERIFY(view_->poseGizmoPose().isApprox(end));
+    // Along the object's own x, and only x; about as far as the pixels say (perspective
+    // stretches the far side a little), with the grabbed tip still under the cursor.
+    const Eigen::Isometry3d delta = shiftedA_.inverse() * end;
+    QVERIFY(delta.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+    const Eigen::Vector3d t = delta.translation();
+    QVERIFY2(std::abs(t.y()) < 1e-9 && std::abs(t.z()) < 1e-9,
+             qPrintable(QString("%1 %2").arg(t.y()).arg(t.z())));
+    const double expected = n / pixelsPerCm * 0.01;
+    QVERIFY2(t.x() > 0.85 * expected && t.x() < 1.2 * expected,
+             qPrintable(QString("moved %1 m, pixels say %2 m").arg(t.x()).arg(expected)));
+    const QPointF tipNow = view_->gizmoHandlePosition(GizmoHandle::TranslateX);
+    QVERIFY2((tipNow - to).manhattanLength() < 2.0, qPrintable(str(tipNow) + " vs " + str(to)));
+
+    // The mesh moved with the gizmo before any new bundle: a pick at the new centre hits A
+    // inside its new box, which lies clear of where the box was.
+    const auto inBox = [](const Eigen::Vector3d& local) {
+      return ((local - Eigen::Vector3d(0.03, -0.02, 0.04)).cwiseAbs() -
+              Eigen::Vector3d(0.065, 0.045, 0.055))
+                 .maxCoeff() < 0;
+    };
+    const QPoint atNew = view_->projectToWidget(pivotOf(end)).toPoint();
+    CloudPick p = view_->pick(atNew);
+    QCOMPARE(int(p.kind), int(CloudPick::Kind::Instance));
+    QCOMPARE(p.index, 0);
+    QVERIFY(inBox(end.inverse() * p.point));
+    QVERIFY(!inBox(shiftedA_.inverse() * p.point));
+    grab("gizmo_dragging_x");
+
+    sendMouse(view_.get(), QEvent::MouseButtonRelease, to.toPoint(), Qt::NoButton);
+    QVERIFY(!view_->isDraggingPose());
+    QCOMPARE(finished.count(), 1);
+    QVERIFY(finished.first().at(0).value<Eigen::Isometry3d>().isApprox(shiftedA_));
+    QVERIFY(finished.first().at(1).value<Eigen::Isometry3d>().isApprox(end));
+    QCOMPARE(started.count(), 1);
+    QCOMPARE(picked.count(), 0);  // a drag on a handle picks nothing
+    QVERIFY(cameraState(view_.get()) == camera);
+    // Until the caller's new bundle arrives the mesh stays where it was dropped.
+    QCOMPARE(view_->pick(atNew).index, 0);
+
+    // The caller rebuilds the bundle with the new pose and shows the gizmo there: same view,
+    // so the camera and the gizmo stay.
+    view_->setBundle(withPoseOfA(end));
+    QVERIFY(view_->isPoseGizmoVisible());
+    view_->showPoseGizmo(end, diameterA_);
+    QVERIFY(cameraState(view_.get()) == camera);
+    p = view_->pick(atNew);
+    QCOMPARE(p.index, 0);
+    QVERIFY(inBox(end.inverse() * p.point));
+    // A bundle with the old pose draws the mesh at the old pose again.
+    view_->setBundle(gizmoBundle_);
+    QVERIFY(view_->pick(atNew).kind != CloudPick::Kind::Instance);
+    QCOMPARE(view_->pick(c.toPoint()).index, 0);
+    view_->setBundle(bundle_);
+  }
+
+  void gizmoDragTurnsAboutTheRingsAxis() {
+    showGizmoOnA();
+    QSignalSpy dragged(view_.get(), &CloudView::poseDragged);
+    QSignalSpy finished(view_.get(), &CloudView::poseDragFinished);
+    const auto camera = cameraState(view_.get());
+    const Eigen::Vector3d pivot = pivotOf(shiftedA_);
+    const Eigen::Vector3d zAxis = shiftedA_.linear().col(2);
+    const QPointF c = view_->projectToWidget(pivot);
+    const QPointF grabAt = view_->gizmoHandlePosition(GizmoHandle::RotateZ);
+    // Round the centre by 40 degrees, clockwise on screen (widget y is down).
+    const QPointF v = grabAt - c;
+    const double radius = std::hypot(v.x(), v.y()), a0 = std::atan2(v.y(), v.x());
+    const double sweep = 40.0 * M_PI / 180.0;
+    sendMouse(view_.get(), QEvent::MouseButtonPress, grabAt.toPoint(), Qt::LeftButton);
+    for (int k = 1; k <= 8; ++k) {
+      const double a = a0 + sweep * k / 8;
+      const QPointF p = c + radius * QPointF(std::cos(a), std::sin(a));
+      sendMouse(view_.get(), QEvent::MouseMove, p.toPoint(), Qt::LeftButton);
+    }
+    const QPointF last = c + radius * QPointF(std::cos(a0 + sweep), std::sin(a0 + sweep));
+    grab("gizmo_dragging_ring_z");
+    sendMouse(view_.get(), QEvent::MouseButtonRelease, last.toPoint(), Qt::NoButton);
+    QCOMPARE(dragged.count(), 8);
+    QCOMPARE(finished.count(), 1);
+    const auto end = finished.first().at(1).value<Eigen::Isometry3d>();
+    QVERIFY(end.isApprox(dragged.last().at(0).value<Eigen::Isometry3d>()));
+
+    // About the object's z through the pivot only. Clockwise on screen is a negative turn
+    // about an axis pointing at the viewer. The angle is the one swept on screen, up to the
+    // rounding of the mouse positions to whole pixels.
+    const Eigen::AngleAxisd turn((shiftedA_.inverse() * end).linear());
+    QVERIFY2(std::abs(std::abs(turn.axis().z()) - 1) < 1e-9, qPrintable(QString("axis %1 %2 %3")
+                                                                            .arg(turn.axis().x())
+                                                                            .arg(turn.axis().y())
+                                                                            .arg(turn.axis().z())));
+    const double signedAngle = turn.angle() * turn.axis().z();
+    Eigen::Vector3d eye;
+    view_->renderer()->GetActiveCamera()->GetPosition(eye.data());
+    const double want = zAxis.dot(eye - pivot) > 0 ? -sweep : sweep;
+    QVERIFY2(std::abs(signedAngle - want) < 1.5 * M_PI / 180,
+             qPrintable(
+                 QString("%1 deg, want %2").arg(signedAngle * 180 / M_PI).arg(want * 180 / M_PI)));
+    // (The pivot is the box's centre from the mesh's float vertices.)
+    QVERIFY2((pivotOf(end) - pivot).norm() < 1e-6,
+             qPrintable(QString::number((pivotOf(end) - pivot).norm())));
+    // The pose origin, off the pivot, swung round it.
+    QVERIFY((end.translation() - shiftedA_.translation()).norm() > 0.01);
+    QVERIFY(cameraState(view_.get()) == camera);
+    view_->setBundle(bundle_);
+  }
+
+  void gizmoEscapeCancels() {
+    showGizmoOnA();
+    QSignalSpy started(view_.get(), &CloudView::poseDragStarted);
+    QSignalSpy dragged(view_.get(), &CloudView::poseDragged);
+    QSignalSpy finished(view_.get(), &CloudView::poseDragFinished);
+    const auto camera = cameraState(view_.get());
+    const QPointF tip = view_->gizmoHandlePosition(GizmoHandle::TranslateY);
+    const QPointF to = tip + QPointF(25, -30);
+    drag(tip, to, 3, false);
+    QCOMPARE(started.count(), 1);
+    QCOMPARE(dragged.count(), 3);
+    QVERIFY(!view_->poseGizmoPose().isApprox(shiftedA_));
+    const QPoint atPivot = view_->projectToWidget(pivotOf(shiftedA_)).toPoint();
+
+    QTest::keyClick(view_.get(), Qt::Key_Escape);
+    QVERIFY(!view_->isDraggingPose());
+    QCOMPARE(dragged.count(), 4);
+    QVERIFY(dragged.last().at(0).value<Eigen::Isometry3d>().isApprox(shiftedA_));
+    QVERIFY(view_->poseGizmoPose().isApprox(shiftedA_));
+    QCOMPARE(view_->pick(atPivot).index, 0);  // the mesh is back too
+    // The rest of that press neither drags nor orbits, and its release finishes nothing.
+    sendMouse(view_.get(), QEvent::MouseMove, (to + QPointF(40, 40)).toPoint(), Qt::LeftButton);
+    sendMouse(view_.get(), QEvent::MouseButtonRelease, (to + QPointF(40, 40)).toPoint(),
+              Qt::NoButton);
+    QCOMPARE(dragged.count(), 4);
+    QCOMPARE(finished.count(), 0);
+    QVERIFY(cameraState(view_.get()) == camera);
+    QVERIFY(view_->isPoseGizmoVisible());
+    view_->setBundle(bundle_);
+  }
+
+  void gizmoLeavesOtherClicksAlone() {
+    showGizmoOnA();
+    QSignalSpy started(view_.get(), &CloudView::poseDragStarted);
+    QSignalSpy finished(view_.get(), &CloudView::poseDragFinished);
+    QSignalSpy picked(view_.get(), &CloudView::instancePicked);
+    // A click on a handle without motion: no drag, no pick.
+    QTest::mouseClick(view_.get(), Qt::LeftButton, {},
+                      view_->gizmoHandlePosition(GizmoHandle::RotateX).toPoint());
+    QCOMPARE(started.count() + finished.count() + picked.count(), 0);
+    // Off the handles clicks pick and drags orbit as before.
+    const QPoint atB = view_->projectToWidget(poseB_.translation()).toPoint();
+    QTest::mouseClick(view_.get(), Qt::LeftButton, {}, atB);
+    QCOMPARE(picked.count(), 1);
+    QCOMPARE(picked.last().at(0).toInt(), 1);
+    const auto camera = cameraState(view_.get());
+    drag(QPointF(atB), QPointF(atB + QPoint(60, 15)), 6);
+    QVERIFY(!(cameraState(view_.get()) == camera));
+    QCOMPARE(started.count(), 0);
+    view_->resetCamera();
+    // Selecting another instance hides the gizmo; so does another view, but not a refresh.
+    view_->setBundle(withPoseOfA(shiftedA_));
+    QVERIFY(view_->isPoseGizmoVisible());
+    view_->setSelectedInstance(1);
+    QVERIFY(!view_->isPoseGizmoVisible());
+    showGizmoOnA();
+    auto other = withPoseOfA(shiftedA_);
+    other->viewIndex = 1;
+    view_->setBundle(other);
+    QVERIFY(!view_->isPoseGizmoVisible());
     view_->setBundle(bundle_);
   }
 };

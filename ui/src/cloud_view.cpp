@@ -16,6 +16,7 @@
 
 #include "gts/dataset/types.h"
 #include "gts/ui/cloud_view_scene.h"
+#include "gts/ui/pose_gizmo.h"
 #include "gts/ui/view_bundle.h"
 
 namespace gts::ui {
@@ -45,11 +46,18 @@ vtkStandardNewMacro(SensorTrackballStyle);
 }  // namespace
 
 CloudView::CloudView(QWidget* parent)
-    : QVTKOpenGLNativeWidget(parent), scene_(std::make_unique<CloudScene>()) {
+    : QVTKOpenGLNativeWidget(parent),
+      scene_(std::make_unique<CloudScene>()),
+      gizmo_(std::make_unique<PoseGizmo>(scene_->renderer())) {
   qRegisterMetaType<Eigen::Vector3d>();
+  qRegisterMetaType<Eigen::Isometry3d>();
   auto window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
   setRenderWindow(window);
   window->AddRenderer(scene_->renderer());
+  // The gizmo's handles on a layer of their own, over the scene (see pose_gizmo.h).
+  window->SetNumberOfLayers(2);
+  window->AddRenderer(gizmo_->renderer());
+  setMouseTracking(true);  // hovering highlights the handle under the cursor
   auto style = vtkSmartPointer<SensorTrackballStyle>::New();
   style->onReset = [this] { resetCamera(); };
   style->SetDefaultRenderer(scene_->renderer());
@@ -63,7 +71,20 @@ CloudView::~CloudView() = default;
 void CloudView::setBundle(std::shared_ptr<const ViewBundle> bundle) {
   // A refresh of the same view (labels edited, detector rerun) must not throw away the
   // user's orbit; a new view starts at its sensor.
-  if (scene_->setBundle(std::move(bundle)))
+  const bool sameView = scene_->setBundle(std::move(bundle));
+  if (gizmo_->visible()) {
+    // The gizmo belongs to an instance of this view: another view's indices name other
+    // objects, so their meshes are left alone.
+    if (!sameView) {
+      if (gizmoDragging_) cancelPoseDrag(false);
+      hidePoseGizmo();
+    } else if (scene_->selectedInstance() != gizmoInstance_) {
+      hidePoseGizmo();  // the instance is gone
+    } else if (gizmoDragging_) {
+      scene_->setDisplayPose(gizmoInstance_, gizmo_->pose());  // the new actor follows too
+    }
+  }
+  if (sameView)
     requestRender();
   else
     resetCamera();
@@ -115,6 +136,7 @@ bool CloudView::isLayerVisible(SceneLayer layer) const {
 
 void CloudView::setSelectedInstance(int index) {
   scene_->setSelectedInstance(index);
+  if (gizmo_->visible() && scene_->selectedInstance() != gizmoInstance_) hidePoseGizmo();
   requestRender();
 }
 int CloudView::selectedInstance() const {

@@ -145,6 +145,7 @@ bool CloudScene::setBundle(std::shared_ptr<const ViewBundle> bundle) {
   cloudActor_->GetMapper()->SetInputDataObject(cloud_.polyData());
 
   clearItems();
+  displayIndex_ = -1;  // the new items are at the bundle's poses
   if (view) {
     for (std::size_t i = 0; i < view->instances.size(); ++i)
       instances_.push_back(makeItem(i < bundle_->meshes.size() ? bundle_->meshes[i] : nullptr,
@@ -185,12 +186,14 @@ CloudScene::MeshItem CloudScene::makeItem(const std::shared_ptr<const Mesh>& mes
     renderer_->AddActor(item.actor);
     outline = g.outline;
     item.centre = pose * g.centre;
+    item.localCentre = g.centre;
     item.radius = g.radius;
   } else {
     // No mesh: a 4 cm box at the pose marks where the instance is.
     outline = boxOutline(Eigen::Vector3d::Constant(-0.02), Eigen::Vector3d::Constant(0.02));
     item.centre = pose.translation();
   }
+  item.matrix = matrix;
   item.outline = lineActor(outline, Qt::white, 2);
   item.outline->SetUserMatrix(matrix);
   renderer_->AddActor(item.outline);
@@ -318,8 +321,47 @@ void CloudScene::restyle() {
   selectionAxes_->SetVisibility(axesOn);
   if (axesOn) {
     selectionAxes_->SetScale(1.2 * instances_[selectedInstance_].radius);
-    selectionAxes_->SetUserMatrix(toVtkMatrix(view->instances[selectedInstance_].pose));
+    selectionAxes_->SetUserMatrix(toVtkMatrix(shownPose(selectedInstance_)));
   }
+}
+
+Eigen::Vector3d CloudScene::instanceLocalCentre(int index) const {
+  if (index < 0 || index >= int(instances_.size())) return Eigen::Vector3d::Zero();
+  return instances_[index].localCentre;
+}
+
+Eigen::Isometry3d CloudScene::shownPose(int index) const {
+  return index == displayIndex_ ? displayPose_ : bundle_->view->instances[index].pose;
+}
+
+void CloudScene::writePose(MeshItem& item, const Eigen::Isometry3d& pose) {
+  // In place: the actor and its outline share the matrix, and no new VTK object per mouse move.
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      item.matrix->SetElement(r, c, pose.matrix()(r, c));
+  item.matrix->Modified();
+  item.centre = pose * item.localCentre;
+}
+
+void CloudScene::setDisplayPose(int index, const Eigen::Isometry3d& pose) {
+  if (index < 0 || index >= int(instances_.size())) return;
+  if (displayIndex_ != index) clearDisplayPose();
+  displayIndex_ = index;
+  displayPose_ = pose;
+  writePose(instances_[index], pose);
+  if (index == selectedInstance_) selectionAxes_->SetUserMatrix(toVtkMatrix(pose));
+}
+
+void CloudScene::clearDisplayPose() {
+  if (displayIndex_ < 0 || displayIndex_ >= int(instances_.size())) {
+    displayIndex_ = -1;
+    return;
+  }
+  const int index = displayIndex_;
+  displayIndex_ = -1;
+  const Eigen::Isometry3d& pose = bundle_->view->instances[index].pose;
+  writePose(instances_[index], pose);
+  if (index == selectedInstance_) selectionAxes_->SetUserMatrix(toVtkMatrix(pose));
 }
 
 }  // namespace gts::ui

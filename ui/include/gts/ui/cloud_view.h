@@ -4,18 +4,22 @@
 // QVTKOpenGLNativeWidget. The initial camera looks through the sensor, so the picture lines up
 // with the colour image; the user orbits with VTK's trackball camera. A left click without a
 // drag picks: an instance or hypothesis mesh under the cursor, else the nearest cloud point.
+// A pose gizmo on the selected instance (showPoseGizmo) lets the user drag its pose: a press
+// on a handle drags the handle instead of orbiting.
 //
 // Everything that changes per frame of interaction (selection, styles, layers) only touches
 // actor properties; the cloud is uploaded once per setBundle(), and mesh geometry once per
 // mesh for as long as the mesh is alive.
 #include <QVTKOpenGLNativeWidget.h>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <QPoint>
 #include <QPointF>
 #include <memory>
 
 #include "gts/ui/cloud_view_types.h"
 
+class QKeyEvent;
 class vtkRenderer;
 
 namespace gts {
@@ -24,6 +28,7 @@ namespace ui {
 
 struct ViewBundle;
 class CloudScene;
+class PoseGizmo;
 
 class CloudView : public QVTKOpenGLNativeWidget {
   Q_OBJECT
@@ -75,10 +80,47 @@ class CloudView : public QVTKOpenGLNativeWidget {
   int cachedMeshCount() const;
   vtkRenderer* renderer() const;
 
+  // Shows the pose gizmo at `pose` (model -> camera, metres) with handles sized to `size`
+  // metres (the caller passes the model's diameter); hidePoseGizmo() removes it.
+  //
+  // The gizmo belongs to the instance selected when it is shown (select first, then show):
+  // dragging moves that instance's mesh at once, and the handles turn about the centre of its
+  // mesh's bounding box (the model origin when it has no mesh, or when nothing is selected,
+  // in which case no mesh moves). Selecting another instance, or a bundle of another view,
+  // hides it; a refresh of the same view keeps it, and showing it again only moves the
+  // handles. The handles keep at least about 55 pixels of ring radius on screen.
+  //
+  // A press on a handle and a drag: arrows move along their axis by the mouse motion along the
+  // arrow on screen (the grabbed point stays under the cursor), rings turn about their axis by
+  // the angle the cursor sweeps around the centre on screen. The camera does not move. The
+  // first motion emits poseDragStarted, each motion poseDragged, the release
+  // poseDragFinished; a press and release without motion emits nothing and picks nothing.
+  // Escape during a drag cancels it: the pose goes back to the start, poseDragged(start) is
+  // emitted and poseDragFinished is not; the rest of that drag is ignored. Hiding the gizmo
+  // or switching views during a drag cancels it the same way. While dragging, showPoseGizmo()
+  // is ignored: the pose is the user's until the release.
+  //
+  // After a release the mesh stays at the dragged pose until the next setBundle() draws the
+  // bundle's pose again.
+  void showPoseGizmo(const Eigen::Isometry3d& pose, double size);
+  void hidePoseGizmo();
+  bool isPoseGizmoVisible() const;
+  Eigen::Isometry3d poseGizmoPose() const;
+  // For tests and scripted use: the widget position of a handle's grab point (centre of an
+  // arrow tip, or a point on a ring). (-1, -1) while hidden, or for an arrow pointing almost
+  // straight at the eye (hidden then, as its drag direction is undefined).
+  using GizmoHandle = gts::ui::GizmoHandle;
+  QPointF gizmoHandlePosition(GizmoHandle h) const;
+  // True from the first motion of a handle drag until its release or cancel.
+  bool isDraggingPose() const;
+
  Q_SIGNALS:
   void instancePicked(int index);
   void hypothesisPicked(int index);
   void pointPicked(const Eigen::Vector3d& point);
+  void poseDragStarted(const Eigen::Isometry3d& start);
+  void poseDragged(const Eigen::Isometry3d& pose);  // on every mouse move while dragging
+  void poseDragFinished(const Eigen::Isometry3d& start, const Eigen::Isometry3d& end);
 
  protected:
   void mousePressEvent(QMouseEvent* event) override;
@@ -86,6 +128,9 @@ class CloudView : public QVTKOpenGLNativeWidget {
   void mouseReleaseEvent(QMouseEvent* event) override;
   void mouseDoubleClickEvent(QMouseEvent* event) override;
   void resizeEvent(QResizeEvent* event) override;
+  // Mouse and key events reach VTK's interactor from here, before the handlers above: the
+  // gizmo takes the ones it uses here so the trackball never sees them.
+  bool event(QEvent* event) override;
 
  private:
   void requestRender();
@@ -94,11 +139,24 @@ class CloudView : public QVTKOpenGLNativeWidget {
   bool cameraAtSensor() const;
   // View angle and window centre that make the picture the sensor image, fitted.
   void applySensorProjection();
+  // The gizmo's share of event(): true when it consumed the event.
+  bool gizmoMouseEvent(QMouseEvent* event);
+  bool gizmoKeyEvent(QKeyEvent* event);
+  // Back to the start pose; restoreMesh false when the mesh is no longer the one dragged.
+  void cancelPoseDrag(bool restoreMesh = true);
+  void updateGizmoHover(const QPoint& pos);
 
   std::unique_ptr<CloudScene> scene_;
   bool renderPending_ = false;
   bool clickCandidate_ = false;  // left button down and not yet dragged
   QPoint pressPos_;
+
+  std::unique_ptr<PoseGizmo> gizmo_;
+  int gizmoInstance_ = -1;  // the instance the gizmo moves, -1: none
+  // A press on a handle grabs it (gizmoGrabbed_); the first motion starts the drag proper
+  // (gizmoDragging_). After a cancel the rest of the press is swallowed until the release.
+  bool gizmoGrabbed_ = false, gizmoDragging_ = false, gizmoSwallow_ = false;
+  QPoint gizmoPressPos_;
 };
 
 }  // namespace ui

@@ -14,6 +14,7 @@
 
 class vtkActor;
 class vtkCellPicker;
+class vtkMatrix4x4;
 class vtkRenderer;
 
 namespace gts::ui {
@@ -50,6 +51,14 @@ class CloudScene {
   // Camera-frame bounding sphere of an instance: its posed mesh's box, or a small sphere at
   // the pose origin when it has no mesh. False for an invalid index.
   bool instanceSphere(int index, Eigen::Vector3d* centre, double* radius) const;
+  // Model-frame centre of an instance's mesh bounding box (the origin without a mesh or for
+  // an invalid index).
+  Eigen::Vector3d instanceLocalCentre(int index) const;
+  // Draws one instance at `pose` instead of its bundle pose (mesh, outline, selection axes,
+  // picking, bounds) until clearDisplayPose() or the next setBundle(): the pose gizmo moves the
+  // mesh while the caller's new bundle is still being built. Matrix writes only.
+  void setDisplayPose(int index, const Eigen::Isometry3d& pose);
+  void clearDisplayPose();
 
   // What is under display position (x, y) (VTK display pixels, origin bottom-left): the
   // nearest visible instance or hypothesis mesh, else the nearest visible cloud point within
@@ -58,9 +67,11 @@ class CloudScene {
 
  private:
   struct MeshItem {
-    vtkSmartPointer<vtkActor> actor;    // null when there is no mesh
-    vtkSmartPointer<vtkActor> outline;  // bounding box, shown when selected or missed
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // camera frame
+    vtkSmartPointer<vtkActor> actor;       // null when there is no mesh
+    vtkSmartPointer<vtkActor> outline;     // bounding box, shown when selected or missed
+    vtkSmartPointer<vtkMatrix4x4> matrix;  // the pose, shared by actor and outline
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();       // camera frame
+    Eigen::Vector3d localCentre = Eigen::Vector3d::Zero();  // model frame
     double radius = 0.03;
   };
   MeshItem makeItem(const std::shared_ptr<const Mesh>& mesh, const Eigen::Isometry3d& pose);
@@ -69,6 +80,9 @@ class CloudScene {
   // labels, statuses, selection and layers. Property changes only: no geometry is touched.
   void restyle();
   void updateGuides();
+  // The pose an instance is drawn at: its display pose when overridden, else the bundle's.
+  Eigen::Isometry3d shownPose(int index) const;
+  void writePose(MeshItem& item, const Eigen::Isometry3d& pose);
 
   vtkSmartPointer<vtkRenderer> renderer_;
   std::shared_ptr<const ViewBundle> bundle_;
@@ -83,6 +97,8 @@ class CloudScene {
   std::array<bool, kSceneLayerCount> layers_;
   CloudColorMode colorMode_ = CloudColorMode::Rgb;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;
+  int displayIndex_ = -1;  // the instance drawn at displayPose_, -1: none
+  Eigen::Isometry3d displayPose_ = Eigen::Isometry3d::Identity();
 };
 
 }  // namespace gts::ui

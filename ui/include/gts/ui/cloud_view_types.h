@@ -2,6 +2,7 @@
 // Value types of the 3D view's public API, in their own header so the scene internals and the
 // widget can share them without including each other.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <QMetaType>
 
 namespace gts::ui {
@@ -25,8 +26,19 @@ struct CloudPick {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // camera-frame hit: mesh surface or cloud point
 };
 
+// The pose gizmo's handles: arrows translate along, rings rotate about the object's own axes.
+enum class GizmoHandle { TranslateX, TranslateY, TranslateZ, RotateX, RotateY, RotateZ };
+constexpr bool isTranslateHandle(GizmoHandle h) {
+  return int(h) < 3;
+}
+// The object axis (0 x, 1 y, 2 z) a handle moves along or turns about.
+constexpr int handleAxis(GizmoHandle h) {
+  return int(h) % 3;
+}
+
 }  // namespace gts::ui
 
-// pointPicked carries a camera-frame point; QSignalSpy and queued connections need the type
-// registered with Qt's meta-type system.
+// pointPicked carries a camera-frame point and the pose signals a pose; QSignalSpy and queued
+// connections need the types registered with Qt's meta-type system.
 Q_DECLARE_METATYPE(Eigen::Vector3d)
+Q_DECLARE_METATYPE(Eigen::Isometry3d)
