@@ -31,7 +31,7 @@ awk '$1 == "twenty" { if ($5 == 0 || $3 != 0) exit 1 }' "$WORK/out" ||
 
 # A project that removes one labelled instance the results detect: scored on the project, that
 # detection is a false positive under the original labels; the dataset's own score is unchanged.
-first=$(ls "$D"/annotations/T_*/cloud_*_object_*_*.txt | grep -v occlusion | head -n 1)
+first=$(ls "$D"/annotations/T_*/cloud_*_object_*_*.txt | grep -v occlusion | sed -n 1p)
 name=$(basename "$first" .txt)
 scene=$(basename "$(dirname "$first")" | sed -E 's/^T_0*([0-9]+).*/\1/')
 view=$(echo "$name" | sed -E 's/^cloud_0*([0-9]+)_object_.*/\1/')

@@ -25,3 +25,12 @@ target_compile_definitions(bench_view_switch PRIVATE GTS_TEST_TMP="${CMAKE_CURRE
 add_test(NAME bench_view_switch COMMAND bench_view_switch)
 set_tests_properties(bench_view_switch PROPERTIES LABELS bench TIMEOUT 600
   ENVIRONMENT "QT_QPA_PLATFORM=xcb;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
+
+# The live update while a pose is dragged: a bench too (updates per second).
+add_executable(bench_pose_drag bench_pose_drag.cpp)
+gts_warnings(bench_pose_drag)
+target_link_libraries(bench_pose_drag PRIVATE gts_ui Qt5::Test)
+target_compile_definitions(bench_pose_drag PRIVATE GTS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+add_test(NAME bench_pose_drag COMMAND bench_pose_drag)
+set_tests_properties(bench_pose_drag PROPERTIES LABELS bench TIMEOUT 600
+  ENVIRONMENT "QT_QPA_PLATFORM=xcb;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config/bench;XDG_DATA_HOME=${CMAKE_CURRENT_BINARY_DIR}/data/bench")

@@ -3,6 +3,8 @@
 // the scene, numbers typed into the Properties dock, ICP snap of a perturbed pose, the edits
 // saved and found again in a reopened project, and the Scores dock following label edits.
 #include <QVTKOpenGLNativeWidget.h>
+#include <QAction>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -18,6 +20,9 @@
 #include "gts/detect/hypothesis.h"
 #include "gts/io/bop_results.h"
 #include "gts/synth/synthesize.h"
+#include "gts/ui/cloud_view.h"
+#include "gts/ui/image_view.h"
+#include "gts/ui/instance_table.h"
 #include "gts/ui/main_window.h"
 #include "gts/ui/properties_panel.h"
 #include "gts/ui/score_panel.h"
@@ -32,6 +37,21 @@ double angleDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 }
 double distanceMm(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return (a.translation() - b.translation()).norm() * 1000.0;
+}
+void sendMouse(QWidget* w, QEvent::Type type, QPoint pos, Qt::MouseButtons buttons) {
+  QMouseEvent e(type, pos, w->mapToGlobal(pos), Qt::LeftButton, buttons, Qt::NoModifier);
+  QApplication::sendEvent(w, &e);
+}
+
+// The instance of the view the tests align: the most visible box (12 triangles; a box's pose
+// is fully fixed by its shape, unlike a can's turn about its axis).
+int mostVisibleBox(const gts::ui::ViewBundle& b) {
+  int best = -1;
+  for (std::size_t i = 0; i < b.meshes.size(); ++i)
+    if (b.meshes[i] && b.meshes[i]->triangles.size() == 12 &&
+        (best < 0 || b.autoFraction[i] > b.autoFraction[best]))
+      best = int(i);
+  return best;
 }
 }  // namespace
 
@@ -169,6 +189,204 @@ class PoseEditTest : public QObject {
     QVERIFY(shown.wait(20000));
     QVERIFY(std::abs(angleDeg(pose(w, 1), start) - 30.0) < 0.05);
     QVERIFY(w.undoStack()->canUndo());
+  }
+
+  void snapRecoversAPerturbedPose() {
+    MainWindow w;
+    open(w);
+    const int box = mostVisibleBox(*w.currentBundle());
+    QVERIFY(box >= 0);
+    w.selectInstance(box);
+    const Eigen::Isometry3d truth = pose(w, box);
+    // 15 mm and 5 degrees off, the way a user would leave it after a rough placement.
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.nudgeSelected(Eigen::Vector3d(0.010, -0.008, 0.008),
+                    Eigen::Vector3d(1, 2, 0.5).normalized() * (5.0 * M_PI / 180.0));
+    QVERIFY(shown.wait(20000));
+    QVERIFY(distanceMm(pose(w, box), truth) > 14.0);
+    QSignalSpy snapped(&w, &MainWindow::snapped);
+    shown.clear();
+    QTest::keyClick(&w, Qt::Key_S);
+    QVERIFY(snapped.wait(30000));
+    QVERIFY(snapped.front().front().toBool());
+    QVERIFY(shown.wait(20000));
+    const double dt = distanceMm(pose(w, box), truth), dr = angleDeg(pose(w, box), truth);
+    QVERIFY2(dt < 5.0 && dr < 2.0,
+             qPrintable(QString("after snap: %1 mm, %2 deg").arg(dt).arg(dr)));
+    // The residual before and after is shown, and the snap is one undoable step.
+    QVERIFY(w.propertiesPanel()->alignmentText().contains("residual"));
+    shown.clear();
+    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    QVERIFY(shown.wait(20000));
+    QVERIFY(distanceMm(pose(w, box), truth) > 14.0);
+  }
+
+  void placesFromThreePointPairs() {
+    MainWindow w;
+    open(w);
+    const int box = mostVisibleBox(*w.currentBundle());
+    w.selectInstance(box);
+    const Eigen::Isometry3d truth = pose(w, box);
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.nudgeSelected(Eigen::Vector3d(0.03, 0, 0), Eigen::Vector3d(0, 0, 0.2));  // 3 cm, 11 deg off
+    QVERIFY(shown.wait(20000));
+    // Pairs of pixels: a model point where the wrong pose renders it, then where the true pose
+    // puts the same model point - as a user clicks corners of the object's two outlines.
+    const auto b = w.currentBundle();
+    const gts::CameraIntrinsics& k = b->view->intrinsics;
+    const Eigen::Isometry3d wrong = pose(w, box);
+    std::vector<std::pair<QPoint, QPoint>> clicks;
+    for (int v = 0; v < k.height && clicks.size() < 5; v += 5)
+      for (int u = 0; u < k.width && clicks.size() < 5; u += 5) {
+        if (b->visibility->renderedId.at<int>(v, u) != box) continue;
+        const Eigen::Vector3d cam =
+            k.backproject(u, v, b->visibility->renderedDepth.at<float>(v, u));
+        const Eigen::Vector3d placed = truth * (wrong.inverse() * cam);
+        const Eigen::Vector2d there = k.project(placed);
+        const QPoint target(int(std::floor(there.x())), int(std::floor(there.y())));
+        if (target.x() < 0 || target.y() < 0 || target.x() >= k.width || target.y() >= k.height)
+          continue;
+        // Where the user sees that model point in the image: the observed surface there is the
+        // point itself (not an occluder, not the table behind an edge).
+        const cv::Vec3f c = b->view->cloud.at<cv::Vec3f>(target.y(), target.x());
+        bool farEnough = std::isfinite(c[2]) && std::abs(c[2] - placed.z()) < 0.004;
+        for (const auto& [m, t] : clicks)
+          farEnough &= (m - QPoint(u, v)).manhattanLength() > 40;
+        if (farEnough) clicks.push_back({QPoint(u, v), target});
+      }
+    QVERIFY(clicks.size() >= 3);
+    QTest::keyClick(&w, Qt::Key_P);
+    QVERIFY(w.isPlacing());
+    for (const auto& [m, t] : clicks) {
+      QVERIFY(w.placementPick(m.x(), m.y()));
+      QVERIFY(w.placementPick(t.x(), t.y()));
+    }
+    QCOMPARE(int(w.imageView()->markers().size()), int(clicks.size() * 2));
+    shown.clear();
+    QTest::keyClick(&w, Qt::Key_Return);
+    QVERIFY(shown.wait(20000));
+    QVERIFY(!w.isPlacing());
+    // Observed points carry sensor noise and clicks a pixel's rounding: a rough placement, far
+    // closer than before, which Snap then finishes.
+    // Errors measured at the box's centre (its model origin lies at a corner).
+    const auto mesh = b->meshes[box];
+    const Eigen::Vector3d c = 0.5 * (mesh->minCorner() + mesh->maxCorner()).cast<double>();
+    const auto centreMm = [&](const Eigen::Isometry3d& p) {
+      return (p * c - truth * c).norm() * 1000.0;
+    };
+    const double before = centreMm(wrong);
+    double dt = centreMm(pose(w, box)), dr = angleDeg(pose(w, box), truth);
+    QVERIFY2(dt < before / 2 && dr < 6.0,
+             qPrintable(QString("placed: %1 mm, %2 deg (from %3 mm)").arg(dt).arg(dr).arg(before)));
+    QVERIFY(w.propertiesPanel()->alignmentText().contains("RMS"));
+    QSignalSpy snapped(&w, &MainWindow::snapped);
+    shown.clear();
+    w.snapSelected();
+    QVERIFY(snapped.wait(30000));
+    QVERIFY(shown.wait(20000));
+    dt = distanceMm(pose(w, box), truth);
+    dr = angleDeg(pose(w, box), truth);
+    QVERIFY2(dt < 5.0 && dr < 2.0,
+             qPrintable(QString("placed + snapped: %1 mm, %2 deg").arg(dt).arg(dr)));
+  }
+
+  void gizmoDragPreviewsLiveAndIsOneEdit() {
+    MainWindow w;
+    open(w);
+    const int box = mostVisibleBox(*w.currentBundle());
+    w.selectInstance(box);
+    gts::ui::CloudView* view = w.cloudView();
+    QVERIFY(view->isPoseGizmoVisible());
+    const Eigen::Isometry3d start = pose(w, box);
+    const QPointF from = view->gizmoHandlePosition(gts::ui::CloudView::GizmoHandle::TranslateX);
+    QVERIFY(from.x() >= 0);
+    const int previews = w.livePreviewCount();
+    sendMouse(view, QEvent::MouseButtonPress, from.toPoint(), Qt::LeftButton);
+    for (int k = 1; k <= 10; ++k) {
+      sendMouse(view, QEvent::MouseMove, (from + QPointF(4.0 * k, 0)).toPoint(), Qt::LeftButton);
+      QApplication::processEvents();  // the preview is built between moves
+    }
+    QVERIFY(w.livePreviewCount() >= previews + 5);
+    QVERIFY(w.grab().save(QString(GTS_TEST_TMP) + "/gizmo_drag_main_window.png"));
+    // While dragging nothing is edited yet.
+    QVERIFY(pose(w, box).isApprox(start, 1e-12));
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    sendMouse(view, QEvent::MouseButtonRelease, (from + QPointF(40, 0)).toPoint(), Qt::NoButton);
+    QVERIFY(shown.wait(20000));
+    const Eigen::Vector3d moved =
+        start.rotation().transpose() * (pose(w, box).translation() - start.translation());
+    QVERIFY2(moved.x() > 0.002 && std::abs(moved.y()) < 1e-9 && std::abs(moved.z()) < 1e-9,
+             qPrintable(QString("moved %1 %2 %3").arg(moved.x()).arg(moved.y()).arg(moved.z())));
+    QVERIFY(view->isPoseGizmoVisible());  // still on the instance, at its new pose
+    QVERIFY(view->poseGizmoPose().isApprox(pose(w, box), 1e-9));
+    shown.clear();
+    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    QVERIFY(shown.wait(20000));
+    QVERIFY(pose(w, box).isApprox(start, 1e-12));
+  }
+
+  void autoLabelsTheWholeDatasetInOneStep() {
+    MainWindow w;
+    open(w);
+    w.selectInstance(0);
+    QVERIFY(press(w, Qt::Key_4));  // a manual label, which the automatic run must keep
+    const std::size_t before = w.undoStack()->count();
+    QSignalSpy done(&w, &MainWindow::datasetAutoLabelled);
+    QTest::keyClick(&w, Qt::Key_L, Qt::ControlModifier | Qt::ShiftModifier);
+    QVERIFY(done.wait(60000));
+    const int changed = done.front().front().toInt();
+    QVERIFY(changed > 0);
+    QCOMPARE(std::size_t(w.undoStack()->count()), before + 1);  // one undo step
+    const gts::AnnotationDocument& doc = *w.document();
+    QVERIFY(doc.instances(0, 0)[0].label == gts::VisibilityLabel::Ignore);
+    QVERIFY(doc.instances(0, 0)[0].provenance == gts::Provenance::Manual);
+    // Every other instance of every view now has an automatic label with its fraction, and the
+    // labels agree with the generator's exact ones nearly everywhere.
+    int total = 0, agree = 0;
+    const gts::Dataset& d = *w.dataset();
+    for (std::size_t s = 0; s < d.scenes().size(); ++s)
+      for (std::size_t v = 0; v < d.scenes()[s].views.size(); ++v) {
+        const auto source = d.instances(s, v);
+        const auto now = doc.instances(s, v);
+        for (std::size_t i = 0; i < now.size(); ++i) {
+          if (s == 0 && v == 0 && i == 0) continue;
+          ++total;
+          QVERIFY(now[i].provenance == gts::Provenance::Auto || now[i].label == source[i].label);
+          QVERIFY(now[i].visibleFraction.has_value());
+          if (now[i].label == source[i].label) ++agree;
+        }
+      }
+    QVERIFY2(agree >= total * 9 / 10, qPrintable(QString("%1 of %2").arg(agree).arg(total)));
+    // Undo takes the whole run back in one step.
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    QVERIFY(shown.wait(20000));
+    QVERIFY(doc.instances(0, 1)[0].provenance == gts::Provenance::Source);
+  }
+
+  void labelComboAndSensitivityInTheInstancesDock() {
+    MainWindow w;
+    open(w);
+    gts::ui::InstanceTable* table = w.instanceTable();
+    const QModelIndex cell = table->model()->index(1, gts::ui::InstanceTableModel::Label);
+    table->setFocus();
+    table->setCurrentIndex(cell);
+    QTest::keyClick(table, Qt::Key_F2);  // F2 edits, as double-click does
+    auto* combo = table->findChild<QComboBox*>("labelEditor");
+    QVERIFY(combo != nullptr);
+    QCOMPARE(combo->count(), 4);
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    combo->setCurrentIndex(2);
+    Q_EMIT combo->activated(2);  // the user picks "fully occluded"
+    QVERIFY(shown.wait(20000));
+    QVERIFY(w.document()->instances(0, 0)[1].label == gts::VisibilityLabel::FullyOccluded);
+    QVERIFY(w.document()->instances(0, 0)[1].provenance == gts::Provenance::Manual);
+    QCOMPARE(w.selectedInstance(), 1);
+    // The computed fraction and its spread over the sensitivity deltas, with the deltas listed.
+    const QModelIndex spread = table->model()->index(1, gts::ui::InstanceTableModel::Sensitivity);
+    QVERIFY(spread.data().toString().startsWith("±"));
+    QVERIFY(spread.data(Qt::ToolTipRole).toString().contains("25 mm"));
+    QVERIFY(w.propertiesPanel()->sensitivityText().contains("5 mm"));
   }
 
   void scoresFollowTheLabels() {

@@ -72,6 +72,7 @@ std::vector<int> ImageView::hypothesesAt(int u, int v) const {
 
 void ImageView::click(QPointF widgetPoint) {
   const QPoint px = pixelAt(widgetPoint);
+  if (px.x() >= 0) Q_EMIT pixelClicked(px.x(), px.y());
   const std::vector<int> inst = instancesAt(px.x(), px.y());
   const std::vector<int> hyps =
       layerVisible(ImageLayer::Hypotheses) ? hypothesesAt(px.x(), px.y()) : std::vector<int>{};

@@ -89,7 +89,35 @@ QRectF placeTag(const std::vector<QRectF>& candidates, const std::vector<QRectF>
 void ImageView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   paintView(p, rect());
+  paintMarkers(p);
   if (hoverPixel_.x() >= 0 && !pressed_) paintHoverBox(p);
+}
+
+void ImageView::setMarkers(std::vector<Marker> markers) {
+  markers_ = std::move(markers);
+  update();
+}
+
+void ImageView::paintMarkers(QPainter& p) const {
+  p.save();
+  p.setRenderHint(QPainter::Antialiasing);
+  for (const Marker& m : markers_) {
+    const QPointF c = imageToWidget(m.image);
+    // Yellow over a black outline: visible on any image.
+    for (const auto& [colour, width] :
+         {std::pair(QColor(0, 0, 0), 4.0), std::pair(QColor(255, 235, 60), 2.0)}) {
+      p.setPen(QPen(colour, width));
+      if (m.onModel) {
+        p.drawEllipse(c, 6.0, 6.0);
+      } else {
+        p.drawLine(c + QPointF(-7, -7), c + QPointF(7, 7));
+        p.drawLine(c + QPointF(-7, 7), c + QPointF(7, -7));
+      }
+    }
+    p.setPen(QColor(255, 235, 60));
+    p.drawText(c + QPointF(9, -9), m.text);
+  }
+  p.restore();
 }
 
 QImage ImageView::renderToImage(QSize size) {

@@ -1,8 +1,10 @@
 #include "gts/ui/instance_table.h"
 
+#include <QComboBox>
 #include <QHeaderView>
 #include <QItemSelectionModel>
 #include <QSortFilterProxyModel>
+#include <QStyledItemDelegate>
 
 #include "gts/dataset/dataset.h"
 #include "gts/ui/object_palette.h"
@@ -24,6 +26,61 @@ QString labelText(VisibilityLabel l) {
       break;
   }
   return "unknown";
+}
+
+constexpr VisibilityLabel kEditableLabels[] = {VisibilityLabel::Visible, VisibilityLabel::Partial,
+                                               VisibilityLabel::FullyOccluded,
+                                               VisibilityLabel::Ignore};
+
+// The Label column's editor: the four labels keys 1-4 set, in that order.
+class LabelDelegate : public QStyledItemDelegate {
+ public:
+  using QStyledItemDelegate::QStyledItemDelegate;
+  QWidget* createEditor(QWidget* parent, const QStyleOptionViewItem&,
+                        const QModelIndex&) const override {
+    auto* combo = new QComboBox(parent);
+    combo->setObjectName("labelEditor");
+    for (VisibilityLabel l : kEditableLabels)
+      combo->addItem(labelText(l), int(l));
+    // A choice is an edit: commit it at once instead of waiting for the editor to lose focus.
+    connect(combo, QOverload<int>::of(&QComboBox::activated), this, [this, combo] {
+      auto* self = const_cast<LabelDelegate*>(this);
+      Q_EMIT self->commitData(combo);
+      Q_EMIT self->closeEditor(combo);
+    });
+    return combo;
+  }
+  void setEditorData(QWidget* editor, const QModelIndex& index) const override {
+    auto* combo = static_cast<QComboBox*>(editor);
+    const int at = combo->findData(index.data(Qt::EditRole));
+    combo->setCurrentIndex(at < 0 ? 0 : at);
+  }
+  void setModelData(QWidget* editor, QAbstractItemModel* model,
+                    const QModelIndex& index) const override {
+    model->setData(index, static_cast<QComboBox*>(editor)->currentData(), Qt::EditRole);
+  }
+};
+
+// The occluder-aware fraction at each sensitivity delta, as "5 mm: 41.2 %" lines.
+QString sensitivityTooltip(const InstanceVisibility& v) {
+  QStringList lines;
+  for (const DeltaCounts& d : v.sensitivity)
+    lines << QString("δ = %1 mm: %2 % visible (BOP rule %3 %)")
+                 .arg(d.delta * 1000, 0, 'f', 0)
+                 .arg(d.occluderAwareFraction * 100, 0, 'f', 1)
+                 .arg(d.bopFraction * 100, 0, 'f', 1);
+  return lines.join("\n");
+}
+
+// How far the fraction moves across the deltas (max - min), or -1 when not computed.
+double sensitivitySpread(const InstanceVisibility& v) {
+  if (v.sensitivity.empty()) return -1.0;
+  double lo = 1.0, hi = 0.0;
+  for (const DeltaCounts& d : v.sensitivity) {
+    lo = std::min(lo, d.occluderAwareFraction);
+    hi = std::max(hi, d.occluderAwareFraction);
+  }
+  return hi - lo;
 }
 }  // namespace
 
@@ -58,13 +115,27 @@ QVariant InstanceTableModel::headerData(int section, Qt::Orientation o, int role
     case Fraction:
       return "Visible";
     case Rendered:
-      return "Rendered";
+      return "Computed";
+    case Sensitivity:
+      return "δ spread";
     case Provenance:
       return "Source";
     case Edited:
       return "Edited";
   }
   return {};
+}
+
+Qt::ItemFlags InstanceTableModel::flags(const QModelIndex& index) const {
+  Qt::ItemFlags f = QAbstractTableModel::flags(index);
+  if (index.isValid() && index.column() == Label) f |= Qt::ItemIsEditable;
+  return f;
+}
+
+bool InstanceTableModel::setData(const QModelIndex& index, const QVariant& value, int role) {
+  if (!bundle_ || !index.isValid() || index.column() != Label || role != Qt::EditRole) return false;
+  Q_EMIT labelEdited(index.row(), value.toInt());
+  return true;
 }
 
 QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
@@ -74,6 +145,11 @@ QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
   const bool haveRendered = bundle_->visibility &&
                             index.row() < int(bundle_->visibility->instances.size()) &&
                             bundle_->visibility->instances[index.row()].bop.pxCountAll > 0;
+  if (role == Qt::EditRole && index.column() == Label) return int(g.label);
+  const std::size_t row = std::size_t(index.row());
+  const bool haveAuto = row < bundle_->autoFraction.size() && bundle_->autoFraction[row] >= 0;
+  const double spread =
+      haveRendered ? sensitivitySpread(bundle_->visibility->instances[row]) : -1.0;
   // Sorting uses Qt::UserRole: numbers sort as numbers.
   if (role == Qt::UserRole) {
     switch (index.column()) {
@@ -86,7 +162,9 @@ QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
       case Fraction:
         return g.visibleFraction ? *g.visibleFraction : -1.0;
       case Rendered:
-        return haveRendered ? bundle_->visibility->instances[index.row()].bop.visibFract : -1.0;
+        return haveAuto ? bundle_->autoFraction[row] : -1.0;
+      case Sensitivity:
+        return spread;
       default:
         return data(index, Qt::DisplayRole);
     }
@@ -94,17 +172,23 @@ QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
   if (role == Qt::DecorationRole && index.column() == Object) return objectColor(g.objectId);
   if (role == Qt::ToolTipRole && index.column() == Rendered && haveRendered) {
     const auto& v = bundle_->visibility->instances[index.row()];
-    return QString("BOP rule: %1 of %2 pixels visible; occluder-aware: %3 %")
+    return QString(
+               "Occluder-aware rule (drives the automatic label): %1 %\nBOP rule: %2 of %3 "
+               "pixels visible (%4 %)")
+        .arg(v.occluderAwareFraction * 100.0, 0, 'f', 1)
         .arg(v.bop.pxCountVisib)
         .arg(v.bop.pxCountAll)
-        .arg(v.occluderAwareFraction * 100.0, 0, 'f', 1);
+        .arg(v.bop.visibFract * 100.0, 0, 'f', 1);
   }
+  if (role == Qt::ToolTipRole && index.column() == Sensitivity && haveRendered)
+    return sensitivityTooltip(bundle_->visibility->instances[row]);
   const bool review =
       index.row() < int(bundle_->needsReview.size()) && bundle_->needsReview[index.row()];
   if (role == Qt::ToolTipRole && index.column() == Label && review)
     return "needs review: " + QString::fromStdString(bundle_->reviewReason[index.row()]);
   if (role == Qt::ForegroundRole && index.column() == Label && review) return QColor(230, 140, 0);
-  if (role == Qt::TextAlignmentRole && (index.column() == Fraction || index.column() == Rendered))
+  if (role == Qt::TextAlignmentRole &&
+      (index.column() == Fraction || index.column() == Rendered || index.column() == Sensitivity))
     return int(Qt::AlignRight | Qt::AlignVCenter);
   if (role != Qt::DisplayRole) return {};
   switch (index.column()) {
@@ -120,10 +204,10 @@ QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
       return g.visibleFraction ? QString("%1 %").arg(*g.visibleFraction * 100.0, 0, 'f', 1)
                                : QString("—");
     case Rendered:
-      return haveRendered ? QString("%1 %").arg(
-                                bundle_->visibility->instances[index.row()].bop.visibFract * 100.0,
-                                0, 'f', 1)
-                          : QString("—");
+      return haveAuto ? QString("%1 %").arg(bundle_->autoFraction[row] * 100.0, 0, 'f', 1)
+                      : QString("—");
+    case Sensitivity:
+      return spread >= 0 ? QString("±%1 %").arg(spread * 50.0, 0, 'f', 1) : QString("—");
     case Provenance:
       return QString(toString(g.provenance));
     case Edited:
@@ -144,7 +228,10 @@ InstanceTable::InstanceTable(QWidget* parent) : QTableView(parent) {
   sortByColumn(InstanceTableModel::Index, Qt::AscendingOrder);
   setSelectionBehavior(QAbstractItemView::SelectRows);
   setSelectionMode(QAbstractItemView::SingleSelection);
-  setEditTriggers(QAbstractItemView::NoEditTriggers);
+  setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
+  setItemDelegateForColumn(InstanceTableModel::Label, new LabelDelegate(this));
+  connect(model_, &InstanceTableModel::labelEdited, this,
+          [this](int row, int label) { Q_EMIT labelEdited(row, VisibilityLabel(label)); });
   verticalHeader()->setVisible(false);
   horizontalHeader()->setStretchLastSection(true);
   setAlternatingRowColors(true);

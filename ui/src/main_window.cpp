@@ -75,6 +75,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
                               .arg(p.z(), 0, 'f', 3));
   });
   connect(instances_, &InstanceTable::instanceSelected, this, &MainWindow::selectInstance);
+  connect(instances_, &InstanceTable::labelEdited, this, [this](int index, VisibilityLabel label) {
+    selectInstance(index);
+    setSelectedLabel(label);
+  });
   connect(hypothesisTable_, &HypothesisTable::hypothesisSelected, this,
           &MainWindow::selectHypothesis);
 
@@ -243,6 +247,7 @@ void MainWindow::selectInstance(int index) {
   imageView_->setSelectedInstance(index);
   instances_->selectInstance(index);
   properties_->showInstance(bundle_, dataset_.get(), index);
+  updatePoseGizmo();
   Q_EMIT selectionChanged(index);
 }
 

@@ -101,6 +101,9 @@ void MainWindow::buildMenus() {
   connect(makeAction(edit, "actionApplyAutoLabels", "Apply &automatic labels to this view",
                      Qt::CTRL | Qt::Key_L),
           &QAction::triggered, this, &MainWindow::applyAutoLabels);
+  connect(makeAction(edit, "actionAutoLabelDataset", "Apply automatic labels to the &whole dataset",
+                     Qt::CTRL | Qt::SHIFT | Qt::Key_L),
+          &QAction::triggered, this, &MainWindow::autoLabelDataset);
   connect(
       makeAction(edit, "actionNextReview", "Next instance needing &review", Qt::CTRL | Qt::Key_R),
       &QAction::triggered, this, &MainWindow::selectNextNeedingReview);

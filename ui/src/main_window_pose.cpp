@@ -3,6 +3,7 @@
 // one SetPoseCommand: undoable, logged, and (where the views have camera poses) applied to the
 // same object in every view of the scene.
 #include <QAction>
+#include <QElapsedTimer>
 #include <QMenuBar>
 #include <QStatusBar>
 #include <QTimer>
@@ -13,6 +14,7 @@
 #include "gts/annotate/history.h"
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
+#include "gts/ui/cloud_view.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_table.h"
 #include "gts/ui/main_window.h"
@@ -76,6 +78,58 @@ void MainWindow::nudgeSelected(const Eigen::Vector3d& translation,
   setSelectedPose(delta * pose, "nudge");
 }
 
+void MainWindow::updatePoseGizmo() {
+  const bool show = gizmoEnabled_ && bundle_ && selectedInstance_ >= 0 &&
+                    selectedInstance_ < int(bundle_->meshes.size()) &&
+                    bundle_->meshes[selectedInstance_];
+  if (!show) {
+    if (cloudView_->isPoseGizmoVisible()) cloudView_->hidePoseGizmo();
+    return;
+  }
+  const GtInstance& g = bundle_->view->instances[selectedInstance_];
+  const ObjectModel* m = dataset_->model(g.objectId);
+  const double size =
+      m && m->diameter > 0 ? m->diameter : bundle_->meshes[selectedInstance_]->diameter();
+  cloudView_->showPoseGizmo(g.pose, size);
+}
+
+void MainWindow::previewPose(const Eigen::Isometry3d& pose) {
+  // Mouse moves come faster than a preview is built: keep the newest pose and build once the
+  // event loop is free again, so the preview never lags behind a queue of stale poses.
+  previewPose_ = pose;
+  if (previewScheduled_) return;
+  previewScheduled_ = true;
+  QTimer::singleShot(0, this, [this] {
+    previewScheduled_ = false;
+    if (!previewPose_ || !bundle_ || selectedInstance_ < 0 || !builder_) return;
+    const Eigen::Isometry3d pose = *previewPose_;
+    previewPose_.reset();
+    // The current view with the dragged pose: rendered visibility, residual and matches as they
+    // would be, built here on the GUI thread (a few ms) and never cached.
+    BundleBuilder::HypothesisInput input = inputFor(bundle_->sceneIndex, bundle_->viewIndex);
+    if (!input.instances || selectedInstance_ >= int(input.instances->size())) return;
+    (*input.instances)[selectedInstance_].pose = pose;
+    QElapsedTimer timer;
+    timer.start();
+    std::shared_ptr<const ViewBundle> preview;
+    try {
+      preview = builder_->build(bundle_->sceneIndex, bundle_->viewIndex, input);
+    } catch (const Error& e) {
+      statusBar()->showMessage("Preview failed: " + QString::fromUtf8(e.what()), 5000);
+      return;
+    }
+    imageView_->setBundle(preview, preview->hypothesisMasks);
+    imageView_->setSelectedInstance(selectedInstance_);
+    properties_->showInstance(preview, dataset_.get(), selectedInstance_);
+    ++previewCount_;
+    previewSeconds_ += timer.nsecsElapsed() / 1e9;
+    const std::size_t i = std::size_t(selectedInstance_);
+    if (i < preview->autoFraction.size() && preview->autoFraction[i] >= 0)
+      statusBar()->showMessage(
+          QString("Dragging: %1 % visible").arg(preview->autoFraction[i] * 100, 0, 'f', 1));
+  });
+}
+
 void MainWindow::buildPoseMenu() {
   QMenu* menu = menuBar()->addMenu("&Pose");
   menu->setObjectName("menuPose");
@@ -130,11 +184,34 @@ void MainWindow::buildPoseMenu() {
     }
   }
   menu->addSeparator();
-  connect(menu->addAction("Nudges: Shift = ×10, Ctrl = ×0.1"), &QAction::triggered, this, [] {});
-  menu->actions().back()->setEnabled(false);
+  menu->addAction("Nudges: Shift = ×10, Ctrl = ×0.1")->setEnabled(false);
+  buildAlignActions(menu);
 
   connect(properties_, &PropertiesPanel::poseEntered, this,
           [this](const Eigen::Isometry3d& pose) { setSelectedPose(pose, "typed"); });
+
+  // The 3D gizmo: dragging previews live; releasing is one edit (Escape cancels in the view).
+  auto* gizmo = new QAction("Pose &handles in the 3D view", this);
+  menu->addAction(gizmo);
+  gizmo->setObjectName("actionPoseGizmo");
+  gizmo->setCheckable(true);
+  gizmo->setChecked(gizmoEnabled_);
+  gizmo->setShortcut(Qt::Key_E);
+  connect(gizmo, &QAction::toggled, this, [this](bool on) {
+    gizmoEnabled_ = on;
+    updatePoseGizmo();
+  });
+  connect(cloudView_, &CloudView::poseDragged, this, &MainWindow::previewPose);
+  connect(cloudView_, &CloudView::poseDragFinished, this,
+          [this](const Eigen::Isometry3d& start, const Eigen::Isometry3d& end) {
+            previewPose_.reset();
+            if (!end.isApprox(start, 1e-12)) {
+              setSelectedPose(end, "dragged");
+            } else if (bundle_) {
+              imageView_->setBundle(bundle_, bundle_->hypothesisMasks);  // undo the preview
+              selectInstance(selectedInstance_);
+            }
+          });
 }
 
 }  // namespace gts::ui

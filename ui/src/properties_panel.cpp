@@ -53,10 +53,12 @@ PropertiesPanel::PropertiesPanel(QWidget* parent) : QWidget(parent) {
   for (int i = 0; i < 6; ++i) {
     auto* f = new QDoubleSpinBox(this);
     f->setObjectName(QString("poseField%1").arg(i));
+    f->setToolTip(names[i]);
     f->setDecimals(2);
     f->setSingleStep(1.0);
     f->setRange(i < 3 ? -1e5 : -360.0, i < 3 ? 1e5 : 360.0);
     f->setKeyboardTracking(false);  // one edit per number typed, not one per digit
+    f->setMaximumWidth(110);        // three to a row in a dock of ordinary width
     connect(f, &QDoubleSpinBox::editingFinished, this, [this, f, i] {
       if (updating_ || !f->isEnabled()) return;
       const Eigen::Isometry3d pose = enteredPose(i);

@@ -11,28 +11,35 @@ namespace gts::ui {
 ScorePanel::ScorePanel(QWidget* parent) : QWidget(parent) {
   setObjectName("ScorePanel");
   auto* layout = new QVBoxLayout(this);
-  table_ = new QTableWidget(kRows, ColumnCount, this);
+  // The label sets side by side as columns, the figures as rows: fits a dock's width.
+  table_ = new QTableWidget(ColumnCount, kRows, this);
   table_->setObjectName("ScoreTable");
-  table_->setHorizontalHeaderLabels({"TP", "FP", "FN", "ignored", "precision", "recall", "F"});
-  table_->setVerticalHeaderLabels({"Willow (original)", "Willow-Vis", "Willow-20"});
-  table_->verticalHeaderItem(0)->setToolTip("Every labelled instance counts");
-  table_->verticalHeaderItem(1)->setToolTip(
+  table_->setVerticalHeaderLabels({"TP", "FP", "FN", "ignored", "precision", "recall", "F"});
+  table_->setHorizontalHeaderLabels({"Willow", "Willow-Vis", "Willow-20"});
+  table_->horizontalHeaderItem(0)->setToolTip(
+      "The original labels: every labelled instance counts");
+  table_->horizontalHeaderItem(1)->setToolTip(
       "Fully occluded instances are not present: detecting one is a false positive");
-  table_->verticalHeaderItem(2)->setToolTip(
+  table_->horizontalHeaderItem(2)->setToolTip(
       "Instances below 20 % visible are don't-care: detecting one is neither a true nor a false "
       "positive (Table IX)");
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  table_->setWordWrap(false);
   table_->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setStretchLastSection(true);
-  // Three rows: no empty table area below them.
-  table_->setSizeAdjustPolicy(QAbstractScrollArea::AdjustToContents);
-  table_->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Maximum);
+  // Three rows: exactly as tall as they are, no empty table area below them; as wide as the
+  // dock (the columns shrink to their contents).
+  table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  table_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  table_->resizeRowsToContents();
+  table_->setFixedHeight(table_->horizontalHeader()->sizeHint().height() +
+                         table_->verticalHeader()->length() + 2 * table_->frameWidth() + 2);
   for (int r = 0; r < kRows; ++r)
     for (int c = 0; c < ColumnCount; ++c) {
       auto* item = new QTableWidgetItem("—");
       item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
-      table_->setItem(r, c, item);
+      table_->setItem(c, r, item);
     }
   summary_ = new QLabel("Import detection results to score them.", this);
   summary_->setWordWrap(true);
@@ -56,7 +63,7 @@ void ScorePanel::setScores(const std::array<Counts, kRows>& totals, const QStrin
         QString::number(c.precision(), 'f', 4), QString::number(c.recall(), 'f', 4),
         QString::number(c.f1(), 'f', 4)};
     for (int col = 0; col < ColumnCount; ++col)
-      table_->item(r, col)->setText(values[col]);
+      table_->item(col, r)->setText(values[col]);
   }
   summary_->setText(summary);
 }
@@ -66,7 +73,7 @@ void ScorePanel::clearScores(const QString& why) {
   totals_ = {};
   for (int r = 0; r < kRows; ++r)
     for (int c = 0; c < ColumnCount; ++c)
-      table_->item(r, c)->setText("—");
+      table_->item(c, r)->setText("—");
   summary_->setText(why);
 }
 
@@ -75,7 +82,7 @@ void ScorePanel::setPending() {
 }
 
 QString ScorePanel::cell(int row, int column) const {
-  return table_->item(row, column)->text();
+  return table_->item(column, row)->text();
 }
 QString ScorePanel::summary() const {
   return summary_->text();

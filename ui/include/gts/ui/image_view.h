@@ -106,6 +106,16 @@ class ImageView : public QWidget {
   // Hypotheses whose silhouette covers (u, v), the smallest silhouette first.
   std::vector<int> hypothesesAt(int u, int v) const;
 
+  // Numbered point markers drawn over everything (the picks of a point-pair placement): image
+  // coordinates, and whether each is a model point (a ring) or a scene point (a cross).
+  struct Marker {
+    QPointF image;
+    bool onModel = false;
+    QString text;
+  };
+  void setMarkers(std::vector<Marker> markers);
+  const std::vector<Marker>& markers() const { return markers_; }
+
   // The view as painted, at `size` (the zoom and pan are fitted to it for the call only).
   QImage renderToImage(QSize size);
 
@@ -121,6 +131,8 @@ class ImageView : public QWidget {
   void hypothesisClicked(int index);
   // A click on neither.
   void backgroundClicked();
+  // Every click (press and release without dragging) on the image, before the signals above.
+  void pixelClicked(int u, int v);
   // The cursor moved onto another image pixel. depthMetres: observed depth (0 = none);
   // instanceIndex: front-most rendered instance (-1 = none).
   void hovered(int u, int v, double depthMetres, int instanceIndex);
@@ -140,6 +152,7 @@ class ImageView : public QWidget {
   void keyPressEvent(QKeyEvent* event) override;
 
  private:
+  void paintMarkers(QPainter& p) const;
   void rebuildComposite();
   void rebuildResidual();
   void updateHover(QPointF widgetPoint);
@@ -163,6 +176,7 @@ class ImageView : public QWidget {
   std::map<int, QString> objectNames_;
   std::array<bool, kImageLayerCount> layers_{};
   double residualRange_ = 0.03;
+  std::vector<Marker> markers_;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;
 
   // View transform: widget = offset_ + zoom_ * image.

@@ -1,7 +1,10 @@
 #pragma once
 // The Instances dock's table: the current view's ground-truth instances with object, visibility
-// label, visible fraction (from the dataset and as rendered now), provenance and an edited
-// marker. Sortable; the selection is mapped back to instance indices of the view.
+// label, visible fraction (from the labels, and as the rendering computes it now), how much that
+// fraction moves across the sensitivity deltas, provenance and an edited marker. Sortable; the
+// selection is mapped back to instance indices of the view. The label is edited in place with a
+// combo box (double-click, or F2); the table does not change the label itself but emits
+// labelEdited for the window to run as an undoable edit.
 #include <QAbstractTableModel>
 #include <QTableView>
 #include <memory>
@@ -17,7 +20,17 @@ namespace ui {
 class InstanceTableModel : public QAbstractTableModel {
   Q_OBJECT
  public:
-  enum Column { Index, Object, Label, Fraction, Rendered, Provenance, Edited, ColumnCount };
+  enum Column {
+    Index,
+    Object,
+    Label,
+    Fraction,
+    Rendered,
+    Sensitivity,
+    Provenance,
+    Edited,
+    ColumnCount
+  };
   explicit InstanceTableModel(QObject* parent = nullptr);
   void setBundle(std::shared_ptr<const ViewBundle> bundle, const Dataset* dataset);
 
@@ -25,6 +38,12 @@ class InstanceTableModel : public QAbstractTableModel {
   int columnCount(const QModelIndex& parent = {}) const override;
   QVariant data(const QModelIndex& index, int role) const override;
   QVariant headerData(int section, Qt::Orientation o, int role) const override;
+  Qt::ItemFlags flags(const QModelIndex& index) const override;
+  // A label chosen in the editor: emits labelEdited, the bundle stays as it is.
+  bool setData(const QModelIndex& index, const QVariant& value, int role) override;
+
+ Q_SIGNALS:
+  void labelEdited(int instance, int label);  // label: a VisibilityLabel
 
  private:
   std::shared_ptr<const ViewBundle> bundle_;
@@ -43,6 +62,7 @@ class InstanceTable : public QTableView {
 
  Q_SIGNALS:
   void instanceSelected(int index);
+  void labelEdited(int index, VisibilityLabel label);
 
  private:
   InstanceTableModel* model_;

@@ -104,6 +104,28 @@ class MainWindow : public QMainWindow {
   // Moves it by `translation` (metres) and turns it by `rotation` (axis * angle, radians) about
   // its centre, both in the camera frame (the keyboard nudges).
   void nudgeSelected(const Eigen::Vector3d& translation, const Eigen::Vector3d& rotation);
+  // Shows the 2D view, visibility and Properties for the selected instance at `pose` without
+  // an edit (a gizmo drag calls it on every move; builds are coalesced to the newest pose).
+  void previewPose(const Eigen::Isometry3d& pose);
+  // Previews built so far (for the live-update benchmark and tests).
+  int livePreviewCount() const { return previewCount_; }
+  // Time spent building and showing them (rendering, overlays, docks; not the 3D frame).
+  double livePreviewSeconds() const { return previewSeconds_; }
+  // Refines the selected instance's pose by ICP on a worker thread; snapped(applied) follows,
+  // and the Properties dock shows the residual before and after.
+  void snapSelected();
+  // Point-pair placement of the selected instance: start, then each image click is a pick
+  // (alternately on the model's rendered surface and on the observed point where it belongs;
+  // returns whether the click was taken), apply with three pairs or more, or cancel.
+  void startPlacement();
+  bool placementPick(int u, int v);
+  bool applyPlacement();
+  void cancelPlacement();
+  bool isPlacing() const { return placement_ != nullptr; }
+  // Computes the visibility of every corrected instance of the dataset in the background
+  // (progress, Cancel) and applies the automatic labels as one undoable step; manual labels
+  // stay. datasetAutoLabelled(changed labels, or -1 on failure) follows.
+  void autoLabelDataset();
   // Selects the next instance that needs review, moving on through the views when this one has
   // none left.
   void selectNextNeedingReview();
@@ -149,6 +171,8 @@ class MainWindow : public QMainWindow {
   void exportFailed(const QString& message);
   void autosaved(const QString& file);
   void rescored();
+  void datasetAutoLabelled(int changed);
+  void snapped(bool applied);
   void importFailed(const QString& message);
   void selectionChanged(int instanceIndex);
 
@@ -172,7 +196,10 @@ class MainWindow : public QMainWindow {
   void showExportDialog();
   Project currentProject() const;
   void buildPoseMenu();
+  void updatePoseGizmo();  // shows the gizmo on the selected instance, or hides it
   void scheduleRescore();
+  void buildAlignActions(QMenu* menu);
+  void setPlacementActive(bool on);
   std::optional<InstanceKey> selectedKey() const;
   Eigen::Vector3d selectedCentre() const;  // the selected instance's posed model centre
   void autosaveIfChanged();
@@ -227,6 +254,13 @@ class MainWindow : public QMainWindow {
   QString lastError_;
   bool errorDialogs_ = true;
   bool exporting_ = false;
+  bool snapping_ = false;
+  bool gizmoEnabled_ = true;
+  std::optional<Eigen::Isometry3d> previewPose_;  // the newest dragged pose not yet previewed
+  bool previewScheduled_ = false;
+  int previewCount_ = 0;
+  double previewSeconds_ = 0;
+  std::shared_ptr<struct Placement> placement_;  // point pairs being picked
   QTimer* autosaveTimer_ = nullptr;
   QString lastAutosave_;          // the sidecar this session wrote last
   long autosavedRevision_ = 0;    // revision_ when it was written

@@ -29,6 +29,7 @@ class ScorePanel : public QWidget {
   void clearScores(const QString& why);
   // "Scoring…" while a recomputation runs.
   void setPending();
+  // The figure `column` (a Column) of label set `row` (0 Original, 1 Vis, 2 Twenty).
   QString cell(int row, int column) const;
   QString summary() const;
   const std::array<Counts, kRows>& totals() const { return totals_; }

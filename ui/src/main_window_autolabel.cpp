@@ -1,0 +1,104 @@
+// Main window: automatic visibility labels for the whole dataset. The corrected instances of
+// every view (edited poses included) are taken from the document on the GUI thread; a worker
+// renders them view by view against the observed depth, with progress and Cancel; the labels
+// then land as one undoable step that leaves every manual label alone.
+#include <QStatusBar>
+
+#include "gts/annotate/commands.h"
+#include "gts/annotate/document.h"
+#include "gts/annotate/history.h"
+#include "gts/common/error.h"
+#include "gts/dataset/dataset.h"
+#include "gts/render/renderer.h"
+#include "gts/ui/gui_progress.h"
+#include "gts/ui/main_window.h"
+#include "gts/visibility/dataset_visibility.h"
+#include "run_in_background.h"
+
+namespace gts::ui {
+
+namespace {
+struct DatasetLabels {
+  std::vector<AutoLabel> labels;
+  int computed = 0, needsReview = 0;
+  std::vector<std::string> notes;
+};
+}  // namespace
+
+void MainWindow::autoLabelDataset() {
+  if (!dataset_ || !document_ || exporting_) {
+    reportError(dataset_ ? "Cannot label now: an export is running" : "Open a dataset first");
+    return;
+  }
+  struct ViewTruth {
+    std::size_t scene, view;
+    std::vector<GtInstance> instances;
+    std::vector<InstanceKey> keys;
+  };
+  auto truth = std::make_shared<std::vector<ViewTruth>>();
+  for (std::size_t s = 0; s < dataset_->scenes().size(); ++s)
+    for (std::size_t v = 0; v < dataset_->scenes()[s].views.size(); ++v)
+      truth->push_back({s, v, document_->instances(s, v), document_->keys(s, v)});
+
+  auto token = std::make_shared<CancelToken>();
+  cancelToken_ = token;
+  auto progress = std::make_shared<GuiProgress>(progress_, token);
+  setBusy("Computing the visibility of every instance …", true);
+  auto dataset = dataset_;
+  runInBackground<DatasetLabels>(
+      this,
+      [dataset, truth, progress] {
+        auto out = std::make_shared<DatasetLabels>();
+        const DatasetVisibilityOptions options;  // occluder-aware rule, default policy
+        Renderer renderer;
+        const auto handles = addDatasetMeshes(*dataset, renderer, out->notes);
+        for (std::size_t i = 0; i < truth->size(); ++i) {
+          progress->throwIfCancelled();
+          const ViewTruth& t = (*truth)[i];
+          progress->report(double(i) / double(truth->size()),
+                           "Visibility of " + dataset->scenes()[t.scene].name);
+          const auto view = dataset->view(t.scene, t.view);
+          const ViewResult r =
+              computeInstancesVisibility(*view, t.instances, renderer, handles, options);
+          for (std::size_t k = 0; k < r.instances.size() && k < t.keys.size(); ++k) {
+            const InstanceResult& ir = r.instances[k];
+            if (!ir.computed) continue;
+            ++out->computed;
+            if (ir.needsReview) ++out->needsReview;
+            out->labels.push_back({t.keys[k], ir.autoLabel, ir.fraction});
+          }
+        }
+        progress->report(1.0, "Visibility done");
+        return out;
+      },
+      [this](const Outcome<DatasetLabels>& result) {
+        setIdle();
+        if (!result.value) {
+          reportError("Automatic labels failed: " + result.error);
+          Q_EMIT datasetAutoLabelled(-1);
+          return;
+        }
+        if (!document_) return;  // the dataset was closed meanwhile
+        std::size_t changed = 0;
+        try {
+          auto command = makeAutoLabelCommand(*document_, result.value->labels,
+                                              "automatic visibility, whole dataset");
+          changed = command->size();
+          history_->execute(std::move(command));
+        } catch (const Error& e) {
+          reportError("Cannot apply the automatic labels: " + QString::fromUtf8(e.what()));
+          Q_EMIT datasetAutoLabelled(-1);
+          return;
+        }
+        statusBar()->showMessage(
+            QString("Automatic labels: %1 instances computed, %2 labels changed (manual ones "
+                    "kept), %3 need review")
+                .arg(result.value->computed)
+                .arg(changed)
+                .arg(result.value->needsReview),
+            15000);
+        Q_EMIT datasetAutoLabelled(int(changed));
+      });
+}
+
+}  // namespace gts::ui
