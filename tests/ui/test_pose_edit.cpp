@@ -19,6 +19,7 @@
 #include "gts/dataset/dataset.h"
 #include "gts/detect/hypothesis.h"
 #include "gts/io/bop_results.h"
+#include "gts/io/open_dataset.h"
 #include "gts/synth/synthesize.h"
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/image_view.h"
@@ -323,6 +324,56 @@ class PoseEditTest : public QObject {
     QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
     QVERIFY(shown.wait(20000));
     QVERIFY(pose(w, box).isApprox(start, 1e-12));
+  }
+
+  void exportsTheCorrectedLabelSets() {
+    MainWindow w;
+    open(w);
+    // Two corrections: instance 0 labelled fully occluded by hand, instance 1 moved 2 cm.
+    w.selectInstance(0);
+    QVERIFY(press(w, Qt::Key_3));
+    w.selectInstance(1);
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.nudgeSelected(Eigen::Vector3d(0.02, 0, 0), Eigen::Vector3d::Zero());
+    QVERIFY(shown.wait(20000));
+    const auto keys = w.document()->keys(0, 0);
+    const Eigen::Isometry3d moved = pose(w, 1);
+
+    const fs::path out = fs::path(GTS_TEST_TMP) / "exported_corrected";
+    fs::remove_all(out);
+    QSignalSpy exported(&w, &MainWindow::exported);
+    w.exportCorrected(QString::fromStdString(out.string()), true, true, false);
+    QVERIFY(exported.wait(120000));
+    for (const char* part :
+         {"willow", "willow-vis", "willow-20", "bop", "changes.md", "changes.csv"})
+      QVERIFY2(fs::exists(out / part), part);
+    // willow/ and bop/ hold every corrected instance; the manual label and the pose are there.
+    for (const char* part : {"willow", "bop"}) {
+      const auto d = gts::openDataset(out / part);
+      const auto inst = d->instances(0, 0);
+      QCOMPARE(inst.size(), keys.size());
+      QVERIFY(inst[0].label == gts::VisibilityLabel::FullyOccluded);
+      QVERIFY(inst[1].pose.isApprox(moved, 1e-6));
+    }
+    // willow-vis/ has no fully occluded instance: instance 0 is gone from its view.
+    const auto vis = gts::openDataset(out / "willow-vis");
+    for (const auto& g : vis->instances(0, 0))
+      QVERIFY(!(g.objectId == keys[0].objectId && g.instanceIndex == keys[0].instanceIndex));
+    const auto twenty = gts::openDataset(out / "willow-20");
+    for (std::size_t s = 0; s < twenty->scenes().size(); ++s)
+      for (std::size_t v = 0; v < twenty->scenes()[s].views.size(); ++v)
+        for (const auto& g : twenty->instances(s, v))
+          QVERIFY(g.visibleFraction && *g.visibleFraction >= 0.2);
+    // The change summary names the manual change; the source is untouched.
+    QFile md(QString::fromStdString((out / "changes.md").string()));
+    QVERIFY(md.open(QIODevice::ReadOnly));
+    QVERIFY(QString::fromUtf8(md.readAll()).contains("fully_occluded"));
+    QVERIFY(
+        w.dataset()->instances(0, 0)[1].pose.isApprox(w.document()->sourceInstance(keys[1])->pose));
+    // Again into the same folder: refused without force.
+    QSignalSpy failed(&w, &MainWindow::exportFailed);
+    w.exportCorrected(QString::fromStdString(out.string()), true, true, false);
+    QVERIFY(failed.wait(20000));
   }
 
   void autoLabelsTheWholeDatasetInOneStep() {

@@ -1,6 +1,8 @@
-// Main window: File -> Export, writing the open dataset in another layout off the GUI thread
-// with progress and Cancel. The source dataset is never written (convertDataset refuses an output
-// inside it).
+// Main window: File -> Export, off the GUI thread with progress and Cancel. The corrected ground
+// truth (the project's corrections applied, visibility recomputed on the corrected poses) goes
+// out as Willow / Willow-Vis / Willow-20 and BOP with a change summary (gts/export); or the
+// dataset as it is in one other layout. The source dataset is never written.
+#include <QButtonGroup>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDialog>
@@ -11,10 +13,13 @@
 #include <QLineEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QRadioButton>
 #include <QStatusBar>
 
+#include "gts/annotate/document.h"
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
+#include "gts/export/export.h"
 #include "gts/io/convert.h"
 #include "gts/ui/gui_progress.h"
 #include "gts/ui/main_window.h"
@@ -59,18 +64,94 @@ void MainWindow::exportDataset(const QString& format, const QString& folder, boo
       });
 }
 
+void MainWindow::exportCorrected(const QString& folder, bool willow, bool bop, bool force) {
+  if (!document_ || exporting_ || (!willow && !bop)) {
+    const QString why = !document_   ? "open a dataset first"
+                        : exporting_ ? "an export is already running"
+                                     : "choose Willow or BOP";
+    reportError("Cannot export: " + why);
+    Q_EMIT exportFailed(why);
+    return;
+  }
+  exporting_ = true;
+  auto token = std::make_shared<CancelToken>();
+  cancelToken_ = token;
+  auto progress = std::make_shared<GuiProgress>(progress_, token);
+  setBusy("Exporting the corrected ground truth to " + folder + " …", true);
+  // The document is the GUI thread's: the worker gets its own copy of the corrections.
+  auto doc = std::make_shared<const AnnotationDocument>(*document_);
+  ExportOptions options;
+  options.willow = willow;
+  options.bop = bop;
+  options.force = force;
+  runInBackground<ExportReport>(
+      this,
+      [doc, folder, options, progress] {
+        return std::make_shared<ExportReport>(
+            gts::exportCorrected(*doc, folder.toStdString(), options, *progress));
+      },
+      [this, folder](const Outcome<ExportReport>& result) {
+        exporting_ = false;
+        setIdle();
+        if (!result.value) {
+          reportError("Export failed: " + result.error +
+                      (result.error == "cancelled" ? " (nothing was written)" : ""));
+          Q_EMIT exportFailed(result.error);
+          return;
+        }
+        const ChangeCounts& t = result.value->summary.total;
+        statusBar()->showMessage(QString("Exported to %1: %2 instances (Vis %3, 20 %4) in %5 s; "
+                                         "changes in %6")
+                                     .arg(folder)
+                                     .arg(t.original)
+                                     .arg(t.vis)
+                                     .arg(t.twenty)
+                                     .arg(result.value->seconds, 0, 'f', 1)
+                                     .arg(ExportLayout::kChangesMd),
+                                 15000);
+        Q_EMIT exported(folder);
+      });
+}
+
 void MainWindow::showExportDialog() {
   if (!dataset_) {
     reportError("Open a dataset first");
     return;
   }
   QDialog dialog(this);
-  dialog.setWindowTitle("Export dataset");
+  dialog.setWindowTitle("Export");
   auto* form = new QFormLayout(&dialog);
+  // What: the corrected label sets (the usual case), or the dataset as it is in another layout.
+  auto* corrected = new QRadioButton(
+      "Corrected ground truth: the label sets with visibility recomputed, and a change summary",
+      &dialog);
+  auto* plain = new QRadioButton("The dataset as it is, in one layout", &dialog);
+  corrected->setChecked(true);
+  auto* kind = new QButtonGroup(&dialog);
+  kind->addButton(corrected);
+  kind->addButton(plain);
+  form->addRow(corrected);
+  auto* willow = new QCheckBox(
+      "Willow / TUW: willow/, willow-vis/ (fully occluded removed), "
+      "willow-20/ (at least 20 % visible)",
+      &dialog);
+  auto* bop = new QCheckBox("BOP: bop/ with scene_gt, scene_gt_info, masks", &dialog);
+  willow->setChecked(true);
+  bop->setChecked(true);
+  form->addRow("", willow);
+  form->addRow("", bop);
+  form->addRow(plain);
   auto* format = new QComboBox(&dialog);
   format->addItem("BOP (models, scene_gt, scene_gt_info, masks)", "bop");
   format->addItem("Willow / TUW layout (annotations, occlusion files)", "willow");
   form->addRow("Format", format);
+  const auto sync = [=] {
+    willow->setEnabled(corrected->isChecked());
+    bop->setEnabled(corrected->isChecked());
+    format->setEnabled(plain->isChecked());
+  };
+  connect(corrected, &QRadioButton::toggled, &dialog, sync);
+  sync();
   auto* folder = new QLineEdit(&dialog);
   auto* browse = new QPushButton("Browse…", &dialog);
   auto* row = new QHBoxLayout;
@@ -89,7 +170,10 @@ void MainWindow::showExportDialog() {
   connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
   connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
   if (dialog.exec() != QDialog::Accepted || folder->text().isEmpty()) return;
-  exportDataset(format->currentData().toString(), folder->text(), force->isChecked());
+  if (corrected->isChecked())
+    exportCorrected(folder->text(), willow->isChecked(), bop->isChecked(), force->isChecked());
+  else
+    exportDataset(format->currentData().toString(), folder->text(), force->isChecked());
 }
 
 }  // namespace gts::ui

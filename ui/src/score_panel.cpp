@@ -5,6 +5,7 @@
 #include <QPushButton>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 
 namespace gts::ui {
 
@@ -26,15 +27,17 @@ ScorePanel::ScorePanel(QWidget* parent) : QWidget(parent) {
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   table_->setWordWrap(false);
-  table_->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setStretchLastSection(true);
   // Three rows: exactly as tall as they are, no empty table area below them; as wide as the
   // dock (the columns shrink to their contents).
   table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   table_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  table_->resizeRowsToContents();
-  table_->setFixedHeight(table_->horizontalHeader()->sizeHint().height() +
-                         table_->verticalHeader()->length() + 2 * table_->frameWidth() + 2);
+  // Rows of one text line each, so the table's height is known before it is first shown.
+  const int line = table_->fontMetrics().height();
+  table_->verticalHeader()->setSectionResizeMode(QHeaderView::Fixed);
+  table_->verticalHeader()->setDefaultSectionSize(line + 6);
+  table_->setFixedHeight(std::max(table_->horizontalHeader()->sizeHint().height(), line + 10) +
+                         ColumnCount * (line + 6) + 2 * table_->frameWidth() + 4);
   for (int r = 0; r < kRows; ++r)
     for (int c = 0; c < ColumnCount; ++c) {
       auto* item = new QTableWidgetItem("—");

@@ -87,6 +87,10 @@ class MainWindow : public QMainWindow {
   // (File -> Export uses this); exported or exportFailed follows. Refuses a non-empty folder
   // unless `force`.
   void exportDataset(const QString& format, const QString& folder, bool force);
+  // Exports the corrected ground truth (gts/export: willow/, willow-vis/, willow-20/ when
+  // `willow`, bop/ when `bop`, changes.md / changes.csv) to `folder` in the background;
+  // exported or exportFailed follows. The default of File -> Export.
+  void exportCorrected(const QString& folder, bool willow, bool bop, bool force);
 
   // Selects (and loads in the background) the view at the given indices; viewShown follows.
   void showView(int sceneIndex, int viewIndex);
