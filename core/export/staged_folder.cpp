@@ -30,7 +30,7 @@ fs::path siblingName(const fs::path& out, const char* what) {
 
 }  // namespace
 
-StagedFolder::StagedFolder(const fs::path& out, bool force) : out_(normalized(out)) {
+StagedFolder::StagedFolder(const fs::path& out, bool force) : out_(normalized(out)), force_(force) {
   std::error_code ec;
   if (fs::exists(out_, ec)) {
     if (!fs::is_directory(out_, ec)) throw Error(out_, "exists and is not a folder");
@@ -53,6 +53,16 @@ StagedFolder::~StagedFolder() {
 void StagedFolder::commit() {
   std::error_code ec;
   fs::path previous;
+  if (!force_) {
+    // Not asked to replace anything: rename onto OUT, which the system refuses when OUT is not
+    // empty, so files that appeared there during a long export (another export, say) stay.
+    fs::rename(staging_, out_, ec);
+    if (ec)
+      throw Error(out_, "cannot move the finished export into place (" + ec.message() +
+                            "); was the folder filled meanwhile? Use --force to replace it");
+    committed_ = true;
+    return;
+  }
   if (fs::exists(out_, ec)) {
     previous = siblingName(out_, "previous");
     fs::rename(out_, previous, ec);

@@ -25,6 +25,7 @@ class StagedFolder {
 
  private:
   std::filesystem::path out_, staging_;
+  bool force_ = false;
   bool committed_ = false;
 };
 

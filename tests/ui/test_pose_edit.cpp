@@ -8,6 +8,7 @@
 #include <QDoubleSpinBox>
 #include <QPushButton>
 #include <QSignalSpy>
+#include <QStandardItemModel>
 #include <QSurfaceFormat>
 #include <QUndoStack>
 #include <QtTest>
@@ -69,6 +70,7 @@ class PoseEditTest : public QObject {
     QSignalSpy shown(&w, &MainWindow::viewShown);
     w.openDataset(dataset_);
     QVERIFY(shown.wait(30000));
+    w.cloudView()->setFocus();  // pose keys act while a view has the focus, as after a click
   }
 
   // The pose of instance `i` of view (0, v) in the window's corrected ground truth.
@@ -425,7 +427,8 @@ class PoseEditTest : public QObject {
     QTest::keyClick(table, Qt::Key_F2);  // F2 edits, as double-click does
     auto* combo = table->findChild<QComboBox*>("labelEditor");
     QVERIFY(combo != nullptr);
-    QCOMPARE(combo->count(), 4);
+    QCOMPARE(combo->count(), 5);  // the four labels of keys 1-4, and "unknown" (not choosable)
+    QVERIFY(!qobject_cast<QStandardItemModel*>(combo->model())->item(4)->isEnabled());
     QSignalSpy shown(&w, &MainWindow::viewShown);
     combo->setCurrentIndex(2);
     Q_EMIT combo->activated(2);  // the user picks "fully occluded"
@@ -438,6 +441,76 @@ class PoseEditTest : public QObject {
     QVERIFY(spread.data().toString().startsWith("±"));
     QVERIFY(spread.data(Qt::ToolTipRole).toString().contains("25 mm"));
     QVERIFY(w.propertiesPanel()->sensitivityText().contains("5 mm"));
+  }
+
+  void noEditWithoutTheUsersChoice() {
+    // Focus moving through the app must never edit: arrows in the Instances table move the
+    // selection, not the object; a label editor closed without a choice and a pose field left
+    // untouched change nothing.
+    MainWindow w;
+    open(w);
+    w.selectInstance(0);
+    const std::size_t steps = std::size_t(w.undoStack()->count());
+    gts::ui::InstanceTable* table = w.instanceTable();
+    table->setFocus();
+    QTest::keyClick(table, Qt::Key_Down);
+    QTest::keyClick(table, Qt::Key_Up);
+    QTest::qWait(200);
+    QCOMPARE(std::size_t(w.undoStack()->count()), steps);
+    // The label editor opened and closed by moving the focus away.
+    const QModelIndex cell = table->model()->index(1, gts::ui::InstanceTableModel::Label);
+    table->setCurrentIndex(cell);
+    QTest::keyClick(table, Qt::Key_F2);
+    QVERIFY(table->findChild<QComboBox*>("labelEditor") != nullptr);
+    w.propertiesPanel()->poseField(0)->setFocus();  // leaves the editor ...
+    w.propertiesPanel()->poseField(1)->setFocus();  // ... and an untouched pose field
+    w.cloudView()->setFocus();
+    QTest::qWait(200);
+    QCOMPARE(std::size_t(w.undoStack()->count()), steps);
+    QVERIFY(!w.document()->isEdited(w.document()->keys(0, 0)[1]));
+  }
+
+  void placementClicksDoNotSelectAndEndWithTheView() {
+    MainWindow w;
+    open(w);
+    const int box = mostVisibleBox(*w.currentBundle());
+    w.selectInstance(box);
+    QTest::keyClick(&w, Qt::Key_P);
+    QVERIFY(w.isPlacing());
+    // A click on another instance's pixels is a pick, not a selection.
+    const auto b = w.currentBundle();
+    QPoint other(-1, -1);
+    for (int v = 0; v < b->view->intrinsics.height && other.x() < 0; v += 4)
+      for (int u = 0; u < b->view->intrinsics.width && other.x() < 0; u += 4) {
+        const int id = b->visibility->renderedId.at<int>(v, u);
+        if (id >= 0 && id != box) other = QPoint(u, v);
+      }
+    QVERIFY(other.x() >= 0);
+    gts::ui::ImageView* image = w.imageView();
+    const QPoint at = image->pixelCentre(other.x(), other.y()).toPoint();
+    QTest::mouseClick(image, Qt::LeftButton, Qt::NoModifier, at);
+    QCOMPARE(w.selectedInstance(), box);
+    QVERIFY(w.isPlacing());
+    // Another view ends the placement: its points belong to the first view.
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    QTest::keyClick(&w, Qt::Key_PageDown);
+    QVERIFY(shown.wait(20000));
+    QVERIFY(!w.isPlacing());
+    QVERIFY(image->markers().empty());
+  }
+
+  void aDatasetOpenedAfterAProjectIsUntitled() {
+    const QString project = QString(GTS_TEST_TMP) + "/before_plain.gtsproj";
+    MainWindow w;
+    open(w);
+    QVERIFY(w.saveProject(project));
+    QCOMPARE(w.projectFile(), project);
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.openDataset(dataset_);
+    QVERIFY(shown.wait(30000));
+    // Saving or autosaving now must not write this work over the project.
+    QVERIFY(w.projectFile().isEmpty());
+    QVERIFY(!w.autosaveFile().startsWith(project));
   }
 
   void scoresFollowTheLabels() {

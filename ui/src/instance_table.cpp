@@ -4,6 +4,7 @@
 #include <QHeaderView>
 #include <QItemSelectionModel>
 #include <QSortFilterProxyModel>
+#include <QStandardItemModel>
 #include <QStyledItemDelegate>
 
 #include "gts/dataset/dataset.h"
@@ -42,6 +43,9 @@ class LabelDelegate : public QStyledItemDelegate {
     combo->setObjectName("labelEditor");
     for (VisibilityLabel l : kEditableLabels)
       combo->addItem(labelText(l), int(l));
+    combo->addItem(labelText(VisibilityLabel::Unknown), int(VisibilityLabel::Unknown));
+    // "unknown" is shown for labels not yet set, but cannot be chosen.
+    qobject_cast<QStandardItemModel*>(combo->model())->item(combo->count() - 1)->setEnabled(false);
     // A choice is an edit: commit it at once instead of waiting for the editor to lose focus.
     connect(combo, QOverload<int>::of(&QComboBox::activated), this, [this, combo] {
       auto* self = const_cast<LabelDelegate*>(this);
@@ -134,6 +138,9 @@ Qt::ItemFlags InstanceTableModel::flags(const QModelIndex& index) const {
 
 bool InstanceTableModel::setData(const QModelIndex& index, const QVariant& value, int role) {
   if (!bundle_ || !index.isValid() || index.column() != Label || role != Qt::EditRole) return false;
+  // An editor closed without a choice (focus moved away) hands back the label as it was: no
+  // edit, so a Source or Auto label does not silently become Manual.
+  if (value.toInt() == int(bundle_->view->instances[index.row()].label)) return false;
   Q_EMIT labelEdited(index.row(), value.toInt());
   return true;
 }

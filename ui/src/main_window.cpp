@@ -63,8 +63,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(this, &MainWindow::viewShown, this, &MainWindow::autosaveIfChanged);
 
   connect(cloudView_, &CloudView::instancePicked, this, &MainWindow::selectInstance);
-  connect(imageView_, &ImageView::instanceClicked, this, &MainWindow::selectInstance);
-  connect(imageView_, &ImageView::hypothesisClicked, this, &MainWindow::selectHypothesis);
+  // While point pairs are picked, clicks in the image are picks, not selections.
+  connect(imageView_, &ImageView::instanceClicked, this, [this](int i) {
+    if (!isPlacing()) selectInstance(i);
+  });
+  connect(imageView_, &ImageView::hypothesisClicked, this, [this](int i) {
+    if (!isPlacing()) selectHypothesis(i);
+  });
   connect(imageView_, &ImageView::hovered, this, &MainWindow::onHover);
   connect(imageView_, &ImageView::left, this, [this] { cursorLabel_->clear(); });
   connect(cloudView_, &CloudView::hypothesisPicked, this, &MainWindow::selectHypothesis);
@@ -107,7 +112,10 @@ bool MainWindow::confirmDiscard() {
       "The corrections have unsaved changes. Save them to the project first?",
       QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
   if (answer == QMessageBox::Cancel) return false;
-  if (answer == QMessageBox::Discard) return true;
+  if (answer == QMessageBox::Discard) {
+    discardAutosave();  // discarded work is not to be offered as a crash's
+    return true;
+  }
   QString file = projectFile_;
   if (file.isEmpty())
     file = QFileDialog::getSaveFileName(this, "Save project", {}, "GT Studio project (*.gtsproj)");
@@ -230,6 +238,12 @@ std::shared_ptr<const View> MainWindow::currentView() const {
 }
 
 void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
+  const bool otherView = !bundle_ || bundle_->sceneIndex != bundle->sceneIndex ||
+                         bundle_->viewIndex != bundle->viewIndex;
+  if (otherView) {
+    cancelPlacement();  // its points belong to the view it started on
+    previewPose_.reset();
+  }
   bundle_ = std::move(bundle);
   if (selectedInstance_ >= int(bundle_->view->instances.size())) selectedInstance_ = -1;
   selectedHypothesis_ = -1;
@@ -242,6 +256,7 @@ void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
 
 void MainWindow::selectInstance(int index) {
   if (!bundle_ || index >= int(bundle_->view->instances.size())) index = -1;
+  if (index != selectedInstance_) cancelPlacement();
   selectedInstance_ = index;
   cloudView_->setSelectedInstance(index);
   imageView_->setSelectedInstance(index);

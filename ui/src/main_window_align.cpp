@@ -48,7 +48,7 @@ void MainWindow::snapSelected() {
   }
   snapping_ = true;
   const auto view = bundle_->view;
-  const Eigen::Isometry3d start = view->instances[selectedInstance_].pose;
+  const Eigen::Isometry3d start = selectedPose();
   const int scene = bundle_->sceneIndex, viewIndex = bundle_->viewIndex,
             instance = selectedInstance_;
   setBusy("Snapping the pose to the observed points (ICP) …", false);
@@ -74,8 +74,10 @@ void MainWindow::snapSelected() {
         if (!r.converged) text += "\n" + QString::fromStdString(r.message);
         properties_->setAlignmentText(text);
         // Applied only if the user is still on that instance, and only if ICP got somewhere.
+        // ... and only if nothing moved the instance meanwhile (a nudge, an undo, a reload).
         const bool same = bundle_ && bundle_->sceneIndex == scene &&
-                          bundle_->viewIndex == viewIndex && selectedInstance_ == instance;
+                          bundle_->viewIndex == viewIndex && selectedInstance_ == instance &&
+                          selectedKey() && selectedPose().isApprox(start, 1e-12);
         const bool moved = !r.pose.isApprox(start, 1e-12);
         if (same && moved && r.inliersAfter > 0)
           setSelectedPose(
@@ -150,7 +152,9 @@ bool MainWindow::placementPick(int u, int v) {
 bool MainWindow::applyPlacement() {
   if (!placement_) return false;
   const int pairs = int(placement_->scene.size());
-  if (pairs < 3 || selectedInstance_ != placement_->instance) {
+  if (pairs < 3 || selectedInstance_ != placement_->instance || !bundle_ ||
+      bundle_->sceneIndex != placement_->sceneIndex ||
+      bundle_->viewIndex != placement_->viewIndex) {
     statusBar()->showMessage(QString("Placement needs three pairs or more (%1 so far)").arg(pairs),
                              6000);
     return false;
@@ -188,21 +192,25 @@ void MainWindow::buildAlignActions(QMenu* menu) {
   menu->addAction(snap);
   snap->setObjectName("actionSnap");
   snap->setShortcut(Qt::Key_S);
+  scopeToViews(snap);
   connect(snap, &QAction::triggered, this, &MainWindow::snapSelected);
   auto* place = new QAction("&Place by point pairs…", this);
   menu->addAction(place);
   place->setObjectName("actionPlace");
   place->setShortcut(Qt::Key_P);
+  scopeToViews(place);
   connect(place, &QAction::triggered, this, &MainWindow::startPlacement);
   auto* apply = new QAction("Apply the placement", this);
   menu->addAction(apply);
   apply->setObjectName("actionApplyPlacement");
   apply->setShortcuts({Qt::Key_Return, Qt::Key_Enter});
+  scopeToViews(apply);
   connect(apply, &QAction::triggered, this, &MainWindow::applyPlacement);
   auto* cancel = new QAction("Cancel the placement", this);
   menu->addAction(cancel);
   cancel->setObjectName("actionCancelPlacement");
   cancel->setShortcut(Qt::Key_Escape);
+  scopeToViews(cancel);
   connect(cancel, &QAction::triggered, this, &MainWindow::cancelPlacement);
   apply->setEnabled(false);
   cancel->setEnabled(false);

@@ -26,10 +26,17 @@ struct DatasetLabels {
 }  // namespace
 
 void MainWindow::autoLabelDataset() {
-  if (!dataset_ || !document_ || exporting_) {
-    reportError(dataset_ ? "Cannot label now: an export is running" : "Open a dataset first");
+  if (!dataset_ || !document_ || exporting_ || labelling_) {
+    reportError(!dataset_    ? "Open a dataset first"
+                : labelling_ ? "The automatic labels are being computed already"
+                             : "Cannot label now: an export is running");
     return;
   }
+  labelling_ = true;
+  // The labels are computed for the document as it is now; a result for another document or
+  // a later state (an edit moved a pose meanwhile) is dropped rather than applied stale.
+  const AnnotationDocument* forDocument = document_.get();
+  const long forRevision = revision_;
   struct ViewTruth {
     std::size_t scene, view;
     std::vector<GtInstance> instances;
@@ -71,14 +78,21 @@ void MainWindow::autoLabelDataset() {
         progress->report(1.0, "Visibility done");
         return out;
       },
-      [this](const Outcome<DatasetLabels>& result) {
+      [this, forDocument, forRevision](const Outcome<DatasetLabels>& result) {
+        labelling_ = false;
         setIdle();
         if (!result.value) {
           reportError("Automatic labels failed: " + result.error);
           Q_EMIT datasetAutoLabelled(-1);
           return;
         }
-        if (!document_) return;  // the dataset was closed meanwhile
+        if (document_.get() != forDocument || revision_ != forRevision) {
+          reportError(
+              "The corrections changed while the automatic labels were computed: run it "
+              "again to label the current state");
+          Q_EMIT datasetAutoLabelled(-1);
+          return;
+        }
         std::size_t changed = 0;
         try {
           auto command = makeAutoLabelCommand(*document_, result.value->labels,

@@ -52,9 +52,17 @@ void MainWindow::openDataset(const QString& path) {
           // The previous dataset stays open.
           statusLabel_->setText(dataset_ ? QString::fromStdString(dataset_->root().string())
                                          : QString("No dataset"));
+          pending_.reset();  // its project must not attach to the next dataset opened
           reportError("Cannot open dataset: " + result.error);
           Q_EMIT openFailed(result.error);
           return;
+        }
+        // The previous work is replaced: its sidecar is obsolete (the user was asked to save),
+        // and a plain dataset belongs to no project until it is saved as one.
+        discardAutosave();
+        if (!pending_) {
+          projectFile_.clear();
+          restoredUnsaved_ = false;
         }
         dataset_ = result.value->dataset;
         builder_ = std::make_shared<BundleBuilder>(dataset_);

@@ -38,11 +38,18 @@ std::optional<InstanceKey> MainWindow::selectedKey() const {
 Eigen::Vector3d MainWindow::selectedCentre() const {
   // The pivot of rotations: the model's bounding-box centre, posed - turning an object about its
   // middle is what a user means; its model origin may lie anywhere.
-  const GtInstance& g = bundle_->view->instances[selectedInstance_];
   const auto& mesh = bundle_->meshes[selectedInstance_];
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   if (mesh && !mesh->empty()) centre = 0.5 * (mesh->minCorner() + mesh->maxCorner()).cast<double>();
-  return g.pose * centre;
+  return selectedPose() * centre;
+}
+
+Eigen::Isometry3d MainWindow::selectedPose() const {
+  // The document's, not the bundle's: the bundle of the last edit may still be being built,
+  // and a quick second nudge must start where the first one ended.
+  const auto key = selectedKey();
+  const auto inst = key ? document_->instance(*key) : std::nullopt;
+  return inst ? inst->pose : bundle_->view->instances[selectedInstance_].pose;
 }
 
 bool MainWindow::setSelectedPose(const Eigen::Isometry3d& pose, const QString& why) {
@@ -66,7 +73,7 @@ bool MainWindow::setSelectedPose(const Eigen::Isometry3d& pose, const QString& w
 void MainWindow::nudgeSelected(const Eigen::Vector3d& translation,
                                const Eigen::Vector3d& rotation) {
   if (!selectedKey()) return;
-  const Eigen::Isometry3d pose = bundle_->view->instances[selectedInstance_].pose;
+  const Eigen::Isometry3d pose = selectedPose();
   // Both in the camera frame, as the user sees the scene through the sensor; rotations about the
   // object's centre.
   const Eigen::Vector3d c = selectedCentre();
@@ -97,11 +104,17 @@ void MainWindow::previewPose(const Eigen::Isometry3d& pose) {
   // Mouse moves come faster than a preview is built: keep the newest pose and build once the
   // event loop is free again, so the preview never lags behind a queue of stale poses.
   previewPose_ = pose;
+  previewFor_ = bundle_
+                    ? std::make_tuple(bundle_->sceneIndex, bundle_->viewIndex, selectedInstance_)
+                    : std::make_tuple(-1, -1, -1);
   if (previewScheduled_) return;
   previewScheduled_ = true;
   QTimer::singleShot(0, this, [this] {
     previewScheduled_ = false;
     if (!previewPose_ || !bundle_ || selectedInstance_ < 0 || !builder_) return;
+    // A drag cancelled by a change of view or selection must not preview on the new one.
+    if (previewFor_ != std::make_tuple(bundle_->sceneIndex, bundle_->viewIndex, selectedInstance_))
+      return;
     const Eigen::Isometry3d pose = *previewPose_;
     previewPose_.reset();
     // The current view with the dragged pose: rendered visibility, residual and matches as they
@@ -128,6 +141,14 @@ void MainWindow::previewPose(const Eigen::Isometry3d& pose) {
       statusBar()->showMessage(
           QString("Dragging: %1 % visible").arg(preview->autoFraction[i] * 100, 0, 'f', 1));
   });
+}
+
+void MainWindow::scopeToViews(QAction* action) {
+  // Pose keys act while the 3D or the 2D view has the focus (click into one): bare letters and
+  // arrows must stay with the tables, the browser and the number fields everywhere else.
+  action->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+  cloudView_->addAction(action);
+  imageView_->addAction(action);
 }
 
 void MainWindow::buildPoseMenu() {
@@ -172,15 +193,12 @@ void MainWindow::buildPoseMenu() {
                                 : scale > 1  ? "Coarse"
                                              : "Fine"));
       a->setShortcut(QKeySequence(int(mods) | n.key));
-      a->setShortcutContext(Qt::WindowShortcut);
+      scopeToViews(a);
       const Eigen::Vector3d move = n.move * (kNudgeMetres * scale);
       const Eigen::Vector3d turn = n.turn * (kNudgeRadians * scale);
       connect(a, &QAction::triggered, this, [this, move, turn] { nudgeSelected(move, turn); });
       // The 1x steps are listed; the others work from the keyboard without crowding the menu.
-      if (scale == 1.0)
-        menu->addAction(a);
-      else
-        addAction(a);
+      if (scale == 1.0) menu->addAction(a);
     }
   }
   menu->addSeparator();
@@ -197,6 +215,7 @@ void MainWindow::buildPoseMenu() {
   gizmo->setCheckable(true);
   gizmo->setChecked(gizmoEnabled_);
   gizmo->setShortcut(Qt::Key_E);
+  scopeToViews(gizmo);
   connect(gizmo, &QAction::toggled, this, [this](bool on) {
     gizmoEnabled_ = on;
     updatePoseGizmo();

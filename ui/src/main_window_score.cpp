@@ -22,6 +22,7 @@ struct Scores {
 }  // namespace
 
 void MainWindow::scheduleRescore() {
+  ++scoreRequest_;  // whatever is being scored now is out of date
   // Edits come in bursts (a batch, undo after undo): score once they pause.
   if (!scoreTimer_) {
     scoreTimer_ = new QTimer(this);
@@ -54,6 +55,7 @@ void MainWindow::rescore() {
   auto dataset = dataset_;
   auto hypotheses = hypotheses_;
   const int edits = int(document_->changeLog().size());
+  const int hypothesisCount = int(hypotheses_->size());
   runInBackground<Scores>(
       this,
       [dataset, hypotheses, truth, options] {
@@ -71,7 +73,7 @@ void MainWindow::rescore() {
         }
         return out;
       },
-      [this, request, edits](const Outcome<Scores>& result) {
+      [this, request, edits, hypothesisCount](const Outcome<Scores>& result) {
         if (request != scoreRequest_) return;  // the labels changed again meanwhile
         if (!result.value) {
           scores_->clearScores("Scoring failed: " + result.error);
@@ -80,7 +82,7 @@ void MainWindow::rescore() {
         QString summary = QString(
                               "%1 hypotheses over %2 views; corrected labels (%3 logged "
                               "changes)")
-                              .arg(hypotheses_->size())
+                              .arg(hypothesisCount)
                               .arg(result.value->views)
                               .arg(edits);
         if (scoreThreshold_ > -1e299)

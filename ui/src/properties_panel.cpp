@@ -60,7 +60,8 @@ PropertiesPanel::PropertiesPanel(QWidget* parent) : QWidget(parent) {
     f->setKeyboardTracking(false);  // one edit per number typed, not one per digit
     f->setMaximumWidth(110);        // three to a row in a dock of ordinary width
     connect(f, &QDoubleSpinBox::editingFinished, this, [this, f, i] {
-      if (updating_ || !f->isEnabled()) return;
+      // Leaving a field also ends its editing: only a value the user changed is an edit.
+      if (updating_ || !f->isEnabled() || f->value() == shownValues_[i]) return;
       const Eigen::Isometry3d pose = enteredPose(i);
       if (!pose.isApprox(shown_, 1e-12)) Q_EMIT poseEntered(pose);
     });
@@ -167,6 +168,8 @@ void PropertiesPanel::showPose(const Eigen::Isometry3d& pose) {
     fields_[k]->setValue(t[k]);
     fields_[3 + k]->setValue(e[k]);
   }
+  for (int k = 0; k < 6; ++k)
+    shownValues_[k] = fields_[k]->value();  // as rounded by the field
   updating_ = false;
   matrix_->setPlainText(matrixText(pose));
 }

@@ -73,6 +73,29 @@ TEST_F(ExportFolder, RefusesANonEmptyFolderAndNamesIt) {
   EXPECT_EQ(entries(out.parent_path()), std::vector<std::string>{"out"});
 }
 
+// Files that appear in OUT while an export runs (another export, a user's copy) are not the
+// previous content the user agreed to replace: without force they stay and the export fails.
+TEST_F(ExportFolder, FilesAddedDuringTheExportAreKept) {
+  const fs::path out = test::freshDir("export_filled_meanwhile") / "out";
+  struct FillOnce : ProgressSink {
+    fs::path out;
+    bool done = false;
+    void report(double, const std::string&) override {
+      if (done) return;
+      done = true;
+      fs::create_directories(out);
+      writeTextAtomically(out / "theirs.txt", "not the export's");
+    }
+    bool cancelled() const override { return false; }
+  } progress;
+  progress.out = out;
+  AnnotationDocument doc(*source_);
+  EXPECT_THROW(exportCorrected(doc, out, {}, progress), Error);
+  EXPECT_TRUE(progress.done);
+  EXPECT_EQ(entries(out), std::vector<std::string>{"theirs.txt"});
+  EXPECT_EQ(entries(out.parent_path()), std::vector<std::string>{"out"}) << "no working folder";
+}
+
 TEST_F(ExportFolder, ForceReplacesThePreviousContent) {
   const fs::path out = test::freshDir("export_force") / "out";
   run(out);

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 #include <optional>
+#include <tuple>
 
 #include "gts/annotate/keys.h"
 #include "gts/dataset/types.h"
@@ -200,12 +201,15 @@ class MainWindow : public QMainWindow {
   void showExportDialog();
   Project currentProject() const;
   void buildPoseMenu();
-  void updatePoseGizmo();  // shows the gizmo on the selected instance, or hides it
+  void updatePoseGizmo();
+  void scopeToViews(QAction* action);  // a pose key: active while a view has the focus  // shows
+                                       // the gizmo on the selected instance, or hides it
   void scheduleRescore();
   void buildAlignActions(QMenu* menu);
   void setPlacementActive(bool on);
   std::optional<InstanceKey> selectedKey() const;
   Eigen::Vector3d selectedCentre() const;  // the selected instance's posed model centre
+  Eigen::Isometry3d selectedPose() const;  // its pose in the document
   void autosaveIfChanged();
   void discardAutosave();
   // Asks to save unsaved changes before they would be lost; false when the user cancels.
@@ -259,9 +263,11 @@ class MainWindow : public QMainWindow {
   bool errorDialogs_ = true;
   bool exporting_ = false;
   bool snapping_ = false;
+  bool labelling_ = false;  // the whole-dataset automatic labels are being computed
   bool gizmoEnabled_ = true;
   std::optional<Eigen::Isometry3d> previewPose_;  // the newest dragged pose not yet previewed
   bool previewScheduled_ = false;
+  std::tuple<int, int, int> previewFor_{-1, -1, -1};  // scene, view, instance of previewPose_
   int previewCount_ = 0;
   double previewSeconds_ = 0;
   std::shared_ptr<struct Placement> placement_;  // point pairs being picked

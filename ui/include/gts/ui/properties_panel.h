@@ -62,7 +62,8 @@ class PropertiesPanel : public QWidget {
   QLabel* alignment_;
   QPlainTextEdit* matrix_;
   Eigen::Isometry3d shown_ = Eigen::Isometry3d::Identity();
-  bool updating_ = false;  // fields being filled in: their changes are not the user's
+  std::array<double, 6> shownValues_{};  // the fields' values for shown_
+  bool updating_ = false;                // fields being filled in: their changes are not the user's
 };
 
 }  // namespace ui
