@@ -103,7 +103,7 @@ class AutosaveTest : public QObject {
       o.force = true;
       gts::synthesizeDataset(o, dir, quiet);
     }
-    QSettings().remove("session/autosave");
+    QSettings().remove("session/autosaves");
   }
 
   void restoresUntitledWorkAfterKill() {
@@ -177,6 +177,36 @@ class AutosaveTest : public QObject {
     again.openProject(project);
     QVERIFY(reopened.wait(30000));
     QVERIFY(firstLabel(again) == original);
+  }
+
+  void aRunningSessionsSidecarIsNotOffered() {
+    // Another GT Studio still at work (here: a window of this process, which holds the lock as
+    // any live process does) is no crash: its sidecar is not offered, and a second window on
+    // the same dataset writes a sidecar of its own instead of overwriting the first's.
+    MainWindow a, b;
+    for (MainWindow* w : {&a, &b}) {
+      w->setErrorDialogsEnabled(false);
+      w->show();
+      QSignalSpy shown(w, &MainWindow::viewShown);
+      w->openDataset(datasetFolder());
+      QVERIFY(shown.wait(30000));
+      QApplication::setActiveWindow(w);
+      w->selectInstance(0);
+      shown.clear();
+      w->setSelectedLabel(editedLabel(firstLabel(*w)));
+      QVERIFY(shown.wait(20000));
+      QVERIFY(w->autosaveNow());
+    }
+    QVERIFY(QFileInfo::exists(a.autosaveFile()) && QFileInfo::exists(b.autosaveFile()));
+    QVERIFY(a.autosaveFile() != b.autosaveFile());
+    QVERIFY(MainWindow::recoverableAutosave().isEmpty());
+    // Closed normally, each removes only its own.
+    const QString bFile = b.autosaveFile();
+    QVERIFY(a.close());
+    QVERIFY(QFileInfo::exists(bFile));
+    QVERIFY(b.close());
+    QVERIFY(!QFileInfo::exists(bFile));
+    QVERIFY(MainWindow::recoverableAutosave().isEmpty());
   }
 
   void autosavesOnlyWhileThereAreChanges() {

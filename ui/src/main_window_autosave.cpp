@@ -3,13 +3,18 @@
 // While the corrections differ from what was last saved, the window writes them (a whole
 // project, atomically) to an autosave sidecar every autosaveInterval() and on every view change:
 // beside the project as `<project>.autosave`, or, before the work has a project file, in the
-// application's data folder. QSettings remembers which sidecar this session writes; a clean exit
-// or a save removes both, so a sidecar still named there at the next start means the last
-// session died (crash, kill, power) and its work can be restored.
+// application's data folder. The writing process holds a lock file beside its sidecar
+// (QLockFile, `<sidecar>.lock`) for as long as it lives, and QSettings lists the sidecars of all
+// sessions; a clean exit or a save removes this session's sidecar and entry. So a listed sidecar
+// whose lock is free (its process is gone) means a session died - crash, kill, power - and its
+// work can be restored, while the sidecar of another GT Studio still running is left alone; a
+// second window on the same project or dataset writes a sidecar of its own (`-<pid>`).
+#include <QCoreApplication>
 #include <QCryptographicHash>
 #include <QDateTime>
 #include <QDir>
 #include <QFileInfo>
+#include <QLockFile>
 #include <QMessageBox>
 #include <QSettings>
 #include <QStandardPaths>
@@ -27,11 +32,36 @@
 namespace gts::ui {
 
 namespace {
-constexpr const char* kSessionKey = "session/autosave";
+constexpr const char* kSessionKey = "session/autosaves";
 constexpr const char* kSuffix = ".autosave";
 
 QString untitledFolder() {
   return QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/autosave";
+}
+
+// Whether a live process (this one included) holds `sidecar`'s lock. A lock left by a process
+// that is gone is stale: QLockFile recognises it by its PID and takes it over.
+bool heldByALiveProcess(const QString& sidecar) {
+  QLockFile probe(sidecar + ".lock");
+  probe.setStaleLockTime(0);  // stale only when its process is gone, however old
+  if (!probe.tryLock(0)) return true;
+  probe.unlock();
+  return false;
+}
+
+QStringList listedSidecars() {
+  return QSettings().value(kSessionKey).toStringList();
+}
+
+void setListed(const QString& sidecar, bool listed) {
+  QSettings settings;
+  QStringList all = settings.value(kSessionKey).toStringList();
+  all.removeAll(sidecar);
+  if (listed) all.append(sidecar);
+  if (all.isEmpty())
+    settings.remove(kSessionKey);
+  else
+    settings.setValue(kSessionKey, all);
 }
 }  // namespace
 
@@ -50,11 +80,20 @@ bool MainWindow::hasUnsavedChanges() const {
 
 QString MainWindow::autosaveFile() const {
   if (!dataset_) return {};
-  if (!projectFile_.isEmpty()) return projectFile_ + kSuffix;
-  // One sidecar per dataset, so two windows on different datasets do not share one.
-  const QByteArray root = QByteArray::fromStdString(dataset_->root().string());
-  const QString hash = QCryptographicHash::hash(root, QCryptographicHash::Sha1).toHex().left(12);
-  return untitledFolder() + "/untitled-" + hash + ".gtsproj" + kSuffix;
+  QString file = projectFile_ + kSuffix;
+  if (projectFile_.isEmpty()) {
+    // One sidecar per dataset, so work on different datasets never shares one.
+    const QByteArray root = QByteArray::fromStdString(dataset_->root().string());
+    const QString hash = QCryptographicHash::hash(root, QCryptographicHash::Sha1).toHex().left(12);
+    file = untitledFolder() + "/untitled-" + hash + ".gtsproj" + kSuffix;
+  }
+  // The one this session holds already; else the usual name, unless that file is another
+  // session's - a GT Studio still running, or one that died and whose work has not been offered
+  // yet: then one of this process's own, so neither is overwritten.
+  if (autosaveLock_ && lastAutosave_.startsWith(file)) return lastAutosave_;
+  if (QFileInfo::exists(file) || heldByALiveProcess(file))
+    file += "-" + QString::number(QCoreApplication::applicationPid());
+  return file;
 }
 
 bool MainWindow::autosaveNow() {
@@ -65,6 +104,16 @@ bool MainWindow::autosaveNow() {
   }
   const QString file = autosaveFile();
   QDir().mkpath(QFileInfo(file).absolutePath());
+  if (file != lastAutosave_ || !autosaveLock_) {
+    releaseAutosave();
+    auto lock = std::make_unique<QLockFile>(file + ".lock");
+    lock->setStaleLockTime(0);
+    if (!lock->tryLock(0)) {
+      statusBar()->showMessage("Autosave failed: " + file + " is locked", 10000);
+      return false;
+    }
+    autosaveLock_ = std::move(lock);
+  }
   try {
     writeProject(file.toStdString(), currentProject());
   } catch (const Error& e) {
@@ -72,10 +121,9 @@ bool MainWindow::autosaveNow() {
     statusBar()->showMessage("Autosave failed: " + QString::fromUtf8(e.what()), 10000);
     return false;
   }
-  if (!lastAutosave_.isEmpty() && lastAutosave_ != file) QFile::remove(lastAutosave_);
   lastAutosave_ = file;
   autosavedRevision_ = revision_;
-  QSettings().setValue(kSessionKey, file);
+  setListed(file, true);
   Q_EMIT autosaved(file);
   return true;
 }
@@ -84,24 +132,41 @@ void MainWindow::autosaveIfChanged() {
   if (revision_ != autosavedRevision_) autosaveNow();
 }
 
-void MainWindow::discardAutosave() {
-  if (!lastAutosave_.isEmpty()) QFile::remove(lastAutosave_);
+void MainWindow::releaseAutosave() {
+  // This session's sidecar (and its lock and list entry) goes: removed, not left for recovery.
+  if (!lastAutosave_.isEmpty()) {
+    QFile::remove(lastAutosave_);
+    setListed(lastAutosave_, false);
+  }
+  autosaveLock_.reset();  // unlocks and removes the lock file
   lastAutosave_.clear();
+}
+
+void MainWindow::discardAutosave() {
+  releaseAutosave();
   autosavedRevision_ = revision_;
-  QSettings settings;
-  settings.remove(kSessionKey);
 }
 
 QString MainWindow::recoverableAutosave() {
-  const QString file = QSettings().value(kSessionKey).toString();
-  return !file.isEmpty() && QFileInfo::exists(file) ? file : QString();
+  for (const QString& file : listedSidecars()) {
+    if (!QFileInfo::exists(file)) {
+      setListed(file, false);  // restored or removed by hand meanwhile
+      continue;
+    }
+    if (!heldByALiveProcess(file)) return file;
+  }
+  return {};
 }
 
 QString MainWindow::autosaveOf(const QString& projectFile) {
   const QString sidecar = projectFile + kSuffix;
   const QFileInfo a(sidecar), p(projectFile);
-  // A sidecar older than the project was overtaken by a later save.
-  return a.exists() && (!p.exists() || a.lastModified() >= p.lastModified()) ? sidecar : QString();
+  // A sidecar older than the project was overtaken by a later save; one another running GT
+  // Studio writes is that session's work, not a crash's.
+  return a.exists() && (!p.exists() || a.lastModified() >= p.lastModified()) &&
+                 !heldByALiveProcess(sidecar)
+             ? sidecar
+             : QString();
 }
 
 bool MainWindow::restoreAutosave(const QString& file) {
@@ -117,8 +182,19 @@ bool MainWindow::restoreAutosave(const QString& file) {
   if (file.endsWith(kSuffix) && !file.startsWith(untitledFolder()))
     owner = file.left(file.size() - int(qstrlen(kSuffix)));
   pending_ = std::make_shared<PendingProject>(PendingProject{owner, project, true});
-  lastAutosave_ = file;  // kept until the restored work is saved or discarded
-  QSettings().setValue(kSessionKey, file);
+  // The restored sidecar becomes this session's: locked, and kept until the work is saved or
+  // discarded (the previous one of this session, if any, is released first).
+  releaseAutosave();
+  auto lock = std::make_unique<QLockFile>(file + ".lock");
+  lock->setStaleLockTime(0);
+  if (!lock->tryLock(0)) {
+    pending_.reset();
+    reportError("Cannot restore " + file + ": another GT Studio that is running owns it");
+    return false;
+  }
+  autosaveLock_ = std::move(lock);
+  lastAutosave_ = file;
+  setListed(file, true);
   openDataset(QString::fromStdString(project.dataset.string()));
   return true;
 }
@@ -134,7 +210,8 @@ bool MainWindow::offerRecovery(const QString& file) {
       QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
   if (answer == QMessageBox::Yes) return restoreAutosave(file);
   QFile::remove(file);
-  QSettings().remove(kSessionKey);
+  QFile::remove(file + ".lock");
+  setListed(file, false);
   return false;
 }
 

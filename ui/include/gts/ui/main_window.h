@@ -16,6 +16,7 @@
 
 class QAction;
 class QLabel;
+class QLockFile;
 class QMenu;
 class QProgressBar;
 class QPushButton;
@@ -212,6 +213,7 @@ class MainWindow : public QMainWindow {
   Eigen::Isometry3d selectedPose() const;  // its pose in the document
   void autosaveIfChanged();
   void discardAutosave();
+  void releaseAutosave();
   // Asks to save unsaved changes before they would be lost; false when the user cancels.
   bool confirmDiscard();
   void prefetchNext();
@@ -272,8 +274,9 @@ class MainWindow : public QMainWindow {
   double previewSeconds_ = 0;
   std::shared_ptr<struct Placement> placement_;  // point pairs being picked
   QTimer* autosaveTimer_ = nullptr;
-  QString lastAutosave_;          // the sidecar this session wrote last
-  long autosavedRevision_ = 0;    // revision_ when it was written
+  QString lastAutosave_;                     // the sidecar this session writes (or restored from)
+  std::unique_ptr<QLockFile> autosaveLock_;  // held while lastAutosave_ is this session's
+  long autosavedRevision_ = 0;               // revision_ when it was written
   bool restoredUnsaved_ = false;  // the corrections came from an autosave and are not saved
   quint64 openRequest_ = 0, viewRequest_ = 0, importRequest_ = 0;  // newest request ids
 };
