@@ -90,18 +90,7 @@ expect_in "$WORK/err" "corrected.gtsproj"
 # The whole ground truth as results, scored on willow-vis/ with its own (original) labels: the
 # fully occluded objects are gone from it, so their detections are the false positives.
 R="$WORK/results.csv"
-echo "scene_id,im_id,obj_id,score,R,t,time" > "$R"
-for f in "$E"/willow/annotations/T_*/cloud_*_object_*_*.txt; do
-  name=$(basename "$f" .txt)
-  case "$name" in *occlusion*) continue ;; esac
-  scene=$(basename "$(dirname "$f")" | sed -E 's/^T_0*([0-9]+).*/\1/')
-  view=$(echo "$name" | sed -E 's/^cloud_0*([0-9]+)_object_.*/\1/')
-  [ -n "$view" ] || view=0
-  obj=$(echo "$name" | sed -E 's/.*_object_0*([0-9]+)_[0-9]+$/\1/')
-  tr -s ' \t\n' ' ' < "$f" | awk -v s="$scene" -v v="$view" -v o="$obj" '{
-    printf "%d,%d,%d,1.0,%s %s %s %s %s %s %s %s %s,%.6f %.6f %.6f,-1\n", s, v, o,
-      $1, $2, $3, $5, $6, $7, $9, $10, $11, $4 * 1000, $8 * 1000, $12 * 1000 }' >> "$R"
-done
+gt_as_results "$E"/willow "$R"
 expect_exit 0 "$CLI" score "$E/willow-vis" --results "$R" --quiet
 cat "$WORK/out"
 awk -v fp=$((orig - vis)) '$1 == "original" { if ($3 != fp || $4 != 0) exit 1 }' "$WORK/out" ||

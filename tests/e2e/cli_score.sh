@@ -7,18 +7,7 @@ D="$WORK/small"
 expect_exit 0 "$CLI" synth --preset small --out "$D" --quiet
 # Every annotation pose (model -> camera, metres) as a BOP result line (R row-major, t in mm).
 R="$WORK/results.csv"
-echo "scene_id,im_id,obj_id,score,R,t,time" > "$R"
-for f in "$D"/annotations/T_*/cloud_*_object_*_*.txt; do
-  name=$(basename "$f" .txt)
-  case "$name" in *occlusion*) continue ;; esac
-  scene=$(basename "$(dirname "$f")" | sed -E 's/^T_0*([0-9]+).*/\1/')
-  view=$(echo "$name" | sed -E 's/^cloud_0*([0-9]+)_object_.*/\1/')
-  [ -n "$view" ] || view=0
-  obj=$(echo "$name" | sed -E 's/.*_object_0*([0-9]+)_[0-9]+$/\1/')
-  tr -s ' \t\n' ' ' < "$f" | awk -v s="$scene" -v v="$view" -v o="$obj" '{
-    printf "%d,%d,%d,1.0,%s %s %s %s %s %s %s %s %s,%.6f %.6f %.6f,-1\n", s, v, o,
-      $1, $2, $3, $5, $6, $7, $9, $10, $11, $4 * 1000, $8 * 1000, $12 * 1000 }' >> "$R"
-done
+gt_as_results "$D" "$R"
 [ "$(wc -l < "$R")" -gt 10 ] || fail "no results written"
 expect_exit 0 "$CLI" score "$D" --results "$R"
 cat "$WORK/out"

@@ -21,3 +21,20 @@ expect_exit() {
 expect_in() {  # expect_in FILE TEXT
   grep -qF -- "$2" "$1" || { cat "$1"; fail "'$2' not in $1"; }
 }
+# gt_as_results DATASET FILE: writes every ground-truth pose of a TUW dataset (model -> camera,
+# metres) as a BOP results file (R row-major, t in mm, score 1) - a perfect detector.
+gt_as_results() {
+  local dataset="$1" out="$2" f name scene view obj
+  echo "scene_id,im_id,obj_id,score,R,t,time" > "$out"
+  for f in "$dataset"/annotations/T_*/cloud_*_object_*_*.txt; do
+    name=$(basename "$f" .txt)
+    case "$name" in *occlusion*) continue ;; esac
+    scene=$(basename "$(dirname "$f")" | sed -E 's/^T_0*([0-9]+).*/\1/')
+    view=$(echo "$name" | sed -E 's/^cloud_0*([0-9]+)_object_.*/\1/')
+    [ -n "$view" ] || view=0
+    obj=$(echo "$name" | sed -E 's/.*_object_0*([0-9]+)_[0-9]+$/\1/')
+    tr -s ' \t\n' ' ' < "$f" | awk -v s="$scene" -v v="$view" -v o="$obj" '{
+      printf "%d,%d,%d,1.0,%s %s %s %s %s %s %s %s %s,%.6f %.6f %.6f,-1\n", s, v, o,
+        $1, $2, $3, $5, $6, $7, $9, $10, $11, $4 * 1000, $8 * 1000, $12 * 1000 }' >> "$out"
+  done
+}

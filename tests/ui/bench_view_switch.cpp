@@ -19,25 +19,20 @@
 #include "gts/synth/synthesize.h"
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/main_window.h"
+#include "ui_test_support.h"
 
-namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
-  const fs::path dir = fs::path(GTS_TEST_TMP) / "bench_demo";
-  if (!fs::exists(dir / "gtstudio_dataset.json")) {
-    gts::NullProgress quiet;
-    gts::SynthOptions o = gts::SynthOptions::preset("demo");
-    o.force = true;
-    gts::synthesizeDataset(o, dir, quiet);
-  }
+  const QString dir =
+      gts::uitest::syntheticDataset("bench_demo", gts::SynthOptions::preset("demo"));
   gts::ui::MainWindow w;
   w.setErrorDialogsEnabled(false);
   w.resize(1600, 1000);
   w.show();
   QSignalSpy shown(&w, &gts::ui::MainWindow::viewShown);
-  w.openDataset(QString::fromStdString(dir.string()));
+  w.openDataset(dir);
   if (!shown.wait(60000)) {
     std::fprintf(stderr, "the first view did not show\n");
     return 1;

@@ -19,6 +19,7 @@
 #include "gts/synth/synthesize.h"
 #include "gts/ui/main_window.h"
 #include "gts/ui/view_bundle.h"
+#include "ui_test_support.h"
 
 namespace fs = std::filesystem;
 using gts::ui::MainWindow;
@@ -95,14 +96,7 @@ class AutosaveTest : public QObject {
 
  private Q_SLOTS:
   void initTestCase() {
-    fs::create_directories(GTS_TEST_TMP);
-    const fs::path dir = datasetFolder().toStdString();
-    if (!fs::exists(dir / "gtstudio_dataset.json")) {
-      gts::NullProgress quiet;
-      gts::SynthOptions o = gts::SynthOptions::small();
-      o.force = true;
-      gts::synthesizeDataset(o, dir, quiet);
-    }
+    gts::uitest::syntheticDataset("small-autosave", gts::SynthOptions::small());
     QSettings().remove("session/autosaves");
   }
 

@@ -29,6 +29,7 @@
 #include "gts/ui/properties_panel.h"
 #include "gts/ui/score_panel.h"
 #include "gts/ui/view_bundle.h"
+#include "ui_test_support.h"
 
 namespace fs = std::filesystem;
 using gts::ui::MainWindow;
@@ -87,15 +88,7 @@ class PoseEditTest : public QObject {
 
  private Q_SLOTS:
   void initTestCase() {
-    fs::create_directories(GTS_TEST_TMP);
-    const fs::path dir = fs::path(GTS_TEST_TMP) / "small-pose";
-    if (!fs::exists(dir / "gtstudio_dataset.json")) {
-      gts::NullProgress quiet;
-      gts::SynthOptions o = gts::SynthOptions::small();
-      o.force = true;
-      gts::synthesizeDataset(o, dir, quiet);
-    }
-    dataset_ = QString::fromStdString(dir.string());
+    dataset_ = gts::uitest::syntheticDataset("small-pose", gts::SynthOptions::small());
   }
 
   void nudgesUndoPropagateAndTravelWithTheProject() {

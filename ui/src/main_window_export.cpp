@@ -27,18 +27,24 @@
 
 namespace gts::ui {
 
-void MainWindow::exportDataset(const QString& format, const QString& folder, bool force) {
-  if (!dataset_ || exporting_) {
-    const QString why = dataset_ ? "an export is already running" : "open a dataset first";
+std::shared_ptr<GuiProgress> MainWindow::beginExport(const QString& refusal, const QString& what) {
+  const QString why = exporting_ ? QString("an export is already running") : refusal;
+  if (!why.isEmpty()) {
     reportError("Cannot export: " + why);
     Q_EMIT exportFailed(why);
-    return;
+    return nullptr;
   }
   exporting_ = true;
   auto token = std::make_shared<CancelToken>();
   cancelToken_ = token;
-  auto progress = std::make_shared<GuiProgress>(progress_, token);
-  setBusy("Exporting to " + folder + " …", true);
+  setBusy(what, true);
+  return std::make_shared<GuiProgress>(progress_, token);
+}
+
+void MainWindow::exportDataset(const QString& format, const QString& folder, bool force) {
+  const auto progress =
+      beginExport(dataset_ ? QString() : "open a dataset first", "Exporting to " + folder + " …");
+  if (!progress) return;
   auto dataset = dataset_;
   runInBackground<QString>(
       this,
@@ -65,19 +71,11 @@ void MainWindow::exportDataset(const QString& format, const QString& folder, boo
 }
 
 void MainWindow::exportCorrected(const QString& folder, bool willow, bool bop, bool force) {
-  if (!document_ || exporting_ || (!willow && !bop)) {
-    const QString why = !document_   ? "open a dataset first"
-                        : exporting_ ? "an export is already running"
-                                     : "choose Willow or BOP";
-    reportError("Cannot export: " + why);
-    Q_EMIT exportFailed(why);
-    return;
-  }
-  exporting_ = true;
-  auto token = std::make_shared<CancelToken>();
-  cancelToken_ = token;
-  auto progress = std::make_shared<GuiProgress>(progress_, token);
-  setBusy("Exporting the corrected ground truth to " + folder + " …", true);
+  const auto progress = beginExport(!document_        ? "open a dataset first"
+                                    : !willow && !bop ? "choose Willow or BOP"
+                                                      : "",
+                                    "Exporting the corrected ground truth to " + folder + " …");
+  if (!progress) return;
   // The document is the GUI thread's: the worker gets its own copy of the corrections.
   auto doc = std::make_shared<const AnnotationDocument>(*document_);
   ExportOptions options;

@@ -200,6 +200,9 @@ class MainWindow : public QMainWindow {
   bool restorePendingProject();
   void resetDocument();
   void showExportDialog();
+  // Starts an export job: its progress (with Cancel) in the status bar; nullptr, with the
+  // reason reported, when `refusal` is set or an export is running.
+  std::shared_ptr<class GuiProgress> beginExport(const QString& refusal, const QString& what);
   Project currentProject() const;
   void buildPoseMenu();
   void updatePoseGizmo();
