@@ -506,6 +506,20 @@ class PoseEditTest : public QObject {
     QVERIFY(!w.autosaveFile().startsWith(project));
   }
 
+  void smallTurnsReadAsSmallAngles() {
+    // A small negative tilt reads as one, not as (179, 180, -180); typed back, it is the same.
+    gts::ui::PropertiesPanel panel;
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = (Eigen::AngleAxisd(-0.5 * M_PI / 180, Eigen::Vector3d::UnitX()) *
+                     Eigen::AngleAxisd(0.25 * M_PI / 180, Eigen::Vector3d::UnitY()))
+                        .toRotationMatrix();
+    panel.showPose(pose);
+    QCOMPARE(panel.poseField(3)->value(), -0.5);
+    QCOMPARE(panel.poseField(4)->value(), 0.25);
+    QCOMPARE(panel.poseField(5)->value(), 0.0);
+    QVERIFY(panel.enteredPose(3).rotation().isApprox(pose.rotation(), 1e-9));
+  }
+
   void scoresFollowTheLabels() {
     MainWindow w;
     open(w);

@@ -16,6 +16,18 @@ namespace gts::ui {
 namespace {
 constexpr double kDeg = M_PI / 180.0;
 
+// XYZ Euler angles (R = Rx(a) Ry(b) Rz(c)) in degrees, each in (-180, 180] and b in [-90, 90]:
+// of the two triples that give every rotation, the one that stays near zero for small turns.
+// (Eigen's eulerAngles keeps a in [0, 180], so a small negative tilt would read 179, 180, -180.)
+Eigen::Vector3d eulerXyzDeg(const Eigen::Matrix3d& r) {
+  const auto wrap = [](double a) { return std::remainder(a, 2 * M_PI); };
+  Eigen::Vector3d e = r.eulerAngles(0, 1, 2);
+  e = Eigen::Vector3d(wrap(e[0]), wrap(e[1]), wrap(e[2]));
+  if (std::abs(e[1]) > M_PI / 2)
+    e = Eigen::Vector3d(wrap(e[0] + M_PI), wrap(M_PI - e[1]), wrap(e[2] + M_PI));
+  return e / kDeg;
+}
+
 QString matrixText(const Eigen::Isometry3d& pose) {
   QString text;
   const Eigen::Matrix4d mat = pose.matrix();
@@ -163,7 +175,7 @@ void PropertiesPanel::showPose(const Eigen::Isometry3d& pose) {
   shown_ = pose;
   updating_ = true;
   const Eigen::Vector3d t = pose.translation() * 1000.0;
-  const Eigen::Vector3d e = pose.rotation().eulerAngles(0, 1, 2) / kDeg;
+  const Eigen::Vector3d e = eulerXyzDeg(pose.rotation());
   for (int k = 0; k < 3; ++k) {
     fields_[k]->setValue(t[k]);
     fields_[3 + k]->setValue(e[k]);
