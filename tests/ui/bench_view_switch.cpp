@@ -21,7 +21,6 @@
 #include "gts/ui/main_window.h"
 #include "ui_test_support.h"
 
-
 int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
