@@ -17,20 +17,16 @@ gts_ui_test(test_cloud_view)
 gts_ui_test(test_autosave)
 gts_ui_test(test_pose_edit)
 
-# The view-switch benchmark needs a display too; it is a bench, not a ui test.
-add_executable(bench_view_switch bench_view_switch.cpp)
-gts_warnings(bench_view_switch)
-target_link_libraries(bench_view_switch PRIVATE gts_ui Qt5::Test)
-target_compile_definitions(bench_view_switch PRIVATE GTS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-add_test(NAME bench_view_switch COMMAND bench_view_switch)
-set_tests_properties(bench_view_switch PROPERTIES LABELS bench TIMEOUT 600
-  ENVIRONMENT "QT_QPA_PLATFORM=xcb;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
-
-# The live update while a pose is dragged: a bench too (updates per second).
-add_executable(bench_pose_drag bench_pose_drag.cpp)
-gts_warnings(bench_pose_drag)
-target_link_libraries(bench_pose_drag PRIVATE gts_ui Qt5::Test)
-target_compile_definitions(bench_pose_drag PRIVATE GTS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-add_test(NAME bench_pose_drag COMMAND bench_pose_drag)
-set_tests_properties(bench_pose_drag PROPERTIES LABELS bench TIMEOUT 600
-  ENVIRONMENT "QT_QPA_PLATFORM=xcb;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config/bench;XDG_DATA_HOME=${CMAKE_CURRENT_BINARY_DIR}/data/bench")
+# GUI benchmarks need a display too; they are benches (they print figures), not ui tests:
+# bench_view_switch (switching views), bench_pose_drag (the live update while a pose is dragged).
+function(gts_ui_bench name)
+  add_executable(${name} ${name}.cpp)
+  gts_warnings(${name})
+  target_link_libraries(${name} PRIVATE gts_ui Qt5::Test)
+  target_compile_definitions(${name} PRIVATE GTS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS bench TIMEOUT 600
+    ENVIRONMENT "QT_QPA_PLATFORM=xcb;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config/${name};XDG_DATA_HOME=${CMAKE_CURRENT_BINARY_DIR}/data/${name}")
+endfunction()
+gts_ui_bench(bench_view_switch)
+gts_ui_bench(bench_pose_drag)

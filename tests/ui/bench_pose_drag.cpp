@@ -34,15 +34,7 @@ int main(int argc, char** argv) {
   const QString dir =
       gts::uitest::syntheticDataset("bench_drag_demo", gts::SynthOptions::preset("demo"));
   gts::ui::MainWindow w;
-  w.setErrorDialogsEnabled(false);
-  w.resize(1600, 1000);
-  w.show();
-  QSignalSpy shown(&w, &gts::ui::MainWindow::viewShown);
-  w.openDataset(dir);
-  if (!shown.wait(60000)) {
-    std::fprintf(stderr, "the first view did not show\n");
-    return 1;
-  }
+  if (!gts::uitest::openInWindow(w, dir)) return 1;
   const auto bundle = w.currentBundle();
   int target = -1;
   for (std::size_t i = 0; i < bundle->meshes.size() && target < 0; ++i)

@@ -27,15 +27,8 @@ int main(int argc, char** argv) {
   const QString dir =
       gts::uitest::syntheticDataset("bench_demo", gts::SynthOptions::preset("demo"));
   gts::ui::MainWindow w;
-  w.setErrorDialogsEnabled(false);
-  w.resize(1600, 1000);
-  w.show();
+  if (!gts::uitest::openInWindow(w, dir)) return 1;
   QSignalSpy shown(&w, &gts::ui::MainWindow::viewShown);
-  w.openDataset(dir);
-  if (!shown.wait(60000)) {
-    std::fprintf(stderr, "the first view did not show\n");
-    return 1;
-  }
   const int views = int(w.dataset()->viewCount());
   // Two ways of walking: straight on (no time for the prefetch of the next view to finish) and
   // dwelling 400 ms on each view, as a person looking at it does.

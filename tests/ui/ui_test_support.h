@@ -1,11 +1,14 @@
 #pragma once
 // Shared by the GUI tests and benchmarks: the generated dataset they open. Each binary names its
 // own folder, so tests that CTest runs in parallel never generate into the same one.
+#include <QSignalSpy>
 #include <QString>
+#include <cstdio>
 #include <filesystem>
 
 #include "gts/common/progress.h"
 #include "gts/synth/synthesize.h"
+#include "gts/ui/main_window.h"
 
 namespace gts::uitest {
 
@@ -20,6 +23,19 @@ inline QString syntheticDataset(const char* name, gts::SynthOptions options) {
     gts::synthesizeDataset(options, dir, quiet);
   }
   return QString::fromStdString(dir.string());
+}
+
+// For the benchmarks: shows `w` at 1600x1000 without error dialogs, opens `dataset` and waits
+// for its first view; false (with a message on stderr) when it does not show within a minute.
+inline bool openInWindow(gts::ui::MainWindow& w, const QString& dataset) {
+  w.setErrorDialogsEnabled(false);
+  w.resize(1600, 1000);
+  w.show();
+  QSignalSpy shown(&w, &gts::ui::MainWindow::viewShown);
+  w.openDataset(dataset);
+  if (shown.wait(60000)) return true;
+  std::fprintf(stderr, "the first view of %s did not show\n", qPrintable(dataset));
+  return false;
 }
 
 }  // namespace gts::uitest
