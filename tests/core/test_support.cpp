@@ -1,7 +1,7 @@
 #include "test_support.h"
 
-#include <atomic>
 #include <unistd.h>
+#include <atomic>
 
 namespace gts::test {
 
