@@ -17,7 +17,22 @@ packages=(
   libtbb-dev
   xvfb xauth imagemagick
   fonts-dejavu-core
+  locales
 )
+
+# The tests run readers, writers and the GUI under a comma-decimal locale (de_DE.UTF-8), which
+# Debian has only once it is generated.
+ensure_test_locale() {
+  if locale -a 2>/dev/null | grep -qi '^de_DE\.utf-\?8$'; then return 0; fi
+  if [ "$(id -u)" -ne 0 ] && ! command -v sudo >/dev/null 2>&1; then
+    echo "install-deps: the de_DE.UTF-8 locale is missing; run this script as root" >&2
+    return 1
+  fi
+  local run=""
+  [ "$(id -u)" -ne 0 ] && run=sudo
+  echo "install-deps: generating the de_DE.UTF-8 locale for the tests" >&2
+  $run localedef -i de_DE -f UTF-8 de_DE.UTF-8
+}
 
 missing=()
 for p in "${packages[@]}"; do
@@ -28,6 +43,7 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present" >&2
+  ensure_test_locale
   exit 0
 fi
 
@@ -43,3 +59,4 @@ echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}" >&2
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+ensure_test_locale

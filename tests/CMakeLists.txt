@@ -19,9 +19,17 @@ function(gts_core_tests module)
   target_compile_definitions(gts_${module}_tests PRIVATE GTS_SHARED_DIR="${GTS_SHARED_DIR}"
     GTS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   gtest_discover_tests(gts_${module}_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+  # The modules that read or write files run every test again under a comma-decimal locale
+  # (test_support.h), where strtod and printf would read and write "0,5".
+  if(module IN_LIST GTS_LOCALE_TESTED_MODULES)
+    gtest_discover_tests(gts_${module}_tests TEST_PREFIX "de_DE." DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS core ENVIRONMENT "GTS_TEST_LOCALE=de_DE.UTF-8")
+  endif()
 endfunction()
 
-foreach(m dataset io render visibility synth detect eval annotate align export)
+set(GTS_LOCALE_TESTED_MODULES common io annotate export)
+
+foreach(m common dataset io render visibility synth detect eval annotate align export)
   gts_core_tests(${m})
 endforeach()
 

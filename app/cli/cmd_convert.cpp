@@ -23,16 +23,20 @@ void addConvertCommand(CLI::App& app, int& exitCode) {
       ->required()
       ->check(CLI::IsMember({"bop", "willow", "tuw"}));
   cmd->add_option("--out,-o", args->out, "Output folder (must be new or empty)")->required();
-  cmd->add_flag("--force", args->force, "Replace the content of a non-empty output folder");
+  cmd->add_flag("--force", args->force,
+                "Replace a non-empty output folder once the new dataset is complete");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
     auto dataset = openDataset(args->dataset);
     StderrProgress progress(args->quiet);
     const DatasetFormat to = datasetFormatFromString(args->to);
-    convertDataset(*dataset, to, args->out, WriterOptions{args->force}, progress);
+    const std::vector<std::string> notes =
+        convertDataset(*dataset, to, args->out, WriterOptions{args->force}, progress);
     progress.done();
     std::cout << "wrote " << args->out << " (" << toString(to) << ") from " << args->dataset << " ("
               << dataset->format() << ")\n";
+    for (const std::string& n : notes)
+      std::cout << "note: " << n << "\n";
     exitCode = kOk;
   });
 }

@@ -111,6 +111,15 @@ void addExportCommand(CLI::App& app, int& exitCode) {
     printSummary(report, args->dataset + (project ? " with the corrections of " + args->project
                                                   : std::string(" (no project)")));
     exitCode = kOk;
+    if (o.recomputeVisibility && report.keptInstances > 0) {
+      std::fprintf(stderr,
+                   "gtstudio-cli: %d instance(s) kept as they were, their visibility not "
+                   "recomputed (exit code 3):\n",
+                   report.keptInstances);
+      for (const std::string& n : report.notes)
+        std::fprintf(stderr, "  %s\n", n.c_str());
+      exitCode = kIncomplete;
+    }
   });
 }
 

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "gts/common/numbers.h"
 #include "gts/synth/synthesize.h"
 #include "stderr_progress.h"
 
@@ -12,12 +13,10 @@ namespace {
 bool parseResolution(const std::string& text, int& w, int& h) {
   const auto x = text.find('x');
   if (x == std::string::npos) return false;
-  try {
-    w = std::stoi(text.substr(0, x));
-    h = std::stoi(text.substr(x + 1));
-  } catch (const std::exception&) {
-    return false;
-  }
+  const std::optional<int> pw = parseInt(text.substr(0, x)), ph = parseInt(text.substr(x + 1));
+  if (!pw || !ph) return false;
+  w = *pw;
+  h = *ph;
   return w >= 16 && h >= 16 && w <= 8192 && h <= 8192;
 }
 }  // namespace
@@ -48,7 +47,8 @@ void addSynthCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--textures", args->textures, "Folder of photos to crop extra textures from")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--train-resolution", args->trainRes, "Training view size, e.g. 1280x1024");
-  cmd->add_flag("--force", args->force, "Replace the content of a non-empty output folder");
+  cmd->add_flag("--force", args->force,
+                "Replace a non-empty output folder once the new dataset is complete");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
     SynthOptions o = SynthOptions::preset(args->preset);
@@ -67,6 +67,8 @@ void addSynthCommand(CLI::App& app, int& exitCode) {
     std::cout << "wrote " << args->out << " (" << toString(o.format) << "): " << s.objects
               << " objects, " << s.scenes << " scenes, " << s.views << " views, " << s.instances
               << " instances (" << s.fullyOccluded << " fully occluded)\n";
+    for (const std::string& n : s.notes)
+      std::cout << "note: " << n << "\n";
     exitCode = kOk;
   });
 }

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "gts/common/numbers.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/open_dataset.h"
 #include "gts/visibility/accuracy.h"
@@ -20,14 +21,8 @@ namespace {
 const VisibilityLabel kLabels[] = {VisibilityLabel::Visible, VisibilityLabel::Partial,
                                    VisibilityLabel::FullyOccluded, VisibilityLabel::Ignore};
 
-std::string format(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
-
 std::string percent(double fraction) {
-  return format("%.1f %%", fraction * 100);
+  return formatFixed(fraction * 100, 1) + " %";
 }
 
 void printSummary(const Dataset& d, const DatasetVisibility& r) {
@@ -43,16 +38,16 @@ void printSummary(const Dataset& d, const DatasetVisibility& r) {
   const double views = std::max<double>(1, r.views.size());
   std::cout << "dataset:      " << d.root().string() << " (" << d.format() << ")\n"
             << "rule:         " << toString(r.options.rule) << " (no-depth fill "
-            << r.options.fillRadius << " px, grazing " << format("%g", r.options.grazingDeg)
-            << " deg), delta " << format("%g", r.options.delta * 1000) << " mm, sensitivity at";
+            << r.options.fillRadius << " px, grazing " << formatGeneral(r.options.grazingDeg, 6)
+            << " deg), delta " << formatGeneral(r.options.delta * 1000, 6) << " mm, sensitivity at";
   for (double delta : r.options.sensitivityDeltas)
-    std::cout << " " << format("%g", delta * 1000);
+    std::cout << " " << formatGeneral(delta * 1000, 6);
   std::cout << " mm\n"
-            << "views:        " << r.views.size() << " in " << format("%.2f", r.seconds) << " s on "
-            << r.threads << " thread(s), " << format("%.1f", r.seconds / views * 1000)
+            << "views:        " << r.views.size() << " in " << formatFixed(r.seconds, 2) << " s on "
+            << r.threads << " thread(s), " << formatFixed(r.seconds / views * 1000, 1)
             << " ms per view overall; per view and thread: computing "
-            << format("%.1f", compute / views * 1000) << " ms, loading "
-            << format("%.1f", load / views * 1000) << " ms\n"
+            << formatFixed(compute / views * 1000, 1) << " ms, loading "
+            << formatFixed(load / views * 1000, 1) << " ms\n"
             << "instances:    " << r.instanceCount() << " computed";
   if (skipped > 0) std::cout << ", " << skipped << " skipped (no mesh)";
   std::cout << "\nauto labels: ";
@@ -67,8 +62,8 @@ void printAccuracy(const AccuracyReport& a) {
   std::cout << "accuracy against the dataset's own visible fractions (" << a.instances
             << " instances):\n";
   auto row = [](const char* name, const RuleAccuracy& r) {
-    std::cout << "  " << name << " MAE " << format("%.4f", r.meanAbsError) << ", max error "
-              << format("%.3f", r.maxAbsError) << ", fully-occluded "
+    std::cout << "  " << name << " MAE " << formatFixed(r.meanAbsError, 4) << ", max error "
+              << formatFixed(r.maxAbsError, 3) << ", fully-occluded "
               << percent(r.fullyOccluded.accuracy()) << " (" << r.fullyOccluded.falsePositive
               << " false, " << r.fullyOccluded.falseNegative << " missed), Willow-20 "
               << percent(r.willow20.accuracy()) << " (" << r.willow20.falsePositive
@@ -78,8 +73,8 @@ void printAccuracy(const AccuracyReport& a) {
   row("occluder-aware:", a.occluderAware);
   const RuleAccuracy& r = a.ofRule();
   auto met = [](bool ok) { return ok ? "met" : "NOT met"; };
-  std::cout << "target MAE <= " << format("%g", a.targets.maxMeanAbsError) << ": "
-            << format("%.4f", r.meanAbsError) << " " << met(a.maeMet()) << "\n"
+  std::cout << "target MAE <= " << formatGeneral(a.targets.maxMeanAbsError, 6) << ": "
+            << formatFixed(r.meanAbsError, 4) << " " << met(a.maeMet()) << "\n"
             << "target fully-occluded >= " << percent(a.targets.minFullyOccludedAccuracy) << ": "
             << percent(r.fullyOccluded.accuracy()) << " " << met(a.fullyOccludedMet()) << "\n"
             << "target Willow-20 >= " << percent(a.targets.minWillow20Accuracy) << ": "
@@ -96,7 +91,7 @@ void addVisibilityCommand(CLI::App& app, int& exitCode) {
     double grazingDeg = 75.0;
     double fullyBelow = 0.01, partialBelow = 0.95, twenty = 0.2, margin = 0.03;
     std::vector<double> ignoreBand;
-    bool quiet = false;
+    bool quiet = false, force = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -112,6 +107,7 @@ void addVisibilityCommand(CLI::App& app, int& exitCode) {
       ->check(CLI::IsMember({"bop", "occluder-aware"}))
       ->capture_default_str();
   cmd->add_option("--report", args->report, "Write per-instance rows to FILE.csv or FILE.json");
+  cmd->add_flag("--force", args->force, "Replace an existing --report file");
   cmd->add_option("--threads", args->threads, "Views computed at once (0 = all cores)")
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
@@ -141,6 +137,9 @@ void addVisibilityCommand(CLI::App& app, int& exitCode) {
     const std::filesystem::path report = args->report;
     if (!report.empty() && report.extension() != ".csv" && report.extension() != ".json")
       throw Error(report, "a report must be a .csv or .json file");
+    // Checked before the (long) run, and the file is replaced atomically after it.
+    if (!report.empty() && !args->force && std::filesystem::exists(report))
+      throw Error(report, "exists already (use --force to replace it)");
     DatasetVisibilityOptions o;
     o.delta = args->deltaMm / 1000.0;
     o.rule = visibilityRuleFromString(args->rule);
@@ -172,6 +171,13 @@ void addVisibilityCommand(CLI::App& app, int& exitCode) {
       std::cout << "report:       " << report.string() << "\n";
     }
     exitCode = kOk;
+    const int skipped = result.skippedInstanceCount();
+    if (skipped > 0) {
+      std::cerr << "gtstudio-cli: " << skipped << " instance(s) were not computed (exit code 3):\n";
+      for (const std::string& n : result.notes)
+        std::cerr << "  " << n << "\n";
+      exitCode = kIncomplete;
+    }
   });
 }
 

@@ -5,7 +5,9 @@
 
 namespace gts::cli {
 
-enum ExitCode { kOk = 0, kFailed = 1, kBadUsage = 2 };
+// 3: the run completed and wrote its output, but some instances could not be computed (their
+// object's mesh is missing or unusable); stderr names the files.
+enum ExitCode { kOk = 0, kFailed = 1, kBadUsage = 2, kIncomplete = 3 };
 
 void addSynthCommand(CLI::App& app, int& exitCode);
 void addInfoCommand(CLI::App& app, int& exitCode);

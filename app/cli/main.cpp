@@ -1,4 +1,5 @@
-// gtstudio-cli: the batch side of GT Studio. Exit codes: 0 ok, 1 failed, 2 bad usage.
+// gtstudio-cli: the batch side of GT Studio. Exit codes: 0 ok, 1 failed, 2 bad usage,
+// 3 done but some instances not computed (commands.h).
 #include <CLI/CLI.hpp>
 #include <iostream>
 

@@ -1,7 +1,8 @@
 #include "visibility_report.h"
+#include "gts/common/numbers.h"
 
 #include <cmath>
-#include <cstdio>
+#include <locale>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -10,9 +11,7 @@ namespace gts::cli {
 namespace {
 
 std::string fixed(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
+  return formatFixed(v, 6);
 }
 
 int mm(double metres) {
@@ -54,6 +53,7 @@ nlohmann::json ruleJson(const RuleAccuracy& a) {
 
 std::string visibilityReportCsv(const Dataset& dataset, const DatasetVisibility& result) {
   std::ostringstream out;
+  out.imbue(std::locale::classic());  // no digit grouping, whatever the global locale
   out << "scene,scene_name,view,object,k,source_fraction,bop_fraction,occluder_aware_fraction";
   for (double d : result.options.sensitivityDeltas)
     out << ",fraction_" << mm(d) << "mm";

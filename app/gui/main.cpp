@@ -10,12 +10,13 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 
+#include "gts/ui/application.h"
 #include "gts/ui/main_window.h"
 
 int main(int argc, char** argv) {
   // VTK needs its OpenGL format set before the application creates any context.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
+  gts::ui::Application app(argc, argv);
   QApplication::setApplicationName("gtstudio");
   QApplication::setOrganizationName("gtstudio");
   QApplication::setApplicationVersion("0.1.0");
@@ -38,6 +39,8 @@ int main(int argc, char** argv) {
   }
 
   gts::ui::MainWindow window;
+  QObject::connect(&app, &gts::ui::Application::unexpectedError, &window,
+                   [&window](const QString& message) { window.showUnexpectedError(message); });
   window.show();
   // A session that did not end normally left its unsaved corrections behind: offer them first.
   // (Not in scripted runs, which have nobody to answer.)

@@ -11,7 +11,6 @@
 #include <pcl/registration/icp.h>
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
 #include <string>
@@ -20,6 +19,7 @@
 #include <opencv2/core.hpp>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "icp_parts.h"
 #include "nearest_grid.h"
 #include "scene_points.h"
@@ -137,15 +137,11 @@ void validate(const cv::Mat& cloud, const Mesh& mesh, const Eigen::Isometry3d& p
 }
 
 std::string mm(double metres) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f mm", metres * 1000);
-  return buf;
+  return formatFixed(metres * 1000, 1) + " mm";
 }
 
 std::string deg(double radians) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f deg", radians * 180 / kPi);
-  return buf;
+  return formatFixed(radians * 180 / kPi, 1) + " deg";
 }
 
 using Convergence = pcl::registration::DefaultConvergenceCriteria<float>;

@@ -4,10 +4,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 
 namespace gts {
 
@@ -20,9 +20,7 @@ constexpr double kCollinear = 0.01;
 constexpr double kCoincident = 1e-6;  // metres
 
 std::string metres(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g mm", v * 1000);
-  return buf;
+  return formatGeneral(v * 1000, 3) + " mm";
 }
 
 void requireSpread(const Eigen::Matrix3Xd& p, const char* side) {

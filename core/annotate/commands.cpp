@@ -1,17 +1,14 @@
 #include "gts/annotate/commands.h"
 
-#include <cstdio>
-
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 
 namespace gts {
 
 namespace {
 
-std::string number(double v, const char* format = "%.9g") {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
+std::string number(double v, int significant = 9) {
+  return formatGeneral(v, significant);
 }
 
 GtInstance existing(const AnnotationDocument& doc, const InstanceKey& key) {
@@ -44,7 +41,7 @@ std::string shortName(const InstanceKey& k) {
 
 std::string labelText(const GtInstance& g) {
   std::string s = std::string(toString(g.label)) + " (" + toString(g.provenance);
-  if (g.visibleFraction) s += ", " + number(*g.visibleFraction, "%.3g");
+  if (g.visibleFraction) s += ", " + number(*g.visibleFraction, 3);
   return s + ")";
 }
 
@@ -223,7 +220,7 @@ void PromoteHypothesisCommand::apply(AnnotationDocument& doc) {
   changes_.push_back(changeOf(hypothesis_, wasRejected ? "rejected" : "pending", "promoted"));
   changes_.push_back(changeOf(key_, "instance", "absent",
                               "promoted from hypothesis " + std::to_string(hypothesis_.index) +
-                                  " (score " + number(hypothesis_.score, "%.6g") + ")"));
+                                  " (score " + number(hypothesis_.score, 6) + ")"));
 }
 
 std::string PromoteHypothesisCommand::description() const {

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <locale>
 #include <map>
 #include <sstream>
 
@@ -43,6 +44,7 @@ void compareInstances(const std::string& at, const std::vector<GtInstance>& ia,
     r.maxRotationError = std::max(r.maxRotationError, dr);
     if (dt > o.translationTolerance || dr > o.rotationTolerance) {
       std::ostringstream ss;
+      ss.imbue(std::locale::classic());
       ss << name << ": pose differs by " << dt << " m and " << dr << " rad";
       r.differences.push_back(ss.str());
     }
@@ -56,6 +58,7 @@ void compareInstances(const std::string& at, const std::vector<GtInstance>& ia,
       r.maxFractionError = std::max(r.maxFractionError, df);
       if (df > o.fractionTolerance) {
         std::ostringstream ss;
+        ss.imbue(std::locale::classic());
         ss << name << ": visible fraction " << *a.visibleFraction << " vs " << *b.visibleFraction;
         r.differences.push_back(ss.str());
       }

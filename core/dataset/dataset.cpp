@@ -1,8 +1,37 @@
 #include "gts/dataset/dataset.h"
 
 #include "gts/common/error.h"
+#include "gts/dataset/plausible.h"
 
 namespace gts {
+
+namespace {
+
+// The file a view's errors are about: its cloud (TUW, PCD folder), else its depth image (BOP).
+const std::filesystem::path& fileOf(const ViewInfo& v) {
+  return !v.cloud.empty() ? v.cloud : !v.depth.empty() ? v.depth : v.color;
+}
+
+void checkInstances(const std::vector<GtInstance>& instances, const ViewInfo& info) {
+  for (const GtInstance& g : instances) {
+    const std::string problem = problemWithPose(g.pose);
+    if (!problem.empty())
+      throw Error(fileOf(info), "ground truth of object " + std::to_string(g.objectId) + " #" +
+                                    std::to_string(g.instanceIndex) + ": " + problem);
+  }
+}
+
+// What every reader should have refused already; checked once more here, because what passes
+// reaches the renderer, and a bad camera or pose there would abort the program.
+void checkView(const View& v, const ViewInfo& info) {
+  std::string problem = problemWithIntrinsics(v.intrinsics);
+  if (!problem.empty()) throw Error(fileOf(info), "camera: " + problem);
+  if (v.cameraToScene && !(problem = problemWithPose(*v.cameraToScene)).empty())
+    throw Error(fileOf(info), "camera pose: " + problem);
+  checkInstances(v.instances, info);
+}
+
+}  // namespace
 
 Dataset::Dataset(std::filesystem::path root, std::unique_ptr<DatasetBackend> backend,
                  std::vector<ObjectModel> models, std::vector<SceneInfo> scenes)
@@ -51,8 +80,9 @@ std::shared_ptr<const View> Dataset::view(std::size_t sceneIndex, std::size_t vi
     }
   }
   // Load outside the lock so that other threads can use the cache meanwhile.
-  auto loaded = std::make_shared<const View>(
-      backend_->loadView(sceneAt(sceneIndex), viewAt(sceneIndex, viewIndex)));
+  const ViewInfo& info = viewAt(sceneIndex, viewIndex);
+  auto loaded = std::make_shared<const View>(backend_->loadView(sceneAt(sceneIndex), info));
+  checkView(*loaded, info);
   std::lock_guard<std::mutex> lock(mutex_);
   for (auto it = lru_.begin(); it != lru_.end(); ++it)
     if (it->first == key) return it->second;  // another thread was faster
@@ -63,7 +93,10 @@ std::shared_ptr<const View> Dataset::view(std::size_t sceneIndex, std::size_t vi
 }
 
 std::vector<GtInstance> Dataset::instances(std::size_t sceneIndex, std::size_t viewIndex) const {
-  return backend_->loadInstances(sceneAt(sceneIndex), viewAt(sceneIndex, viewIndex));
+  const ViewInfo& info = viewAt(sceneIndex, viewIndex);
+  std::vector<GtInstance> out = backend_->loadInstances(sceneAt(sceneIndex), info);
+  checkInstances(out, info);
+  return out;
 }
 
 std::shared_ptr<const Mesh> Dataset::mesh(int objectId) const {
@@ -75,6 +108,10 @@ std::shared_ptr<const Mesh> Dataset::mesh(int objectId) const {
   const ObjectModel* m = model(objectId);
   if (!m) throw Error(root_, "no object with id " + std::to_string(objectId));
   auto mesh = std::make_shared<const Mesh>(backend_->loadMesh(*m));
+  const std::string problem = problemWithMesh(*mesh);
+  if (!problem.empty())
+    throw Error(m->meshFile.empty() ? root_ : m->meshFile,
+                "mesh of object " + std::to_string(objectId) + ": " + problem);
   std::lock_guard<std::mutex> lock(mutex_);
   return meshes_.emplace(objectId, mesh).first->second;
 }

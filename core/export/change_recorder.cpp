@@ -1,7 +1,7 @@
 #include "change_recorder.h"
+#include "gts/common/numbers.h"
 
 #include <cmath>
-#include <cstdio>
 
 #include "gts/eval/matching.h"
 
@@ -13,16 +13,12 @@ constexpr double kPoseEpsilon = 1e-9;
 constexpr double kPi = 3.14159265358979323846;
 
 std::string poseChangeText(double metres, double radians) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "moved %.1f mm, turned %.1f deg", metres * 1e3,
-                radians * 180.0 / kPi);
-  return buf;
+  return "moved " + formatFixed(metres * 1e3, 1) + " mm, turned " +
+         formatFixed(radians * 180.0 / kPi, 1) + " deg";
 }
 
 std::string hypothesisText(const HypothesisKey& h) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "hypothesis %d (score %.3g)", h.index, h.score);
-  return buf;
+  return "hypothesis " + std::to_string(h.index) + " (score " + formatGeneral(h.score, 3) + ")";
 }
 
 }  // namespace

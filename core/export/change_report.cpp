@@ -1,17 +1,15 @@
 // The change summary as text: Markdown tables for people, CSV rows for tools.
-#include <cstdio>
+#include <locale>
 #include <sstream>
 
+#include "gts/common/numbers.h"
 #include "gts/export/change_summary.h"
 
 namespace gts {
 namespace {
 
 std::string fractionText(const std::optional<double>& f) {
-  if (!f) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6f", *f);
-  return buf;
+  return f ? formatFixed(*f, 6) : "";
 }
 
 // RFC 4180: a field with a comma, quote or line break is quoted, quotes doubled.
@@ -100,6 +98,7 @@ void ChangeCounts::add(const ChangeCounts& o) {
 
 std::string ChangeSummary::toMarkdown(const std::vector<std::string>& preamble) const {
   std::ostringstream md;
+  md.imbue(std::locale::classic());  // no digit grouping, whatever the global locale
   md << "# Changes of the exported ground truth\n\n";
   for (const std::string& line : preamble)
     md << line << "  \n";
@@ -130,6 +129,7 @@ std::string ChangeSummary::toMarkdown(const std::vector<std::string>& preamble) 
 
 std::string ChangeSummary::toCsv() const {
   std::ostringstream csv;
+  csv.imbue(std::locale::classic());  // no digit grouping, whatever the global locale
   csv << "scene,view,object,instance,change,old,new,provenance,visible_fraction,source_fraction,"
          "note\n";
   for (const InstanceChange& c : changes)

@@ -5,7 +5,6 @@
 #include "gts/export/export.h"
 
 #include <chrono>
-#include <cstdio>
 #include <exception>
 #include <functional>
 #include <future>
@@ -14,11 +13,13 @@
 #include "change_recorder.h"
 #include "corrected_view.h"
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/bop_format.h"
 #include "gts/io/convert.h"
+#include "gts/io/staged_folder.h"
 #include "gts/io/willow_format.h"
-#include "staged_folder.h"
+#include "link_tree.h"
 
 namespace fs = std::filesystem;
 
@@ -89,12 +90,6 @@ View groundTruthOnly(const View& v) {
   return out;
 }
 
-std::string number(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
 // What changes.md says about where the export came from and how it was made.
 std::vector<std::string> preamble(const AnnotationDocument& doc, const ExportOptions& o,
                                   const ExportReport& r) {
@@ -114,10 +109,10 @@ std::vector<std::string> preamble(const AnnotationDocument& doc, const ExportOpt
       o.recomputeVisibility
           ? "Visibility: recomputed at the corrected poses, rule " +
                 std::string(toString(o.visibility.rule)) + ", delta " +
-                number("%g", o.visibility.delta * 1e3) + " mm; auto labels: fully occluded below " +
-                number("%g", p.fullyOccludedBelow) + ", partial below " +
-                number("%g", p.partialBelow) + "; Willow-20 from " +
-                number("%g", p.twentyThreshold) + "; " + std::to_string(r.computedInstances) +
+                formatGeneral(o.visibility.delta * 1e3, 6) +
+                " mm; auto labels: fully occluded below " + formatGeneral(p.fullyOccludedBelow, 6) +
+                ", partial below " + formatGeneral(p.partialBelow, 6) + "; Willow-20 from " +
+                formatGeneral(p.twentyThreshold, 6) + "; " + std::to_string(r.computedInstances) +
                 " instances computed, " + std::to_string(r.keptInstances) + " kept as they were."
           : std::string("Visibility: not recomputed (the document's fractions and labels)."));
   for (const std::string& n : r.notes)
@@ -152,10 +147,11 @@ ExportReport exportCorrected(const AnnotationDocument& doc, const fs::path& out,
   const Dataset& dataset = doc.dataset();
   refuseOverlap(dataset.root(), out);
   progress.report(0.0, "export: loading meshes");
-  detail::StagedFolder folder(out, options.force);
+  StagedFolder folder(out, options.force, "export");
+  ExportReport report;
+  report.notes = folder.notes();
   const fs::path& root = folder.path();
 
-  ExportReport report;
   const detail::ViewCorrector corrector(doc, options, report.notes);
   std::unique_ptr<DatasetWriter> willow, vis, twenty, bop;
   FanOutWriter full, variants;

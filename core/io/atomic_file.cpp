@@ -1,11 +1,16 @@
 #include "gts/io/atomic_file.h"
 
+#include <fcntl.h>
 #include <unistd.h>
+
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
 #include "gts/common/error.h"
+#include "gts/io/staged_folder.h"
 
 namespace fs = std::filesystem;
 
@@ -19,7 +24,21 @@ fs::path temporaryNameFor(const fs::path& target) {
   return target.parent_path() / ("." + target.filename().string() + ".tmp" +
                                  std::to_string(::getpid()) + "_" + std::to_string(counter++));
 }
+// fsync of a file or folder; false when it cannot be opened or synced.
+bool syncPath(const fs::path& p, bool folder) {
+  const int fd = ::open(p.c_str(), (folder ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool ok = ::fsync(fd) == 0;
+  ::close(fd);
+  return ok;
+}
+
 }  // namespace
+
+void syncFolder(const fs::path& folder) {
+  if (!syncPath(folder.empty() ? fs::path(".") : folder, true))
+    throw Error(folder, std::string("cannot sync the folder to disk: ") + std::strerror(errno));
+}
 
 void writeAtomically(const fs::path& target, const std::function<void(const fs::path&)>& write) {
   std::error_code ec;
@@ -33,11 +52,18 @@ void writeAtomically(const fs::path& target, const std::function<void(const fs::
     throw;
   }
   if (!fs::exists(tmp)) throw Error(target, "the writer produced no file");
+  const bool durableLater = insideStagedFolder(target);
+  if (!durableLater && !syncPath(tmp, false)) {
+    const std::string why = std::strerror(errno);
+    fs::remove(tmp, ec);
+    throw Error(target, "cannot flush the file to disk: " + why);
+  }
   fs::rename(tmp, target, ec);
   if (ec) {
     fs::remove(tmp, ec);
     throw Error(target, "cannot replace the file: " + ec.message());
   }
+  if (!durableLater) syncFolder(target.parent_path());
 }
 
 void writeTextAtomically(const fs::path& target, const std::string& text) {
@@ -59,17 +85,11 @@ std::string readTextFile(const fs::path& file) {
   return ss.str();
 }
 
-void prepareOutputFolder(const fs::path& folder, bool force) {
+void prepareOutputFolder(const fs::path& folder) {
   std::error_code ec;
   if (fs::exists(folder, ec)) {
     if (!fs::is_directory(folder, ec)) throw Error(folder, "exists and is not a folder");
-    if (!fs::is_empty(folder, ec)) {
-      if (!force)
-        throw Error(folder, "output folder is not empty (use --force to replace its content)");
-      for (const auto& entry : fs::directory_iterator(folder))
-        fs::remove_all(entry.path(), ec);
-      if (ec) throw Error(folder, "cannot empty the folder: " + ec.message());
-    }
+    if (!fs::is_empty(folder, ec)) throw Error(folder, "output folder is not empty");
     return;
   }
   fs::create_directories(folder, ec);

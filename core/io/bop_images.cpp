@@ -29,13 +29,6 @@ void writePng(const fs::path& file, const cv::Mat& image) {
   });
 }
 
-cv::Mat readImage(const fs::path& file, int flags) {
-  if (!fs::exists(file)) throw Error(file, "file does not exist");
-  cv::Mat m = cv::imread(file.string(), flags);
-  if (m.empty()) throw Error(file, "cannot be decoded as an image");
-  return m;
-}
-
 BopDepth depthToBop(const cv::Mat& metres) {
   CV_Assert(metres.type() == CV_32F);
   double farthest = 0;

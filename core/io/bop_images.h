@@ -5,12 +5,14 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "image_file.h"
+
 namespace gts::bop {
 
 // Encodes `image` as PNG (whatever the extension of `file`) and writes it atomically.
 void writePng(const std::filesystem::path& file, const cv::Mat& image);
-// cv::imread with `flags`; missing or undecodable file -> gts::Error naming it.
-cv::Mat readImage(const std::filesystem::path& file, int flags);
+using detail::imageTypeText;
+using detail::readImage;
 
 struct BopDepth {
   cv::Mat counts;     // CV_16U, counts * depthScale = mm, 0 = no measurement

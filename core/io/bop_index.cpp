@@ -6,6 +6,7 @@
 
 #include "bop_json.h"
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "gts/io/bop_format.h"
 
 namespace fs = std::filesystem;
@@ -26,7 +27,7 @@ std::vector<std::pair<int, fs::path>> sceneFolders(const fs::path& folder) {
   for (const auto& e : fs::directory_iterator(folder, ec)) {
     const std::string name = e.path().filename().string();
     if (e.is_directory() && allDigits(name) && name.size() <= 9)
-      out.emplace_back(std::stoi(name), e.path());
+      out.emplace_back(*parseInt(name), e.path());
   }
   std::sort(out.begin(), out.end());
   return out;
@@ -102,11 +103,12 @@ std::vector<ObjectModel> readModels(const fs::path& root, std::vector<std::strin
   } else if (fs::is_directory(folder)) {
     for (const auto& e : fs::directory_iterator(folder)) {
       const std::string stem = e.path().stem().string();
+      const std::optional<int> id = parseInt(stem.substr(4));
       if (e.path().extension() != ".ply" || stem.rfind("obj_", 0) != 0 ||
-          !allDigits(stem.substr(4)))
+          !allDigits(stem.substr(4)) || !id)
         continue;
       ObjectModel m;
-      m.id = std::stoi(stem.substr(4));
+      m.id = *id;
       m.meshFile = e.path();
       models[m.id] = m;
     }

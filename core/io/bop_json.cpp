@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
+#include "gts/dataset/plausible.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/bop_format.h"
 
@@ -34,14 +36,9 @@ void requireObject(const json& j, const fs::path& file, const std::string& where
 }
 
 int idFromKey(const std::string& key, const fs::path& file) {
-  std::size_t used = 0;
-  int id = -1;
-  try {
-    id = std::stoi(key, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != key.size() || key.empty() || id < 0)
+  const std::optional<int> parsed = parseInt(key);
+  const int id = parsed ? *parsed : -1;
+  if (id < 0)
     throw Error(file, "key \"" + key + "\" is not an image id (expected a number such as \"0\")");
   return id;
 }
@@ -103,6 +100,9 @@ Eigen::Isometry3d pose(const json& obj, const char* rKey, const char* tKey, cons
     throw Error(file, prefix(where) + "\"" + rKey + "\" is not a rotation matrix");
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
   p.linear() = svd.matrixU() * svd.matrixV().transpose();
+  const std::string problem = problemWithPose(p);
+  if (!problem.empty())
+    throw Error(file, prefix(where) + "\"" + rKey + "\", \"" + tKey + "\": " + problem);
   return p;
 }
 

@@ -13,6 +13,7 @@
 #include "bop_index.h"
 #include "bop_json.h"
 #include "gts/common/error.h"
+#include "gts/dataset/plausible.h"
 #include "gts/io/bop_format.h"
 #include "gts/io/label_sidecar.h"
 #include "gts/io/mesh_io.h"
@@ -88,9 +89,12 @@ class BopBackend : public DatasetBackend {
     v.sceneId = scene.id;
     v.viewId = info.id;
     v.color = bop::readImage(info.color, cv::IMREAD_COLOR);
-    const cv::Mat counts = bop::readImage(info.depth, cv::IMREAD_ANYDEPTH);
-    if (counts.type() != CV_16U && counts.type() != CV_8U)
-      throw Error(info.depth, "depth must be an 8- or 16-bit single-channel PNG");
+    // Unchanged, so that a colour or 8-bit image given as depth is refused rather than turned
+    // into grey levels read as millimetres.
+    const cv::Mat counts = bop::readImage(info.depth, cv::IMREAD_UNCHANGED);
+    if (counts.type() != CV_16UC1)
+      throw Error(info.depth, "depth must be a 16-bit single-channel PNG (BOP), found " +
+                                  bop::imageTypeText(counts));
     if (counts.size() != v.color.size())
       throw Error(info.depth, "is " + sizeText(counts) + " but the colour image " +
                                   info.color.filename().string() + " is " + sizeText(v.color));
@@ -105,6 +109,10 @@ class BopBackend : public DatasetBackend {
       throw Error(info.color, "is " + sizeText(v.color) + " but the principal point of cam_K in " +
                                   (scene.folder / "scene_camera.json").string() +
                                   " lies outside it (wrong image size?)");
+    const std::string problem = problemWithIntrinsics(v.intrinsics);
+    if (!problem.empty())
+      throw Error(scene.folder / "scene_camera.json",
+                  "im_id " + std::to_string(info.id) + ": \"cam_K\": " + problem);
     v.depth = bop::depthFromBop(counts, info.depthScale);
     v.cloud = cloudFromDepth(v.depth, v.intrinsics);
     v.cameraToScene = info.cameraToScene;

@@ -2,6 +2,7 @@
 // label sidecar only in finish(), so an interrupted export never looks like a complete dataset.
 // The layout and the scene_gt_info policy are described in gts/io/bop_format.h.
 #include <cmath>
+#include <locale>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -37,6 +38,7 @@ json bboxJson(const Eigen::Vector4i& b) {
 // BOP toolkit style: one image id per line, ids in numeric order, compact values.
 std::string dumpIndex(const std::map<int, json>& entries) {
   std::ostringstream out;
+  out.imbue(std::locale::classic());  // no digit grouping, whatever the global locale
   out << "{";
   bool first = true;
   for (const auto& [id, value] : entries) {
@@ -74,7 +76,7 @@ class BopWriter : public DatasetWriter {
   BopWriter(fs::path root, const WriterOptions& options) : root_(std::move(root)) {
     if (options.groundTruthOnly)
       throw Error(root_, "the BOP layout cannot be written as ground truth only");
-    prepareOutputFolder(root_, options.force);
+    prepareOutputFolder(root_);
   }
 
   void writeModel(const ObjectModel& model, const Mesh& mesh, const cv::Mat& modelCloudXyz,

@@ -1,9 +1,12 @@
 // Conversions between organized clouds, depth images and the pinhole camera that made them.
 // They live in io because the readers need them to turn a bare PCD into a View.
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "gts/common/error.h"
+#include "gts/dataset/plausible.h"
 #include "gts/io/pcd_io.h"
 
 namespace gts {
@@ -39,6 +42,11 @@ struct LineFit {
   }
 };
 
+double median(std::vector<double>& v) {
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
 }  // namespace
 
 cv::Mat depthFromCloud(const cv::Mat& xyz) {
@@ -69,22 +77,85 @@ CameraIntrinsics intrinsicsFromCloud(const cv::Mat& xyz, const std::filesystem::
     return file.empty() ? Error("cloud: " + problem) : Error(file, problem);
   };
   if (xyz.type() != CV_32FC3) throw fail("cloud is not CV_32FC3, cannot fit intrinsics");
-  LineFit fu, fv;
+  // One sample per valid point: its ratios x/z, y/z and its pixel. A ratio beyond 10 (84 degrees
+  // off the axis) is no pixel of a pinhole camera, so such points take no part.
+  struct Sample {
+    double a, b;
+    int u, v;
+  };
+  std::vector<Sample> samples;
+  samples.reserve(std::size_t(xyz.total()));
   for (int r = 0; r < xyz.rows; ++r)
     for (int c = 0; c < xyz.cols; ++c) {
       const cv::Vec3f& p = xyz.at<cv::Vec3f>(r, c);
       if (!valid(p)) continue;
-      fu.add(double(p[0]) / p[2], c);
-      fv.add(double(p[1]) / p[2], r);
+      const double a = double(p[0]) / p[2], b = double(p[1]) / p[2];
+      if (std::abs(a) <= 10 && std::abs(b) <= 10) samples.push_back({a, b, c, r});
     }
-  if (fu.n < 100)
-    throw fail("only " + std::to_string(int(fu.n)) +
+  if (samples.size() < 100)
+    throw fail("only " + std::to_string(samples.size()) +
                " valid points; at least 100 are needed to recover the camera intrinsics");
+  // A first estimate that a minority of corrupt points cannot move: neighbouring pixels of a
+  // pinhole camera differ by 1/fx in x/z (1/fy in y/z), so fx is the median of the inverse
+  // steps, and cx the median of u - fx x/z. (A least-squares fit of all points would follow a
+  // single point at x = 1e30.)
   CameraIntrinsics k;
-  if (!fu.solve(k.fx, k.cx) || !fv.solve(k.fy, k.cy))
-    throw fail("the valid points do not spread over the image; cannot recover the intrinsics");
+  {
+    std::vector<double> inverseU, inverseV;
+    std::vector<int> at(std::size_t(xyz.total()), -1);  // sample of each pixel
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      at[std::size_t(samples[i].v) * std::size_t(xyz.cols) + std::size_t(samples[i].u)] = int(i);
+    for (const Sample& q : samples) {
+      const std::size_t p = std::size_t(q.v) * std::size_t(xyz.cols) + std::size_t(q.u);
+      if (q.u + 1 < xyz.cols && at[p + 1] >= 0) {
+        const double d = samples[std::size_t(at[p + 1])].a - q.a;
+        if (d > 0) inverseU.push_back(1 / d);
+      }
+      if (q.v + 1 < xyz.rows && at[p + std::size_t(xyz.cols)] >= 0) {
+        const double d = samples[std::size_t(at[p + std::size_t(xyz.cols)])].b - q.b;
+        if (d > 0) inverseV.push_back(1 / d);
+      }
+    }
+    if (inverseU.size() < 50 || inverseV.size() < 50)
+      throw fail("the valid points do not spread over the image; cannot recover the intrinsics");
+    k.fx = median(inverseU);
+    k.fy = median(inverseV);
+    std::vector<double> cu, cv;
+    for (const Sample& q : samples) {
+      cu.push_back(q.u - k.fx * q.a);
+      cv.push_back(q.v - k.fy * q.b);
+    }
+    k.cx = median(cu);
+    k.cy = median(cv);
+  }
+  // Then least squares on the points within a pixel of where the camera puts them, twice.
+  std::vector<char> inlier(samples.size(), 0);
+  for (int round = 0; round < 3; ++round) {
+    std::size_t inliers = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const Sample& q = samples[i];
+      const double du = k.fx * q.a + k.cx - q.u, dv = k.fy * q.b + k.cy - q.v;
+      inlier[i] = du * du + dv * dv <= 1.0;
+      inliers += inlier[i];
+    }
+    if (inliers < samples.size() / 2)
+      throw fail("only " + std::to_string(inliers) + " of " + std::to_string(samples.size()) +
+                 " valid points lie where one pinhole camera would see them; the cloud is not "
+                 "organized in camera coordinates (or is corrupt)");
+    if (round == 2) break;
+    LineFit fu, fv;
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      if (inlier[i]) {
+        fu.add(samples[i].a, samples[i].u);
+        fv.add(samples[i].b, samples[i].v);
+      }
+    if (!fu.solve(k.fx, k.cx) || !fv.solve(k.fy, k.cy))
+      throw fail("the valid points do not spread over the image; cannot recover the intrinsics");
+  }
   k.width = xyz.cols;
   k.height = xyz.rows;
+  const std::string problem = problemWithIntrinsics(k);
+  if (!problem.empty()) throw fail("camera recovered from the cloud: " + problem);
   return k;
 }
 

@@ -6,6 +6,7 @@
 
 #include "gts/common/error.h"
 #include "gts/io/pcd_io.h"
+#include "gts/io/staged_folder.h"
 #include "gts/io/willow_format.h"
 
 namespace fs = std::filesystem;
@@ -40,8 +41,8 @@ OrganizedCloud verticesAsCloud(const Mesh& mesh) {
 
 }  // namespace
 
-// The writer empties its output folder when forced, so the two folders must be disjoint: writing
-// into the source would corrupt it, and a source inside the output would be deleted.
+// A forced run replaces its output folder, so the two folders must be disjoint: writing into the
+// source would corrupt it, and a source inside the output would be deleted.
 void refuseOverlap(const fs::path& sourceRoot, const fs::path& out) {
   const fs::path src = fs::weakly_canonical(fs::absolute(sourceRoot)).lexically_normal();
   const fs::path dst = fs::weakly_canonical(fs::absolute(out)).lexically_normal();
@@ -79,10 +80,14 @@ void writeModels(const Dataset& source, DatasetWriter& writer,
   }
 }
 
-void convertDataset(const Dataset& source, DatasetFormat format, const fs::path& out,
-                    const WriterOptions& options, ProgressSink& progress) {
+std::vector<std::string> convertDataset(const Dataset& source, DatasetFormat format,
+                                        const fs::path& out, const WriterOptions& options,
+                                        ProgressSink& progress) {
   refuseOverlap(source.root(), out);
-  std::unique_ptr<DatasetWriter> writer = makeDatasetWriter(format, out, options);
+  StagedFolder staged(out, options.force, "convert");
+  WriterOptions inside = options;
+  inside.force = false;  // the working folder is new and empty
+  std::unique_ptr<DatasetWriter> writer = makeDatasetWriter(format, staged.path(), inside);
 
   // + the index files at the end
   const std::size_t steps = source.viewCount() + modelPartCount(source) + 1;
@@ -106,7 +111,10 @@ void convertDataset(const Dataset& source, DatasetFormat format, const fs::path&
   if (source.gravity) writer->setGravity(*source.gravity);
   step("writing index files");
   writer->finish();
+  progress.throwIfCancelled();
+  staged.commit();
   progress.report(1.0, "done");
+  return staged.notes();
 }
 
 }  // namespace gts

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gts/common/error.h"
+#include "gts/dataset/plausible.h"
 #include "gts/io/atomic_file.h"
 
 namespace fs = std::filesystem;
@@ -32,6 +33,9 @@ LabelSidecar LabelSidecar::read(const fs::path& datasetRoot) {
       const auto g = j.at("gravity").get<std::vector<double>>();
       if (g.size() != 3) throw Error(file, "\"gravity\" must hold 3 numbers");
       sidecar.gravity = Eigen::Vector3d(g[0], g[1], g[2]);
+      const std::string problem = problemWithDirection(*sidecar.gravity);
+      if (!problem.empty()) throw Error(file, "\"gravity\": " + problem);
+      sidecar.gravity->normalize();
     }
     for (const auto& e : j.value("labels", json::array())) {
       Entry entry{visibilityLabelFromString(e.at("label").get<std::string>()),

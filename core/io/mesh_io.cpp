@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "gts/common/error.h"
+#include "gts/dataset/plausible.h"
 #include "gts/io/atomic_file.h"
+#include "image_file.h"
 #include "mesh_formats.h"
 
 namespace fs = std::filesystem;
@@ -20,9 +22,23 @@ Mesh readMesh(const fs::path& file, double scale) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   if (!fs::exists(file)) throw Error(file, "file does not exist");
-  if (ext == ".ply") return detail::readPly(file, scale);
-  if (ext == ".obj") return detail::readObj(file, scale);
-  throw Error(file, "unknown mesh format '" + ext + "' (expected .ply or .obj)");
+  Mesh mesh;
+  if (ext == ".ply")
+    mesh = detail::readPly(file, scale);
+  else if (ext == ".obj")
+    mesh = detail::readObj(file, scale);
+  else
+    throw Error(file, "unknown mesh format '" + ext + "' (expected .ply or .obj)");
+  // A NaN or absurd vertex would be copied into every export and abort the renderer.
+  const std::string problem = problemWithMesh(mesh);
+  if (!problem.empty()) throw Error(file, problem);
+  const auto finite = [](const auto& v) { return v.allFinite(); };
+  if (!std::all_of(mesh.normals.begin(), mesh.normals.end(), finite)) mesh.computeNormals();
+  if (!std::all_of(mesh.uvs.begin(), mesh.uvs.end(), finite))
+    throw Error(file, "a texture coordinate is not finite");
+  if (!std::all_of(mesh.colors.begin(), mesh.colors.end(), finite))
+    throw Error(file, "a vertex colour is not finite");
+  return mesh;
 }
 
 namespace detail {
@@ -31,11 +47,11 @@ cv::Mat readTexture(const fs::path& mesh, const std::string& name) {
   const fs::path texture = mesh.parent_path() / name;
   if (!fs::exists(texture))
     throw Error(mesh, "names texture '" + name + "' but " + texture.string() + " does not exist");
-  cv::Mat image = cv::imread(texture.string(), cv::IMREAD_COLOR);
-  if (image.empty())
-    throw Error(mesh, "names texture '" + name + "' but " + texture.string() +
-                          " cannot be decoded as an image");
-  return image;
+  try {
+    return readImage(texture, cv::IMREAD_COLOR);
+  } catch (const Error& e) {
+    throw Error(mesh, "names texture '" + name + "', but " + e.what());
+  }
 }
 
 void writePng(const fs::path& file, const cv::Mat& texture) {

@@ -2,7 +2,9 @@
 // corner forms (negative indices count from the end), polygons fanned into triangles; mtllib's
 // map_Kd gives the texture. A mesh has one UV and normal per vertex, so every distinct
 // (position, uv, normal) triple of the faces becomes its own vertex.
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "mesh_formats.h"
 
 namespace fs = std::filesystem;
@@ -24,6 +27,23 @@ std::string restOfLine(std::istringstream& ls) {
   while (!s.empty() && std::isspace((unsigned char)s.back()))
     s.pop_back();
   return s;
+}
+
+// The numbers at the start of the rest of the line, up to the first word that is not one; read
+// with from_chars, so a comma-decimal locale cannot turn "0.5" into 0.
+std::vector<double> leadingNumbers(std::istringstream& ls) {
+  std::vector<double> out;
+  for (std::string word; ls >> word;) {
+    const std::optional<double> v = parseDouble(word);
+    if (!v) break;
+    out.push_back(*v);
+  }
+  return out;
+}
+
+bool finite(const std::vector<double>& v, std::size_t n) {
+  return std::all_of(v.begin(), v.begin() + std::ptrdiff_t(n),
+                     [](double x) { return std::isfinite(x); });
 }
 
 // map_Kd of every material of an MTL file. Options (-s 1 1 1, -bm 0.5, ...) precede the file
@@ -52,14 +72,9 @@ std::map<std::string, std::string> readMaterials(const fs::path& mtl) {
 // 1-based or negative OBJ index -> 0-based; -1 when absent.
 int resolve(const fs::path& file, int line, const std::string& s, std::size_t count) {
   if (s.empty()) return -1;
-  int i = 0;
-  try {
-    std::size_t used = 0;
-    i = std::stoi(s, &used);
-    if (used != s.size()) throw std::invalid_argument(s);
-  } catch (const std::exception&) {
-    throw Error(file, "line " + std::to_string(line) + ": bad face index '" + s + "'");
-  }
+  const std::optional<int> parsed = parseInt(s);
+  if (!parsed) throw Error(file, "line " + std::to_string(line) + ": bad face index '" + s + "'");
+  const int i = *parsed;
   const long long r = i > 0 ? i - 1 : (long long)count + i;
   if (i == 0 || r < 0 || r >= (long long)count)
     throw Error(file, "line " + std::to_string(line) + ": face index " + s + " out of range (" +
@@ -140,19 +155,21 @@ Mesh readObj(const fs::path& file, double scale) {
       return Error(file, "line " + std::to_string(lineNo) + ": " + what);
     };
     if (key == "v") {
-      double x, y, z, r, g, b;
-      if (!(ls >> x >> y >> z)) throw bad("vertex needs three numbers");
-      positions.emplace_back(float(x * scale), float(y * scale), float(z * scale));
-      if (ls >> r >> g >> b) colors.emplace_back(float(r), float(g), float(b));
+      const std::vector<double> n = leadingNumbers(ls);
+      if (n.size() < 3) throw bad("vertex needs three numbers");
+      if (!finite(n, 3)) throw bad("vertex has a non-finite coordinate");
+      positions.emplace_back(float(n[0] * scale), float(n[1] * scale), float(n[2] * scale));
+      if (n.size() >= 6) colors.emplace_back(float(n[3]), float(n[4]), float(n[5]));
     } else if (key == "vt") {
-      double u, v = 0;
-      if (!(ls >> u)) throw bad("texture coordinate needs a number");
-      ls >> v;
-      texcoords.emplace_back(float(u), float(v));
+      const std::vector<double> n = leadingNumbers(ls);
+      if (n.empty()) throw bad("texture coordinate needs a number");
+      if (!finite(n, std::min<std::size_t>(2, n.size())))
+        throw bad("texture coordinate is not finite");
+      texcoords.emplace_back(float(n[0]), float(n.size() > 1 ? n[1] : 0.0));
     } else if (key == "vn") {
-      double x, y, z;
-      if (!(ls >> x >> y >> z)) throw bad("normal needs three numbers");
-      normals.emplace_back(float(x), float(y), float(z));
+      const std::vector<double> n = leadingNumbers(ls);
+      if (n.size() < 3) throw bad("normal needs three numbers");
+      normals.emplace_back(float(n[0]), float(n[1]), float(n[2]));
     } else if (key == "f") {
       std::vector<Corner> face;
       for (std::string corner; ls >> corner;) {

@@ -1,9 +1,9 @@
 // OBJ + MTL (+ PNG texture). Vertex colours go after the position ("v x y z r g b"), the
 // extension MeshLab and Open3D read; every corner names its vertex's own uv and normal.
-#include <cstdio>
 #include <string>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/mesh_io.h"
 #include "mesh_formats.h"
@@ -13,10 +13,10 @@ namespace fs = std::filesystem;
 namespace gts {
 namespace {
 
-void append(std::string& out, const char* fmt, double a, double b, double c) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, fmt, a, b, c);
-  out += buf;
+// " a b c" with `digits` significant digits (9 keep a float exact), whatever the locale.
+void append(std::string& out, double a, double b, double c, int digits) {
+  for (double v : {a, b, c})
+    out += " " + formatGeneral(v, digits);
 }
 
 }  // namespace
@@ -35,18 +35,18 @@ void writeObj(const fs::path& file, const Mesh& mesh, double scale) {
   std::string out = "# Written by GT Studio\nmtllib " + stem + ".mtl\nusemtl material_0\n";
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const auto& v = mesh.vertices[i];
-    append(out, "v %.9g %.9g %.9g", v.x() * scale, v.y() * scale, v.z() * scale);
-    if (colors)
-      append(out, " %.6g %.6g %.6g", mesh.colors[i].x(), mesh.colors[i].y(), mesh.colors[i].z());
+    out += "v";
+    append(out, v.x() * scale, v.y() * scale, v.z() * scale, 9);
+    if (colors) append(out, mesh.colors[i].x(), mesh.colors[i].y(), mesh.colors[i].z(), 6);
     out += "\n";
   }
-  for (const auto& t : mesh.uvs) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "vt %.9g %.9g\n", t.x(), t.y());
-    out += buf;
+  for (const auto& t : mesh.uvs)
+    out += "vt " + formatGeneral(t.x(), 9) + " " + formatGeneral(t.y(), 9) + "\n";
+  for (const auto& n : mesh.normals) {
+    out += "vn";
+    append(out, n.x(), n.y(), n.z(), 9);
+    out += "\n";
   }
-  for (const auto& n : mesh.normals)
-    append(out, "vn %.9g %.9g %.9g\n", n.x(), n.y(), n.z());
   for (const auto& t : mesh.triangles) {
     out += "f";
     for (int k = 0; k < 3; ++k) {

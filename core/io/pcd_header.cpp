@@ -3,9 +3,11 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 
 namespace fs = std::filesystem;
 
@@ -23,14 +25,16 @@ std::vector<std::string> tokens(const std::string& line) {
   return out;
 }
 
-long long toInteger(const fs::path& file, const std::string& key, const std::string& s) {
-  try {
-    std::size_t used = 0;
-    const long long v = std::stoll(s, &used);
-    if (used == s.size() && v >= 0) return v;
-  } catch (const std::exception&) {
-  }
-  throw Error(file, "PCD header: " + key + " value '" + s + "' is not a non-negative integer");
+long long toInteger(const fs::path& file, const std::string& key, const std::string& s,
+                    long long max) {
+  const std::optional<long long> v = parseInteger(s);
+  if (!v || *v < 0)
+    throw Error(file, "PCD header: " + key + " value '" + s.substr(0, 30) +
+                          "' is not a non-negative integer");
+  if (*v > max)
+    throw Error(file,
+                "PCD header: " + key + " value " + s + " is larger than " + std::to_string(max));
+  return *v;
 }
 
 }  // namespace
@@ -51,6 +55,7 @@ PcdHeaderText parsePcdHeader(const fs::path& file) {
   std::size_t offset = 0;
   for (std::string line; std::getline(in, line);) {
     offset += line.size() + 1;
+    ++h.headerLines;
     if (offset > kMaxHeaderBytes) break;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto t = tokens(line);
@@ -63,21 +68,21 @@ PcdHeaderText parsePcdHeader(const fs::path& file) {
       h.fields = values;
     } else if (key == "SIZE") {
       for (const auto& v : values)
-        h.sizes.push_back(int(toInteger(file, key, v)));
+        h.sizes.push_back(int(toInteger(file, key, v, 8)));
     } else if (key == "TYPE") {
       for (const auto& v : values)
         h.types.push_back(v.empty() ? '?' : v[0]);
     } else if (key == "COUNT") {
       sawCount = true;
       for (const auto& v : values)
-        h.counts.push_back(int(toInteger(file, key, v)));
+        h.counts.push_back(int(toInteger(file, key, v, kMaxPcdCount)));
     } else if (key == "WIDTH" && values.size() == 1) {
-      h.width = toInteger(file, key, values[0]);
+      h.width = toInteger(file, key, values[0], kMaxPcdPoints);
       sawWidth = true;
     } else if (key == "HEIGHT" && values.size() == 1) {
-      h.height = toInteger(file, key, values[0]);
+      h.height = toInteger(file, key, values[0], kMaxPcdPoints);
     } else if (key == "POINTS" && values.size() == 1) {
-      h.points = toInteger(file, key, values[0]);
+      h.points = toInteger(file, key, values[0], kMaxPcdPoints);
       sawPoints = true;
     } else if (key == "DATA" && values.size() == 1) {
       h.data = values[0];
@@ -105,7 +110,17 @@ PcdHeaderText parsePcdHeader(const fs::path& file) {
       throw Error(file, "PCD header: field '" + h.fields[i] + "' has unsupported type " +
                             std::string(1, ty) + std::to_string(s));
   }
+  for (std::size_t i = 0; i < h.fields.size(); ++i)
+    if (h.counts[i] < 1) throw Error(file, "PCD header: field '" + h.fields[i] + "' has COUNT 0");
+  // Both at most 2^31, so the product cannot overflow.
+  if (h.width * h.height > kMaxPcdPoints)
+    throw Error(file, "PCD header: WIDTH x HEIGHT " + std::to_string(h.width) + " x " +
+                          std::to_string(h.height) + " is more than " +
+                          std::to_string(kMaxPcdPoints) + " points");
   if (!sawPoints) h.points = h.width * h.height;
+  if (h.pointSize() > kMaxPcdPointBytes)
+    throw Error(file, "PCD header: one point would take " + std::to_string(h.pointSize()) +
+                          " bytes (more than " + std::to_string(kMaxPcdPointBytes) + ")");
   if (h.points != h.width * h.height)
     throw Error(file, "PCD header: POINTS " + std::to_string(h.points) + " is not WIDTH x HEIGHT " +
                           std::to_string(h.width * h.height));
@@ -117,6 +132,7 @@ void checkPcdBody(const fs::path& file, const PcdHeaderText& h) {
   std::error_code ec;
   const std::uintmax_t fileSize = fs::file_size(file, ec);
   if (ec) throw Error(file, "cannot get the file size: " + ec.message());
+  // At most 2^31 points of at most 2^24 bytes: fits in 64 bits.
   const std::uintmax_t expected = std::uintmax_t(h.points) * h.pointSize();
   const auto truncated = [&](std::uintmax_t have) {
     return Error(file, "truncated: the header promises " + std::to_string(h.points) + " points (" +
@@ -139,6 +155,12 @@ void checkPcdBody(const fs::path& file, const PcdHeaderText& h) {
     throw Error(file, "compressed body unpacks to " + std::to_string(sizes[1]) +
                           " bytes but the header promises " + std::to_string(expected));
   const std::uintmax_t have = fileSize - h.bodyOffset - sizeof sizes;
+  // LZF encodes at most 264 bytes in 3, so a body cannot unpack to much more than 88 times its
+  // size; a header that says otherwise would only make PCL allocate what the data cannot fill.
+  if (std::uintmax_t(sizes[1]) > 100 * std::uintmax_t(sizes[0]) + 1024)
+    throw Error(file, "compressed body of " + std::to_string(sizes[0]) +
+                          " bytes cannot unpack to the " + std::to_string(sizes[1]) +
+                          " bytes the header promises (corrupt)");
   if (have < sizes[0])
     throw Error(file, "truncated: the compressed body should hold " + std::to_string(sizes[0]) +
                           " bytes but the file holds " + std::to_string(have));

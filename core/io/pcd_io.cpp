@@ -13,7 +13,9 @@
 #include <limits>
 
 #include "gts/common/error.h"
+#include "gts/dataset/plausible.h"
 #include "gts/io/atomic_file.h"
+#include "pcd_ascii.h"
 #include "pcd_header.h"
 
 namespace fs = std::filesystem;
@@ -57,6 +59,10 @@ double scalarAt(const std::uint8_t* p, std::uint8_t type) {
       return as<std::uint32_t>(p);
     case pcl::PCLPointField::FLOAT32:
       return as<float>(p);
+    case pcl::PCLPointField::INT64:
+      return as<std::int64_t>(p);
+    case pcl::PCLPointField::UINT64:
+      return as<std::uint64_t>(p);
     case pcl::PCLPointField::FLOAT64:
       return as<double>(p);
     default:
@@ -67,8 +73,36 @@ double scalarAt(const std::uint8_t* p, std::uint8_t type) {
 // Loads the whole file and checks what every reader here relies on: the points the header
 // promises are all there. The header and body size are checked by us first (PCL crashes on some
 // bad files); PCL then reports some failures by return code and some by exception.
+// An ASCII body read by our own reader (see pcd_ascii.h), laid out as PCL would lay it out.
+pcl::PCLPointCloud2 asciiCloud(const fs::path& file, const detail::PcdHeaderText& h) {
+  detail::PcdAsciiBody body = detail::readPcdAsciiBody(file, h);
+  pcl::PCLPointCloud2 cloud;
+  cloud.width = std::uint32_t(h.width);
+  cloud.height = std::uint32_t(h.height);
+  std::uint32_t offset = 0;
+  for (std::size_t i = 0; i < h.fields.size(); ++i) {
+    pcl::PCLPointField f;
+    f.name = h.fields[i];
+    f.offset = offset;
+    f.datatype = std::uint8_t(pcl::getFieldType(h.sizes[i], h.types[i]));
+    f.count = std::uint32_t(h.counts[i]);
+    cloud.fields.push_back(f);
+    offset += std::uint32_t(h.sizes[i] * h.counts[i]);
+  }
+  cloud.point_step = offset;
+  cloud.row_step = offset * cloud.width;
+  cloud.is_dense = body.dense;
+  cloud.data = std::move(body.data);
+  return cloud;
+}
+
+// Loads the whole file and checks what every reader here relies on: the points the header
+// promises are all there. The header and body size are checked by us first (PCL crashes on some
+// bad files); PCL then reports some failures by return code and some by exception.
 pcl::PCLPointCloud2 loadCloud(const fs::path& file) {
-  detail::checkPcdBody(file, detail::parsePcdHeader(file));
+  const detail::PcdHeaderText header = detail::parsePcdHeader(file);
+  if (header.data == "ascii") return asciiCloud(file, header);
+  detail::checkPcdBody(file, header);
   pcl::PCLPointCloud2 cloud;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
@@ -120,6 +154,11 @@ OrganizedCloud toMats(const pcl::PCLPointCloud2& cloud, int rows, int cols) {
     cv::Vec3f& q = out.xyz.at<cv::Vec3f>(int(i / cols), int(i % cols));
     for (int k = 0; k < 3; ++k)
       q[k] = float(scalarAt(p + f[k]->offset, f[k]->datatype));
+    // No sensor of a tabletop scene measures a point a kilometre away: such a point (x = 3e38,
+    // say) is corrupt and counts as no measurement, as a NaN does.
+    if (!(std::abs(q[0]) <= kMaxPlausibleDistance && std::abs(q[1]) <= kMaxPlausibleDistance &&
+          std::abs(q[2]) <= kMaxPlausibleDistance))
+      q = cv::Vec3f::all(std::numeric_limits<float>::quiet_NaN());
     if (rgb) {
       const std::uint8_t* c = p + rgb->offset;
       out.color.at<cv::Vec3b>(int(i / cols), int(i % cols)) = cv::Vec3b(c[0], c[1], c[2]);

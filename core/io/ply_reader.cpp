@@ -5,7 +5,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -14,6 +13,7 @@
 #include <vector>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "mesh_formats.h"
 
 namespace fs = std::filesystem;
@@ -214,15 +214,16 @@ class Body {
     while (pos_ < bytes_.size() && std::isspace((unsigned char)bytes_[pos_]))
       ++pos_;
     if (pos_ >= bytes_.size()) throw truncated();
-    const char* start = bytes_.c_str() + pos_;
-    char* end = nullptr;
-    const double v = std::strtod(start, &end);
-    if (end == start)
-      throw Error(file_, "unparsable value '" +
-                             std::string(start, std::min<std::size_t>(20, std::strlen(start))) +
-                             "' in " + where());
-    pos_ += std::size_t(end - start);
-    return v;
+    std::size_t end = pos_;
+    while (end < bytes_.size() && !std::isspace((unsigned char)bytes_[end]))
+      ++end;
+    const std::string_view word(bytes_.data() + pos_, end - pos_);
+    const std::optional<double> v = parseDouble(word);
+    if (!v)
+      throw Error(file_,
+                  "unparsable value '" + std::string(word.substr(0, 20)) + "' in " + where());
+    pos_ = end;
+    return *v;
   }
 
   std::string where() const { return element_ + " " + std::to_string(index_); }

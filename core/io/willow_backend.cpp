@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "gts/io/mesh_io.h"
 #include "gts/io/pcd_io.h"
 #include "willow_layout.h"
@@ -20,7 +21,7 @@ double visibleFractionFrom(const fs::path& file) {
                           " numbers; an occlusion file holds one (the occluded fraction)");
   // Tolerate rounding just outside [0, 1]; anything further out is not a fraction.
   if (v[0] < -1e-6 || v[0] > 1 + 1e-6)
-    throw Error(file, "occluded fraction " + std::to_string(v[0]) + " is outside [0, 1]");
+    throw Error(file, "occluded fraction " + formatNumber(v[0]) + " is outside [0, 1]");
   return std::min(1.0, std::max(0.0, 1.0 - v[0]));
 }
 

@@ -4,10 +4,11 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
+#include "gts/dataset/plausible.h"
 #include "gts/io/atomic_file.h"
 
 namespace fs = std::filesystem;
@@ -120,9 +121,7 @@ std::optional<int> numberAfter(const std::string& name, const std::string& prefi
     ++end;
   if (end == prefix.size() || end - prefix.size() > 10) return std::nullopt;
   if (end != name.size() && !(allowRest && name[end] == '_')) return std::nullopt;
-  const long long v = std::stoll(name.substr(prefix.size(), end - prefix.size()));
-  if (v > 2147483647LL) return std::nullopt;
-  return int(v);
+  return parseInt(std::string_view(name).substr(prefix.size(), end - prefix.size()));
 }
 
 std::vector<double> readNumbers(const fs::path& file) {
@@ -138,11 +137,11 @@ std::vector<double> readNumbers(const fs::path& file) {
     while (j < text.size() && !std::isspace((unsigned char)text[j]) && text[j] != ',')
       ++j;
     const std::string word = text.substr(i, j - i);
-    char* end = nullptr;
-    const double v = std::strtod(word.c_str(), &end);
-    if (end != word.c_str() + word.size())
+    const std::optional<double> parsed = parseDouble(word);
+    if (!parsed)
       throw Error(file, "'" + word.substr(0, 30) + "' (value " + std::to_string(values.size() + 1) +
                             ") is not a number");
+    const double v = *parsed;
     if (!std::isfinite(v))
       throw Error(file, "value " + std::to_string(values.size() + 1) + " is " + word +
                             "; poses and occlusions must be finite numbers");
@@ -172,20 +171,19 @@ Eigen::Isometry3d readPoseFile(const fs::path& file, bool leadingExtra, bool* ha
     throw Error(file, "the last row of the 4x4 matrix is not 0 0 0 1");
   if (orthoError > 1e-3 || m.topLeftCorner<3, 3>().determinant() < 0)
     throw Error(file, "the 3x3 part of the matrix is not a rotation (error " +
-                          std::to_string(orthoError) + ")");
+                          formatGeneral(orthoError, 3) + ")");
   Eigen::Isometry3d pose;
   pose.matrix() = m;
+  const std::string problem = problemWithPose(pose);
+  if (!problem.empty()) throw Error(file, problem);
   return pose;
 }
 
 std::string poseText(const Eigen::Isometry3d& pose) {
   std::string out;
-  char buf[40];
   for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) {
-      std::snprintf(buf, sizeof buf, "%.17g", pose.matrix()(r, c));
-      out += (c ? " " : "") + std::string(buf);
-    }
+    for (int c = 0; c < 4; ++c)
+      out += (c ? " " : "") + formatNumber(pose.matrix()(r, c));
     out += "\n";
   }
   return out;

@@ -6,6 +6,7 @@
 #include <regex>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "gts/io/label_sidecar.h"
 #include "gts/io/open_dataset.h"
 #include "willow_backend.h"
@@ -125,10 +126,13 @@ std::map<std::string, std::map<std::pair<int, int>, WillowAnnotationFiles>> list
       ++unrecognised;
       continue;
     }
-    const int obj = std::stoi(m[2].str()), k = std::stoi(m[3].str());
-    WillowAnnotationFiles& a = out[m[1].str()][{obj, k}];
-    a.objectId = obj;
-    a.instanceIndex = k;
+    const std::optional<int> obj = parseInt(m[2].str()), k = parseInt(m[3].str());
+    if (!obj || !k)
+      throw Error(f, "object number " + m[2].str() + " or instance index " + m[3].str() +
+                         " in the file name is too large (at most 2147483647)");
+    WillowAnnotationFiles& a = out[m[1].str()][{*obj, *k}];
+    a.objectId = *obj;
+    a.instanceIndex = *k;
     (isOcclusion ? a.occlusion : a.pose) = f;
   }
   return out;

@@ -7,6 +7,7 @@
 #include "gts/common/error.h"
 #include "gts/io/pcd_io.h"
 #include "gts/io/willow_format.h"
+#include "image_file.h"
 #include "willow_layout.h"
 
 namespace fs = std::filesystem;
@@ -42,8 +43,7 @@ TrainingViewData readWillowTrainingView(const TrainingView& view) {
   data.cloud = std::move(cloud.xyz);
   data.color = std::move(cloud.color);
   if (!view.color.empty()) {
-    cv::Mat png = cv::imread(view.color.string(), cv::IMREAD_COLOR);
-    if (png.empty()) throw Error(view.color, "cannot be read as an image");
+    cv::Mat png = detail::readImage(view.color, cv::IMREAD_COLOR);
     if (png.size() != data.cloud.size())
       throw Error(view.color,
                   "image is " + std::to_string(png.cols) + "x" + std::to_string(png.rows) +

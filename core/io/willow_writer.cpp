@@ -8,6 +8,7 @@
 #include <set>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/label_sidecar.h"
 #include "gts/io/mesh_io.h"
@@ -24,9 +25,7 @@ namespace {
 using detail::objectFolderName;
 
 std::string numberText(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g\n", v);
-  return buf;
+  return formatNumber(v) + "\n";
 }
 
 // The cloud of a view as TUW wants it: organized XYZRGB. Views that have only depth (BOP) get
@@ -59,7 +58,7 @@ class WillowWriter : public DatasetWriter {
  public:
   WillowWriter(fs::path root, const WriterOptions& options)
       : root_(std::move(root)), groundTruthOnly_(options.groundTruthOnly) {
-    prepareOutputFolder(root_, options.force);
+    prepareOutputFolder(root_);
   }
 
   void writeModel(const ObjectModel& model, const Mesh& mesh, const cv::Mat& modelCloudXyz,

@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "gts/common/error.h"
+#include "gts/dataset/plausible.h"
 #include "render_impl.h"
 
 namespace gts::render_detail {
@@ -53,19 +54,9 @@ std::unique_ptr<MeshEntry> buildMeshEntry(RTCDevice device, std::shared_ptr<cons
   entry->vertexColors = !m.colors.empty() && m.colors.size() == nv;
   if (m.hasUv()) entry->texture = bgr8Texture(m.texture, handle);
 
-  for (std::size_t i = 0; i < m.triangles.size(); ++i) {
-    const Eigen::Vector3i& t = m.triangles[i];
-    for (int k = 0; k < 3; ++k) {
-      if (t[k] < 0 || std::size_t(t[k]) >= nv) {
-        throw Error(meshName(handle) + ": triangle " + std::to_string(i) + " refers to vertex " +
-                    std::to_string(t[k]) + " but the mesh has " + std::to_string(nv) + " vertices");
-      }
-    }
-  }
-  for (std::size_t i = 0; i < nv; ++i) {
-    if (!m.vertices[i].allFinite())
-      throw Error(meshName(handle) + ": vertex " + std::to_string(i) + " is not finite");
-  }
+  // Non-finite or absurdly large vertices would make Embree's bounds invalid.
+  const std::string problem = problemWithMesh(m);
+  if (!problem.empty()) throw Error(meshName(handle) + ": " + problem);
 
   entry->mesh = std::move(mesh);
   if (m.empty()) return entry;  // nothing to hit; render() skips its instances

@@ -3,6 +3,7 @@
 #include "gts/render/renderer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <mutex>
 #include <string>
@@ -10,6 +11,7 @@
 #include <thread>
 
 #include "gts/common/error.h"
+#include "gts/dataset/plausible.h"
 #include "render_impl.h"
 
 namespace gts {
@@ -45,14 +47,10 @@ struct SceneDeleter {
 };
 using ScenePtr = std::unique_ptr<RTCSceneTy, SceneDeleter>;
 
+// Embree aborts the process on a ray it cannot represent; a plausible camera casts none.
 void validateCamera(const CameraIntrinsics& c) {
-  const bool ok = std::isfinite(c.fx) && std::isfinite(c.fy) && std::isfinite(c.cx) &&
-                  std::isfinite(c.cy) && c.fx > 0 && c.fy > 0 && c.width > 0 && c.height > 0;
-  if (!ok) {
-    throw Error("render: invalid camera (fx " + std::to_string(c.fx) + ", fy " +
-                std::to_string(c.fy) + ", " + std::to_string(c.width) + "x" +
-                std::to_string(c.height) + ")");
-  }
+  const std::string problem = problemWithRenderCamera(c);
+  if (!problem.empty()) throw Error("render: invalid camera: " + problem);
 }
 
 // Uninitialised: the tile workers write every pixel, background included.
@@ -140,8 +138,8 @@ RenderOutput Renderer::render(const CameraIntrinsics& camera,
     }
   }
   for (std::size_t i = 0; i < instances.size(); ++i) {
-    if (!instances[i].pose.matrix().allFinite())
-      throw Error("render: instance " + std::to_string(i) + " has a non-finite pose");
+    const std::string problem = problemWithPose(instances[i].pose);
+    if (!problem.empty()) throw Error("render: instance " + std::to_string(i) + ": " + problem);
   }
 
   RenderOutput out;
@@ -193,18 +191,25 @@ RenderOutput Renderer::render(const CameraIntrinsics& camera,
   int threads = options.threads > 0 ? options.threads : int(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, frame.tileCount());
   std::atomic<int> nextTile{0};
-  std::vector<std::thread> workers;
-  workers.reserve(std::size_t(threads - 1));
+  const auto work = [&frame, &nextTile] { render_detail::traceTiles(frame, nextTile); };
+  // traceTiles cannot throw, but starting a thread can: the workers already started are joined
+  // however this function is left (a joinable std::thread destroyed would end the program).
+  struct Joiner {
+    std::vector<std::thread> threads;
+    ~Joiner() {
+      for (auto& t : threads)
+        if (t.joinable()) t.join();
+    }
+  } workers;
+  workers.threads.reserve(std::size_t(threads - 1));
   for (int t = 1; t < threads; ++t) {
     try {
-      workers.emplace_back([&frame, &nextTile] { render_detail::traceTiles(frame, nextTile); });
+      workers.threads.emplace_back(work);
     } catch (const std::system_error&) {
       break;  // out of threads: the ones already running (and this one) take all the tiles
     }
   }
-  render_detail::traceTiles(frame, nextTile);  // the calling thread works too
-  for (auto& w : workers)
-    w.join();
+  work();  // the calling thread works too
   return out;
 }
 

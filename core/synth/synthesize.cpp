@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "gts/common/error.h"
+#include "gts/io/staged_folder.h"
 #include "gts/synth/generator.h"
 
 namespace gts {
@@ -106,7 +107,10 @@ SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesyste
     progress.report(std::min(1.0, done / total), stage);
   };
 
-  auto writer = makeDatasetWriter(options.format, out, WriterOptions{options.force});
+  // Built beside `out` and renamed into place when complete: a killed run leaves no dataset
+  // under the final name, and --force keeps the old one until the new one is there.
+  StagedFolder staged(out, options.force, "synth");
+  auto writer = makeDatasetWriter(options.format, staged.path());
   writer->setGravity(Eigen::Vector3d(0, 0, -1));
   SynthSummary summary;
 
@@ -161,6 +165,9 @@ SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesyste
   }
   progress.throwIfCancelled();
   writer->finish();
+  progress.throwIfCancelled();
+  staged.commit();
+  summary.notes = staged.notes();
   progress.report(1.0, "done");
   return summary;
 }

@@ -27,7 +27,12 @@ PhotoLibrary::PhotoLibrary(const fs::path& dir) {
   // directory_iterator order is unspecified; sorting keeps the dataset deterministic.
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
-    cv::Mat img = cv::imread(f.string(), cv::IMREAD_COLOR);
+    cv::Mat img;
+    try {
+      img = cv::imread(f.string(), cv::IMREAD_COLOR);
+    } catch (const cv::Exception&) {
+      continue;  // too large or corrupt: like an unreadable file, not a photo to crop from
+    }
     if (!img.empty() && img.cols >= 32 && img.rows >= 32) photos_.push_back(img);
   }
 }

@@ -49,6 +49,14 @@ int DatasetVisibility::instanceCount() const {
   return n;
 }
 
+int DatasetVisibility::skippedInstanceCount() const {
+  int n = 0;
+  for (const ViewResult& v : views)
+    for (const InstanceResult& i : v.instances)
+      n += !i.computed;
+  return n;
+}
+
 int DatasetVisibility::needsReviewCount() const {
   int n = 0;
   for (const ViewResult& v : views)

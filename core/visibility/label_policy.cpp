@@ -2,19 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <vector>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 
 namespace gts {
 
 namespace {
 
 std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
+  return formatGeneral(v, 3);
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ int BundleBuilder::meshHandle(int objectId, std::shared_ptr<const Mesh>* mesh,
       try {
         entry.second = dataset_->mesh(objectId);
         if (!entry.second->empty()) entry.first = renderer_.addMesh(entry.second);
-      } catch (const Error& e) {
+      } catch (const std::exception& e) {
         if (warnings) warnings->push_back(e.what());
       }
     }

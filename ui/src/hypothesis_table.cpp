@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "gts/ui/object_palette.h"
+#include "number_text.h"
 
 namespace gts::ui {
 
@@ -61,14 +62,14 @@ void HypothesisTable::setBundle(std::shared_ptr<const ViewBundle> bundle) {
     auto* obj = new NumberItem(QString::number(h.objectId), h.objectId);
     obj->setData(Qt::DecorationRole, objectColor(h.objectId));
     obj->setTextAlignment(Qt::AlignLeft | Qt::AlignVCenter);
-    auto* score = new NumberItem(QString::number(h.score, 'g', 4), h.score);
+    auto* score = new NumberItem(generalText(h.score, 4), h.score);
     auto* status = new QTableWidgetItem(statusText(h.status));
     const QColor c = h.status == HypothesisStatus::TruePositive    ? truePositiveColor()
                      : h.status == HypothesisStatus::FalsePositive ? falsePositiveColor()
                                                                    : QColor(150, 150, 150);
     status->setForeground(c);
     const bool finite = std::isfinite(h.translationError);
-    auto* err = new NumberItem(finite ? QString::number(h.translationError * 1000, 'f', 1) : "—",
+    auto* err = new NumberItem(finite ? decimalText(h.translationError * 1000, 1) : "—",
                                finite ? h.translationError : 1e9);
     QTableWidgetItem* items[] = {idx, obj, score, status, err};
     for (int c2 = 0; c2 < 5; ++c2)

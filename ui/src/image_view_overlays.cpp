@@ -12,6 +12,7 @@
 #include "gts/render/renderer.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/object_palette.h"
+#include "number_text.h"
 
 namespace gts::ui {
 
@@ -72,8 +73,8 @@ QString objectName(int objectId, const std::map<int, QString>& names) {
 
 QString lengthText(double metres) {
   const double mm = metres * 1000.0;
-  if (std::abs(mm) < 10.0) return QStringLiteral("%1 mm").arg(mm, 0, 'f', 0);
-  return QStringLiteral("%1 cm").arg(mm / 10.0, 0, 'f', std::abs(mm) < 100 ? 1 : 0);
+  if (std::abs(mm) < 10.0) return QStringLiteral("%1 mm").arg(decimalText(mm, 0));
+  return QStringLiteral("%1 cm").arg(decimalText(mm / 10.0, std::abs(mm) < 100 ? 1 : 0));
 }
 
 QImage makeBaseImage(const View& view) {
@@ -293,7 +294,7 @@ std::vector<HypothesisDrawing> makeHypothesisDrawings(const ViewBundle& bundle, 
     d.title = QStringLiteral("H%1 %2 · %3 · %4")
                   .arg(k)
                   .arg(objectName(h.objectId, names))
-                  .arg(h.score, 0, 'f', 2)
+                  .arg(decimalText(h.score, 2))
                   .arg(statusText(h.status));
     if (h.status == HypothesisStatus::TruePositive && h.matchedInstance >= 0)
       d.title += QStringLiteral(" → #%1").arg(h.matchedInstance);
@@ -322,7 +323,7 @@ std::vector<cv::Mat> ImageView::computeHypothesisMasks(const ViewBundle& bundle)
       int handle = -1;
       try {
         handle = renderer.addMesh(h.mesh);
-      } catch (const Error&) {
+      } catch (const std::exception&) {
         // A broken mesh only loses its outline; the hypothesis stays listed in the docks.
       }
       it = handles.emplace(h.mesh.get(), handle).first;

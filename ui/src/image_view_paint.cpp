@@ -9,6 +9,7 @@
 #include "gts/ui/image_view.h"
 #include "gts/ui/object_palette.h"
 #include "image_view_overlays.h"
+#include "number_text.h"
 
 namespace gts::ui {
 
@@ -86,9 +87,18 @@ QRectF placeTag(const std::vector<QRectF>& candidates, const std::vector<QRectF>
 
 }  // namespace
 
+void ImageView::setPlaceholderText(const QString& text) {
+  placeholder_ = text;
+  update();
+}
+
 void ImageView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   paintView(p, rect());
+  if (!bundle_ && !placeholder_.isEmpty()) {
+    p.setPen(palette().color(QPalette::WindowText));
+    p.drawText(rect().adjusted(24, 24, -24, -24), Qt::AlignCenter | Qt::TextWordWrap, placeholder_);
+  }
   paintMarkers(p);
   if (hoverPixel_.x() >= 0 && !pressed_) paintHoverBox(p);
 }
@@ -324,7 +334,8 @@ QString ImageView::hoverText() const {
       u < view->depth.cols) {
     const float d = view->depth.at<float>(v, u);
     if (d > 0 && std::isfinite(d)) observed = d;
-    first += observed > 0 ? QStringLiteral("  z %1 m").arg(observed, 0, 'f', 3) : tr("  no depth");
+    first +=
+        observed > 0 ? QStringLiteral("  z %1 m").arg(decimalText(observed, 3)) : tr("  no depth");
   }
   lines << first;
   const int i = instanceAt(u, v);

@@ -9,6 +9,7 @@
 
 #include "gts/dataset/dataset.h"
 #include "gts/ui/object_palette.h"
+#include "number_text.h"
 
 namespace gts::ui {
 
@@ -70,9 +71,9 @@ QString sensitivityTooltip(const InstanceVisibility& v) {
   QStringList lines;
   for (const DeltaCounts& d : v.sensitivity)
     lines << QString("δ = %1 mm: %2 % visible (BOP rule %3 %)")
-                 .arg(d.delta * 1000, 0, 'f', 0)
-                 .arg(d.occluderAwareFraction * 100, 0, 'f', 1)
-                 .arg(d.bopFraction * 100, 0, 'f', 1);
+                 .arg(decimalText(d.delta * 1000, 0))
+                 .arg(decimalText(d.occluderAwareFraction * 100, 1))
+                 .arg(decimalText(d.bopFraction * 100, 1));
   return lines.join("\n");
 }
 
@@ -182,10 +183,10 @@ QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
     return QString(
                "Occluder-aware rule (drives the automatic label): %1 %\nBOP rule: %2 of %3 "
                "pixels visible (%4 %)")
-        .arg(v.occluderAwareFraction * 100.0, 0, 'f', 1)
+        .arg(decimalText(v.occluderAwareFraction * 100.0, 1))
         .arg(v.bop.pxCountVisib)
         .arg(v.bop.pxCountAll)
-        .arg(v.bop.visibFract * 100.0, 0, 'f', 1);
+        .arg(decimalText(v.bop.visibFract * 100.0, 1));
   }
   if (role == Qt::ToolTipRole && index.column() == Sensitivity && haveRendered)
     return sensitivityTooltip(bundle_->visibility->instances[row]);
@@ -208,13 +209,13 @@ QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
     case Label:
       return review ? labelText(g.label) + "  (review)" : labelText(g.label);
     case Fraction:
-      return g.visibleFraction ? QString("%1 %").arg(*g.visibleFraction * 100.0, 0, 'f', 1)
+      return g.visibleFraction ? QString("%1 %").arg(decimalText(*g.visibleFraction * 100.0, 1))
                                : QString("—");
     case Rendered:
-      return haveAuto ? QString("%1 %").arg(bundle_->autoFraction[row] * 100.0, 0, 'f', 1)
+      return haveAuto ? QString("%1 %").arg(decimalText(bundle_->autoFraction[row] * 100.0, 1))
                       : QString("—");
     case Sensitivity:
-      return spread >= 0 ? QString("±%1 %").arg(spread * 50.0, 0, 'f', 1) : QString("—");
+      return spread >= 0 ? QString("±%1 %").arg(decimalText(spread * 50.0, 1)) : QString("—");
     case Provenance:
       return QString(toString(g.provenance));
     case Edited:

@@ -30,6 +30,7 @@
 #include "gts/ui/score_panel.h"
 #include "gts/ui/undo_adapter.h"
 #include "gts/ui/view_bundle.h"
+#include "number_text.h"
 
 namespace gts::ui {
 
@@ -76,9 +77,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(cloudView_, &CloudView::hypothesisPicked, this, &MainWindow::selectHypothesis);
   connect(cloudView_, &CloudView::pointPicked, this, [this](const Eigen::Vector3d& p) {
     cursorLabel_->setText(QString("point (%1, %2, %3) m")
-                              .arg(p.x(), 0, 'f', 3)
-                              .arg(p.y(), 0, 'f', 3)
-                              .arg(p.z(), 0, 'f', 3));
+                              .arg(decimalText(p.x(), 3))
+                              .arg(decimalText(p.y(), 3))
+                              .arg(decimalText(p.z(), 3)));
   });
   connect(instances_, &InstanceTable::instanceSelected, this, &MainWindow::selectInstance);
   connect(instances_, &InstanceTable::labelEdited, this, [this](int index, VisibilityLabel label) {
@@ -234,6 +235,11 @@ void MainWindow::reportError(const QString& message) {
   if (errorDialogs_) QMessageBox::warning(this, "GT Studio", message);
 }
 
+void MainWindow::showUnexpectedError(const QString& message) {
+  reportError("Unexpected error: " + message +
+              "\n\nThe last action did not complete; your corrections are kept.");
+}
+
 std::shared_ptr<const View> MainWindow::currentView() const {
   return bundle_ ? bundle_->view : nullptr;
 }
@@ -253,6 +259,44 @@ void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
   instances_->setBundle(bundle_, dataset_.get());
   hypothesisTable_->setBundle(bundle_);
   selectInstance(selectedInstance_);
+}
+
+QTreeWidgetItem* MainWindow::currentBrowserItem() const {
+  QTreeWidgetItem* sceneItem = browser_->topLevelItem(currentScene_);
+  return sceneItem && currentViewIndex_ >= 0 && currentViewIndex_ < sceneItem->childCount()
+             ? sceneItem->child(currentViewIndex_)
+             : nullptr;
+}
+
+void MainWindow::markBrowserItem(const QString& error) {
+  QTreeWidgetItem* item = currentBrowserItem();
+  if (!item) return;
+  for (int c = 0; c < browser_->columnCount(); ++c) {
+    item->setForeground(c, error.isEmpty() ? browser_->palette().brush(QPalette::Text)
+                                           : QBrush(QColor(200, 40, 40)));
+    item->setToolTip(c, error.isEmpty() ? QString() : "Cannot be loaded: " + error);
+  }
+}
+
+void MainWindow::showEmptyView(const QString& error) {
+  // The view the browser selects is the one shown, even when it cannot be loaded: the views and
+  // docks go empty, so no key, click or edit can reach the instances of another view.
+  cancelPlacement();
+  previewPose_.reset();
+  bundle_.reset();
+  selectedInstance_ = selectedHypothesis_ = -1;
+  cloudView_->setBundle(nullptr);
+  imageView_->setBundle(nullptr);
+  imageView_->setPlaceholderText("This view cannot be loaded:\n\n" + error);
+  instances_->setBundle(nullptr, dataset_.get());
+  hypothesisTable_->setBundle(nullptr);
+  selectInstance(-1);
+  markBrowserItem(error);
+  statusLabel_->setText(QString("%1 — scene %2, view %3: cannot be loaded")
+                            .arg(QString::fromStdString(dataset_->root().string()))
+                            .arg(dataset_->scenes()[currentScene_].id)
+                            .arg(dataset_->scenes()[currentScene_].views[currentViewIndex_].id));
+  Q_EMIT viewLoadFailed(currentScene_, currentViewIndex_, error);
 }
 
 void MainWindow::selectInstance(int index) {
@@ -286,10 +330,10 @@ void MainWindow::onHover(int u, int v, double depth, int instance) {
   if (depth > 0 && bundle_) {
     const Eigen::Vector3d p = bundle_->view->intrinsics.backproject(u, v, depth);
     text += QString("  depth %1 m  point (%2, %3, %4)")
-                .arg(depth, 0, 'f', 3)
-                .arg(p.x(), 0, 'f', 3)
-                .arg(p.y(), 0, 'f', 3)
-                .arg(p.z(), 0, 'f', 3);
+                .arg(decimalText(depth, 3))
+                .arg(decimalText(p.x(), 3))
+                .arg(decimalText(p.y(), 3))
+                .arg(decimalText(p.z(), 3));
   } else {
     text += "  no depth";
   }

@@ -16,6 +16,7 @@
 #include "gts/ui/main_window.h"
 #include "gts/ui/properties_panel.h"
 #include "gts/ui/view_bundle.h"
+#include "number_text.h"
 #include "run_in_background.h"
 
 namespace gts::ui {
@@ -28,7 +29,8 @@ struct Placement {
 
 namespace {
 QString mm(double metres) {
-  return std::isfinite(metres) ? QString("%1 mm").arg(metres * 1000.0, 0, 'f', 2) : QString("—");
+  return std::isfinite(metres) ? QString("%1 mm").arg(decimalText(metres * 1000.0, 2))
+                               : QString("—");
 }
 
 // The rendered camera-frame point at pixel (u, v) from its z-depth, or nothing. Pixel (u, v)
@@ -163,7 +165,7 @@ bool MainWindow::applyPlacement() {
   PointPairFit fit;
   try {
     fit = fitPoseFromPointPairs(model, placement_->scene);
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     reportError("Cannot place the model: " + QString::fromUtf8(e.what()));
     return false;
   }

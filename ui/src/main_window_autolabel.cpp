@@ -99,7 +99,7 @@ void MainWindow::autoLabelDataset() {
                                               "automatic visibility, whole dataset");
           changed = command->size();
           history_->execute(std::move(command));
-        } catch (const Error& e) {
+        } catch (const std::exception& e) {
           reportError("Cannot apply the automatic labels: " + QString::fromUtf8(e.what()));
           Q_EMIT datasetAutoLabelled(-1);
           return;

@@ -116,7 +116,7 @@ bool MainWindow::autosaveNow() {
   }
   try {
     writeProject(file.toStdString(), currentProject());
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     // Autosave failing must not interrupt the user's work; say it once in the status bar.
     statusBar()->showMessage("Autosave failed: " + QString::fromUtf8(e.what()), 10000);
     return false;
@@ -173,7 +173,7 @@ bool MainWindow::restoreAutosave(const QString& file) {
   Project project;
   try {
     project = readProject(file.toStdString());
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     reportError("Cannot restore the autosave: " + QString::fromUtf8(e.what()));
     return false;
   }

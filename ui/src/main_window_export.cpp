@@ -23,6 +23,7 @@
 #include "gts/io/convert.h"
 #include "gts/ui/gui_progress.h"
 #include "gts/ui/main_window.h"
+#include "number_text.h"
 #include "run_in_background.h"
 
 namespace gts::ui {
@@ -49,13 +50,17 @@ void MainWindow::exportDataset(const QString& format, const QString& folder, boo
   runInBackground<QString>(
       this,
       [dataset, format, folder, force, progress] {
+        std::vector<std::string> notes;
         try {
-          convertDataset(*dataset, datasetFormatFromString(format.toStdString()),
-                         folder.toStdString(), WriterOptions{force}, *progress);
+          notes = convertDataset(*dataset, datasetFormatFromString(format.toStdString()),
+                                 folder.toStdString(), WriterOptions{force}, *progress);
         } catch (const Cancelled&) {
-          throw Error("cancelled (the output folder is incomplete)");
+          throw Error("cancelled (nothing was written to the output folder)");
         }
-        return std::make_shared<QString>(folder);
+        QString message = "Exported to " + folder;
+        for (const std::string& n : notes)
+          message += "; " + QString::fromStdString(n);
+        return std::make_shared<QString>(message);
       },
       [this, folder](const Outcome<QString>& result) {
         exporting_ = false;
@@ -65,7 +70,7 @@ void MainWindow::exportDataset(const QString& format, const QString& folder, boo
           Q_EMIT exportFailed(result.error);
           return;
         }
-        statusBar()->showMessage("Exported to " + folder, 8000);
+        statusBar()->showMessage(*result.value, 8000);
         Q_EMIT exported(folder);
       });
 }
@@ -104,7 +109,7 @@ void MainWindow::exportCorrected(const QString& folder, bool willow, bool bop, b
                                      .arg(t.original)
                                      .arg(t.vis)
                                      .arg(t.twenty)
-                                     .arg(result.value->seconds, 0, 'f', 1)
+                                     .arg(decimalText(result.value->seconds, 1))
                                      .arg(ExportLayout::kChangesMd),
                                  15000);
         Q_EMIT exported(folder);

@@ -253,9 +253,11 @@ void MainWindow::showView(int sceneIndex, int viewIndex) {
         if (request != viewRequest_) return;  // the user moved on: drop the stale view
         setIdle();
         if (!result.value) {
+          showEmptyView(result.error);
           reportError("Cannot load view: " + result.error);
           return;
         }
+        markBrowserItem(QString());
         applyBundle(result.value);
         const View& v = *bundle_->view;
         statusLabel_->setText(QString("%1 — scene %2, view %3: %4 instances, %5 hypotheses (%6 ms)")

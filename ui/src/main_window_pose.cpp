@@ -20,6 +20,7 @@
 #include "gts/ui/main_window.h"
 #include "gts/ui/properties_panel.h"
 #include "gts/ui/view_bundle.h"
+#include "number_text.h"
 
 namespace gts::ui {
 
@@ -59,7 +60,7 @@ bool MainWindow::setSelectedPose(const Eigen::Isometry3d& pose, const QString& w
   SetPoseCommand* raw = command.get();
   try {
     if (!history_->execute(std::move(command))) return false;
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     reportError("Cannot change the pose: " + QString::fromUtf8(e.what()));
     return false;
   }
@@ -127,7 +128,7 @@ void MainWindow::previewPose(const Eigen::Isometry3d& pose) {
     std::shared_ptr<const ViewBundle> preview;
     try {
       preview = builder_->build(bundle_->sceneIndex, bundle_->viewIndex, input);
-    } catch (const Error& e) {
+    } catch (const std::exception& e) {
       statusBar()->showMessage("Preview failed: " + QString::fromUtf8(e.what()), 5000);
       return;
     }
@@ -139,7 +140,7 @@ void MainWindow::previewPose(const Eigen::Isometry3d& pose) {
     const std::size_t i = std::size_t(selectedInstance_);
     if (i < preview->autoFraction.size() && preview->autoFraction[i] >= 0)
       statusBar()->showMessage(
-          QString("Dragging: %1 % visible").arg(preview->autoFraction[i] * 100, 0, 'f', 1));
+          QString("Dragging: %1 % visible").arg(decimalText(preview->autoFraction[i] * 100, 1)));
   });
 }
 

@@ -44,7 +44,7 @@ void MainWindow::setSelectedLabel(VisibilityLabel label) {
   try {
     history_->execute(
         std::make_unique<SetLabelCommand>(keys[selectedInstance_], label, Provenance::Manual));
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     reportError("Cannot change the label: " + QString::fromUtf8(e.what()));
   }
 }
@@ -58,7 +58,7 @@ void MainWindow::applyAutoLabels() {
       labels.push_back({keys[i], bundle_->autoLabel[i], bundle_->autoFraction[i]});
   try {
     history_->execute(makeAutoLabelCommand(*document_, labels, "automatic visibility"));
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     reportError("Cannot apply the automatic labels: " + QString::fromUtf8(e.what()));
   }
 }
@@ -80,7 +80,7 @@ void MainWindow::openProject(const QString& file) {
   Project project;
   try {
     project = readProject(file.toStdString());
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     reportError("Cannot open project: " + QString::fromUtf8(e.what()));
     Q_EMIT openFailed(QString::fromUtf8(e.what()));
     return;
@@ -133,7 +133,7 @@ bool MainWindow::saveProject(const QString& file) {
   }
   try {
     writeProject(file.toStdString(), currentProject());
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     reportError("Cannot save project: " + QString::fromUtf8(e.what()));
     return false;
   }

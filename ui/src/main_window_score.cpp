@@ -9,6 +9,7 @@
 #include "gts/eval/evaluate.h"
 #include "gts/ui/main_window.h"
 #include "gts/ui/score_panel.h"
+#include "number_text.h"
 #include "run_in_background.h"
 
 namespace gts::ui {
@@ -86,7 +87,7 @@ void MainWindow::rescore() {
                               .arg(result.value->views)
                               .arg(edits);
         if (scoreThreshold_ > -1e299)
-          summary += QString("; score threshold %1").arg(scoreThreshold_);
+          summary += QString("; score threshold %1").arg(generalText(scoreThreshold_, 6));
         if (result.value->unknownViews > 0)
           summary += QString("; %1 result views are not in the dataset and were not scored")
                          .arg(result.value->unknownViews);

@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "gts/dataset/dataset.h"
+#include "number_text.h"
 
 namespace gts::ui {
 
@@ -33,7 +34,7 @@ QString matrixText(const Eigen::Isometry3d& pose) {
   const Eigen::Matrix4d mat = pose.matrix();
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c)
-      text += QString("%1 ").arg(mat(r, c), 9, 'f', 5);
+      text += QString("%1 ").arg(decimalText(mat(r, c), 5), 9);
     text += "\n";
   }
   return text.trimmed();
@@ -139,10 +140,12 @@ void PropertiesPanel::showInstance(std::shared_ptr<const ViewBundle> bundle, con
                          ? QString::fromStdString(m->meshFile.filename().string())
                          : QString("no mesh");
   if (mesh) meshText += QString(", %1 triangles").arg(mesh->triangles.size());
-  if (m && m->diameter > 0) meshText += QString(", Ø %1 mm").arg(m->diameter * 1000.0, 0, 'f', 1);
+  if (m && m->diameter > 0)
+    meshText += QString(", Ø %1 mm").arg(decimalText(m->diameter * 1000.0, 1));
   mesh_->setText(meshText);
   QString vis = toString(g.label);
-  if (g.visibleFraction) vis += QString(", %1 % visible").arg(*g.visibleFraction * 100, 0, 'f', 1);
+  if (g.visibleFraction)
+    vis += QString(", %1 % visible").arg(decimalText(*g.visibleFraction * 100, 1));
   label_->setText(vis + QString(" (%1)").arg(toString(g.provenance)));
 
   // What the rendering says now, for the pose as it is (occluder-aware rule, default policy).
@@ -150,7 +153,7 @@ void PropertiesPanel::showInstance(std::shared_ptr<const ViewBundle> bundle, con
   if (i < bundle->autoLabel.size() && bundle->autoLabel[i] != VisibilityLabel::Unknown) {
     automatic_->setText(QString("%1, %2 % visible")
                             .arg(toString(bundle->autoLabel[i]))
-                            .arg(bundle->autoFraction[i] * 100, 0, 'f', 1));
+                            .arg(decimalText(bundle->autoFraction[i] * 100, 1)));
     review_->setText(bundle->needsReview[i]
                          ? "needs review: " + QString::fromStdString(bundle->reviewReason[i])
                          : QString("no"));
@@ -162,8 +165,8 @@ void PropertiesPanel::showInstance(std::shared_ptr<const ViewBundle> bundle, con
   if (bundle->visibility && i < bundle->visibility->instances.size())
     for (const DeltaCounts& d : bundle->visibility->instances[i].sensitivity)
       deltas << QString("%1 mm: %2 %")
-                    .arg(d.delta * 1000, 0, 'f', 0)
-                    .arg(d.occluderAwareFraction * 100, 0, 'f', 1);
+                    .arg(decimalText(d.delta * 1000, 0))
+                    .arg(decimalText(d.occluderAwareFraction * 100, 1));
   sensitivity_->setText(deltas.isEmpty() ? QString("—") : deltas.join(" · "));
   setFieldsEnabled(true);
   snap_->setEnabled(mesh != nullptr);
@@ -211,9 +214,9 @@ QString PropertiesPanel::alignmentText() const {
 
 QString PropertiesPanel::poseText() const {
   return QString("%1, %2, %3")
-      .arg(fields_[0]->value(), 0, 'f', 2)
-      .arg(fields_[1]->value(), 0, 'f', 2)
-      .arg(fields_[2]->value(), 0, 'f', 2);
+      .arg(decimalText(fields_[0]->value(), 2))
+      .arg(decimalText(fields_[1]->value(), 2))
+      .arg(decimalText(fields_[2]->value(), 2));
 }
 
 QString PropertiesPanel::sensitivityText() const {

@@ -34,6 +34,9 @@ void runInBackground(QObject* owner, Work work, Done done) {
       return {nullptr, "cancelled"};
     } catch (const std::exception& e) {
       return {nullptr, QString::fromUtf8(e.what())};
+    } catch (...) {
+      // Whatever a library throws must end in a message, never in std::terminate.
+      return {nullptr, QString("unexpected error (an exception of unknown type)")};
     }
   }));
 }

@@ -1,4 +1,5 @@
 #include "gts/ui/score_panel.h"
+#include "number_text.h"
 
 #include <QHeaderView>
 #include <QLabel>
@@ -60,11 +61,13 @@ void ScorePanel::setScores(const std::array<Counts, kRows>& totals, const QStrin
   hasScores_ = true;
   for (int r = 0; r < kRows; ++r) {
     const Counts& c = totals[r];
-    const QString values[] = {
-        QString::number(c.truePositives),       QString::number(c.falsePositives),
-        QString::number(c.falseNegatives),      QString::number(c.ignored),
-        QString::number(c.precision(), 'f', 4), QString::number(c.recall(), 'f', 4),
-        QString::number(c.f1(), 'f', 4)};
+    const QString values[] = {QString::number(c.truePositives),
+                              QString::number(c.falsePositives),
+                              QString::number(c.falseNegatives),
+                              QString::number(c.ignored),
+                              decimalText(c.precision(), 4),
+                              decimalText(c.recall(), 4),
+                              decimalText(c.f1(), 4)};
     for (int col = 0; col < ColumnCount; ++col)
       table_->item(col, r)->setText(values[col]);
   }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 
 #include <nlohmann/json.hpp>
@@ -155,6 +156,75 @@ TEST_F(BopErrors, MaskOfAnotherSize) {
                           cv::Mat(10, 10, CV_8U, cv::Scalar(255))));
   const auto ds = openBopDataset(root_);
   expectError([&] { ds->view(0, 1); }, "mask_visib/000005_000001.png", "is 10x10");
+}
+
+// Finite but absurd: 1e308 mm passed every check before and reached the renderer.
+TEST_F(BopErrors, TranslationFarBeyondAnyScene) {
+  json gt = load("scene_gt.json");
+  gt["5"][0]["cam_t_m2c"] = {1e308, 0.0, 500.0};
+  save("scene_gt.json", gt.dump());
+  expectOpenError("scene_gt.json",
+                  "im_id 5, instance 0: \"cam_R_m2c\", \"cam_t_m2c\": the "
+                  "translation of the pose is");
+}
+
+TEST_F(BopErrors, ColourImageGivenAsDepth) {
+  // An 8-bit RGB PNG would be read as grey levels in depth units: a plausible-looking view.
+  ASSERT_TRUE(cv::imwrite((scene_ / "depth" / "000005.png").string(),
+                          cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 120, 200))));
+  const auto ds = openBopDataset(root_);
+  expectError([&] { ds->view(0, 1); }, "depth/000005.png",
+              "depth must be a 16-bit single-channel PNG (BOP), found 8-bit 3-channel");
+}
+
+TEST_F(BopErrors, EightBitGreyDepthIsRefusedToo) {
+  ASSERT_TRUE(cv::imwrite((scene_ / "depth" / "000005.png").string(),
+                          cv::Mat(48, 64, CV_8U, cv::Scalar(90))));
+  const auto ds = openBopDataset(root_);
+  expectError([&] { ds->view(0, 1); }, "depth/000005.png", "found 8-bit 1-channel");
+}
+
+// A PNG whose header claims 100000 x 100000 pixels: OpenCV refuses it with an assertion of its
+// own (cv::Exception), which used to reach the user raw.
+TEST_F(BopErrors, ImageHeaderClaimingTenGigapixels) {
+  const fs::path file = scene_ / "rgb" / "000005.png";
+  std::string png = readTextFile(file);
+  // IHDR: 8-byte signature, 4-byte length, "IHDR", then width and height (big endian), then
+  // the rest of the chunk and its CRC over type + data.
+  ASSERT_EQ(png.substr(12, 4), "IHDR");
+  for (int k = 0; k < 2; ++k) {
+    const std::uint32_t v = 100000;
+    for (int b = 0; b < 4; ++b)
+      png[std::size_t(16 + 4 * k + b)] = char((v >> (24 - 8 * b)) & 0xff);
+  }
+  std::uint32_t crc = 0xffffffffu;  // CRC-32 as PNG defines it
+  for (std::size_t i = 12; i < 12 + 4 + 13; ++i) {
+    crc ^= std::uint8_t(png[i]);
+    for (int b = 0; b < 8; ++b)
+      crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+  }
+  crc ^= 0xffffffffu;
+  for (int b = 0; b < 4; ++b)
+    png[std::size_t(29 + b)] = char((crc >> (24 - 8 * b)) & 0xff);
+  writeTextAtomically(file, png);
+  const auto ds = openBopDataset(root_);
+  expectError([&] { ds->view(0, 1); }, "rgb/000005.png", "cannot be decoded as an image");
+}
+
+TEST_F(BopErrors, ZeroGravityInTheSidecar) {
+  const fs::path sidecar = root_ / "gtstudio_dataset.json";
+  json j = json::parse(readTextFile(sidecar));
+  j["gravity"] = {0.0, 0.0, 0.0};
+  writeTextAtomically(sidecar, j.dump());
+  expectOpenError("gtstudio_dataset.json", "\"gravity\": the direction is zero");
+}
+
+TEST_F(BopErrors, ImplausibleFocalLength) {
+  json cam = load("scene_camera.json");
+  cam["5"]["cam_K"] = {1e-30, 0, 31.5, 0, 1e-30, 23.5, 0, 0, 1};
+  save("scene_camera.json", cam.dump());
+  const auto ds = openBopDataset(root_);
+  expectError([&] { ds->view(0, 1); }, "scene_camera.json", "im_id 5: \"cam_K\": focal lengths");
 }
 
 TEST_F(BopErrors, ModelsInfoWithBadDiameter) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <locale>
 #include <string>
 #include <vector>
 
@@ -150,6 +151,7 @@ inline void expectErrorNaming(const std::function<void()>& f, const std::string&
 // The numbers of a small text file, for checking what the writer wrote.
 inline std::vector<double> readNumbersForTest(const std::filesystem::path& file) {
   std::ifstream in(file);
+  in.imbue(std::locale::classic());  // the file's numbers, whatever the test's locale
   std::vector<double> v;
   for (double x; in >> x;)
     v.push_back(x);

@@ -118,6 +118,26 @@ TEST_F(WillowErrors, BadSidecarFailsOpening) {
   expectErrorNaming([&] { openWillowDataset(root_); }, "gtstudio_dataset.json");
 }
 
+// "unexpected error: stoi" named no file.
+TEST_F(WillowErrors, InstanceNumberTooLargeForAnInt) {
+  const fs::path file = ann("cloud_0000000000_object_03_12345678901234.txt");
+  std::ofstream(file) << "1 0 0 0 0 1 0 0 0 0 1 1 0 0 0 1\n";
+  expectErrorNaming([&] { openDataset(root_); }, "cloud_0000000000_object_03_12345678901234.txt");
+}
+
+TEST_F(WillowErrors, PoseFarBeyondAnyScene) {
+  std::ofstream(ann("cloud_0000000000_object_03_0.txt"))
+      << "1 0 0 1e30\n0 1 0 0\n0 0 1 1\n0 0 0 1\n";
+  try {
+    openDataset(root_)->instances(0, 0);  // poses may be read at opening or with the view
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cloud_0000000000_object_03_0.txt"), std::string::npos) << what;
+    EXPECT_NE(what.find("translation of the pose"), std::string::npos) << what;
+  }
+}
+
 TEST(WillowOpen, NotADataset) {
   const fs::path empty = test::freshDir("willow_empty");
   expectErrorNaming([&] { openWillowDataset(empty); }, empty.filename().string());

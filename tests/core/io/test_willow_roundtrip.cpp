@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <locale>
 
 #include "gts/io/atomic_file.h"
 #include "gts/io/open_dataset.h"
@@ -139,6 +140,7 @@ void toDistributedSpelling(const fs::path& root) {
     const fs::path txt = views / "object_indices_0000.txt";
     std::vector<double> idx = test::readNumbersForTest(txt);
     std::ofstream pcd(views / "object_indices_0000.pcd");
+    pcd.imbue(std::locale::classic());  // integers without a locale's digit grouping
     pcd << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS idx\nSIZE 4\nTYPE I\n"
            "COUNT 1\nWIDTH "
         << idx.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << idx.size()
@@ -216,15 +218,16 @@ TEST(WillowWriter, ViewFromDepthOnlyAndDuplicateK) {
   EXPECT_FALSE(view->instances[0].visibleFraction);
 }
 
-TEST(WillowWriter, RefusesNonEmptyFolderWithoutForce) {
+// A writer never deletes: replacing a folder is convertDataset's job, which builds the new one
+// beside it and swaps it in only when complete (test_staged_folder.cpp).
+TEST(WillowWriter, RefusesNonEmptyFolderEvenWhenForced) {
   const fs::path root = test::freshDir("willow_force");
   std::ofstream(root / "precious.txt") << "keep me";
   expectErrorNaming([&] { makeWillowWriter(root); }, root.filename().string());
-  EXPECT_TRUE(fs::exists(root / "precious.txt"));
   WriterOptions force;
   force.force = true;
-  makeWillowWriter(root, force)->finish();
-  EXPECT_FALSE(fs::exists(root / "precious.txt"));
+  expectErrorNaming([&] { makeWillowWriter(root, force); }, root.filename().string());
+  EXPECT_TRUE(fs::exists(root / "precious.txt"));
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #pragma once
 // Writing files without ever leaving a half-written one behind: everything is written to a
-// temporary file in the same folder and renamed over the target only when complete.
+// temporary file in the same folder, flushed to disk (fsync), renamed over the target only when
+// complete, and the folder synced so that the rename itself survives a power cut. Inside the
+// working folder of a StagedFolder the per-file syncs are left to its commit(), which syncs
+// the whole folder in one call.
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -16,8 +19,12 @@ void writeTextAtomically(const std::filesystem::path& target, const std::string&
 // Reads a whole text file; throws gts::Error naming it when it is missing or unreadable.
 std::string readTextFile(const std::filesystem::path& file);
 
-// Prepares an output folder: creates it, or when it exists and is not empty refuses with a
-// gts::Error unless `force`, in which case its content is removed first.
-void prepareOutputFolder(const std::filesystem::path& folder, bool force);
+// fsync of a folder, so that the renames and new entries in it are on disk. Throws gts::Error.
+void syncFolder(const std::filesystem::path& folder);
+
+// Prepares an output folder: creates it, or refuses with a gts::Error naming it when it exists
+// and is not empty. It never deletes anything: output that replaces a folder is built in a
+// StagedFolder (gts/io/staged_folder.h) and swapped in when complete.
+void prepareOutputFolder(const std::filesystem::path& folder);
 
 }  // namespace gts

@@ -44,7 +44,9 @@ class DatasetWriter {
 };
 
 struct WriterOptions {
-  bool force = false;  // replace a non-empty output folder
+  // convertDataset: replace a non-empty output folder once the new one is complete. A writer
+  // itself never deletes: it refuses a non-empty folder.
+  bool force = false;
   // TUW only: writeView writes just the view's ground truth (annotation files; the label sidecar
   // at finish()), not its cloud and camera pose, so a label-set variant can share the clouds of
   // a complete copy (gts/export links them). The BOP writer refuses it: its index files need

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "gts/common/progress.h"
 #include "gts/io/dataset_writer.h"
@@ -31,7 +32,8 @@ struct SynthOptions {
 
 struct SynthSummary {
   int objects = 0, scenes = 0, views = 0, instances = 0;
-  int fullyOccluded = 0;  // instance-views with visible fraction < 1 %
+  int fullyOccluded = 0;           // instance-views with visible fraction < 1 %
+  std::vector<std::string> notes;  // e.g. working folders of killed runs that were cleaned up
 };
 
 SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesystem::path& out,

@@ -69,6 +69,8 @@ struct DatasetVisibility {
 
   int instanceCount() const;  // computed instances
   int needsReviewCount() const;
+  // Instances not computed because their object has no usable mesh (the notes name the files).
+  int skippedInstanceCount() const;
 };
 
 // Runs over every view. Reports progress per view and checks for cancel between views (throws

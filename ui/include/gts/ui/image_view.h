@@ -61,6 +61,9 @@ class ImageView : public QWidget {
   void setBundle(std::shared_ptr<const ViewBundle> bundle,
                  std::vector<cv::Mat> hypothesisMasks = {});
   std::shared_ptr<const ViewBundle> bundle() const { return bundle_; }
+  // Shown in the middle of the view while there is no bundle (why a view is empty).
+  void setPlaceholderText(const QString& text);
+  QString placeholderText() const { return placeholder_; }
   // The masks in use, one per hypothesis (for the docks and for tests).
   const std::vector<cv::Mat>& hypothesisMasks() const;
 
@@ -177,6 +180,7 @@ class ImageView : public QWidget {
   std::array<bool, kImageLayerCount> layers_{};
   double residualRange_ = 0.03;
   std::vector<Marker> markers_;
+  QString placeholder_;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;
 
   // View transform: widget = offset_ + zoom_ * image.

@@ -24,6 +24,7 @@ class QSplitter;
 class QTabWidget;
 class QTimer;
 class QTreeWidget;
+class QTreeWidgetItem;
 class QUndoStack;
 
 namespace gts {
@@ -154,6 +155,9 @@ class MainWindow : public QMainWindow {
   QUndoStack* undoStack() const { return undoStack_; }
   QAction* action(const QString& objectName) const;
 
+  // An exception that escaped an event handler (gts::ui::Application catches it): says so, and
+  // that the corrections are kept.
+  void showUnexpectedError(const QString& message);
   // Whether an error dialog is shown for failures (tests turn it off and read lastError()).
   void setErrorDialogsEnabled(bool on) { errorDialogs_ = on; }
   QString lastError() const { return lastError_; }
@@ -171,6 +175,8 @@ class MainWindow : public QMainWindow {
   void datasetOpened(const QString& path);
   void openFailed(const QString& message);
   void viewShown(int sceneIndex, int viewIndex);
+  // The view the user went to cannot be loaded: it is shown empty, with `error`.
+  void viewLoadFailed(int sceneIndex, int viewIndex, const QString& error);
   void hypothesesImported(int count);
   void projectOpened(const QString& file);
   void exported(const QString& folder);
@@ -222,6 +228,11 @@ class MainWindow : public QMainWindow {
   void prefetchNext();
   BundleBuilder::HypothesisInput inputFor(int sceneIndex, int viewIndex) const;
   void applyBundle(std::shared_ptr<const ViewBundle> bundle);
+  // A view that failed to load: shown as an empty state (nothing selectable or editable) with
+  // the error, and marked in the browser.
+  void showEmptyView(const QString& error);
+  void markBrowserItem(const QString& error);  // empty: the item looks normal again
+  QTreeWidgetItem* currentBrowserItem() const;
   void addRecent(const QString& path);
   void refreshRecentMenu();
   void showShortcuts();

@@ -1,0 +1,204 @@
+// Clouds and meshes that are damaged or hostile: every problem is refused with a gts::Error that
+// names the file (or, for a single absurd point, treated as no measurement), and nothing that
+// passes can reach the renderer in a shape that would abort the program.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include "gts/common/error.h"
+#include "gts/common/numbers.h"
+#include "gts/dataset/plausible.h"
+#include "gts/io/atomic_file.h"
+#include "gts/io/mesh_io.h"
+#include "gts/io/pcd_io.h"
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace gts {
+namespace {
+
+// Runs `f`, which must throw a gts::Error whose message holds `file` and `problem`.
+void expectError(const std::function<void()>& f, const std::string& file,
+                 const std::string& problem) {
+  try {
+    f();
+    ADD_FAILURE() << "no gts::Error; expected one about " << file << ": " << problem;
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file), std::string::npos) << what;
+    EXPECT_NE(what.find(problem), std::string::npos) << what;
+  }
+}
+
+// POINTS is WIDTH x HEIGHT unless `withPoints` is false (the line is optional).
+std::string header(const std::string& fields, const std::string& size, const std::string& type,
+                   const std::string& count, long long width, long long height,
+                   const std::string& data, bool withPoints = true) {
+  return "# .PCD v0.7\nVERSION 0.7\nFIELDS " + fields + "\nSIZE " + size + "\nTYPE " + type +
+         "\nCOUNT " + count + "\nWIDTH " + std::to_string(width) + "\nHEIGHT " +
+         std::to_string(height) + "\nVIEWPOINT 0 0 0 1 0 0 0\n" +
+         (withPoints ? "POINTS " + std::to_string(width * height) + "\n" : std::string()) +
+         "DATA " + data + "\n";
+}
+
+fs::path write(const std::string& name, const std::string& text) {
+  const fs::path file = test::freshDir("bad_clouds") / name;
+  writeTextAtomically(file, text);
+  return file;
+}
+
+// A 20 x 10 organized ASCII cloud of a plane at z = 1 seen by fx = fy = 100, cx = 9.5, cy = 4.5.
+std::string planeBody(int width = 20, int height = 10) {
+  std::string body;
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u)
+      body += formatNumber((u - 9.5) / 100.0) + " " + formatNumber((v - 4.5) / 100.0) +
+              " 1 4278190335\n";
+  return body;
+}
+
+TEST(BadClouds, AsciiTextTokenIsRefusedWithItsLine) {
+  std::string body = planeBody();
+  body.replace(body.find(" 1 "), 3, " one ");  // the first point's z
+  const fs::path f =
+      write("text_token.pcd",
+            header("x y z rgb", "4 4 4 4", "F F F F", "1 1 1 1", 20, 10, "ascii") + body);
+  expectError([&] { readOrganizedPcd(f); }, "text_token.pcd",
+              "line 12: 'one' is not a value of field 'z'");
+}
+
+TEST(BadClouds, AsciiDecimalCommaIsRefused) {
+  std::string body = planeBody();
+  body.replace(body.find('.'), 1, ",");
+  const fs::path f = write(
+      "comma.pcd", header("x y z rgb", "4 4 4 4", "F F F F", "1 1 1 1", 20, 10, "ascii") + body);
+  expectError([&] { readOrganizedPcd(f); }, "comma.pcd", "is not a value of field 'x'");
+}
+
+TEST(BadClouds, AsciiMissingAndExtraValuesAndPoints) {
+  const std::string h = header("x y z rgb", "4 4 4 4", "F F F F", "1 1 1 1", 20, 10, "ascii");
+  std::string shortLine = planeBody();
+  shortLine.replace(shortLine.find(" 4278190335\n"), 12, "\n");
+  expectError([&] { readOrganizedPcd(write("short.pcd", h + shortLine)); }, "short.pcd",
+              "3 values where point 0 needs 4");
+  std::string body = planeBody();
+  const std::string half = body.substr(0, body.find('\n', body.size() / 2) + 1);
+  expectError([&] { readOrganizedPcd(write("few.pcd", h + half)); }, "few.pcd",
+              "ASCII body ends after 99");
+  expectError([&] { readOrganizedPcd(write("many.pcd", h + body + "0 0 1 0\n")); }, "many.pcd",
+              "more than the 200 points");
+}
+
+TEST(BadClouds, AsciiReadsWhatPclWrites) {
+  // The packed colour is written as the integer of its bits, NaN as "nan".
+  std::string body = planeBody();
+  body.replace(0, body.find('\n'), "nan nan nan 4278190335");
+  const fs::path f =
+      write("pcl_style.pcd",
+            header("x y z rgb", "4 4 4 4", "F F F F", "1 1 1 1", 20, 10, "ascii") + body);
+  const OrganizedCloud c = readOrganizedPcd(f);
+  EXPECT_TRUE(std::isnan(c.xyz.at<cv::Vec3f>(0, 0)[2]));
+  EXPECT_FLOAT_EQ(c.xyz.at<cv::Vec3f>(9, 19)[0], float(0.095));
+  EXPECT_EQ(c.color.at<cv::Vec3b>(5, 5), cv::Vec3b(255, 0, 0));  // 0xff0000ff: blue in BGR
+}
+
+// SIZE 4294967300 used to pass as 4 after truncation through int.
+TEST(BadClouds, HeaderNumbersThatOverflow) {
+  expectError(
+      [&] {
+        readOrganizedPcd(write(
+            "size.pcd", header("x y z", "4294967300 4 4", "F F F", "1 1 1", 20, 10, "binary")));
+      },
+      "size.pcd", "SIZE value 4294967300 is larger than 8");
+  expectError(
+      [&] {
+        readOrganizedPcd(write(
+            "count.pcd", header("x y z", "4 4 4", "F F F", "4294967297 1 1", 20, 10, "binary")));
+      },
+      "count.pcd", "COUNT value 4294967297 is larger than");
+  expectError(
+      [&] {
+        readOrganizedPcd(write("points.pcd", header("x y z", "4 4 4", "F F F", "1 1 1", 2000000000,
+                                                    2000000000, "binary", false)));
+      },
+      "points.pcd", "WIDTH x HEIGHT 2000000000 x 2000000000 is more than");
+  expectError(
+      [&] {
+        readOrganizedPcd(write("points2.pcd", header("x y z", "4 4 4", "F F F", "1 1 1", 2000000000,
+                                                     2000000000, "binary")));
+      },
+      "points2.pcd", "POINTS value 4000000000000000000 is larger than 2147483647");
+  expectError(
+      [&] {
+        readOrganizedPcd(
+            write("huge_ascii.pcd",
+                  header("x y z", "4 4 4", "F F F", "1 1 1", 40000, 40000, "ascii") + "0 0 1\n"));
+      },
+      "huge_ascii.pcd", "truncated");
+}
+
+TEST(BadClouds, CompressedBodyThatCannotUnpackToItsSize) {
+  std::string text = header("x y z", "4 4 4", "F F F", "1 1 1", 20000, 10000, "binary_compressed");
+  const std::uint32_t sizes[2] = {16, 20000u * 10000u * 12u};
+  text.append(reinterpret_cast<const char*>(sizes), sizeof sizes);
+  text.append(16, '\0');
+  expectError([&] { readOrganizedPcd(write("lzf.pcd", text)); }, "lzf.pcd",
+              "cannot unpack to the 2400000000 bytes");
+}
+
+// One point at x = 3e38 used to give a zero focal length and an Embree abort in `visibility`.
+TEST(BadClouds, AbsurdPointIsNoMeasurementAndTheCameraSurvives) {
+  std::string body = planeBody();
+  body.replace(0, body.find('\n'), "3e38 0 1 4278190335");
+  const fs::path f = write(
+      "absurd.pcd", header("x y z rgb", "4 4 4 4", "F F F F", "1 1 1 1", 20, 10, "ascii") + body);
+  const OrganizedCloud c = readOrganizedPcd(f);
+  EXPECT_TRUE(std::isnan(c.xyz.at<cv::Vec3f>(0, 0)[0]));
+  const CameraIntrinsics k = intrinsicsFromCloud(c.xyz, f);
+  EXPECT_NEAR(k.fx, 100, 1e-3);
+  EXPECT_NEAR(k.cx, 9.5, 1e-3);
+  EXPECT_TRUE(problemWithIntrinsics(k).empty());
+}
+
+TEST(BadClouds, AFewWrongPointsDoNotMoveTheCamera) {
+  cv::Mat xyz(10, 20, CV_32FC3);
+  for (int v = 0; v < 10; ++v)
+    for (int u = 0; u < 20; ++u)
+      xyz.at<cv::Vec3f>(v, u) = cv::Vec3f(float((u - 9.5) / 100), float((v - 4.5) / 100), 1.f);
+  xyz.at<cv::Vec3f>(3, 3) = cv::Vec3f(5.f, -5.f, 1.f);  // far from where its pixel looks
+  xyz.at<cv::Vec3f>(7, 12) = cv::Vec3f(-9.f, 9.f, 1.f);
+  const CameraIntrinsics k = intrinsicsFromCloud(xyz, "wrong_points.pcd");
+  EXPECT_NEAR(k.fx, 100, 1e-3);
+  EXPECT_NEAR(k.fy, 100, 1e-3);
+  EXPECT_NEAR(k.cy, 4.5, 1e-3);
+}
+
+TEST(BadClouds, CloudNotInCameraCoordinatesIsRefusedByName) {
+  cv::Mat xyz(10, 20, CV_32FC3);
+  for (int v = 0; v < 10; ++v)
+    for (int u = 0; u < 20; ++u)  // a scrambled organisation: no pinhole camera sees this
+      xyz.at<cv::Vec3f>(v, u) = cv::Vec3f(float(((u * 7 + v * 3) % 20 - 9.5) / 100),
+                                          float(((v * 5 + u) % 10) / 100.0), 1.f);
+  expectError([&] { intrinsicsFromCloud(xyz, "scrambled.pcd"); }, "scrambled.pcd",
+              "lie where one pinhole camera would see them");
+}
+
+TEST(BadMeshes, NonFiniteAndAbsurdVerticesAreRefused) {
+  const fs::path dir = test::freshDir("bad_meshes");
+  writeTextAtomically(dir / "nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n");
+  expectError([&] { readMesh(dir / "nan.obj"); }, "nan.obj", "vertex has a non-finite coordinate");
+  writeTextAtomically(dir / "far.obj", "v 0 0 0\nv 1 0 0\nv 1e30 1 0\nf 1 2 3\n");
+  expectError([&] { readMesh(dir / "far.obj"); }, "far.obj", "vertex 2 is");
+  writeTextAtomically(dir / "nan.ply",
+                      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
+                      "y\nproperty float z\nelement face 1\nproperty list uchar int "
+                      "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 nan 0\n3 0 1 2\n");
+  expectError([&] { readMesh(dir / "nan.ply"); }, "nan.ply", "vertex 2 is not finite");
+}
+
+}  // namespace
+}  // namespace gts
