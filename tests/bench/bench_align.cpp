@@ -8,6 +8,8 @@
 // - BM_FitPointPairs/<pairs>: fitPoseFromPointPairs on that many noisy pairs.
 #include <benchmark/benchmark.h>
 
+#include "bench_check.h"
+
 #include <random>
 
 #include "../core/align/align_scene.h"
@@ -48,8 +50,8 @@ void BM_SnapPose(benchmark::State& state) {
   }
   const auto before = aligntest::poseError(start, scene.truth);
   const auto after = aligntest::poseError(r.pose, scene.truth);
-  if (after.translation > 0.005 || after.rotationDeg > 2)
-    state.SkipWithError(("snap missed the true pose: " + r.message).c_str());
+  bench::check(state, after.translation <= 0.005 && after.rotationDeg <= 2,
+               "snap missed the true pose: " + r.message);
   state.counters["triangles"] = static_cast<double>(scene.object->triangles.size());
   state.counters["err_before_mm"] = before.translation * 1000;
   state.counters["err_before_deg"] = before.rotationDeg;
@@ -82,6 +84,8 @@ void BM_FitPointPairs(benchmark::State& state) {
     fit = fitPoseFromPointPairs(model, scene);
     benchmark::DoNotOptimize(fit.pose);
   }
+  const double err = (fit.pose.translation() - truth.translation()).norm();
+  bench::check(state, err < 0.003, "point-pair fit is " + std::to_string(err * 1000) + " mm off");
   state.counters["pairs"] = n;
   state.counters["rms_mm"] = fit.rmsError * 1000;
   state.counters["err_mm"] = (fit.pose.translation() - truth.translation()).norm() * 1000;
@@ -90,4 +94,4 @@ BENCHMARK(BM_FitPointPairs)->Arg(3)->Arg(6)->Arg(20)->Unit(benchmark::kMicroseco
 
 }  // namespace
 
-BENCHMARK_MAIN();
+GTS_BENCHMARK_MAIN()

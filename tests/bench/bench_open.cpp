@@ -3,6 +3,8 @@
 // instances per view), then opened repeatedly.
 #include <benchmark/benchmark.h>
 
+#include "bench_check.h"
+
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
@@ -56,6 +58,7 @@ void openDataset(benchmark::State& state, gts::DatasetFormat format) {
     views = d->viewCount();
     benchmark::DoNotOptimize(views);
   }
+  gts::bench::check(state, views == 24 * 20, "opened " + std::to_string(views) + " views, not 480");
   state.counters["views"] = double(views);
 }
 
@@ -63,10 +66,14 @@ void summarize(benchmark::State& state, gts::DatasetFormat format) {
   const fs::path root = makeDataset(format);
   auto d = gts::openDataset(root);
   gts::NullProgress quiet;
+  int instances = 0;
   for (auto _ : state) {
     auto s = gts::summarizeDataset(*d, quiet);
+    instances = s.instances;
     benchmark::DoNotOptimize(s.instances);
   }
+  gts::bench::check(state, instances == 24 * 20 * 8,
+                    "summary counts " + std::to_string(instances) + " instances, not 3840");
 }
 
 BENCHMARK_CAPTURE(openDataset, willow_24x20, gts::DatasetFormat::Willow)
@@ -77,4 +84,4 @@ BENCHMARK_CAPTURE(summarize, willow_24x20_all_annotations, gts::DatasetFormat::W
 
 }  // namespace
 
-BENCHMARK_MAIN();
+GTS_BENCHMARK_MAIN()

@@ -2,6 +2,8 @@
 // renders per view. Target: depth + instance id <= 15 ms per frame on two cores.
 #include <benchmark/benchmark.h>
 
+#include "bench_check.h"
+
 #include <Eigen/Geometry>
 
 #include <opencv2/core.hpp>
@@ -47,16 +49,27 @@ void renderFrame(benchmark::State& state, bool shaded) {
   options.normals = options.color = shaded;
   options.threads = int(state.range(0));
   int covered = 0;
+  double nearest = 0, farthest = 0;
   for (auto _ : state) {
     const gts::RenderOutput out = scene.renderer.render(scene.camera, scene.instances, options);
     covered = cv::countNonZero(out.depth);
+    cv::minMaxLoc(out.depth, nullptr, &farthest);
+    cv::minMaxLoc(out.depth, &nearest, nullptr, nullptr, nullptr, out.depth > 0);
     benchmark::DoNotOptimize(out.depth.data);
   }
+  // Six objects of 6-20 cm at 0.8 m: their surfaces lie between 0.65 and 0.95 m, and they cover
+  // a good part of the image but not all of it.
+  gts::bench::check(state, nearest > 0.65 && farthest < 0.95,
+                    "rendered depth outside [0.65, 0.95] m: " + std::to_string(nearest) + " to " +
+                        std::to_string(farthest));
   // ms per frame is the reported time (Unit(kMillisecond)); also rays per second and coverage.
   const double rays = double(scene.camera.width) * scene.camera.height;
   state.counters["Mrays/s"] =
       benchmark::Counter(rays * 1e-6 * double(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["covered%"] = 100.0 * covered / rays;
+  gts::bench::check(
+      state, covered > 0.05 * rays && covered < 0.6 * rays,
+      "coverage " + std::to_string(100.0 * covered / rays) + " % is not that of the scene");
 }
 
 void BM_RenderDepthInstanceId(benchmark::State& state) {
@@ -85,4 +98,4 @@ BENCHMARK(BM_AddMesh10k)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
-BENCHMARK_MAIN();
+GTS_BENCHMARK_MAIN()

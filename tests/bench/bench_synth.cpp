@@ -3,6 +3,8 @@
 // training views; target <= 10 min for all of it).
 #include <benchmark/benchmark.h>
 
+#include "bench_check.h"
+
 #include <filesystem>
 
 #include "gts/synth/generator.h"
@@ -21,6 +23,9 @@ void BM_SmallPreset(benchmark::State& state) {
   SynthSummary s;
   for (auto _ : state)
     s = gts::synthesizeDataset(o, out, progress);
+  bench::check(state, s.views == o.scenes * o.viewsPerScene && s.instances > s.views,
+               "the small preset made " + std::to_string(s.views) + " views and " +
+                   std::to_string(s.instances) + " instances");
   state.counters["views"] = s.views;
   state.counters["instances"] = s.instances;
   fs::remove_all(out);
@@ -44,6 +49,7 @@ void BM_DefaultTestView(benchmark::State& state) {
     instances = static_cast<int>(v.instances.size());
     benchmark::DoNotOptimize(v.depth.data);
   }
+  bench::check(state, instances > 0, "the default test view has no instances");
   state.counters["instances"] = instances;
 }
 BENCHMARK(BM_DefaultTestView)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -51,13 +57,17 @@ BENCHMARK(BM_DefaultTestView)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_DefaultTrainingView(benchmark::State& state) {
   SynthContext& ctx = defaultContext();
   const auto poses = objectTrainingPoses(ctx.catalogue()[0], ctx.options().trainingViews);
+  std::size_t objectPixels = 0;
   for (auto _ : state) {
     const TrainingViewData v = ctx.trainingView(0, 5, poses[5]);
+    objectPixels = v.objectIndices.size();
     benchmark::DoNotOptimize(v.cloud.data);
   }
+  bench::check(state, objectPixels > 1000,
+               "the training view shows only " + std::to_string(objectPixels) + " object pixels");
 }
 BENCHMARK(BM_DefaultTrainingView)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
-BENCHMARK_MAIN();
+GTS_BENCHMARK_MAIN()

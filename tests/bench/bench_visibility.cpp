@@ -11,12 +11,17 @@
 //   to a default one made by `gtstudio-cli synth --out DIR`).
 #include <benchmark/benchmark.h>
 
+#include "bench_check.h"
+
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 
 #include "gts/io/open_dataset.h"
 #include "gts/synth/generator.h"
+#include "gts/visibility/accuracy.h"
 #include "gts/visibility/dataset_visibility.h"
 
 namespace {
@@ -59,10 +64,19 @@ void BM_DefaultView(benchmark::State& state) {
   o.keepMasks = false;
   o.sensitivityDeltas = defaultSensitivityDeltas();
   o.renderThreads = static_cast<int>(state.range(1));
+  double maxError = 0;
   for (auto _ : state) {
     const ViewVisibility v = computeVisibility(d.ctx.renderer(), d.views[s], d.meshes[s], o);
     benchmark::DoNotOptimize(v.instances.data());
+    maxError = 0;
+    for (std::size_t i = 0; i < v.instances.size(); ++i)
+      maxError = std::max(maxError, std::abs(v.instances[i].occluderAwareFraction -
+                                             *d.views[s].instances[i].visibleFraction));
   }
+  // The generator's exact fractions: the occluder-aware rule is within a few percent of each.
+  bench::check(state, maxError < 0.1,
+               "a computed fraction is " + std::to_string(maxError) + " off the exact one");
+  state.counters["max_error"] = maxError;
   state.counters["scene"] = s;
   state.counters["render_threads"] = static_cast<double>(state.range(1));
   state.counters["instances"] = static_cast<double>(d.views[s].instances.size());
@@ -81,6 +95,12 @@ void runDataset(benchmark::State& state, const fs::path& root) {
   DatasetVisibility r;
   for (auto _ : state)
     r = computeDatasetVisibility(*dataset, o, progress);
+  const AccuracyReport accuracy = scoreAccuracy(r);
+  if (accuracy.instances > 0)  // a dataset with exact fractions of its own
+    bench::check(state, accuracy.occluderAware.meanAbsError < 0.01,
+                 "mean absolute error " + std::to_string(accuracy.occluderAware.meanAbsError));
+  bench::check(state, r.instanceCount() > 0 && r.skippedInstanceCount() == 0,
+               std::to_string(r.skippedInstanceCount()) + " instances not computed");
   const double views = static_cast<double>(r.views.size());
   state.counters["views"] = views;
   state.counters["instances"] = r.instanceCount();
@@ -120,9 +140,5 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kSecond)
         ->Iterations(1)
         ->UseRealTime();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return bench::runBenchmarks(argc, argv);
 }

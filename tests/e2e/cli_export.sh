@@ -93,6 +93,6 @@ R="$WORK/results.csv"
 gt_as_results "$E"/willow "$R"
 expect_exit 0 "$CLI" score "$E/willow-vis" --results "$R" --quiet
 cat "$WORK/out"
-awk -v fp=$((orig - vis)) '$1 == "original" { if ($3 != fp || $4 != 0) exit 1 }' "$WORK/out" ||
-  fail "willow-vis: expected $((orig - vis)) false positives and no misses"
+expect_row "$WORK/out" original "\$3 == $((orig - vis)) && \$4 == 0" \
+  "willow-vis: expected $((orig - vis)) false positives and no misses"
 echo "e2e export: ok"

@@ -11,12 +11,12 @@ gt_as_results "$D" "$R"
 [ "$(wc -l < "$R")" -gt 10 ] || fail "no results written"
 expect_exit 0 "$CLI" score "$D" --results "$R"
 cat "$WORK/out"
-awk '$1 == "original" { if ($3 != 0 || $4 != 0 || $8 != "1.0000") exit 1 }' "$WORK/out" ||
-  fail "original labels: ground truth as results must score F = 1"
-awk '$1 == "vis" { if ($3 == 0) exit 1 }' "$WORK/out" ||
-  fail "vis: detections of fully occluded objects must be false positives"
-awk '$1 == "twenty" { if ($5 == 0 || $3 != 0) exit 1 }' "$WORK/out" ||
-  fail "twenty: detections of objects below 20 % visible must be ignored, not false positives"
+expect_row "$WORK/out" original '$3 == 0 && $4 == 0 && $8 == "1.0000"' \
+  "original labels: ground truth as results must score F = 1"
+expect_row "$WORK/out" vis '$3 != 0' \
+  "vis: detections of fully occluded objects must be false positives"
+expect_row "$WORK/out" twenty '$5 != 0 && $3 == 0' \
+  "twenty: detections of objects below 20 % visible must be ignored, not false positives"
 
 # A project that removes one labelled instance the results detect: scored on the project, that
 # detection is a false positive under the original labels; the dataset's own score is unchanged.
@@ -34,8 +34,8 @@ cat > "$P" <<JSON
 JSON
 expect_exit 0 "$CLI" score "$P" --results "$R" --quiet
 cat "$WORK/out"
-awk '$1 == "original" { if ($3 != 1 || $8 == "1.0000") exit 1 }' "$WORK/out" ||
-  fail "project: the detection of the removed instance must be the one false positive"
+expect_row "$WORK/out" original '$3 == 1 && $8 != "1.0000"' \
+  "project: the detection of the removed instance must be the one false positive"
 expect_in "$WORK/err" "corrected labels"
 
 expect_exit 1 "$CLI" score "$D" --results "$WORK/missing.csv"

@@ -18,6 +18,13 @@ expect_exit() {
     fail "'$*' exited $got, expected $want"
   fi
 }
+# expect_row FILE KEY CONDITION MESSAGE: FILE has exactly one line whose first field is KEY, and
+# the awk CONDITION (on $2, $3, ...) holds for it; a missing row fails as a wrong one does.
+expect_row() {
+  local file="$1" key="$2" cond="$3" msg="$4"
+  awk -v k="$key" '$1 == k { n++; if (!('"$cond"')) bad = 1 } END { exit !(n == 1 && !bad) }' \
+    "$file" || { cat "$file"; fail "$msg (row '$key' missing or wrong)"; }
+}
 expect_in() {  # expect_in FILE TEXT
   grep -qF -- "$2" "$1" || { cat "$1"; fail "'$2' not in $1"; }
 }

@@ -10,6 +10,7 @@
 #include <QSignalSpy>
 #include <QSurfaceFormat>
 #include <QTest>
+#include <QUndoStack>
 #include <cstdio>
 #include <filesystem>
 
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
   // builds one preview per turn of the loop with the newest pose.
   const int moves = 120;
   const int before = w.livePreviewCount();
+  const int editsBefore = w.undoStack()->count();
   const double busyBefore = w.livePreviewSeconds();
   sendMouse(view, QEvent::MouseButtonPress, from.toPoint(), Qt::LeftButton);
   QElapsedTimer timer;
@@ -77,5 +79,10 @@ int main(int argc, char** argv) {
   // software OpenGL, which dominates.
   std::printf("whole drag loop incl. 3D frame: %d moves, %d updates in %.3f s = %.1f updates/s\n",
               moves, previews, seconds, previews / seconds);
-  return previews > 0 ? 0 : 1;
+  // The output must be right too: live previews were built, and the release made one edit.
+  const bool ok = previews > 0 && w.undoStack()->count() == editsBefore + 1;
+  if (!ok)
+    std::fprintf(stderr, "CHECK FAILED: %d previews, %d edits from the drag\n", previews,
+                 w.undoStack()->count() - editsBefore);
+  return ok ? 0 : 1;
 }

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   if (!gts::uitest::openInWindow(w, dir)) return 1;
   QSignalSpy shown(&w, &gts::ui::MainWindow::viewShown);
   const int views = int(w.dataset()->viewCount());
+  int position = 0;  // the flat index of the view shown
   // Two ways of walking: straight on (no time for the prefetch of the next view to finish) and
   // dwelling 400 ms on each view, as a person looking at it does.
   for (int dwell : {0, 400}) {
@@ -45,6 +46,16 @@ int main(int argc, char** argv) {
         return 1;
       }
       shownMs.push_back(timer.nsecsElapsed() / 1e6);
+      // The view shown must be the one stepped to (views in order, wrapping at the end).
+      position = (position + 1) % views;
+      int expectScene = 0, expectView = position;
+      while (expectView >= int(w.dataset()->scenes()[expectScene].views.size()))
+        expectView -= int(w.dataset()->scenes()[expectScene++].views.size());
+      if (shown.front().at(0).toInt() != expectScene || shown.front().at(1).toInt() != expectView) {
+        std::fprintf(stderr, "CHECK FAILED: step %d showed scene %d view %d\n", i,
+                     shown.front().at(0).toInt(), shown.front().at(1).toInt());
+        return 1;
+      }
       w.cloudView()->renderNow();  // the first frame with the new cloud (software GL here)
       frameMs.push_back(timer.nsecsElapsed() / 1e6);
     }

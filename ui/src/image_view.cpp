@@ -45,6 +45,7 @@ void ImageView::setBundle(std::shared_ptr<const ViewBundle> bundle,
                           std::vector<cv::Mat> hypothesisMasks) {
   const QSize oldSize = imageSize();
   bundle_ = std::move(bundle);
+  if (bundle_) placeholder_.clear();
   auto o = std::make_unique<detail::ImageOverlays>();
   if (bundle_ && bundle_->view) {
     o->base = detail::makeBaseImage(*bundle_->view);

@@ -95,10 +95,6 @@ void ImageView::setPlaceholderText(const QString& text) {
 void ImageView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   paintView(p, rect());
-  if (!bundle_ && !placeholder_.isEmpty()) {
-    p.setPen(palette().color(QPalette::WindowText));
-    p.drawText(rect().adjusted(24, 24, -24, -24), Qt::AlignCenter | Qt::TextWordWrap, placeholder_);
-  }
   paintMarkers(p);
   if (hoverPixel_.x() >= 0 && !pressed_) paintHoverBox(p);
 }
@@ -155,8 +151,9 @@ void ImageView::paintView(QPainter& p, const QRect& target) {
   p.fillRect(target, QColor(30, 30, 32));
   const QImage& image = overlays_->composite;
   if (image.isNull()) {
-    p.setPen(QColor(150, 150, 150));
-    p.drawText(target, Qt::AlignCenter, tr("No view"));
+    p.setPen(placeholder_.isEmpty() ? QColor(150, 150, 150) : QColor(235, 235, 235));
+    p.drawText(target.adjusted(24, 24, -24, -24), Qt::AlignCenter | Qt::TextWordWrap,
+               placeholder_.isEmpty() ? tr("No view") : placeholder_);
     return;
   }
   // Only the part of the image that is on screen is scaled: deep in a zoom, scaling the whole

@@ -127,6 +127,8 @@ void PropertiesPanel::showInstance(std::shared_ptr<const ViewBundle> bundle, con
       l->setText("—");
     matrix_->clear();
     setFieldsEnabled(false);
+    for (auto* f : fields_)
+      f->clear();  // no numbers of an instance that is not shown
     return;
   }
   const GtInstance& g = bundle->view->instances[index];

@@ -61,7 +61,8 @@ class ImageView : public QWidget {
   void setBundle(std::shared_ptr<const ViewBundle> bundle,
                  std::vector<cv::Mat> hypothesisMasks = {});
   std::shared_ptr<const ViewBundle> bundle() const { return bundle_; }
-  // Shown in the middle of the view while there is no bundle (why a view is empty).
+  // Shown in the middle of the view instead of "No view" while there is no image (why a view
+  // is empty); setBundle() with a view clears it.
   void setPlaceholderText(const QString& text);
   QString placeholderText() const { return placeholder_; }
   // The masks in use, one per hypothesis (for the docks and for tests).
