@@ -79,6 +79,17 @@ void printAccuracy(const AccuracyReport& a) {
             << percent(r.fullyOccluded.accuracy()) << " " << met(a.fullyOccludedMet()) << "\n"
             << "target Willow-20 >= " << percent(a.targets.minWillow20Accuracy) << ": "
             << percent(r.willow20.accuracy()) << " " << met(a.willow20Met()) << "\n";
+  // Would checking only the flagged instances fix every label error (review.h)?
+  const ReviewAccuracy& v = a.review;
+  std::cout << "review flags: " << v.flagged << " of " << v.instances << " instances ("
+            << percent(v.share()) << "); " << v.flaggedErrors << " of " << v.labelErrors
+            << " label errors flagged (fully-occluded or Willow-20 decision wrong, or fraction "
+               "off by more than "
+            << formatGeneral(kLabelErrorFraction, 3) << ")\n"
+            << "target review recall >= " << percent(a.targets.minReviewRecall) << ": "
+            << percent(v.recall()) << " " << met(a.reviewRecallMet()) << "\n"
+            << "target flagged share <= " << percent(a.targets.maxReviewShare) << ": "
+            << percent(v.share()) << " " << met(a.reviewShareMet()) << "\n";
 }
 
 }  // namespace
@@ -89,7 +100,7 @@ void addVisibilityCommand(CLI::App& app, int& exitCode) {
     double deltaMm = 15.0;
     int threads = 0, fillRadius = 16;
     double grazingDeg = 75.0;
-    double fullyBelow = 0.01, partialBelow = 0.95, twenty = 0.2, margin = 0.03;
+    double fullyBelow = 0.01, partialBelow = 0.95, twenty = 0.2, margin = 0.0;
     std::vector<double> ignoreBand;
     bool quiet = false, force = false;
   };
@@ -130,7 +141,8 @@ void addVisibilityCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--ignore-band", args->ignoreBand, "Policy: Ignore for fractions in [FROM, TO)")
       ->expected(2);
   cmd->add_option("--willow20", args->twenty, "Willow-20 threshold")->capture_default_str();
-  cmd->add_option("--review-margin", args->margin, "Review fractions this close to a threshold")
+  cmd->add_option("--review-margin", args->margin,
+                  "Also flag fractions this close to a threshold for review (0 = off)")
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {

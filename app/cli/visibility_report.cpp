@@ -57,7 +57,9 @@ std::string visibilityReportCsv(const Dataset& dataset, const DatasetVisibility&
   out << "scene,scene_name,view,object,k,source_fraction,bop_fraction,occluder_aware_fraction";
   for (double d : result.options.sensitivityDeltas)
     out << ",fraction_" << mm(d) << "mm";
-  out << ",auto_label,needs_review,review_reason\n";
+  out << ",px_count_all,px_visible,px_occluded_labelled,px_occluded_unlabelled,px_no_depth,"
+         "px_no_depth_occluded,px_no_depth_grazing,px_no_depth_uncertain,auto_label,needs_review,"
+         "review_reason\n";
   for (const ViewResult& v : result.views) {
     for (const InstanceResult& i : v.instances) {
       out << v.sceneId << "," << quoted(sceneName(dataset, v)) << "," << v.viewId << ","
@@ -67,12 +69,16 @@ std::string visibilityReportCsv(const Dataset& dataset, const DatasetVisibility&
         out << fixed(i.bop.visibFract) << "," << fixed(i.occluderAwareFraction);
         for (double f : i.fractionAtDelta)
           out << "," << fixed(f);
+        out << "," << i.bop.pxCountAll << "," << i.pxVisible << "," << i.pxOccludedByLabelled << ","
+            << i.pxOccludedByUnlabelled << "," << i.pxNoDepth << "," << i.pxNoDepthOccluded << ","
+            << i.pxNoDepthGrazing << "," << i.pxNoDepthUncertain;
         out << "," << toString(i.autoLabel) << "," << (i.needsReview ? 1 : 0) << ","
             << quoted(i.reviewReason) << "\n";
       } else {
         out << ",";
         for (std::size_t k = 0; k < result.options.sensitivityDeltas.size(); ++k)
           out << ",";
+        out << ",,,,,,,,";
         out << ",,0," << quoted("not computed: the object has no mesh") << "\n";
       }
     }
@@ -131,10 +137,18 @@ std::string visibilityReportJson(const Dataset& dataset, const DatasetVisibility
     j["accuracy"] = {{"instances", accuracy.instances},
                      {"bop", ruleJson(accuracy.bop)},
                      {"occluder_aware", ruleJson(accuracy.occluderAware)},
+                     {"review",
+                      {{"flagged", accuracy.review.flagged},
+                       {"label_errors", accuracy.review.labelErrors},
+                       {"flagged_errors", accuracy.review.flaggedErrors},
+                       {"recall", accuracy.review.recall()},
+                       {"share", accuracy.review.share()}}},
                      {"targets_met",
                       {{"mae", accuracy.maeMet()},
                        {"fully_occluded", accuracy.fullyOccludedMet()},
-                       {"willow20", accuracy.willow20Met()}}}};
+                       {"willow20", accuracy.willow20Met()},
+                       {"review_recall", accuracy.reviewRecallMet()},
+                       {"review_share", accuracy.reviewShareMet()}}}};
   return j.dump(2) + "\n";
 }
 

@@ -77,6 +77,10 @@ void ChangeRecorder::recordView(std::size_t sceneIndex, std::size_t viewIndex,
     c.instanceIndex = e.key.instanceIndex;
     c.provenance = g.provenance;
     c.visibleFraction = g.visibleFraction;
+    if (!e.contradiction.empty())
+      summary_.contradictions.push_back({e.key.sceneId, e.key.viewId, e.key.objectId,
+                                         e.key.instanceIndex, g.label, g.visibleFraction,
+                                         e.contradiction});
 
     const std::optional<GtInstance> source = doc_.sourceInstance(e.key);
     if (!source) {

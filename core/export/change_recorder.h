@@ -17,6 +17,7 @@ struct ExportedInstance {
   InstanceKey key;
   GtInstance instance;  // as exported to willow/ (relabelled, recomputed fraction)
   bool inVis = false, inTwenty = false;
+  std::string contradiction;  // a manual label the recomputed fraction contradicts, or empty
 };
 
 class ChangeRecorder {

@@ -124,6 +124,20 @@ std::string ChangeSummary::toMarkdown(const std::vector<std::string>& preamble) 
     transitionRows(md, "**total**", total);
   }
   md << "\nEvery changed instance is listed in changes.csv (" << changes.size() << " rows).\n";
+
+  md << "\n## Manual labels that contradict the computed visibility\n\n";
+  if (contradictions.empty()) {
+    md << "None: every manual label agrees with the visible fraction computed at export.\n";
+  } else {
+    md << "The label is exported as set by hand; the visible fraction (and the TUW occlusion "
+          "file, which holds 1 - it) is the one computed at export. Check these instances.\n\n"
+       << "| scene | view | object | instance | label | visible fraction | why |\n"
+       << "|---:|---:|---:|---:|---|---:|---|\n";
+    for (const LabelContradiction& c : contradictions)
+      md << "| " << c.sceneId << " | " << c.viewId << " | " << c.objectId << " | "
+         << c.instanceIndex << " | " << toString(c.label) << " | "
+         << fractionText(c.visibleFraction) << " | " << mdCell(c.reason) << " |\n";
+  }
   return md.str();
 }
 

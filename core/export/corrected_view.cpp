@@ -44,6 +44,7 @@ void ViewCorrector::recompute(const View& source, CorrectedView& out) const {
                                                   options_.visibility, 0, &visibility);
   v.masks.assign(v.instances.size(), cv::Mat());
   v.masksVisib.assign(v.instances.size(), cv::Mat());
+  out.contradictions.assign(v.instances.size(), std::string());
   for (std::size_t i = 0; i < v.instances.size(); ++i) {
     const InstanceResult& ir = r.instances[i];
     if (!ir.computed) continue;  // no mesh: kept as the document has it
@@ -56,6 +57,7 @@ void ViewCorrector::recompute(const View& source, CorrectedView& out) const {
       applyPolicy(g, ir.fraction, options_.visibility.policy);
     else if (!userFraction(out.keys[i]))
       g.visibleFraction = ir.fraction;  // the label is the user's, the measurement is current
+    out.contradictions[i] = manualLabelContradiction(g, ir.fraction, options_.visibility.policy);
   }
   if (out.computed == 0) {
     v.masks.clear();

@@ -16,7 +16,10 @@ namespace gts::detail {
 struct CorrectedView {
   View view;                      // images of the source, corrected instances, stats and masks
   std::vector<InstanceKey> keys;  // parallel to view.instances
-  int computed = 0;               // instances whose visibility was recomputed
+  // Parallel to view.instances: why the (manual) label contradicts the recomputed fraction, or
+  // empty (see manualLabelContradiction).
+  std::vector<std::string> contradictions;
+  int computed = 0;  // instances whose visibility was recomputed
 };
 
 class ViewCorrector {

@@ -192,9 +192,10 @@ ExportReport exportCorrected(const AnnotationDocument& doc, const fs::path& out,
       std::vector<detail::ExportedInstance> exported;
       for (std::size_t i = 0; i < corrected.view.instances.size(); ++i) {
         const GtInstance& g = corrected.view.instances[i];
-        detail::ExportedInstance e{corrected.keys[i], g,
-                                   inExportedLabelSet(g, LabelSet::Vis, twentyAt),
-                                   inExportedLabelSet(g, LabelSet::Twenty, twentyAt)};
+        detail::ExportedInstance e{
+            corrected.keys[i], g, inExportedLabelSet(g, LabelSet::Vis, twentyAt),
+            inExportedLabelSet(g, LabelSet::Twenty, twentyAt),
+            i < corrected.contradictions.size() ? corrected.contradictions[i] : std::string()};
         if (e.inVis) visView.instances.push_back(g);
         if (e.inTwenty) twentyView.instances.push_back(g);
         exported.push_back(std::move(e));

@@ -32,6 +32,13 @@ AccuracyReport scoreAccuracy(const DatasetVisibility& result, const AccuracyTarg
       ++report.instances;
       sumBop += score(report.bop, *i.sourceFraction, i.bop.visibFract);
       sumAware += score(report.occluderAware, *i.sourceFraction, i.occluderAwareFraction);
+      ReviewAccuracy& r = report.review;
+      ++r.instances;
+      r.flagged += i.needsReview;
+      if (isLabelError(*i.sourceFraction, i.fraction, policy)) {
+        ++r.labelErrors;
+        r.flaggedErrors += i.needsReview;
+      }
     }
   }
   if (report.instances > 0) {

@@ -146,15 +146,22 @@ InstanceResult makeInstanceResult(const GtInstance& source, const InstanceVisibi
   r.pxOccludedByUnlabelled = v.pxOccludedByUnlabelled;
   r.pxNoDepth = v.pxNoDepth;
   r.pxNoDepthOccluded = v.pxNoDepthOccluded;
+  r.pxNoDepthGrazing = v.pxNoDepthGrazing;
+  r.pxNoDepthUncertain = v.pxNoDepthUncertain;
   r.fraction = fractionOf(v, options.rule);
   r.fractionAtDelta = fractionsAtDeltas(v, options.rule);
   r.bopFractionAtDelta = fractionsAtDeltas(v, VisibilityRule::Bop);
   r.occluderAwareFractionAtDelta = fractionsAtDeltas(v, VisibilityRule::OccluderAware);
   r.autoLabel = options.policy.labelFor(r.fraction);
-  const ReviewDecision review =
-      reviewInstance(r.fraction, options.sensitivityDeltas, r.fractionAtDelta, options.policy);
+  const ReviewDecision review = reviewInstance(r.fraction, reviewEvidence(v), options.policy);
   r.needsReview = review.needsReview;
   r.reviewReason = review.reason;
+  // A label set by hand that the measurement contradicts is worth a second look too.
+  const std::string contradiction = manualLabelContradiction(source, r.fraction, options.policy);
+  if (!contradiction.empty()) {
+    r.reviewReason += (r.needsReview ? "; " : "") + contradiction;
+    r.needsReview = true;
+  }
   return r;
 }
 

@@ -62,6 +62,18 @@ void LabelPolicy::validate() const {
   if (!(reviewMargin >= 0)) throw Error("label policy: the review margin must not be negative");
 }
 
+std::string manualLabelContradiction(const GtInstance& instance, double computedFraction,
+                                     const LabelPolicy& policy) {
+  if (instance.provenance != Provenance::Manual) return {};
+  if (instance.label == VisibilityLabel::Ignore || instance.label == VisibilityLabel::Unknown)
+    return {};
+  const VisibilityLabel computed = policy.labelFor(computedFraction);
+  if (computed == instance.label) return {};
+  return std::string("manual label ") + toString(instance.label) + " but " +
+         formatFixed(computedFraction * 100, 1) + " % is computed visible (" + toString(computed) +
+         ")";
+}
+
 bool applyPolicy(GtInstance& instance, double fraction, const LabelPolicy& policy) {
   if (instance.provenance == Provenance::Manual) return false;
   instance.label = policy.labelFor(fraction);

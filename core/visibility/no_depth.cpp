@@ -15,7 +15,7 @@ struct Evidence {
 }  // namespace
 
 void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point p, int maxDistance,
-                    const float* deltas, int nDeltas, bool* occluded) {
+                    const float* deltas, int nDeltas, bool* occluded, NoDepthVote* vote) {
   static const int kDirs[8][2] = {{1, 0}, {-1, 0}, {0, 1},  {0, -1},
                                   {1, 1}, {-1, 1}, {1, -1}, {-1, -1}};
   const int gx = p.x - grid.rect.x, gy = p.y - grid.rect.y;
@@ -23,6 +23,7 @@ void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point 
   const float scaleAtP = view.rayScale(p.x, p.y);
   Evidence found[8];
   int nFound = 0;
+  int nearest = 0;
   for (int d = 0; d < 8; ++d) {
     const int dx = kDirs[d][0], dy = kDirs[d][1];
     const float stepLength = (dx != 0 && dy != 0) ? 1.41421356f : 1.0f;
@@ -38,12 +39,14 @@ void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point 
       if (c == kNoDepth) continue;
       if (c == kDepth) {
         found[nFound++] = {true, grid.diff.at<float>(qy, qx), 1.0f / (s * stepLength)};
+        if (!nearest || s < nearest) nearest = s;
         break;
       }
       if (c == kLabelledFront) break;  // not reached: frontId covers it; kept for clarity
       const float observed = view.observed.at<float>(v, u);
       if (!(observed > 0) || !std::isfinite(observed)) continue;
       found[nFound++] = {false, (modelAtP - observed) * scaleAtP, 1.0f / (s * stepLength)};
+      if (!nearest || s < nearest) nearest = s;
       break;
     }
   }
@@ -56,6 +59,7 @@ void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point 
         forVisible += found[e].weight;
     }
     occluded[k] = forOccluded > forVisible;
+    if (k == 0 && vote) *vote = {forVisible, forOccluded, nearest};
   }
 }
 

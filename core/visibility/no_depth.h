@@ -58,7 +58,12 @@ struct ViewRefs {
 // - a pixel under another labelled instance ends the search in that direction (that occluder
 //   does not cover `p`, so it says nothing about it).
 // Without any vote `p` stays visible, as in BOP.
+// `vote`, when given, receives how clear the decision at the main delta (deltas[0]) was.
+struct NoDepthVote {
+  float visible = 0, occluded = 0;  // summed weights for each side
+  int nearest = 0;                  // pixels to the nearest voter (0: none voted)
+};
 void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point p, int maxDistance,
-                    const float* deltas, int nDeltas, bool* occluded);
+                    const float* deltas, int nDeltas, bool* occluded, NoDepthVote* vote = nullptr);
 
 }  // namespace gts::visibility_detail

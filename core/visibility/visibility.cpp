@@ -12,6 +12,10 @@ using namespace visibility_detail;
 
 namespace {
 
+// A no-depth pixel whose nearest voter is further away than this (pixels) is resolved on thin
+// evidence: the observation may belong to another surface.
+constexpr int kFarVoter = 4;
+
 constexpr int kSmallCrop = 128 * 128;
 constexpr double kPi = 3.14159265358979323846;
 
@@ -178,6 +182,8 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
             ++awareVisib[j];  // until resolved otherwise below
           if (resolve && !grazing(alone.normals.at<cv::Vec3f>(y, x), k, u, v, cosGrazing))
             noDepth.emplace_back(u, v);
+          else if (resolve)
+            ++iv.pxNoDepthGrazing;
           ++iv.pxNoDepth;
         } else {
           code = kDepth;
@@ -199,7 +205,12 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
     const ViewRefs refs{view.depth, together.instanceId, scale, static_cast<int>(i)};
     for (const cv::Point& p : noDepth) {
       bool occluded[kMaxDeltas] = {};
-      resolveNoDepth(grid, refs, p, options.fillRadius, deltas, nDeltas, occluded);
+      NoDepthVote vote;
+      resolveNoDepth(grid, refs, p, options.fillRadius, deltas, nDeltas, occluded, &vote);
+      const bool noVote = vote.visible + vote.occluded <= 0;
+      const bool weak =
+          std::max(vote.visible, vote.occluded) < 2 * std::min(vote.visible, vote.occluded);
+      iv.pxNoDepthUncertain += noVote || weak || vote.nearest > kFarVoter;
       for (int j = 0; j < nDeltas; ++j)
         awareVisib[j] -= occluded[j];
       iv.pxNoDepthOccluded += occluded[0];

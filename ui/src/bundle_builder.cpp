@@ -4,6 +4,7 @@
 
 #include "gts/common/error.h"
 #include "gts/visibility/label_policy.h"
+#include "gts/visibility/review.h"
 #include "gts/visibility/sensitivity.h"
 
 namespace gts::ui {
@@ -85,7 +86,6 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
   // What the automatic labeller says of each instance, for the Instances dock and "apply auto
   // labels"; the same rule and policy as `gtstudio-cli visibility` uses by default.
   const LabelPolicy policy;
-  const std::vector<double> deltas = defaultSensitivityDeltas();
   bundle->autoLabel.assign(view.instances.size(), VisibilityLabel::Unknown);
   bundle->autoFraction.assign(view.instances.size(), -1.0);
   bundle->needsReview.assign(view.instances.size(), false);
@@ -97,10 +97,15 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
       const double f = fractionOf(iv, VisibilityRule::OccluderAware);
       bundle->autoFraction[i] = f;
       bundle->autoLabel[i] = policy.labelFor(f);
-      const ReviewDecision review =
-          reviewInstance(f, deltas, fractionsAtDeltas(iv, VisibilityRule::OccluderAware), policy);
+      const ReviewDecision review = reviewInstance(f, reviewEvidence(iv), policy);
       bundle->needsReview[i] = review.needsReview;
       bundle->reviewReason[i] = review.reason;
+      // A label set by hand that the measurement contradicts: two answers for one object.
+      const std::string contradiction = manualLabelContradiction(view.instances[i], f, policy);
+      if (!contradiction.empty()) {
+        bundle->needsReview[i] = true;
+        bundle->reviewReason[i] += (review.needsReview ? "; " : "") + contradiction;
+      }
     }
   }
   bundle->missed.assign(view.instances.size(), false);

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "export_fixture.h"
+#include "gts/common/numbers.h"
 #include "gts/dataset/compare.h"
 #include "gts/export/export.h"
 #include "gts/io/atomic_file.h"
@@ -311,6 +312,35 @@ TEST_F(ExportContent, ChangeSummaryCountsTheCorrections) {
   ASSERT_EQ(report_->written.size(), 6u);
   for (const fs::path& p : report_->written)
     EXPECT_TRUE(fs::exists(p)) << p;
+}
+
+// The manual "fully occluded" label on an instance computed visible: flagged as a contradiction
+// in changes.md, exported as set by hand, with the measured fraction in the occlusion file.
+TEST_F(ExportContent, ManualLabelsTheMeasurementContradictsAreListed) {
+  const auto want = expected();
+  const GtInstance exported = want.at(keyOf(made_->labelled));
+  ASSERT_GE(*exported.visibleFraction, 0.01) << "the fixture labels a visible instance";
+  const auto& all = report_->summary.contradictions;
+  const auto it = std::find_if(all.begin(), all.end(), [](const LabelContradiction& c) {
+    return c.sceneId == made_->labelled.sceneId && c.viewId == made_->labelled.viewId &&
+           c.objectId == made_->labelled.objectId &&
+           c.instanceIndex == made_->labelled.instanceIndex;
+  });
+  ASSERT_NE(it, all.end());
+  const LabelContradiction& c = *it;
+  EXPECT_EQ(c.label, VisibilityLabel::FullyOccluded);
+  EXPECT_NEAR(*c.visibleFraction, *exported.visibleFraction, 1e-9);
+  const std::string md = readTextFile(*out_ / ExportLayout::kChangesMd);
+  EXPECT_NE(md.find("## Manual labels that contradict the computed visibility"), std::string::npos);
+  EXPECT_NE(md.find("manual label fully_occluded but " +
+                    formatFixed(*exported.visibleFraction * 100, 1) + " % is computed visible"),
+            std::string::npos)
+      << md;
+  // The occlusion file holds 1 - the measured fraction, as the README says.
+  const auto reloaded = reload(ExportLayout::kWillow);
+  const GtInstance& back = reloaded.at(keyOf(made_->labelled));
+  EXPECT_EQ(back.label, VisibilityLabel::FullyOccluded);
+  EXPECT_NEAR(*back.visibleFraction, *exported.visibleFraction, 1e-6);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include "gts/common/error.h"
 #include "gts/visibility/label_policy.h"
+#include "gts/visibility/review.h"
 #include "gts/visibility/sensitivity.h"
 
 namespace gts {
@@ -65,7 +66,9 @@ TEST(LabelPolicy, ApplySetsAutoButNeverOverwritesManual) {
 }
 
 TEST(LabelPolicy, NearThresholds) {
-  const LabelPolicy p;
+  LabelPolicy p;
+  EXPECT_FALSE(p.nearThreshold(0.93)) << "no margin by default";
+  p.reviewMargin = 0.03;
   std::string why;
   EXPECT_TRUE(p.nearThreshold(0.93, &why));
   EXPECT_NE(why.find("0.95"), std::string::npos) << why;
@@ -78,26 +81,58 @@ TEST(LabelPolicy, NearThresholds) {
   EXPECT_FALSE(p.nearThreshold(1.0));
 }
 
-TEST(Review, LabelChangingAcrossDeltasOrNearAThresholdNeedsReview) {
+// The flags mark what the measurement leaves open (review.h).
+TEST(Review, WhatTheMeasurementLeavesOpenNeedsReview) {
   const LabelPolicy p;
-  const std::vector<double> deltas = defaultSensitivityDeltas();
-  // Steady and far from every threshold: no review.
-  ReviewDecision r = reviewInstance(0.6, deltas, {0.58, 0.6, 0.6, 0.61}, p);
+  // Measured visible on half of it, little without depth: nothing to review.
+  ReviewDecision r = reviewInstance(0.55, {0.5, 0.1, 0.01}, p);
   EXPECT_FALSE(r.needsReview);
   EXPECT_TRUE(r.reason.empty());
-  // Partial at 5 mm, Visible from 10 mm: the label depends on delta.
-  r = reviewInstance(0.99, deltas, {0.90, 0.97, 0.99, 1.0}, p);
+  // Nothing measured visible, 3 % without depth: fully occluded or not is open (the labeller's
+  // typical miss: an object exactly 0 % visible computed at 1-6 %).
+  r = reviewInstance(0.02, {0.0, 0.03, 0.0}, p);
   EXPECT_TRUE(r.needsReview);
-  EXPECT_NE(r.reason.find("partial at 5 mm but visible at 10 mm"), std::string::npos) << r.reason;
-  // In Willow-20 at 25 mm only.
-  r = reviewInstance(0.1, deltas, {0.1, 0.1, 0.1, 0.3}, p);
+  EXPECT_NE(r.reason.find("fully occluded or not depends on the 3.0 %"), std::string::npos)
+      << r.reason;
+  // Clearly visible, but 5 % resolved on thin evidence: the fraction may be off.
+  r = reviewInstance(0.7, {0.6, 0.2, 0.05}, p);
   EXPECT_TRUE(r.needsReview);
-  EXPECT_NE(r.reason.find("Willow-20"), std::string::npos) << r.reason;
-  // Steady, but within the margin of the Willow-20 threshold.
-  r = reviewInstance(0.19, deltas, {0.19, 0.19, 0.19, 0.19}, p);
+  EXPECT_NE(r.reason.find("5.0 % of it has no depth and unclear surroundings"), std::string::npos)
+      << r.reason;
+  // Near a threshold counts only with a margin.
+  EXPECT_FALSE(reviewInstance(0.19, {0.19, 0.0, 0.0}, p).needsReview);
+  LabelPolicy withMargin;
+  withMargin.reviewMargin = 0.03;
+  r = reviewInstance(0.19, {0.19, 0.0, 0.0}, withMargin);
   EXPECT_TRUE(r.needsReview);
   EXPECT_NE(r.reason.find("within"), std::string::npos) << r.reason;
-  EXPECT_THROW(reviewInstance(0.5, deltas, {0.5}, p), Error);
+}
+
+TEST(Review, LabelErrorsAreWhatTheExportsDependOn) {
+  const LabelPolicy p;
+  EXPECT_TRUE(isLabelError(0.0, 0.02, p));   // fully occluded or not
+  EXPECT_TRUE(isLabelError(0.19, 0.21, p));  // Willow-20
+  EXPECT_TRUE(isLabelError(0.6, 0.66, p));   // more than 0.05 off
+  EXPECT_FALSE(isLabelError(0.6, 0.64, p));
+  EXPECT_FALSE(isLabelError(0.94, 0.96, p));  // partial vs visible: no exported set depends on it
+}
+
+// A manual label the measurement contradicts: two answers for one object.
+TEST(Review, ManualLabelContradictedByTheComputedFraction) {
+  const LabelPolicy p;
+  GtInstance g;
+  g.label = VisibilityLabel::FullyOccluded;
+  g.provenance = Provenance::Manual;
+  const std::string why = manualLabelContradiction(g, 0.035, p);
+  EXPECT_NE(why.find("manual label fully_occluded but 3.5 % is computed visible"),
+            std::string::npos)
+      << why;
+  EXPECT_TRUE(manualLabelContradiction(g, 0.005, p).empty());
+  g.provenance = Provenance::Auto;  // the labeller's own label is not a contradiction
+  EXPECT_TRUE(manualLabelContradiction(g, 0.035, p).empty());
+  g.provenance = Provenance::Manual;
+  g.label = VisibilityLabel::Ignore;  // "ignore" says nothing about visibility
+  EXPECT_TRUE(manualLabelContradiction(g, 0.5, p).empty());
 }
 
 }  // namespace

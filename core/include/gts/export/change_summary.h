@@ -56,13 +56,25 @@ struct SceneChanges {
   ChangeCounts counts;
 };
 
+// A manual label that the recomputed visible fraction contradicts: two answers for one object.
+// The label is exported as the user set it; the fraction (and the TUW occlusion file, 1 - it) is
+// the measurement.
+struct LabelContradiction {
+  int sceneId = 0, viewId = 0, objectId = 0, instanceIndex = 0;
+  VisibilityLabel label = VisibilityLabel::Unknown;
+  std::optional<double> visibleFraction;  // as exported
+  std::string reason;
+};
+
 struct ChangeSummary {
-  std::vector<SceneChanges> scenes;     // in dataset order
-  ChangeCounts total;                   // over every scene
-  std::vector<InstanceChange> changes;  // view by view in dataset order
+  std::vector<SceneChanges> scenes;                // in dataset order
+  ChangeCounts total;                              // over every scene
+  std::vector<InstanceChange> changes;             // view by view in dataset order
+  std::vector<LabelContradiction> contradictions;  // view by view in dataset order
 
   // Markdown: `preamble` lines (what was exported from where), the per-scene table with a total
-  // row, and the label transitions per scene and in total.
+  // row, the label transitions per scene and in total, and the manual labels that contradict
+  // the computed visibility.
   std::string toMarkdown(const std::vector<std::string>& preamble) const;
   // One header line, then one line per change (RFC 4180 quoting):
   // scene,view,object,instance,change,old,new,provenance,visible_fraction,source_fraction,note

@@ -13,6 +13,19 @@ struct AccuracyTargets {
   double maxMeanAbsError = 0.02;
   double minFullyOccludedAccuracy = 0.99;
   double minWillow20Accuracy = 0.98;
+  // The review flags: of the label errors (isLabelError), this many flagged, while at most this
+  // share of all instances is.
+  double minReviewRecall = 0.95;
+  double maxReviewShare = 0.05;
+};
+
+// How predictive the "needs review" flags are: would checking only the flagged instances fix
+// every label error?
+struct ReviewAccuracy {
+  int instances = 0, flagged = 0;
+  int labelErrors = 0, flaggedErrors = 0;
+  double recall() const { return labelErrors > 0 ? double(flaggedErrors) / labelErrors : 1.0; }
+  double share() const { return instances > 0 ? double(flagged) / instances : 0.0; }
 };
 
 // A yes/no classification against the truth: "positive" is fully occluded, or in Willow-20.
@@ -36,6 +49,7 @@ struct RuleAccuracy {
 struct AccuracyReport {
   int instances = 0;  // computed instances that have a source fraction
   RuleAccuracy bop, occluderAware;
+  ReviewAccuracy review;                                // of the run's rule and flags
   VisibilityRule rule = VisibilityRule::OccluderAware;  // the one that drove the labels
   AccuracyTargets targets;
 
@@ -45,7 +59,11 @@ struct AccuracyReport {
     return ofRule().fullyOccluded.accuracy() >= targets.minFullyOccludedAccuracy;
   }
   bool willow20Met() const { return ofRule().willow20.accuracy() >= targets.minWillow20Accuracy; }
-  bool allMet() const { return maeMet() && fullyOccludedMet() && willow20Met(); }
+  bool reviewRecallMet() const { return review.recall() >= targets.minReviewRecall; }
+  bool reviewShareMet() const { return review.share() <= targets.maxReviewShare; }
+  bool allMet() const {
+    return maeMet() && fullyOccludedMet() && willow20Met() && reviewRecallMet() && reviewShareMet();
+  }
 };
 
 // Scores every computed instance that has a source fraction; `instances` = 0 when none has

@@ -21,9 +21,11 @@ struct LabelPolicy {
   };
   std::optional<Band> ignore;
   double twentyThreshold = 0.2;  // Willow-20: at least 20 % visible
-  // Fractions within this of a threshold need review. For a threshold smaller than twice the
-  // margin the band is half the threshold instead, so an exact 0 is never "near" 1 %.
-  double reviewMargin = 0.03;
+  // When positive, fractions within this of a threshold need review too (review.h); off by
+  // default, since nearness caught few label errors and flagged many correct ones. For a
+  // threshold smaller than twice the margin the band is half the threshold instead, so an exact 0
+  // is never "near" 1 %.
+  double reviewMargin = 0.0;
 
   VisibilityLabel labelFor(double fraction) const;
   bool inWillow20(double fraction) const { return fraction >= twentyThreshold; }
@@ -35,6 +37,13 @@ struct LabelPolicy {
   // ordered and the margin is not negative.
   void validate() const;
 };
+
+// A manual label that the computed visible fraction contradicts: the policy gives another label
+// for `computedFraction` (say "fully occluded" by hand, 3.5 % computed visible, which the
+// exported occlusion file would then hold). Returns the reason in words, empty when the label is
+// not manual, is Ignore or Unknown, or agrees.
+std::string manualLabelContradiction(const GtInstance& instance, double computedFraction,
+                                     const LabelPolicy& policy);
 
 // Sets `instance`'s label from `fraction` under `policy` with provenance Auto, and its visible
 // fraction to `fraction` - unless the instance's provenance is Manual: a user's choice is never

@@ -1,7 +1,7 @@
 #pragma once
-// Sensitivity of an instance's label to delta, and the "needs review" decision. The fractions at
-// the sensitivity deltas come from computeVisibility's single pass over the pixels
-// (VisibilityOptions::sensitivityDeltas); this decides what they mean for the label.
+// Sensitivity of an instance's fraction to delta. The fractions at the sensitivity deltas come
+// from computeVisibility's single pass over the pixels (VisibilityOptions::sensitivityDeltas);
+// the Instances dock shows their spread. (Whether an instance needs review: review.h.)
 #include <string>
 #include <vector>
 
@@ -21,17 +21,5 @@ VisibilityRule visibilityRuleFromString(const std::string& s);  // throws gts::E
 // The rule's fraction at the main delta, and at each sensitivity delta (in their order).
 double fractionOf(const InstanceVisibility& v, VisibilityRule rule);
 std::vector<double> fractionsAtDeltas(const InstanceVisibility& v, VisibilityRule rule);
-
-struct ReviewDecision {
-  bool needsReview = false;
-  std::string reason;  // empty unless needsReview; reasons joined with "; "
-};
-
-// An instance needs review when its label or its Willow-20 membership differs between any two
-// of the sensitivity deltas, or when `fraction` (at the main delta) lies near a policy
-// threshold. `deltas` (metres) and `fractionsAtDeltas` are parallel.
-ReviewDecision reviewInstance(double fraction, const std::vector<double>& deltas,
-                              const std::vector<double>& fractionsAtDeltas,
-                              const LabelPolicy& policy);
 
 }  // namespace gts

@@ -65,7 +65,12 @@ struct InstanceVisibility {
   // (visible + no-depth - no-depth resolved as occluded) / px_count_all
   double occluderAwareFraction = 0;
   int pxOccludedByLabelled = 0, pxOccludedByUnlabelled = 0, pxNoDepth = 0, pxVisible = 0;
-  int pxNoDepthOccluded = 0;             // of pxNoDepth: resolved as occluded by their neighbours
+  int pxNoDepthOccluded = 0;  // of pxNoDepth: resolved as occluded by their neighbours
+  int pxNoDepthGrazing = 0;   // of pxNoDepth: explained by the model's steep surface (visible)
+  // Of pxNoDepth: resolved on thin evidence - no observation around voted, the vote went one way
+  // by less than 2:1, or the nearest voter is more than 4 pixels away. What the fraction is
+  // least sure of (see reviewInstance).
+  int pxNoDepthUncertain = 0;
   std::vector<DeltaCounts> sensitivity;  // one per VisibilityOptions::sensitivityDeltas
   cv::Mat mask;       // CV_8U 255 where the object alone renders inside the image (BOP mask)
   cv::Mat maskVisib;  // CV_8U 255 where BOP counts it visible (BOP mask_visib)
