@@ -47,6 +47,8 @@ void printSummary(const ExportReport& r, const std::string& from) {
     std::printf("wrote:      %s\n", p.string().c_str());
   for (const std::string& n : r.notes)
     std::printf("note:       %s\n", n.c_str());
+  for (const std::string& n : r.cleanup)
+    std::printf("note:       %s\n", n.c_str());
 }
 
 }  // namespace

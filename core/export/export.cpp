@@ -149,7 +149,7 @@ ExportReport exportCorrected(const AnnotationDocument& doc, const fs::path& out,
   progress.report(0.0, "export: loading meshes");
   StagedFolder folder(out, options.force, "export");
   ExportReport report;
-  report.notes = folder.notes();
+  report.cleanup = folder.notes();
   const fs::path& root = folder.path();
 
   const detail::ViewCorrector corrector(doc, options, report.notes);

@@ -31,8 +31,16 @@ ViewResult computeView(const Dataset& dataset, const Renderer& renderer,
   const Clock::time_point start = Clock::now();
   const std::shared_ptr<const View> view = dataset.view(task.scene, task.view);
   const double loadSeconds = secondsSince(start);
-  ViewResult r =
-      computeInstancesVisibility(*view, view->instances, renderer, handles, options, renderThreads);
+  ViewResult r;
+  try {
+    r = computeInstancesVisibility(*view, view->instances, renderer, handles, options,
+                                   renderThreads);
+  } catch (const Error& e) {
+    if (!e.file().empty()) throw;
+    // The renderer knows no files: say which view it was rendering.
+    const ViewInfo& info = dataset.scenes()[task.scene].views[task.view];
+    throw Error(!info.cloud.empty() ? info.cloud : info.depth, e.what());
+  }
   r.sceneIndex = task.scene;
   r.viewIndex = task.view;
   r.loadSeconds = loadSeconds;

@@ -103,15 +103,18 @@ void MainWindow::exportCorrected(const QString& folder, bool willow, bool bop, b
           return;
         }
         const ChangeCounts& t = result.value->summary.total;
-        statusBar()->showMessage(QString("Exported to %1: %2 instances (Vis %3, 20 %4) in %5 s; "
-                                         "changes in %6")
-                                     .arg(folder)
-                                     .arg(t.original)
-                                     .arg(t.vis)
-                                     .arg(t.twenty)
-                                     .arg(decimalText(result.value->seconds, 1))
-                                     .arg(ExportLayout::kChangesMd),
-                                 15000);
+        QString message = QString(
+                              "Exported to %1: %2 instances (Vis %3, 20 %4) in %5 s; "
+                              "changes in %6")
+                              .arg(folder)
+                              .arg(t.original)
+                              .arg(t.vis)
+                              .arg(t.twenty)
+                              .arg(decimalText(result.value->seconds, 1))
+                              .arg(ExportLayout::kChangesMd);
+        for (const std::string& n : result.value->cleanup)
+          message += "; " + QString::fromStdString(n);
+        statusBar()->showMessage(message, 15000);
         Q_EMIT exported(folder);
       });
 }

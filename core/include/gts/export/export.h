@@ -75,6 +75,9 @@ struct ExportReport {
   // The folders and files written, as final paths under OUT (willow/ ... changes.csv).
   std::vector<std::filesystem::path> written;
   std::vector<std::string> notes;  // e.g. objects without a mesh, whose instances were kept
+  // What was cleaned up beside OUT first (working folders of killed runs); not part of the
+  // export's own record (changes.md), which must not depend on what happened before.
+  std::vector<std::string> cleanup;
   int views = 0;
   int computedInstances = 0;  // instances whose visibility was recomputed
   int keptInstances = 0;      // exported as the document has them (no mesh, or no recompute)
