@@ -3,7 +3,8 @@
 #  1. builds the release preset and runs the whole test suite - core, e2e, GUI tests under
 #     xvfb-run, and the benchmarks (label bench);
 #  2. builds without the GUI under AddressSanitizer + UBSan and runs the core and e2e tests
-#     there: this also proves the layering (core, CLI and core tests need no Qt/VTK code of ours);
+#     there (not the kill trials, which stage 1 runs): this also proves the layering (core, CLI
+#     and core tests need no Qt/VTK code of ours);
 #  3. builds the threaded core tests and the GUI tests under ThreadSanitizer and runs them;
 #  4. builds the libFuzzer harnesses of every parser (clang, ASan + UBSan) and runs each for
 #     GTS_FUZZ_SECONDS (30) on its committed seed corpus.
@@ -12,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash packaging/install-deps.sh
 # Object files are cached by content, whatever folder the clone is in.
-export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-10G}"
 stages="${GTS_TEST_STAGES:-release asan tsan fuzz}"
 xvfb() { xvfb-run -a -s "-screen 0 1600x1000x24" "$@"; }
 stage() {  # stage NAME: prints what runs and how long the stage took

@@ -13,6 +13,7 @@
 #include "bop_index.h"
 #include "bop_json.h"
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "gts/dataset/plausible.h"
 #include "gts/io/bop_format.h"
 #include "gts/io/label_sidecar.h"
@@ -39,7 +40,7 @@ void applyGtInfo(const json& entry, GtInstance& inst, const fs::path& file,
   if (entry.contains("visib_fract")) {
     const double f = bop::number(entry, "visib_fract", file, where);
     if (f < -1e-9 || f > 1 + 1e-9)
-      throw Error(file, where + ": \"visib_fract\" must lie in [0, 1], found " + std::to_string(f));
+      throw Error(file, where + ": \"visib_fract\" must lie in [0, 1], found " + formatNumber(f));
     inst.visibleFraction = std::clamp(f, 0.0, 1.0);
   }
   const char* keys[] = {"bbox_obj",       "bbox_visib",     "px_count_all",

@@ -2,12 +2,13 @@
 
 #include <Eigen/SVD>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <string_view>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/bop_format.h"
 
@@ -66,25 +67,19 @@ class LineParser {
     throw Error(file_, "line " + std::to_string(line_) + ": " + problem);
   }
 
-  // std::from_chars, unlike strtod, ignores the C locale.
   double number(std::string_view field, const std::string& what) const {
-    if (!field.empty() && field.front() == '+') field.remove_prefix(1);
-    double v = 0.0;
-    const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
-    if (field.empty() || ec != std::errc() || ptr != field.data() + field.size())
-      fail(what + " '" + std::string(field) + "' is not a number");
-    if (std::isnan(v)) fail(what + " is NaN");
-    if (std::isinf(v)) fail(what + " is infinite");
-    return v;
+    const std::optional<double> v = parseDouble(field);  // whatever the C locale
+    if (!v) fail(what + " '" + std::string(field) + "' is not a number");
+    if (std::isnan(*v)) fail(what + " is NaN");
+    if (std::isinf(*v)) fail(what + " is infinite");
+    return *v;
   }
 
   int id(std::string_view field, const std::string& what) const {
-    int v = 0;
-    const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
-    if (field.empty() || ec != std::errc() || ptr != field.data() + field.size())
-      fail(what + " '" + std::string(field) + "' is not an integer");
-    if (v < 0) fail(what + " is negative (" + std::to_string(v) + ")");
-    return v;
+    const std::optional<int> v = parseInt(field);
+    if (!v) fail(what + " '" + std::string(field) + "' is not an integer");
+    if (*v < 0) fail(what + " is negative (" + std::to_string(*v) + ")");
+    return *v;
   }
 
   template <std::size_t N>
@@ -106,8 +101,8 @@ class LineParser {
     const double deviation =
         (m.transpose() * m - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
     if (deviation > kOrthonormalTolerance)
-      fail("R is not a rotation: R^T R differs from I by " + std::to_string(deviation) +
-           " (tolerance " + std::to_string(kOrthonormalTolerance) + ")");
+      fail("R is not a rotation: R^T R differs from I by " + formatGeneral(deviation, 3) +
+           " (tolerance " + formatGeneral(kOrthonormalTolerance, 3) + ")");
     if (m.determinant() < 0) fail("R is a reflection (determinant < 0), not a rotation");
     // Leave exact rotations bit-for-bit alone; snap the rest to the nearest rotation.
     if (deviation <= 1e-12) return m;
@@ -137,19 +132,6 @@ void checkHeader(const fs::path& file, int lineNo, std::string_view line) {
   if (!ok)
     throw Error(file, "line " + std::to_string(lineNo) + ": header '" + std::string(line) +
                           "' is not the BOP header '" + std::string(kHeader) + "'");
-}
-
-void appendShortest(std::string& out, double v) {
-  std::array<char, 64> buf;
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  out.append(buf.data(), r.ptr);
-}
-
-void appendFixed(std::string& out, double v, int decimals) {
-  std::array<char, 400> buf;  // room for the largest double in fixed notation
-  const auto r =
-      std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::fixed, decimals);
-  out.append(buf.data(), r.ptr);
 }
 
 }  // namespace
@@ -235,20 +217,20 @@ void writeBopResults(const fs::path& file, const HypothesisSet& hypotheses,
       bop::poseToBop(h.pose, r, t);
       out += std::to_string(key.first) + ',' + std::to_string(key.second) + ',' +
              std::to_string(h.objectId) + ',';
-      appendShortest(out, h.score);
+      out += formatNumber(h.score);
       out += ',';
       for (int i = 0; i < 9; ++i) {
         if (i) out += ' ';
-        appendShortest(out, r[i]);
+        out += formatNumber(r[i]);
       }
       out += ',';
       for (int i = 0; i < 3; ++i) {
         if (i) out += ' ';
-        appendFixed(out, t[i], 6);
+        out += formatFixed(t[i], 6);
       }
       out += ',';
       if (h.time && std::isfinite(*h.time) && *h.time >= 0)
-        appendShortest(out, *h.time);
+        out += formatNumber(*h.time);
       else
         out += "-1";
       out += '\n';

@@ -62,14 +62,8 @@ class LocaleTest : public QObject {
   void opensShowsAndExportsAWillowDataset() {
     const QString path = gts::uitest::syntheticDataset("locale_willow", gts::SynthOptions::small());
     MainWindow w;
-    w.setErrorDialogsEnabled(false);
-    w.resize(1600, 1000);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QApplication::setActiveWindow(&w);
+    QVERIFY(gts::uitest::openInWindow(w, path));
     QSignalSpy shown(&w, &MainWindow::viewShown);
-    w.openDataset(path);
-    QVERIFY2(shown.wait(30000), qPrintable(w.lastError()));
 
     // The poses are the files' numbers to the last digit.
     const fs::path root = path.toStdString();

@@ -1,17 +1,21 @@
 // One state for the view the user is on: when a view cannot be loaded, the browser, the docks,
 // both views and the target of every edit agree that it is that view, shown empty with its error
-// — no key or click edits an instance of the view that was shown before.
+// — no key or click edits an instance of the view that was shown before. And an exception that
+// escapes an event handler costs one action, not the program.
 #include <QVTKOpenGLNativeWidget.h>
 #include <QSignalSpy>
 #include <QSurfaceFormat>
+#include <QTimer>
 #include <QTreeWidget>
 #include <QUndoStack>
 #include <QtTest>
 #include <filesystem>
+#include <stdexcept>
 
 #include "gts/annotate/document.h"
 #include "gts/dataset/dataset.h"
 #include "gts/synth/synthesize.h"
+#include "gts/ui/application.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_table.h"
 #include "gts/ui/main_window.h"
@@ -33,14 +37,8 @@ class ViewStateTest : public QObject {
     fs::copy(source, dir, fs::copy_options::recursive);
 
     MainWindow w;
-    w.setErrorDialogsEnabled(false);
-    w.resize(1600, 1000);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QApplication::setActiveWindow(&w);
+    QVERIFY(gts::uitest::openInWindow(w, QString::fromStdString(dir.string())));
     QSignalSpy shown(&w, &MainWindow::viewShown);
-    w.openDataset(QString::fromStdString(dir.string()));
-    QVERIFY(shown.wait(30000));
     const fs::path cloud = w.dataset()->scenes()[0].views[1].cloud;
     fs::resize_file(cloud, fs::file_size(cloud) / 3);
     w.selectInstance(0);
@@ -91,11 +89,28 @@ class ViewStateTest : public QObject {
              w.dataset()->scenes()[0].views[2].id);
     QVERIFY(w.currentBundle()->view->instances[0].label == gts::VisibilityLabel::Ignore);
   }
+
+  // An exception escaping a slot (a library's cv::Exception, say) used to pass through Qt's event
+  // loop and end the program with the user's unsaved work; the application catches it, and the
+  // window says so.
+  void anExceptionInASlotCostsOneActionNotTheProgram() {
+    auto* app = qobject_cast<gts::ui::Application*>(QCoreApplication::instance());
+    QVERIFY(app != nullptr);
+    MainWindow w;
+    w.setErrorDialogsEnabled(false);
+    QObject::connect(app, &gts::ui::Application::unexpectedError, &w,
+                     [&w](const QString& message) { w.showUnexpectedError(message); });
+    QSignalSpy reported(app, &gts::ui::Application::unexpectedError);
+    QTimer::singleShot(0, &w, [] { throw std::runtime_error("OpenCV(4.6.0) assertion failed"); });
+    QVERIFY(reported.wait(5000));
+    QVERIFY(w.lastError().contains("assertion failed"));
+    QVERIFY(w.lastError().contains("your corrections are kept"));
+  }
 };
 
 int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
+  gts::ui::Application app(argc, argv);  // the GUI's own, as gtstudio runs it
   ViewStateTest test;
   return QTest::qExec(&test, argc, argv);
 }

@@ -1,8 +1,10 @@
 #pragma once
 // Shared by the GUI tests and benchmarks: the generated dataset they open. Each binary names its
 // own folder, so tests that CTest runs in parallel never generate into the same one.
+#include <QApplication>
 #include <QSignalSpy>
 #include <QString>
+#include <QTest>
 #include <cstdio>
 #include <filesystem>
 
@@ -25,16 +27,19 @@ inline QString syntheticDataset(const char* name, gts::SynthOptions options) {
   return QString::fromStdString(dir.string());
 }
 
-// For the benchmarks: shows `w` at 1600x1000 without error dialogs, opens `dataset` and waits
+// Shows `w` at 1600x1000 as the active window without error dialogs, opens `dataset` and waits
 // for its first view; false (with a message on stderr) when it does not show within a minute.
 inline bool openInWindow(gts::ui::MainWindow& w, const QString& dataset) {
   w.setErrorDialogsEnabled(false);
   w.resize(1600, 1000);
   w.show();
+  if (!QTest::qWaitForWindowExposed(&w)) return false;
+  QApplication::setActiveWindow(&w);  // so that the window's shortcuts take key clicks
   QSignalSpy shown(&w, &gts::ui::MainWindow::viewShown);
   w.openDataset(dataset);
   if (shown.wait(60000)) return true;
-  std::fprintf(stderr, "the first view of %s did not show\n", qPrintable(dataset));
+  std::fprintf(stderr, "the first view of %s did not show: %s\n", qPrintable(dataset),
+               qPrintable(w.lastError()));
   return false;
 }
 
