@@ -5,7 +5,9 @@
 #  2. builds without the GUI under AddressSanitizer + UBSan and runs the core and e2e tests
 #     there (not the kill trials, which stage 1 runs): this also proves the layering (core, CLI
 #     and core tests need no Qt/VTK code of ours);
-#  3. builds the threaded core tests and the GUI tests under ThreadSanitizer and runs them;
+#  3. builds the threaded core tests and the GUI tests under ThreadSanitizer and runs them (not
+#     the tests that only check the content of a whole generated dataset or export, each over a
+#     minute under TSan, whose threaded code the other export and synth tests run too);
 #  4. builds the libFuzzer harnesses of every parser (clang, ASan + UBSan) and runs each for
 #     GTS_FUZZ_SECONDS (30) on its committed seed corpus.
 # GTS_TEST_STAGES (default "release asan tsan fuzz") picks stages for a local run.

@@ -7,7 +7,6 @@
 #include <QSignalBlocker>
 #include <QStatusBar>
 #include <QTreeWidget>
-#include <QtConcurrent/QtConcurrent>
 #include <algorithm>
 
 #include "gts/annotate/document.h"
@@ -202,13 +201,15 @@ void MainWindow::prefetchNext() {
   if (dataset_->scenes()[s].views.empty()) return;
   auto builder = builder_;
   const BundleBuilder::HypothesisInput input = inputFor(s, v);
-  (void)QtConcurrent::run([builder, input, s, v] {
-    try {
-      builder->cached(s, v, input);
-    } catch (const std::exception&) {
-      // Reported when the user actually goes there.
-    }
-  });
+  runInBackground<bool>(
+      this,
+      [builder, input, s, v] {
+        builder->cached(s, v, input);
+        return std::make_shared<bool>(true);
+      },
+      [](const Outcome<bool>&) {
+        // A failure is reported when the user actually goes there.
+      });
 }
 
 void MainWindow::setScoreThreshold(double minScore) {

@@ -1,9 +1,21 @@
 #pragma once
 // Private to the main window's .cpp files: background work on Qt's thread pool whose outcome (a
 // value or an error message) is delivered on the GUI thread.
-#include <QFutureWatcher>
+//
+// The work goes to the pool, and its outcome comes back through the event queue; both hand-overs
+// are ordered by locks inside libQt5Core, which ThreadSanitizer cannot see (Qt is not built with
+// it), so it would report every value crossing them as a race. Each hand-over therefore also
+// passes one atomic of ours (handOver), and nothing crossing is built after it: the task is
+// complete before it is handed to the pool, the outcome is stored before the worker posts the
+// delivery, and the delivery object was made on the GUI thread. The tsan preset then checks our
+// data across these threads; in production it costs one atomic operation per hand-over.
+#include <QObject>
+#include <QPointer>
+#include <QRunnable>
 #include <QString>
-#include <QtConcurrent/QtConcurrent>
+#include <QThreadPool>
+#include <atomic>
+#include <functional>
 #include <memory>
 
 #include "gts/common/error.h"
@@ -16,29 +28,67 @@ struct Outcome {
   QString error;  // set when value is null
 };
 
-// Runs `work` (returning std::shared_ptr<T>) on the thread pool and calls `done` with its
-// outcome on the thread of `owner`, which owns the watcher (so nothing is delivered after it is
-// gone).
+namespace detail {
+
+// Orders what this thread did before with what the thread that calls it next does after.
+inline void handOver() {
+  static std::atomic<unsigned long> sequence{0};
+  sequence.fetch_add(1, std::memory_order_acq_rel);
+}
+
+// Lives on the GUI thread; the worker posts deliver() to it by name, so that no object the GUI
+// thread reads is made on the worker after its last hand-over. Deletes itself once delivered.
+class Delivery : public QObject {
+  Q_OBJECT
+ public:
+  explicit Delivery(std::function<void()> deliver) : deliver_(std::move(deliver)) {}
+ public Q_SLOTS:
+  void deliver();  // run_in_background.cpp
+
+ private:
+  std::function<void()> deliver_;
+};
+
+class Task : public QRunnable {
+ public:
+  explicit Task(std::function<void()> body) : body_(std::move(body)) {}
+  void run() override {
+    handOver();
+    body_();
+  }
+
+ private:
+  std::function<void()> body_;
+};
+
+}  // namespace detail
+
+// Runs `work` (returning std::shared_ptr<T>) on the thread pool and calls `done` with its outcome
+// on the GUI thread, unless `owner` is gone by then.
 template <typename T, typename Work, typename Done>
 void runInBackground(QObject* owner, Work work, Done done) {
-  auto* watcher = new QFutureWatcher<Outcome<T>>(owner);
-  QObject::connect(watcher, &QFutureWatcher<Outcome<T>>::finished, owner, [watcher, done] {
-    const Outcome<T> result = watcher->result();
-    watcher->deleteLater();
-    done(result);
+  auto outcome = std::make_shared<Outcome<T>>();
+  QPointer<QObject> guard(owner);
+  auto* delivery = new detail::Delivery([outcome, guard, done] {
+    if (guard) done(*outcome);
   });
-  watcher->setFuture(QtConcurrent::run([work]() -> Outcome<T> {
+  auto* task = new detail::Task([outcome, work, delivery] {
     try {
-      return {work(), {}};
+      outcome->value = work();
     } catch (const Cancelled&) {
-      return {nullptr, "cancelled"};
+      outcome->error = "cancelled";
     } catch (const std::exception& e) {
-      return {nullptr, QString::fromUtf8(e.what())};
+      outcome->error = QString::fromUtf8(e.what());
     } catch (...) {
       // Whatever a library throws must end in a message, never in std::terminate.
-      return {nullptr, QString("unexpected error (an exception of unknown type)")};
+      outcome->error = QString("unexpected error (an exception of unknown type)");
     }
-  }));
+    if (!outcome->value && outcome->error.isEmpty()) outcome->error = "no result";
+    detail::handOver();
+    QMetaObject::invokeMethod(delivery, "deliver", Qt::QueuedConnection);
+  });
+  detail::handOver();
+  QThreadPool::globalInstance()->start(task);
 }
 
 }  // namespace gts::ui

@@ -1,13 +1,15 @@
 #pragma once
-// Progress of background work shown in the status bar: the worker thread reports through a
-// ProgressSink; updates reach the GUI thread as queued calls, and Cancel sets a shared flag the
-// worker polls.
-#include <QCoreApplication>
-#include <QMetaObject>
-#include <QPointer>
+// Progress of background work shown in the status bar, and Cancel. The worker thread reports
+// through a ProgressSink into a small state under a mutex; a timer on the GUI thread shows the
+// newest state ten times a second. So the worker never touches a widget or posts to one that may
+// be gone, and every value crosses threads under a lock that ThreadSanitizer sees (Qt's own
+// locks are invisible to it). Cancel sets a shared flag the worker polls.
 #include <QProgressBar>
+#include <QString>
 #include <atomic>
 #include <memory>
+#include <mutex>
+#include <string>
 
 #include "gts/common/progress.h"
 
@@ -19,30 +21,27 @@ struct CancelToken {
 
 class GuiProgress : public ProgressSink {
  public:
-  GuiProgress(QProgressBar* bar, std::shared_ptr<CancelToken> token)
-      : bar_(bar), token_(std::move(token)) {}
-  void report(double fraction, const std::string& stage) override {
-    const int value = static_cast<int>(fraction * 1000);
-    if (value == last_) return;
-    last_ = value;
-    QPointer<QProgressBar> bar = bar_;
-    const QString text = QString::fromStdString(stage);
-    QMetaObject::invokeMethod(
-        bar_,
-        [bar, value, text] {
-          if (!bar) return;
-          bar->setRange(0, 1000);
-          bar->setValue(value);
-          bar->setToolTip(text);
-        },
-        Qt::QueuedConnection);
-  }
+  // Call on the GUI thread; `bar` shows the progress until this sink is destroyed (on any
+  // thread) or the bar is.
+  GuiProgress(QProgressBar* bar, std::shared_ptr<CancelToken> token);
+  ~GuiProgress() override;
+  GuiProgress(const GuiProgress&) = delete;
+  GuiProgress& operator=(const GuiProgress&) = delete;
+
+  void report(double fraction, const std::string& stage) override;
   bool cancelled() const override { return token_->cancelled.load(); }
 
+  // What the worker reported last; shared with the GUI thread's timer.
+  struct State {
+    std::mutex mutex;
+    int value = -1;  // per mille, -1 = nothing reported yet
+    std::string stage;
+    bool done = false;  // the sink is gone: the timer stops
+  };
+
  private:
-  QPointer<QProgressBar> bar_;
   std::shared_ptr<CancelToken> token_;
-  int last_ = -1;
+  std::shared_ptr<State> state_;
 };
 
 }  // namespace gts::ui
