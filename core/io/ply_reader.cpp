@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <tuple>
 #include <vector>
@@ -122,10 +123,12 @@ Header parseHeader(const fs::path& file, const std::string& bytes) {
       }
     } else if (key == "element") {
       Element e;
-      long long count = -1;
-      ls >> e.name >> count;
-      if (e.name.empty() || count < 0) throw Error(file, "bad PLY header line '" + line + "'");
-      e.count = std::size_t(count);
+      std::string countText;
+      ls >> e.name >> countText;
+      const std::optional<long long> count = parseInteger(countText);
+      if (e.name.empty() || !count || *count < 0)
+        throw Error(file, "bad PLY header line '" + line.substr(0, 80) + "'");
+      e.count = std::size_t(*count);
       h.elements.push_back(e);
     } else if (key == "property") {
       if (h.elements.empty()) throw Error(file, "PLY property before any element: '" + line + "'");
@@ -287,6 +290,10 @@ Mesh readPly(const fs::path& file, double scale) {
     const bool colors = isVertex && ir >= 0 && ig >= 0 && ib >= 0;
     const bool uvs = isVertex && iu >= 0 && iv >= 0;
 
+    // An element without properties has no data however many it claims (a count of 10^18
+    // would otherwise loop for ever); every other one reads at least a byte per element, so a
+    // false count ends at the end of the file.
+    if (e.props.empty()) continue;
     std::vector<double> scalar(e.props.size());
     std::vector<double> list;
     for (std::size_t i = 0; i < e.count; ++i) {

@@ -200,5 +200,21 @@ TEST(BadMeshes, NonFiniteAndAbsurdVerticesAreRefused) {
   expectError([&] { readMesh(dir / "nan.ply"); }, "nan.ply", "vertex 2 is not finite");
 }
 
+// Found by fuzzing (tests/fuzz/corpus/ply/found-timeout-huge-empty-element.ply): an element with
+// no properties and a count of 10^18 looped for ever; a count that is not an integer passed as
+// the largest one.
+TEST(BadMeshes, ElementCountsThatAreHugeOrNotIntegers) {
+  const fs::path dir = test::freshDir("bad_meshes");
+  const std::string tail =
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  writeTextAtomically(dir / "empty.ply",
+                      "ply\nformat ascii 1.0\nelement junk 1000000000000000000\n" + tail);
+  EXPECT_EQ(readMesh(dir / "empty.ply").triangles.size(), 1u);
+  writeTextAtomically(dir / "count.ply",
+                      "ply\nformat ascii 1.0\nelement junk 155555555555555555555.0\n" + tail);
+  expectError([&] { readMesh(dir / "count.ply"); }, "count.ply", "bad PLY header line");
+}
+
 }  // namespace
 }  // namespace gts
