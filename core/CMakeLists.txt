@@ -32,7 +32,9 @@ gts_core_module(synth PUBLIC_DEPS gts_io gts_render
 gts_core_module(visibility PUBLIC_DEPS gts_render gts_dataset)
 gts_core_module(detect PUBLIC_DEPS gts_dataset)
 gts_core_module(annotate PUBLIC_DEPS gts_dataset gts_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
-gts_core_module(eval PUBLIC_DEPS gts_detect gts_dataset)
+# eval also measures sensors (sensor_stats): PCL's plane RANSAC stays private.
+gts_core_module(eval PUBLIC_DEPS gts_detect gts_dataset
+  PRIVATE_DEPS gts_pcl opencv_imgproc)
 # Pose alignment (ICP snap, point-pair placement): PCL stays private, as in io.
 # The project finds PCL's common/io/filters only; registration (ICP) is linked by library name,
 # which resolves to PCL's imported target if that component is ever found too.

@@ -40,7 +40,7 @@ endif()
 if(GTS_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
-target_link_libraries(gts_synth_tests PRIVATE gts_visibility)
+target_link_libraries(gts_synth_tests PRIVATE gts_visibility gts_eval)
 # Both test on generated datasets.
 if(TARGET gts_align_tests)
   target_link_libraries(gts_align_tests PRIVATE gts_synth gts_visibility)

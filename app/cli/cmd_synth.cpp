@@ -23,7 +23,7 @@ bool parseResolution(const std::string& text, int& w, int& h) {
 
 void addSynthCommand(CLI::App& app, int& exitCode) {
   struct Args {
-    std::string out, preset = "default", format = "willow", textures, trainRes;
+    std::string out, preset = "default", format = "willow", textures, trainRes, sensor = "kinect";
     std::uint64_t seed = 1;
     int objects = -1, scenes = -1, views = -1;
     bool force = false, quiet = false;
@@ -46,6 +46,10 @@ void addSynthCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--views", args->views, "Views per scene (at most)")->check(CLI::Range(1, 200));
   cmd->add_option("--textures", args->textures, "Folder of photos to crop extra textures from")
       ->check(CLI::ExistingDirectory);
+  cmd->add_option("--sensor", args->sensor,
+                  "Depth sensor model: kinect (calibrated to a real Kinect) or clean (exact "
+                  "geometry)")
+      ->check(CLI::IsMember({"kinect", "clean"}));
   cmd->add_option("--train-resolution", args->trainRes, "Training view size, e.g. 1280x1024");
   cmd->add_flag("--force", args->force,
                 "Replace a non-empty output folder once the new dataset is complete");
@@ -57,6 +61,7 @@ void addSynthCommand(CLI::App& app, int& exitCode) {
     if (args->scenes > 0) o.scenes = args->scenes;
     if (args->views > 0) o.viewsPerScene = args->views;
     if (!args->textures.empty()) o.texturesDir = args->textures;
+    o.sensor = args->sensor;
     if (!args->trainRes.empty() && !parseResolution(args->trainRes, o.trainWidth, o.trainHeight))
       throw CLI::ValidationError("--train-resolution", "expected WIDTHxHEIGHT, e.g. 1280x1024");
     o.format = datasetFormatFromString(args->format);

@@ -16,5 +16,6 @@ void addDiffCommand(CLI::App& app, int& exitCode);
 void addVisibilityCommand(CLI::App& app, int& exitCode);
 void addScoreCommand(CLI::App& app, int& exitCode);
 void addExportCommand(CLI::App& app, int& exitCode);
+void addSensorStatsCommand(CLI::App& app, int& exitCode);
 
 }  // namespace gts::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   addVisibilityCommand(app, exitCode);
   addScoreCommand(app, exitCode);
   addExportCommand(app, exitCode);
+  addSensorStatsCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

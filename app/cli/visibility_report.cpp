@@ -58,7 +58,8 @@ std::string visibilityReportCsv(const Dataset& dataset, const DatasetVisibility&
   for (double d : result.options.sensitivityDeltas)
     out << ",fraction_" << mm(d) << "mm";
   out << ",px_count_all,px_visible,px_occluded_labelled,px_occluded_unlabelled,px_no_depth,"
-         "px_no_depth_occluded,px_no_depth_grazing,px_no_depth_uncertain,auto_label,needs_review,"
+         "px_no_depth_occluded,px_no_depth_grazing,px_no_depth_shadow,px_no_depth_uncertain,auto_"
+         "label,needs_review,"
          "review_reason\n";
   for (const ViewResult& v : result.views) {
     for (const InstanceResult& i : v.instances) {
@@ -71,7 +72,7 @@ std::string visibilityReportCsv(const Dataset& dataset, const DatasetVisibility&
           out << "," << fixed(f);
         out << "," << i.bop.pxCountAll << "," << i.pxVisible << "," << i.pxOccludedByLabelled << ","
             << i.pxOccludedByUnlabelled << "," << i.pxNoDepth << "," << i.pxNoDepthOccluded << ","
-            << i.pxNoDepthGrazing << "," << i.pxNoDepthUncertain;
+            << i.pxNoDepthGrazing << "," << i.pxNoDepthShadow << "," << i.pxNoDepthUncertain;
         out << "," << toString(i.autoLabel) << "," << (i.needsReview ? 1 : 0) << ","
             << quoted(i.reviewReason) << "\n";
       } else {

@@ -57,9 +57,16 @@ PcdHeaderText parsePcdHeader(const fs::path& file) {
     offset += line.size() + 1;
     ++h.headerLines;
     if (offset > kMaxHeaderBytes) break;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    // PCL skips empty lines but stops reading the header at a line of blanks (a lone '\r' of
+    // a CRLF file included) and then reads garbage (it crashed on one, found by fuzzing): such
+    // a header is refused here, before PCL sees it.
+    if (line.empty()) continue;
+    if (line.back() == '\r') line.pop_back();
     const auto t = tokens(line);
-    if (t.empty() || t[0][0] == '#') continue;
+    if (t.empty())
+      throw Error(file, "PCD header line " + std::to_string(h.headerLines) +
+                            " is blank (PCL stops reading the header there)");
+    if (t[0][0] == '#') continue;
     const std::string& key = t[0];
     const std::vector<std::string> values(t.begin() + 1, t.end());
     if (key == "VERSION" || key == "VIEWPOINT") {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -309,7 +310,16 @@ Mesh readPly(const fs::path& file, double scale) {
         list.resize(body.readCount(prop.countType));
         for (double& v : list)
           v = body.read(prop.type);
-        if (isFace && int(p) == iIdx) corners.assign(list.begin(), list.end());
+        if (isFace && int(p) == iIdx) {
+          // A float-typed index list may hold anything; only whole numbers in int's range name
+          // a vertex (converting others is undefined behaviour, found by fuzzing).
+          for (double v : list) {
+            if (!(v >= 0 && v <= double(std::numeric_limits<int>::max()) && v == std::floor(v)))
+              throw Error(file, "face " + std::to_string(i) + " has vertex index " +
+                                    formatGeneral(v, 10) + ", which is not a vertex number");
+            corners.push_back(int(v));
+          }
+        }
         if (isFace && int(p) == iTc) tc.assign(list.begin(), list.end());
       }
       if (isVertex) {

@@ -7,7 +7,8 @@
 
 namespace gts::synth {
 
-SynthContext::SynthContext(const SynthOptions& options) : options_(options) {
+SynthContext::SynthContext(const SynthOptions& options)
+    : options_(options), sensor_(SensorModel::byName(options.sensor)) {
   const PhotoLibrary photos(options.texturesDir);
   catalogue_ = buildCatalogue(options, photos);
   for (const auto& o : catalogue_)

@@ -155,6 +155,7 @@ InstanceResult makeInstanceResult(const GtInstance& source, const InstanceVisibi
   r.pxNoDepth = v.pxNoDepth;
   r.pxNoDepthOccluded = v.pxNoDepthOccluded;
   r.pxNoDepthGrazing = v.pxNoDepthGrazing;
+  r.pxNoDepthShadow = v.pxNoDepthShadow;
   r.pxNoDepthUncertain = v.pxNoDepthUncertain;
   r.fraction = fractionOf(v, options.rule);
   r.fractionAtDelta = fractionsAtDeltas(v, options.rule);

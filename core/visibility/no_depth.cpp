@@ -1,5 +1,7 @@
 #include "no_depth.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace gts::visibility_detail {
@@ -61,6 +63,27 @@ void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point 
     occluded[k] = forOccluded > forVisible;
     if (k == 0 && vote) *vote = {forVisible, forOccluded, nearest};
   }
+}
+
+bool inProjectorShadow(const cv::Mat& observed, cv::Point p, float modelZ, float bf, float delta) {
+  if (bf <= 0 || modelZ <= 0) return false;
+  const float* row = observed.ptr<float>(p.y);
+  // The widest shadow a surface at the sensor's nearest range (0.4 m) can cast on the model.
+  const int reach = std::min(observed.cols - 1 - p.x, int(bf * (1 / 0.4f - 1 / modelZ)) + 1);
+  auto measured = [](float z) { return z > 0 && std::isfinite(z); };
+  for (int du = 1; du <= reach; ++du) {
+    const float z = row[p.x + du];
+    if (!measured(z)) continue;
+    if (du < 2 || z >= modelZ - delta || float(du) > bf * (1 / z - 1 / modelZ) + 0.5f) return false;
+    // A shadow is a gap at a depth edge: on its left the camera sees something at the model's
+    // depth or behind it. A hole inside a nearer surface (a dark patch of an occluder) is not.
+    for (int dl = 1; dl <= reach && p.x - dl >= 0; ++dl) {
+      const float zl = row[p.x - dl];
+      if (measured(zl)) return zl >= modelZ - delta;
+    }
+    return false;
+  }
+  return false;
 }
 
 }  // namespace gts::visibility_detail

@@ -66,4 +66,12 @@ struct NoDepthVote {
 void resolveNoDepth(const SilhouetteGrid& grid, const ViewRefs& view, cv::Point p, int maxDistance,
                     const float* deltas, int nDeltas, bool* occluded, NoDepthVote* vote = nullptr);
 
+// True when the silhouette pixel `p` (no observed depth, model z `modelZ`) lies in the shadow
+// that a structured-light projector `bf` = baseline * fx pixel-metres to the camera's +x casts
+// from the first observation to its right: that observation is 2 or more pixels away (the pixel
+// next to an occluder's edge is the occluder's own lost rim), more than `delta` nearer than the
+// model, and near enough to hide p from the projector: u' - u <= bf (1/z' - 1/modelZ); and the
+// first observation to the left of p is at the model's depth or behind (a depth edge).
+bool inProjectorShadow(const cv::Mat& observed, cv::Point p, float modelZ, float bf, float delta);
+
 }  // namespace gts::visibility_detail

@@ -20,6 +20,8 @@ ReviewEvidence reviewEvidence(const InstanceVisibility& v) {
   e.measuredVisible = v.pxVisible / all;
   e.noDepth = v.pxNoDepth / all;
   e.uncertain = v.pxNoDepthUncertain / all;
+  e.shadow = v.pxNoDepthShadow / all;
+  e.judgedHidden = v.pxNoDepthOccluded / all;
   return e;
 }
 
@@ -34,8 +36,13 @@ ReviewDecision reviewInstance(double fraction, const ReviewEvidence& e, const La
   if ((low < t) != (high < t))
     add("fully occluded or not depends on the " + percent(e.noDepth) + " of it without depth (" +
         percent(low) + " measured visible)");
-  if (e.uncertain > kMaxUncertainShare)
-    add(percent(e.uncertain) + " of it has no depth and unclear surroundings");
+  const double lower = fraction - 0.5 * (e.shadow + e.uncertain), upper = fraction + e.judgedHidden;
+  const std::string range = "the pixels without depth leave it between " + percent(lower) +
+                            " and " + percent(upper) + " visible";
+  if (upper - lower > kMaxDoubt)
+    add(range);
+  else if (policy.inWillow20(lower) != policy.inWillow20(upper))
+    add(range + " (Willow-20 or not)");
   std::string near;
   if (policy.reviewMargin > 0 && policy.nearThreshold(fraction, &near)) add(near);
   return r;

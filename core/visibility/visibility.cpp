@@ -119,6 +119,7 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
   const float cosGrazing = static_cast<float>(std::cos(options.grazingDeg * kPi / 180.0));
 
   const RayScale scale(k);
+  const float bfShadow = static_cast<float>(options.projectorBaseline * k.fx);
   const cv::Rect image(0, 0, k.width, k.height);
   for (std::size_t i = 0; i < view.instances.size(); ++i) {
     int cropX = 0, cropY = 0;
@@ -204,6 +205,12 @@ ViewVisibility computeVisibility(const Renderer& renderer, const View& view,
     // explains them or the observations around them say otherwise (VisibilityOptions).
     const ViewRefs refs{view.depth, together.instanceId, scale, static_cast<int>(i)};
     for (const cv::Point& p : noDepth) {
+      if (inProjectorShadow(view.depth, p,
+                            grid.model.at<float>(p.y - grid.rect.y, p.x - grid.rect.x), bfShadow,
+                            deltas[0])) {
+        ++iv.pxNoDepthShadow;
+        continue;
+      }
       bool occluded[kMaxDeltas] = {};
       NoDepthVote vote;
       resolveNoDepth(grid, refs, p, options.fillRadius, deltas, nDeltas, occluded, &vote);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <string>
@@ -214,6 +215,44 @@ TEST(BadMeshes, ElementCountsThatAreHugeOrNotIntegers) {
   writeTextAtomically(dir / "count.ply",
                       "ply\nformat ascii 1.0\nelement junk 155555555555555555555.0\n" + tail);
   expectError([&] { readMesh(dir / "count.ply"); }, "count.ply", "bad PLY header line");
+}
+
+// Found by fuzzing (tests/fuzz/corpus/ply/found-crash-float-face-index.ply): a float-typed index
+// list with 2.6e9 in it was converted to int (undefined behaviour) instead of being refused.
+TEST(BadMeshes, FaceIndicesThatAreNotVertexNumbers) {
+  const fs::path dir = test::freshDir("bad_meshes");
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar float vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n";
+  writeTextAtomically(dir / "good.ply", head + "3 0 1 2\n");
+  EXPECT_EQ(readMesh(dir / "good.ply").triangles.size(), 1u);
+  for (const char* bad : {"2617250000", "1.5", "-1", "nan"}) {
+    writeTextAtomically(dir / "bad.ply", head + "3 0 " + std::string(bad) + " 2\n");
+    expectError([&] { readMesh(dir / "bad.ply"); }, "bad.ply", "which is not a vertex number");
+  }
+}
+
+// Found by fuzzing (tests/fuzz/corpus/pcd/found-crash-blank-header-line.pcd): PCL stops reading
+// a header at a line of blanks and then crashed reading the body; such a header is refused
+// before PCL sees it. Empty lines and CRLF line ends stay readable.
+TEST(BadClouds, BlankHeaderLineIsRefusedBeforePcl) {
+  const std::string fields = header("x y z", "4 4 4", "F F F", "1 1 1", 2, 2, "binary");
+  std::string body(4 * 12, '\0');
+  for (int i = 0; i < 4; ++i) {
+    const float p[3] = {0.1f * float(i % 2) - 0.05f, 0.1f * float(i / 2) - 0.05f, 1.0f};
+    std::memcpy(&body[std::size_t(i) * 12], p, 12);
+  }
+  const fs::path blank = write("blank.pcd", "\r\n" + fields + body);
+  expectError([&] { readOrganizedPcd(blank); }, "blank.pcd", "line 1 is blank");
+  const fs::path spaces = write("spaces.pcd", "  \n" + fields + body);
+  expectError([&] { readPcdPoints(spaces); }, "spaces.pcd", "is blank");
+  const fs::path empty = write("empty-line.pcd", "\n" + fields + body);
+  EXPECT_EQ(readOrganizedPcd(empty).xyz.total(), 4u);
+  std::string crlf;
+  for (char c : fields)
+    crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_EQ(readOrganizedPcd(write("crlf.pcd", crlf + body)).xyz.total(), 4u);
 }
 
 }  // namespace

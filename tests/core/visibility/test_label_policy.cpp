@@ -85,20 +85,26 @@ TEST(LabelPolicy, NearThresholds) {
 TEST(Review, WhatTheMeasurementLeavesOpenNeedsReview) {
   const LabelPolicy p;
   // Measured visible on half of it, little without depth: nothing to review.
-  ReviewDecision r = reviewInstance(0.55, {0.5, 0.1, 0.01}, p);
+  ReviewDecision r = reviewInstance(0.55, {0.5, 0.1, 0.01, 0.02, 0.01}, p);
   EXPECT_FALSE(r.needsReview);
   EXPECT_TRUE(r.reason.empty());
   // Nothing measured visible, 3 % without depth: fully occluded or not is open (the labeller's
   // typical miss: an object exactly 0 % visible computed at 1-6 %).
-  r = reviewInstance(0.02, {0.0, 0.03, 0.0}, p);
+  r = reviewInstance(0.02, {0.0, 0.03, 0.0, 0.0, 0.0}, p);
   EXPECT_TRUE(r.needsReview);
   EXPECT_NE(r.reason.find("fully occluded or not depends on the 3.0 %"), std::string::npos)
       << r.reason;
-  // Clearly visible, but 5 % resolved on thin evidence: the fraction may be off.
-  r = reviewInstance(0.7, {0.6, 0.2, 0.05}, p);
+  // Clearly visible, but 5 % judged hidden and 4 % decided on thin evidence: it may be between
+  // 68 % and 75 % visible, more than a label can bear.
+  r = reviewInstance(0.7, {0.6, 0.2, 0.04, 0.0, 0.05}, p);
   EXPECT_TRUE(r.needsReview);
-  EXPECT_NE(r.reason.find("5.0 % of it has no depth and unclear surroundings"), std::string::npos)
-      << r.reason;
+  EXPECT_NE(r.reason.find("between 68.0 % and 75.0 % visible"), std::string::npos) << r.reason;
+  // As much in the projector's shadow counts half: 67.5-70 %, a narrow range.
+  EXPECT_FALSE(reviewInstance(0.7, {0.6, 0.2, 0.0, 0.05, 0.0}, p).needsReview);
+  // A narrow range across the Willow-20 threshold.
+  r = reviewInstance(0.21, {0.15, 0.1, 0.04, 0.0, 0.0}, p);
+  EXPECT_TRUE(r.needsReview);
+  EXPECT_NE(r.reason.find("(Willow-20 or not)"), std::string::npos) << r.reason;
   // Near a threshold counts only with a margin.
   EXPECT_FALSE(reviewInstance(0.19, {0.19, 0.0, 0.0}, p).needsReview);
   LabelPolicy withMargin;

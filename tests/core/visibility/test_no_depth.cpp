@@ -104,5 +104,40 @@ TEST(NoDepth, MissingDepthOnTheModelsOwnSteepFaceIsExplained) {
             0.5 * double(steep) / v.bop.pxCountAll);
 }
 
+TEST(NoDepth, TheProjectorsShadowLeftOfANearerSurfaceIsVisible) {
+  test::BoxScene s;
+  s.addInstance(1, at(0, 0, 1.5));
+  const RenderOutput r = s.renderAll();
+  s.view.depth = r.depth.clone();
+  s.view.depth.setTo(2.5f, s.view.depth == 0);  // a wall far behind
+  // An unlabelled surface at 1.0 m covers everything from column 312 on, all of the box but its
+  // 10 leftmost columns (the box spans about 302-337). A Kinect's projector, 7.5 cm to the
+  // right, cannot light those 10 columns (its shadow there could be 12 wide): the camera sees
+  // the box there without depth, and around them only the nearer surface votes (hidden).
+  const int edge = 312;
+  s.view.depth.colRange(edge, 640).setTo(1.0f);
+  s.view.depth.colRange(edge - 10, edge).setTo(0.0f);
+  // A hole inside the nearer surface: not a shadow (nearer on both sides), so it stays hidden.
+  s.view.depth.colRange(edge + 5, edge + 9).setTo(0.0f);
+  int trulyVisible = 0;
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < edge; ++u)
+      trulyVisible += r.instanceId.at<int>(v, u) == 0;
+  const InstanceVisibility v = s.compute().instances[0];
+  const int rows = v.bop.bboxObj[3];
+  EXPECT_GE(v.pxNoDepthShadow, 9 * rows) << "columns 2-10 left of the edge";
+  EXPECT_LT(v.pxNoDepthShadow, 10 * rows + 1);
+  EXPECT_GE(v.pxNoDepthOccluded, 4 * rows) << "the hole in the nearer surface";
+  // All but the rim column next to the edge (left to the votes) counts visible.
+  EXPECT_NEAR(v.occluderAwareFraction * v.bop.pxCountAll, trulyVisible, rows + 1);
+  // Without a projector model the shadow is voted hidden by the nearer surface beside it: the
+  // box would count fully occluded.
+  VisibilityOptions noProjector;
+  noProjector.projectorBaseline = 0;
+  const InstanceVisibility w = s.compute(noProjector).instances[0];
+  EXPECT_EQ(w.pxNoDepthShadow, 0);
+  EXPECT_LT(w.occluderAwareFraction, v.occluderAwareFraction - 5.0 * rows / v.bop.pxCountAll);
+}
+
 }  // namespace
 }  // namespace gts

@@ -21,6 +21,9 @@ struct SynthOptions {
   int trainWidth = 640, trainHeight = 480;
   int testWidth = 640, testHeight = 480;
   std::filesystem::path texturesDir;  // optional photos for extra textures
+  // The depth sensor: "kinect" (calibrated to a real Kinect: noise, quantization, clustered
+  // holes, projector shadows) or "clean" (exact geometry, for tests that need it).
+  std::string sensor = "kinect";
   DatasetFormat format = DatasetFormat::Willow;
   bool force = false;
 

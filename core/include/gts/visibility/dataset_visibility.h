@@ -45,7 +45,7 @@ struct InstanceResult {
   VisibilityStats bop;
   double occluderAwareFraction = 0;
   int pxVisible = 0, pxOccludedByLabelled = 0, pxOccludedByUnlabelled = 0, pxNoDepth = 0,
-      pxNoDepthOccluded = 0, pxNoDepthGrazing = 0, pxNoDepthUncertain = 0;
+      pxNoDepthOccluded = 0, pxNoDepthGrazing = 0, pxNoDepthShadow = 0, pxNoDepthUncertain = 0;
   double fraction = 0;                  // the rule's fraction at the main delta
   std::vector<double> fractionAtDelta;  // the rule's fraction at each sensitivity delta
   std::vector<double> bopFractionAtDelta, occluderAwareFractionAtDelta;

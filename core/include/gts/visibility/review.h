@@ -4,12 +4,14 @@
 // open rather than what merely lies near a threshold:
 // - whether the object is fully occluded: counting every silhouette pixel without observed depth
 //   as visible, or none of them, puts it on different sides of the fully-occluded threshold;
-// - its fraction: more than kMaxUncertainShare of its silhouette are pixels without depth whose
-//   neighbours decided on thin evidence (InstanceVisibility::pxNoDepthUncertain).
-// Measured on generated datasets with exact fractions (gtstudio-cli visibility prints it): the
-// flags catch every label error there while flagging under 5 % of the instances; the
-// fraction's closeness to a threshold caught few errors and flagged many, so it only counts when
-// LabelPolicy::reviewMargin is set.
+// - its fraction: the pixels without depth that were inferred leave a range of fractions, from
+//   the computed one minus half the pixels counted visible on weaker grounds (in the projector's
+//   shadow, or decided by thin evidence) to the computed one plus those judged hidden. A range
+//   wider than kMaxDoubt, or one that straddles the Willow-20 threshold, needs a look.
+// Measured on generated datasets with exact fractions and the Kinect sensor model (gtstudio-cli
+// visibility prints it; README): 94-100 % of the label errors flagged, with 12 % of the
+// instances. The fraction's closeness to a threshold caught few errors and flagged many, so it
+// only counts when LabelPolicy::reviewMargin is set.
 #include <string>
 
 #include "gts/visibility/label_policy.h"
@@ -17,14 +19,17 @@
 
 namespace gts {
 
-// Of the silhouette; above it, the fraction may be off by more than a label can bear.
-constexpr double kMaxUncertainShare = 0.02;
+// Of the silhouette: a wider range of possible fractions may be off by more than a label can
+// bear (kLabelErrorFraction).
+constexpr double kMaxDoubt = 0.06;
 
 // What the measurement of one instance leaves open, as shares of its silhouette (px_count_all).
 struct ReviewEvidence {
   double measuredVisible = 0;  // pixels whose observed depth shows the model
   double noDepth = 0;          // pixels without observed depth (resolved either way)
   double uncertain = 0;        // of those, resolved on thin evidence
+  double shadow = 0;           // of those, counted visible as the projector's shadow
+  double judgedHidden = 0;     // of those, resolved as occluded
 };
 ReviewEvidence reviewEvidence(const InstanceVisibility& v);
 

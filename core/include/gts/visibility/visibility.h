@@ -41,7 +41,15 @@ struct VisibilityOptions {
   // as in BOP).
   int fillRadius = 16;
   double grazingDeg = 75.0;  // 90 = never explained by the model's steepness
-  int renderThreads = 0;     // per render() call; 0 = all hardware threads
+  // A structured-light sensor's projector sits this far (metres) to the camera's +x (Kinect:
+  // 7.5 cm), so the surface left of a nearer one is seen by the camera but not lit: such a
+  // silhouette pixel without depth, whose first observation to the right (2 or more pixels
+  // away) is nearer than the model by more than delta and close enough to cast the shadow
+  // (u' - u <= baseline * fx * (1/z' - 1/z_model)), and whose first observation to the left is
+  // at the model's depth or behind (a depth edge, not a hole in a nearer surface), counts
+  // visible. 0 = not such a sensor.
+  double projectorBaseline = 0.075;
+  int renderThreads = 0;  // per render() call; 0 = all hardware threads
 };
 
 // Pixel classes of the occluder-aware rule (values of InstanceVisibility::classes).
@@ -67,6 +75,7 @@ struct InstanceVisibility {
   int pxOccludedByLabelled = 0, pxOccludedByUnlabelled = 0, pxNoDepth = 0, pxVisible = 0;
   int pxNoDepthOccluded = 0;  // of pxNoDepth: resolved as occluded by their neighbours
   int pxNoDepthGrazing = 0;   // of pxNoDepth: explained by the model's steep surface (visible)
+  int pxNoDepthShadow = 0;  // of pxNoDepth: in the projector's shadow of a nearer surface (visible)
   // Of pxNoDepth: resolved on thin evidence - no observation around voted, the vote went one way
   // by less than 2:1, or the nearest voter is more than 4 pixels away. What the fraction is
   // least sure of (see reviewInstance).
