@@ -21,19 +21,22 @@ target_include_directories(gts_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(gts_pcl INTERFACE ${PCL_DEFINITIONS})
 target_link_libraries(gts_pcl INTERFACE ${PCL_LIBRARIES})
 
-gts_core_module(common PUBLIC_DEPS Threads::Threads)
+gts_core_module(common PUBLIC_DEPS Threads::Threads PRIVATE_DEPS TBB::tbb)
 gts_core_module(dataset PUBLIC_DEPS gts_common Eigen3::Eigen opencv_core)
-gts_core_module(io PUBLIC_DEPS gts_dataset gts_detect
+gts_core_module(io PUBLIC_DEPS gts_dataset
   PRIVATE_DEPS gts_pcl opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 gts_core_module(render PUBLIC_DEPS gts_dataset PRIVATE_DEPS embree opencv_imgproc)
 gts_core_module(synth PUBLIC_DEPS gts_io gts_render
   PRIVATE_DEPS gts_pcl opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 
 gts_core_module(visibility PUBLIC_DEPS gts_render gts_dataset)
-gts_core_module(detect PUBLIC_DEPS gts_dataset)
+# The detector: features, trained models (read through io, stored in a staged folder), the
+# pipeline's stages. PCL (plane, clusters) and OpenCV's SIFT and FLANN stay private.
+gts_core_module(detect PUBLIC_DEPS gts_dataset gts_io opencv_core
+  PRIVATE_DEPS gts_pcl opencv_imgproc opencv_features2d opencv_flann)
 gts_core_module(annotate PUBLIC_DEPS gts_dataset gts_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # eval also measures sensors (sensor_stats): PCL's plane RANSAC stays private.
-gts_core_module(eval PUBLIC_DEPS gts_detect gts_dataset
+gts_core_module(eval PUBLIC_DEPS gts_dataset
   PRIVATE_DEPS gts_pcl opencv_imgproc)
 # Pose alignment (ICP snap, point-pair placement): PCL stays private, as in io.
 # The project finds PCL's common/io/filters only; registration (ICP) is linked by library name,

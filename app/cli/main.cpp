@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   addScoreCommand(app, exitCode);
   addExportCommand(app, exitCode);
   addSensorStatsCommand(app, exitCode);
+  addTrainCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

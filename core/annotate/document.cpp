@@ -5,7 +5,7 @@
 
 #include "gts/annotate/project.h"
 #include "gts/common/error.h"
-#include "gts/detect/hypothesis.h"
+#include "gts/dataset/hypothesis.h"
 
 namespace gts {
 

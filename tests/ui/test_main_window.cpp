@@ -19,7 +19,7 @@
 #include "gts/common/progress.h"
 #include "gts/dataset/compare.h"
 #include "gts/dataset/dataset.h"
-#include "gts/detect/hypothesis.h"
+#include "gts/dataset/hypothesis.h"
 #include "gts/io/bop_results.h"
 #include "gts/io/open_dataset.h"
 #include "gts/synth/synthesize.h"

@@ -18,7 +18,7 @@
 #include "gts/annotate/document.h"
 #include "gts/common/progress.h"
 #include "gts/dataset/dataset.h"
-#include "gts/detect/hypothesis.h"
+#include "gts/dataset/hypothesis.h"
 #include "gts/io/bop_results.h"
 #include "gts/io/open_dataset.h"
 #include "gts/synth/synthesize.h"

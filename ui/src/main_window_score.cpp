@@ -5,7 +5,7 @@
 
 #include "gts/annotate/document.h"
 #include "gts/dataset/dataset.h"
-#include "gts/detect/hypothesis.h"
+#include "gts/dataset/hypothesis.h"
 #include "gts/eval/evaluate.h"
 #include "gts/ui/main_window.h"
 #include "gts/ui/score_panel.h"

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "gts/common/error.h"
-#include "gts/detect/hypothesis.h"
+#include "gts/dataset/hypothesis.h"
 
 namespace gts {
 namespace {

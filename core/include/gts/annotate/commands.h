@@ -12,8 +12,8 @@
 #include "gts/annotate/change_log.h"
 #include "gts/annotate/document.h"
 #include "gts/annotate/keys.h"
+#include "gts/dataset/hypothesis.h"
 #include "gts/dataset/types.h"
-#include "gts/detect/hypothesis.h"
 
 namespace gts {
 

@@ -8,7 +8,7 @@
 
 #include "gts/common/progress.h"
 #include "gts/dataset/dataset.h"
-#include "gts/detect/hypothesis.h"
+#include "gts/dataset/hypothesis.h"
 #include "gts/eval/counts.h"
 #include "gts/eval/matching.h"
 

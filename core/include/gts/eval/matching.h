@@ -35,9 +35,9 @@
 #include <string>
 #include <vector>
 
+#include "gts/dataset/hypothesis.h"
 #include "gts/dataset/mesh.h"
 #include "gts/dataset/types.h"
-#include "gts/detect/hypothesis.h"
 #include "gts/eval/counts.h"
 
 namespace gts {

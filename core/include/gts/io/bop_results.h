@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "gts/detect/hypothesis.h"
+#include "gts/dataset/hypothesis.h"
 
 namespace gts {
 

@@ -10,7 +10,7 @@
 #include <tuple>
 
 #include "gts/dataset/dataset.h"
-#include "gts/detect/hypothesis.h"
+#include "gts/dataset/hypothesis.h"
 #include "gts/eval/matching.h"
 #include "gts/render/renderer.h"
 #include "gts/ui/view_bundle.h"

@@ -1,4 +1,4 @@
-#include "gts/detect/hypothesis.h"
+#include "gts/dataset/hypothesis.h"
 
 #include "gts/common/error.h"
 

@@ -1,0 +1,205 @@
+#include "gts/detect/features.h"
+
+#include <cmath>
+#include <unordered_map>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "gts/common/error.h"
+
+namespace gts::detect {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+bool hasDepth(const cv::Vec3f& p) {
+  return std::isfinite(p[2]) && p[2] > 0;
+}
+
+// The grid pixels inside the mask that have depth.
+std::vector<cv::Point> gridPixels(const FeatureInput& in, int stride) {
+  std::vector<cv::Point> px;
+  const int s = std::max(1, stride);
+  // Centred grid, so that a cluster's features do not all sit on its top-left edge.
+  for (int y = s / 2; y < in.mask.rows; y += s) {
+    const uchar* m = in.mask.ptr<uchar>(y);
+    const cv::Vec3f* c = in.cloud.ptr<cv::Vec3f>(y);
+    for (int x = s / 2; x < in.mask.cols; x += s)
+      if (m[x] && hasDepth(c[x])) px.emplace_back(x, y);
+  }
+  return px;
+}
+
+Eigen::Vector3f pointAt(const cv::Mat& cloud, cv::Point p) {
+  const cv::Vec3f& v = cloud.at<cv::Vec3f>(p);
+  return {v[0], v[1], v[2]};
+}
+
+cv::Mat grey(const cv::Mat& bgr) {
+  cv::Mat g;
+  cv::cvtColor(bgr, g, cv::COLOR_BGR2GRAY);
+  return g;
+}
+
+Features siftFeatures(const FeatureInput& in, const FeatureParams& p) {
+  Features f;
+  std::vector<cv::KeyPoint> kps;
+  for (const cv::Point& px : gridPixels(in, p.stride)) {
+    const double z = in.cloud.at<cv::Vec3f>(px)[2];
+    const double patch =
+        std::clamp(p.siftPatchMetres * in.camera.fx / z, p.minSiftPatchPx, p.maxSiftPatchPx);
+    const double size = patch / 3.0;  // OpenCV's descriptor grid spans 3 keypoint sizes
+    kps.emplace_back(cv::Point2f(float(px.x), float(px.y)), float(size), 0.f);
+  }
+  if (kps.empty()) return f;
+  // Upright descriptors: tabletop objects turn about the vertical, which the training views
+  // cover, while the camera barely rolls; a dominant orientation would add noise, not invariance.
+  cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
+  cv::Mat desc;
+  sift->compute(grey(in.color), kps, desc);
+  // compute() may drop keypoints it cannot describe; the survivors keep their positions.
+  f.descriptors = desc;
+  for (const cv::KeyPoint& k : kps) {
+    const cv::Point px(cvRound(k.pt.x), cvRound(k.pt.y));
+    f.pixels.push_back(px);
+    f.points.push_back(pointAt(in.cloud, px));
+  }
+  return f;
+}
+
+Features colorFeatures(const FeatureInput& in, const FeatureParams& p) {
+  Features f;
+  const std::vector<cv::Point> px = gridPixels(in, p.stride);
+  if (px.empty()) return f;
+  cv::Mat smooth, lab;
+  cv::blur(in.color, smooth, cv::Size(3, 3));
+  smooth.convertTo(smooth, CV_32FC3, 1.0 / 255.0);
+  cv::cvtColor(smooth, lab, cv::COLOR_BGR2Lab);  // L in [0, 100], a and b about [-127, 127]
+  f.descriptors.create(int(px.size()), 3, CV_32F);
+  for (std::size_t i = 0; i < px.size(); ++i) {
+    const cv::Vec3f& v = lab.at<cv::Vec3f>(px[i]);
+    float* d = f.descriptors.ptr<float>(int(i));
+    d[0] = v[0], d[1] = v[1], d[2] = v[2];
+    f.pixels.push_back(px[i]);
+    f.points.push_back(pointAt(in.cloud, px[i]));
+  }
+  return f;
+}
+
+Features shapeFeatures(const FeatureInput& in, const FeatureParams& p) {
+  Features f;
+  const std::vector<cv::Point> px = gridPixels(in, p.stride);
+  if (px.empty()) return f;
+  // Edge points: intensity edges inside the (slightly grown) mask, so the silhouette counts.
+  cv::Mat edges, grown;
+  cv::Canny(grey(in.color), edges, p.edgeLow, p.edgeHigh);
+  cv::dilate(in.mask, grown, cv::Mat(), cv::Point(-1, -1), 2);
+  std::vector<cv::Point> edgePts;
+  int seen = 0;
+  for (int y = 0; y < edges.rows; ++y)
+    for (int x = 0; x < edges.cols; ++x)
+      if (edges.at<uchar>(y, x) && grown.at<uchar>(y, x) && seen++ % std::max(1, p.edgeStride) == 0)
+        edgePts.emplace_back(x, y);
+  const int nr = p.shapeRadialBins, na = p.shapeAngularBins;
+  const double rMax = p.shapeRadiusMetres, rMin = rMax / 16.0, logSpan = std::log(rMax / rMin);
+  f.descriptors = cv::Mat::zeros(int(px.size()), nr * na, CV_32F);
+  for (std::size_t i = 0; i < px.size(); ++i) {
+    const double z = in.cloud.at<cv::Vec3f>(px[i])[2];
+    const double metresPerPx = z / in.camera.fx;
+    const double reachPx = rMax / metresPerPx;
+    float* h = f.descriptors.ptr<float>(int(i));
+    int count = 0;
+    for (const cv::Point& e : edgePts) {
+      const double dx = e.x - px[i].x, dy = e.y - px[i].y;
+      if (std::fabs(dx) > reachPx || std::fabs(dy) > reachPx) continue;
+      const double r = std::sqrt(dx * dx + dy * dy) * metresPerPx;
+      if (r >= rMax || r == 0) continue;
+      const int rb = r < rMin ? 0 : std::min(nr - 1, int(std::log(r / rMin) / logSpan * nr));
+      const int ab = std::min(na - 1, int((std::atan2(dy, dx) + kPi) / (2 * kPi) * na));
+      h[rb * na + ab] += 1.f;
+      ++count;
+    }
+    if (count > 0)
+      for (int b = 0; b < nr * na; ++b)
+        h[b] /= float(count);
+    f.pixels.push_back(px[i]);
+    f.points.push_back(pointAt(in.cloud, px[i]));
+  }
+  return f;
+}
+
+}  // namespace
+
+const char* toString(Modality m) {
+  switch (m) {
+    case Modality::Sift:
+      return "sift";
+    case Modality::Color:
+      return "color";
+    case Modality::Shape:
+      return "shape";
+  }
+  return "?";
+}
+
+void Features::append(const Features& other) {
+  if (other.size() == 0) return;
+  if (descriptors.empty())
+    descriptors = other.descriptors.clone();
+  else
+    cv::vconcat(descriptors, other.descriptors, descriptors);
+  points.insert(points.end(), other.points.begin(), other.points.end());
+  pixels.insert(pixels.end(), other.pixels.begin(), other.pixels.end());
+}
+
+Features computeFeatures(Modality m, const FeatureInput& in, const FeatureParams& p) {
+  if (in.color.type() != CV_8UC3 || in.cloud.type() != CV_32FC3 || in.mask.type() != CV_8U ||
+      in.color.size() != in.cloud.size() || in.mask.size() != in.cloud.size())
+    throw Error(
+        "features: colour, cloud and mask must be BGR8, XYZ float and 8-bit images of "
+        "one size");
+  switch (m) {
+    case Modality::Sift:
+      return siftFeatures(in, p);
+    case Modality::Color:
+      return colorFeatures(in, p);
+    case Modality::Shape:
+      return shapeFeatures(in, p);
+  }
+  return {};
+}
+
+Features voxelDownsample(const Features& f, double leaf) {
+  struct KeyHash {
+    std::size_t operator()(const Eigen::Vector3i& k) const {
+      return std::size_t(k.x()) * 73856093u ^ std::size_t(k.y()) * 19349663u ^
+             std::size_t(k.z()) * 83492791u;
+    }
+  };
+  struct KeyEq {
+    bool operator()(const Eigen::Vector3i& a, const Eigen::Vector3i& b) const { return a == b; }
+  };
+  std::unordered_map<Eigen::Vector3i, int, KeyHash, KeyEq> seen;
+  std::vector<int> keep;
+  for (int i = 0; i < f.size(); ++i) {
+    const Eigen::Vector3i key = (f.points[i] / float(leaf)).array().floor().cast<int>();
+    if (seen.emplace(key, i).second) keep.push_back(i);
+  }
+  Features out;
+  out.descriptors.create(int(keep.size()), f.descriptors.cols, CV_32F);
+  for (std::size_t j = 0; j < keep.size(); ++j) {
+    f.descriptors.row(keep[j]).copyTo(out.descriptors.row(int(j)));
+    out.points.push_back(f.points[keep[j]]);
+    out.pixels.push_back(f.pixels[keep[j]]);
+  }
+  return out;
+}
+
+void transformPoints(Features& f, const Eigen::Isometry3f& t) {
+  for (Eigen::Vector3f& p : f.points)
+    p = t * p;
+}
+
+}  // namespace gts::detect

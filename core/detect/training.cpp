@@ -1,0 +1,134 @@
+#include "gts/detect/training.h"
+
+#include <atomic>
+#include <mutex>
+
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "gts/common/parallel.h"
+#include "gts/dataset/dataset.h"
+#include "gts/io/willow_format.h"
+
+namespace gts::detect {
+
+namespace {
+
+cv::Mat maskOf(const TrainingViewData& v) {
+  cv::Mat mask = cv::Mat::zeros(v.cloud.rows, v.cloud.cols, CV_8U);
+  for (int idx : v.objectIndices)
+    if (idx >= 0 && idx < int(mask.total())) mask.data[idx] = 255;
+  return mask;
+}
+
+}  // namespace
+
+ObjectTrainer::ObjectTrainer(int objectId, const std::string& name, const TrainingParams& params)
+    : params_(params) {
+  object_.objectId = objectId;
+  object_.name = name;
+}
+
+void ObjectTrainer::add(const TrainingViewData& v) {
+  ++object_.trainingViews;
+  const cv::Mat mask = maskOf(v);
+  const cv::Mat color =
+      v.color.empty() ? cv::Mat(v.cloud.size(), CV_8UC3, cv::Scalar(128, 128, 128)) : v.color;
+  const FeatureInput in{color, v.cloud, mask, v.intrinsics};
+  const Eigen::Isometry3f toObject = v.cameraToObject.cast<float>();
+  for (int m = 0; m < kModalities; ++m) {
+    Features f = computeFeatures(Modality(m), in, params_.features);
+    transformPoints(f, toObject);
+    object_.features[m].append(voxelDownsample(f, params_.leaf));
+  }
+  for (int idx : v.objectIndices) {
+    if (idx < 0 || idx >= int(v.cloud.total())) continue;
+    const int y = idx / v.cloud.cols, x = idx % v.cloud.cols;
+    const cv::Vec3f& p = v.cloud.at<cv::Vec3f>(y, x);
+    if (!std::isfinite(p[2])) continue;
+    points_.push_back(toObject * Eigen::Vector3f(p[0], p[1], p[2]));
+    colors_.push_back(color.at<cv::Vec3b>(y, x));
+  }
+}
+
+// The model cloud on a voxel grid (PCL's, which averages each voxel's points and colours:
+// right for a cloud, unlike for descriptors).
+TrainedObject ObjectTrainer::finish() {
+  pcl::PointCloud<pcl::PointXYZRGB>::Ptr in(new pcl::PointCloud<pcl::PointXYZRGB>);
+  in->reserve(points_.size());
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    pcl::PointXYZRGB pt;
+    pt.x = points_[i].x(), pt.y = points_[i].y(), pt.z = points_[i].z();
+    pt.b = colors_[i][0], pt.g = colors_[i][1], pt.r = colors_[i][2];
+    in->push_back(pt);
+  }
+  pcl::PointCloud<pcl::PointXYZRGB> out;
+  pcl::VoxelGrid<pcl::PointXYZRGB> grid;
+  grid.setInputCloud(in);
+  const float leaf = float(params_.leaf);
+  grid.setLeafSize(leaf, leaf, leaf);
+  grid.filter(out);
+  for (const pcl::PointXYZRGB& p : out) {
+    object_.cloud.emplace_back(p.x, p.y, p.z);
+    object_.cloudColor.emplace_back(p.b, p.g, p.r);
+  }
+  points_.clear();
+  colors_.clear();
+  return std::move(object_);
+}
+
+TrainedObject trainObject(int objectId, const std::string& name,
+                          const std::vector<TrainingViewData>& views,
+                          const TrainingParams& params) {
+  ObjectTrainer t(objectId, name, params);
+  for (const TrainingViewData& v : views)
+    t.add(v);
+  return t.finish();
+}
+
+TrainingRun trainModels(const Dataset& dataset, const TrainingParams& params,
+                        ProgressSink& progress, int threads) {
+  TrainingRun run;
+  run.models.dataset = dataset.root();
+  run.models.params = params;
+  run.models.inputHash = trainingInputHash(dataset, params);
+  std::vector<const ObjectModel*> todo;
+  int totalViews = 0;
+  for (const ObjectModel& m : dataset.models()) {
+    if (m.trainingViews.empty()) {
+      run.notes.push_back("object " + std::to_string(m.id) + " (" + m.name +
+                          ") has no training views: not trained");
+      continue;
+    }
+    todo.push_back(&m);
+    totalViews += int(m.trainingViews.size());
+  }
+  std::vector<TrainedObject> trained(todo.size());
+  std::atomic<int> done{0};
+  std::mutex reportMutex;
+  progress.report(0.0, "training");
+  parallelFor(
+      0, todo.size(),
+      [&](std::size_t i) {
+        const ObjectModel& m = *todo[i];
+        ObjectTrainer trainer(m.id, m.name, params);
+        for (const TrainingView& v : m.trainingViews) {
+          progress.throwIfCancelled();
+          trainer.add(readWillowTrainingView(v));
+          const int n = ++done;
+          std::lock_guard<std::mutex> lock(reportMutex);
+          progress.report(0.98 * n / std::max(1, totalViews),
+                          "training " + m.name + " (" + std::to_string(n) + " of " +
+                              std::to_string(totalViews) + " views)");
+        }
+        trained[i] = trainer.finish();
+      },
+      threads);
+  run.views = totalViews;
+  run.models.objects = std::move(trained);
+  progress.report(1.0, "trained");
+  return run;
+}
+
+}  // namespace gts::detect

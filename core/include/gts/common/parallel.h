@@ -1,0 +1,16 @@
+#pragma once
+// The one data-parallel loop of the core, on TBB's shared worker pool (no module keeps threads of
+// its own). An exception thrown by `body` on any worker cancels the remaining iterations and is
+// rethrown on the calling thread.
+#include <cstddef>
+#include <functional>
+
+namespace gts {
+
+// Calls body(i) for every i in [begin, end), on up to `threads` threads (0 = all hardware
+// threads), in no particular order. Each index is its own task: use it for work items that take
+// a millisecond or more (a view, an object), not for pixels.
+void parallelFor(std::size_t begin, std::size_t end, const std::function<void(std::size_t)>& body,
+                 int threads = 0);
+
+}  // namespace gts

@@ -1,0 +1,152 @@
+// Training on a generated dataset and the models folder: what a model holds, that it reads
+// back as written, and that stale, foreign or damaged folders are refused by name.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <opencv2/core.hpp>
+
+#include "detect_data.h"
+#include "gts/common/error.h"
+#include "gts/detect/training.h"
+#include "gts/io/atomic_file.h"
+
+namespace fs = std::filesystem;
+
+namespace gts::detect {
+namespace {
+
+void expectError(const std::function<void()>& f, const std::string& what) {
+  try {
+    f();
+    ADD_FAILURE() << "no gts::Error; expected one saying " << what;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
+// A copy of the shared dataset (tests below change files in it).
+fs::path copyOfDataset(const std::string& name) {
+  const fs::path dir = test::freshDir(name);
+  fs::copy(test::smallDetectDataset(), dir, fs::copy_options::recursive);
+  return dir;
+}
+
+const TrainingRun& trained() {
+  static const TrainingRun run = [] {
+    const auto d = openDataset(test::smallDetectDataset());
+    NullProgress progress;
+    return trainModels(*d, {}, progress);
+  }();
+  return run;
+}
+
+TEST(Training, EveryObjectGetsThreeFeatureModelsAndACloudInItsOwnFrame) {
+  const auto d = openDataset(test::smallDetectDataset());
+  const TrainingRun& run = trained();
+  ASSERT_EQ(run.models.objects.size(), 4u);
+  EXPECT_TRUE(run.notes.empty());
+  for (const TrainedObject& o : run.models.objects) {
+    EXPECT_EQ(o.trainingViews, int(d->model(o.objectId)->trainingViews.size()));
+    for (int m = 0; m < kModalities; ++m)
+      EXPECT_GT(o.features[m].size(), 500) << o.name << " " << toString(Modality(m));
+    ASSERT_GT(o.cloud.size(), 500u);
+    // In the object frame: the generator's objects stand on z = 0 and are at most ~30 cm tall
+    // and wide, so every point lies near the origin.
+    for (const Eigen::Vector3f& p : o.cloud)
+      ASSERT_LT(p.norm(), 0.4f) << o.name;
+    for (const Eigen::Vector3f& p : o.of(Modality::Sift).points)
+      ASSERT_LT(p.norm(), 0.4f) << o.name;
+    // The voxel grid: no two cloud points closer than a fraction of the leaf.
+    EXPECT_EQ(o.cloud.size(), o.cloudColor.size());
+  }
+}
+
+TEST(Training, ModelsReadBackAsWrittenAndMatchTheirDataset) {
+  const auto d = openDataset(test::smallDetectDataset());
+  const fs::path folder = test::freshDir("models") / "m";
+  writeModelSet(trained().models, folder, false);
+  const ModelSet back = readModelSet(folder);
+  ASSERT_EQ(back.objects.size(), trained().models.objects.size());
+  for (std::size_t i = 0; i < back.objects.size(); ++i) {
+    const TrainedObject &a = trained().models.objects[i], &b = back.objects[i];
+    EXPECT_EQ(a.objectId, b.objectId);
+    EXPECT_EQ(a.name, b.name);
+    for (int m = 0; m < kModalities; ++m) {
+      ASSERT_EQ(a.features[m].size(), b.features[m].size());
+      EXPECT_EQ(cv::norm(a.features[m].descriptors, b.features[m].descriptors, cv::NORM_INF), 0);
+      EXPECT_EQ(a.features[m].points, b.features[m].points);
+    }
+    EXPECT_EQ(a.cloud, b.cloud);
+  }
+  EXPECT_NO_THROW(requireCurrent(back, *d, folder));
+  // Written again without force: refused; with force: replaced.
+  EXPECT_THROW(writeModelSet(trained().models, folder, false), Error);
+  EXPECT_NO_THROW(writeModelSet(trained().models, folder, true));
+}
+
+TEST(Training, StaleAndForeignModelsAreRefused) {
+  const fs::path folder = test::freshDir("models_stale") / "m";
+  writeModelSet(trained().models, folder, false);
+  const ModelSet set = readModelSet(folder);
+  // Another dataset (other objects): foreign.
+  const fs::path other = test::freshDir("detect_other");
+  SynthOptions o = test::smallDetectOptions();
+  o.seed = 99;
+  NullProgress progress;
+  synthesizeDataset(o, other, progress);
+  expectError([&] { requireCurrent(set, *openDataset(other), folder); }, "was trained from");
+  // The same dataset with one training pose changed: stale.
+  const fs::path copy = copyOfDataset("detect_copy");
+  ModelSet fromCopy = set;
+  fromCopy.dataset = copy;
+  EXPECT_NO_THROW(requireCurrent(fromCopy, *openDataset(copy), folder)) << "content, not path";
+  const auto d = openDataset(copy);
+  const fs::path pose = d->model(2)->trainingViews.at(0).pose;
+  std::string text;
+  {
+    std::ifstream in(pose);
+    std::getline(in, text, '\0');
+  }
+  writeTextAtomically(pose, text + "\n");
+  expectError([&] { requireCurrent(fromCopy, *openDataset(copy), folder); }, "is stale");
+}
+
+TEST(Training, DamagedOrForeignFoldersAreRefusedByName) {
+  const fs::path root = test::freshDir("models_bad");
+  expectError([&] { readModelSet(root / "missing"); }, "is not a folder");
+  fs::create_directories(root / "empty");
+  expectError([&] { readModelSet(root / "empty"); }, "no models.json");
+  const fs::path folder = root / "m";
+  writeModelSet(trained().models, folder, false);
+  // Another version.
+  std::string index;
+  {
+    std::ifstream in(folder / "models.json");
+    std::getline(in, index, '\0');
+  }
+  const auto at = index.find("\"version\": 1");
+  ASSERT_NE(at, std::string::npos);
+  std::string v2 = index;
+  v2.replace(at, 12, "\"version\": 2");
+  writeTextAtomically(folder / "models.json", v2);
+  expectError([&] { readModelSet(folder); }, "models version 2");
+  writeTextAtomically(folder / "models.json", index);
+  // A truncated object file.
+  const fs::path bin = folder / "object_1.bin";
+  fs::resize_file(bin, fs::file_size(bin) / 2);
+  expectError([&] { readModelSet(folder); }, "object_1.bin");
+}
+
+TEST(Training, CancelStopsTraining) {
+  const auto d = openDataset(test::smallDetectDataset());
+  struct CancelAfter : ProgressSink {
+    int reports = 0;
+    void report(double, const std::string&) override { ++reports; }
+    bool cancelled() const override { return reports > 3; }
+  } progress;
+  EXPECT_THROW(trainModels(*d, {}, progress), Cancelled);
+}
+
+}  // namespace
+}  // namespace gts::detect

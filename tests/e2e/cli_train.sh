@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# train on a small synthetic dataset: a models folder with every object, refused when it exists
+# (without --force) or lies inside the dataset; sensor-stats on the real Kinect scene.
+source "$(dirname "$0")/lib.sh"
+D="$WORK/small"
+M="$WORK/models"
+expect_exit 0 "$CLI" synth --preset small --objects 3 --scenes 1 --views 2 --out "$D" --quiet
+expect_exit 0 "$CLI" train "$D" --out "$M" --quiet
+grep -qE '^trained 3 objects from [0-9]+ views in [0-9.]+ s \([0-9.]+ s per object\)$' \
+  "$WORK/out" || fail "summary line"
+expect_in "$WORK/out" "features: sift "
+[ -f "$M/models.json" ] || fail "no models.json"
+for i in 1 2 3; do [ -s "$M/object_$i.bin" ] || fail "no object_$i.bin"; done
+grep -q '"format": "gtstudio-models"' "$M/models.json" || fail "models.json format"
+# Existing output without --force, and models inside the dataset, are refused.
+expect_exit 1 "$CLI" train "$D" --out "$M" --quiet
+expect_exit 0 "$CLI" train "$D" --out "$M" --force --quiet
+expect_exit 1 "$CLI" train "$D" --out "$D/models_here" --quiet
+expect_in "$WORK/err" "never written into a dataset"
+[ ! -e "$D/models_here" ] || fail "models written into the dataset"
+
+# sensor-stats on the real Kinect scene: the floor's bins and the depth step near 1 m.
+expect_exit 0 "$CLI" sensor-stats "$SHARED/data/pcl/milk_cartoon_all_small_clorox.pcd"
+grep -qE '^  1\.0-1\.1 m +[0-9]+ +[0-9.]+ mm +[0-9.]+ mm$' "$WORK/out" || fail "1.0 m bin"
+grep -qE '^  depth step near 1 m: 2\.[89][0-9] mm' "$WORK/out" || fail "depth step"
+expect_exit 1 "$CLI" sensor-stats "$SHARED/data/pcl/milk_color.pcd"
+expect_in "$WORK/err" "milk_color.pcd"
+echo "ok"
