@@ -1,0 +1,218 @@
+#include "gts/detect/segment.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#include <opencv2/imgproc.hpp>
+
+namespace gts::detect {
+
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+bool valid(const cv::Vec3f& p) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && p[2] > 0;
+}
+
+struct Plane {
+  Eigen::Vector4d coeff;  // unit normal pointing up / towards the camera
+  int support = 0;        // inliers among the RANSAC sample
+};
+
+// Planes by RANSAC, one after another on what the previous ones left.
+std::vector<Plane> findPlanes(const Cloud::Ptr& sample, const DetectionView& view,
+                              const SegmentParams& p) {
+  std::vector<Plane> planes;
+  Cloud::Ptr rest(new Cloud(*sample));
+  const std::size_t minSupport =
+      std::max<std::size_t>(200, std::size_t(p.minPlaneShare * double(sample->size())));
+  for (int k = 0; k < p.maxPlanes && rest->size() >= minSupport; ++k) {
+    pcl::SACSegmentation<pcl::PointXYZ> seg;
+    seg.setOptimizeCoefficients(true);
+    seg.setMethodType(pcl::SAC_RANSAC);
+    seg.setDistanceThreshold(p.planeThreshold);
+    seg.setMaxIterations(500);
+    if (view.gravity) {
+      seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+      seg.setAxis(view.gravity->cast<float>());
+      seg.setEpsAngle(p.gravityEpsDeg * M_PI / 180.0);
+    } else {
+      seg.setModelType(pcl::SACMODEL_PLANE);
+    }
+    seg.setInputCloud(rest);
+    pcl::PointIndices inliers;
+    pcl::ModelCoefficients c;
+    seg.segment(inliers, c);
+    if (inliers.indices.size() < minSupport || c.values.size() != 4) break;
+    Eigen::Vector4d coeff(c.values[0], c.values[1], c.values[2], c.values[3]);
+    coeff /= coeff.head<3>().norm();
+    // Up: against gravity when known, else towards the camera (the origin).
+    const bool flip = view.gravity ? coeff.head<3>().dot(*view.gravity) > 0 : coeff[3] < 0;
+    if (flip) coeff = -coeff;
+    planes.push_back({coeff, int(inliers.indices.size())});
+    std::vector<bool> in(rest->size(), false);
+    for (int i : inliers.indices)
+      in[std::size_t(i)] = true;
+    Cloud::Ptr next(new Cloud);
+    for (std::size_t i = 0; i < rest->size(); ++i)
+      if (!in[i]) next->push_back((*rest)[i]);
+    rest = next;
+  }
+  return planes;
+}
+
+// An orthonormal basis (u, v) of the plane.
+void planeBasis(const Eigen::Vector3d& n, Eigen::Vector3d& u, Eigen::Vector3d& v) {
+  u = n.unitOrthogonal();
+  v = n.cross(u);
+}
+
+}  // namespace
+
+Segmentation segmentTabletop(const DetectionView& view, const SegmentParams& p) {
+  Segmentation s;
+  const cv::Mat& xyz = view.cloud;
+  if (xyz.empty() || xyz.type() != CV_32FC3) return s;
+  Cloud::Ptr sample(new Cloud);
+  for (int y = 0; y < xyz.rows; y += 2)
+    for (int x = 0; x < xyz.cols; x += 2) {
+      const cv::Vec3f& q = xyz.at<cv::Vec3f>(y, x);
+      if (valid(q)) sample->push_back(pcl::PointXYZ(q[0], q[1], q[2]));
+    }
+  if (sample->size() < 500) return s;
+  const std::vector<Plane> planes = findPlanes(sample, view, p);
+  if (planes.empty()) return s;
+  // With gravity the highest well-supported plane is the table (a floor lies below it, the tops
+  // of boxes standing on it above it with a fraction of its support); without, the best
+  // supported one.
+  const Plane* best = &planes.front();
+  if (view.gravity) {
+    int most = 0;
+    for (const Plane& pl : planes)
+      most = std::max(most, pl.support);
+    for (const Plane& pl : planes)
+      if (pl.support >= p.minSupportOfBest * most && -pl.coeff[3] > -best->coeff[3]) best = &pl;
+  }
+  s.hasPlane = true;
+  s.plane = best->coeff;
+  const Eigen::Vector3d n = s.plane.head<3>();
+  Eigen::Vector3d u, v;
+  planeBasis(n, u, v);
+
+  // The support region: the plane's inliers in plane coordinates, as a convex hull.
+  std::vector<cv::Point2f> support;
+  Cloud::Ptr above(new Cloud);
+  std::vector<int> abovePixel;
+  for (int y = 0; y < xyz.rows; ++y)
+    for (int x = 0; x < xyz.cols; ++x) {
+      const cv::Vec3f& q = xyz.at<cv::Vec3f>(y, x);
+      if (!valid(q)) continue;
+      const Eigen::Vector3d pt(q[0], q[1], q[2]);
+      const double h = n.dot(pt) + s.plane[3];
+      if (std::fabs(h) < p.planeThreshold) {
+        ++s.planeInliers;
+        if ((x + y) % 4 == 0) support.emplace_back(float(u.dot(pt)), float(v.dot(pt)));
+      } else if (h > p.minHeight && h < p.maxHeight && pt.norm() < p.maxDistance + 0.5) {
+        above->push_back(pcl::PointXYZ(q[0], q[1], q[2]));
+        abovePixel.push_back(y * xyz.cols + x);
+      }
+    }
+  std::vector<cv::Point2f> hull;
+  if (support.size() >= 3) cv::convexHull(support, hull);
+  if (above->size() < std::size_t(p.minClusterPoints) || hull.size() < 3) return s;
+
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(above);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(p.clusterTolerance);
+  ec.setMinClusterSize(p.minClusterPoints);
+  ec.setMaxClusterSize(int(above->size()));
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(above);
+  std::vector<pcl::PointIndices> found;
+  ec.extract(found);
+
+  struct Part {
+    std::vector<int> points;  // indices into `above`
+    Eigen::Vector3d lo, hi;   // box in plane coordinates (u, v, height)
+    bool alive = true;
+  };
+  std::vector<Part> parts;
+  for (const pcl::PointIndices& idx : found) {
+    Part part{idx.indices, Eigen::Vector3d::Constant(1e9), Eigen::Vector3d::Constant(-1e9)};
+    for (int i : idx.indices) {
+      const pcl::PointXYZ& q = (*above)[std::size_t(i)];
+      const Eigen::Vector3d pt(q.x, q.y, q.z);
+      const Eigen::Vector3d local(u.dot(pt), v.dot(pt), n.dot(pt) + s.plane[3]);
+      part.lo = part.lo.cwiseMin(local);
+      part.hi = part.hi.cwiseMax(local);
+    }
+    parts.push_back(std::move(part));
+  }
+  // Floating parts join the standing part whose footprint they overlap most.
+  auto overlap = [](const Part& a, const Part& b) {
+    const double w = std::min(a.hi.x(), b.hi.x()) - std::max(a.lo.x(), b.lo.x());
+    const double h = std::min(a.hi.y(), b.hi.y()) - std::max(a.lo.y(), b.lo.y());
+    return w > 0 && h > 0 ? w * h : 0.0;
+  };
+  for (Part& f : parts) {
+    if (f.lo.z() <= p.maxFloat) continue;
+    Part* host = nullptr;
+    double best = 0;
+    for (Part& g : parts)
+      if (&g != &f && g.alive && g.lo.z() <= p.maxFloat && overlap(f, g) > best)
+        best = overlap(f, g), host = &g;
+    f.alive = false;
+    if (!host) {
+      ++s.droppedClusters;
+      continue;
+    }
+    host->points.insert(host->points.end(), f.points.begin(), f.points.end());
+    host->lo = host->lo.cwiseMin(f.lo);
+    host->hi = host->hi.cwiseMax(f.hi);
+  }
+
+  for (const Part& part : parts) {
+    if (!part.alive) continue;
+    Cluster c;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int i : part.points) {
+      const pcl::PointXYZ& q = (*above)[std::size_t(i)];
+      sum += Eigen::Vector3d(q.x, q.y, q.z);
+      c.pixels.push_back(abovePixel[std::size_t(i)]);
+    }
+    const Eigen::Vector3d centroid = sum / double(part.points.size());
+    c.centroid = centroid.cast<float>();
+    c.extent = (part.hi - part.lo).cast<float>();
+    c.height = float(part.hi.z());
+    // Where the cluster stands: its footprint's centre, which must lie on the support (a
+    // cluster beside the table does not).
+    const cv::Point2f foot(float(0.5 * (part.lo.x() + part.hi.x())),
+                           float(0.5 * (part.lo.y() + part.hi.y())));
+    const bool onSupport = cv::pointPolygonTest(hull, foot, true) > -p.supportMargin;
+    const bool objectSized =
+        std::max({c.extent.x(), c.extent.y(), c.extent.z()}) <= float(p.maxClusterExtent);
+    if (!onSupport || !objectSized || centroid.norm() > p.maxDistance) {
+      ++s.droppedClusters;
+      continue;
+    }
+    c.mask = cv::Mat::zeros(xyz.rows, xyz.cols, CV_8U);
+    for (int px : c.pixels)
+      c.mask.data[px] = 255;
+    // Pixels without depth inside the cluster's outline belong to it too.
+    cv::morphologyEx(c.mask, c.mask, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+    s.clusters.push_back(std::move(c));
+  }
+  return s;
+}
+
+}  // namespace gts::detect
