@@ -1,0 +1,152 @@
+#include "gts/detect/pose.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <random>
+
+#include <opencv2/core.hpp>
+#include <opencv2/flann.hpp>
+
+namespace gts::detect {
+
+struct SiftIndex::Impl {
+  cv::Mat descriptors;           // all objects' SIFT descriptors, stacked
+  std::vector<int> object, row;  // per stacked row: object index and its row in that object
+  std::unique_ptr<cv::flann::Index> index;
+};
+
+SiftIndex::SiftIndex(const ModelSet& models, const PoseParams& params)
+    : models_(models), params_(params), impl_(std::make_unique<Impl>()) {
+  for (std::size_t o = 0; o < models.objects.size(); ++o) {
+    const Features& f = models.objects[o].of(Modality::Sift);
+    if (f.size() == 0) continue;
+    impl_->descriptors.push_back(f.descriptors);
+    for (int i = 0; i < f.size(); ++i) {
+      impl_->object.push_back(int(o));
+      impl_->row.push_back(i);
+    }
+  }
+  if (!impl_->descriptors.empty())
+    impl_->index =
+        std::make_unique<cv::flann::Index>(impl_->descriptors, cv::flann::KDTreeIndexParams(4));
+}
+
+SiftIndex::~SiftIndex() = default;
+
+std::vector<std::vector<SiftIndex::Match>> SiftIndex::match(const Features& test) const {
+  std::vector<std::vector<Match>> out(std::size_t(test.size()));
+  if (!impl_->index || test.size() == 0) return out;
+  const int k = std::min(params_.neighbours, impl_->descriptors.rows);
+  cv::Mat nn, dist;
+  impl_->index->knnSearch(test.descriptors, nn, dist, k, cv::flann::SearchParams(params_.checks));
+  for (int i = 0; i < test.size(); ++i) {
+    std::vector<Match>& m = out[std::size_t(i)];
+    for (int j = 0; j < k; ++j) {
+      const int r = nn.at<int>(i, j);
+      if (r < 0 || r >= int(impl_->object.size())) continue;
+      const int o = impl_->object[std::size_t(r)];
+      if (std::any_of(m.begin(), m.end(), [o](const Match& x) { return x.object == o; })) continue;
+      m.push_back({o, impl_->row[std::size_t(r)], dist.at<float>(i, j)});
+    }
+  }
+  return out;
+}
+
+namespace {
+
+Eigen::Isometry3d rigid(const Eigen::Matrix3Xd& model, const Eigen::Matrix3Xd& test) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.matrix() = Eigen::umeyama(model, test, false);
+  return t;
+}
+
+}  // namespace
+
+std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features& test,
+                                         const PoseParams& params) {
+  const ModelSet& models = index.models();
+  const auto matches = index.match(test);
+  // Correspondences per object: (test feature, model feature).
+  std::vector<std::vector<std::pair<int, int>>> corr(models.objects.size());
+  for (int i = 0; i < test.size(); ++i)
+    for (const SiftIndex::Match& m : matches[std::size_t(i)])
+      corr[std::size_t(m.object)].emplace_back(i, m.feature);
+
+  std::vector<PoseCandidate> out;
+  const double eps2 = params.eps3d * params.eps3d;
+  for (std::size_t o = 0; o < corr.size(); ++o) {
+    const auto& c = corr[o];
+    if (int(c.size()) < std::max(3, params.minCorrespondences)) continue;
+    const std::vector<Eigen::Vector3f>& modelPts = models.objects[o].of(Modality::Sift).points;
+    std::mt19937 rng(params.seed + unsigned(o));
+    std::uniform_int_distribution<std::size_t> pick(0, c.size() - 1);
+    auto countInliers = [&](const Eigen::Isometry3d& t, std::vector<int>* inliers) {
+      int n = 0;
+      for (const auto& [ti, mi] : c) {
+        const Eigen::Vector3d d = t * modelPts[std::size_t(mi)].cast<double>() -
+                                  test.points[std::size_t(ti)].cast<double>();
+        if (d.squaredNorm() < eps2) {
+          ++n;
+          if (inliers) inliers->push_back(ti);
+        }
+      }
+      return n;
+    };
+    PoseCandidate best;
+    best.object = int(o);
+    best.correspondences = int(c.size());
+    best.score = -1;
+    for (int it = 0; it < params.iterations; ++it) {
+      const std::size_t a = pick(rng), b = pick(rng), d = pick(rng);
+      if (a == b || b == d || a == d) continue;
+      Eigen::Matrix3Xd mp(3, 3), tp(3, 3);
+      const std::size_t s[3] = {a, b, d};
+      for (int k = 0; k < 3; ++k) {
+        mp.col(k) = modelPts[std::size_t(c[s[k]].second)].cast<double>();
+        tp.col(k) = test.points[std::size_t(c[s[k]].first)].cast<double>();
+      }
+      // Degenerate triples (nearly collinear, or test and model sides of different shape)
+      // cannot be a rigid motion.
+      const double area = (mp.col(1) - mp.col(0)).cross(mp.col(2) - mp.col(0)).norm();
+      if (area < 1e-5) continue;
+      bool consistent = true;
+      for (int k = 0; k < 3 && consistent; ++k) {
+        const int l = (k + 1) % 3;
+        consistent = std::fabs((mp.col(k) - mp.col(l)).norm() - (tp.col(k) - tp.col(l)).norm()) <
+                     2 * params.eps3d;
+      }
+      if (!consistent) continue;
+      const Eigen::Isometry3d t = rigid(mp, tp);
+      const int n = countInliers(t, nullptr);
+      if (n > best.score) best.score = n, best.pose = t;
+    }
+    if (best.score < 3) continue;
+    // Refit on the inliers, then count them again with the refined pose.
+    std::vector<int> inl;
+    countInliers(best.pose, &inl);
+    Eigen::Matrix3Xd mp(3, Eigen::Index(inl.size())), tp(3, Eigen::Index(inl.size()));
+    int k = 0;
+    for (const auto& [ti, mi] : c) {
+      const Eigen::Vector3d d = best.pose * modelPts[std::size_t(mi)].cast<double>() -
+                                test.points[std::size_t(ti)].cast<double>();
+      if (d.squaredNorm() < eps2) {
+        mp.col(k) = modelPts[std::size_t(mi)].cast<double>();
+        tp.col(k) = test.points[std::size_t(ti)].cast<double>();
+        ++k;
+      }
+    }
+    if (k >= 3) {
+      const Eigen::Isometry3d refined = rigid(mp.leftCols(k), tp.leftCols(k));
+      std::vector<int> refinedInliers;
+      const int n = countInliers(refined, &refinedInliers);
+      if (n >= best.score) best.pose = refined, best.score = n, inl = refinedInliers;
+    }
+    best.inliers = std::move(inl);
+    out.push_back(std::move(best));
+  }
+  std::sort(out.begin(), out.end(),
+            [](const PoseCandidate& a, const PoseCandidate& b) { return a.score > b.score; });
+  return out;
+}
+
+}  // namespace gts::detect

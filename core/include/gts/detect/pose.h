@@ -1,0 +1,63 @@
+#pragma once
+// Pose by RANSAC over feature correspondences (Algorithm 1 of the paper): one approximate
+// nearest-neighbour index over the SIFT models of all objects (OpenCV FLANN, randomized
+// kd-trees), so a query costs little more with 35 objects than with 10; per object, the test
+// features whose nearest model features belong to it give the correspondences; RANSAC draws
+// three, fits the rigid motion (Eigen's Umeyama), and scores it by the test features whose
+// correspondent lands within eps3d of them; the best pose is refitted on its inliers.
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "gts/detect/features.h"
+#include "gts/detect/models.h"
+
+namespace gts::detect {
+
+struct PoseParams {
+  int neighbours = 8;     // nearest model features looked up per test feature (all objects)
+  int checks = 64;        // FLANN leaves visited per query
+  int iterations = 1000;  // RANSAC draws per object
+  double eps3d = 0.01;    // metres
+  int minCorrespondences = 5;
+  unsigned seed = 1;  // RANSAC's random draws (the same input gives the same pose)
+};
+
+struct PoseCandidate {
+  int object = -1;  // index into the model set's objects
+  int score = 0;    // s_NN: test features consistent with the pose (Algorithm 1)
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> camera
+  int correspondences = 0;
+  std::vector<int> inliers;  // test feature indices
+};
+
+// The SIFT models of all objects in one index.
+class SiftIndex {
+ public:
+  explicit SiftIndex(const ModelSet& models, const PoseParams& params = {});
+  ~SiftIndex();
+  SiftIndex(const SiftIndex&) = delete;
+  SiftIndex& operator=(const SiftIndex&) = delete;
+
+  // For each test feature, its nearest model feature of each object among the `neighbours`
+  // found: (object index, model feature index), nearest first, at most one per object.
+  struct Match {
+    int object, feature;
+    float distance;
+  };
+  std::vector<std::vector<Match>> match(const Features& test) const;
+  const ModelSet& models() const { return models_; }
+
+ private:
+  struct Impl;
+  const ModelSet& models_;
+  PoseParams params_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// RANSAC per object for one cluster's SIFT features (points in the camera frame), best first.
+// Objects with fewer than minCorrespondences correspondences are left out.
+std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features& test,
+                                         const PoseParams& params = {});
+
+}  // namespace gts::detect

@@ -1,0 +1,130 @@
+// RANSAC pose from SIFT correspondences: a training view held out of an object's model, moved
+// by a known rigid motion, is found as that object at that pose.
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+
+#include "detect_data.h"
+#include "gts/detect/pose.h"
+#include "gts/detect/training.h"
+#include "gts/io/willow_format.h"
+
+namespace gts::detect {
+namespace {
+
+ModelSet trainAll(int skipObject = -1, int skipView = -1, TrainingViewData* skipped = nullptr) {
+  const auto d = openDataset(test::smallDetectDataset());
+  ModelSet models;
+  for (const ObjectModel& m : d->models()) {
+    ObjectTrainer t(m.id, m.name, {});
+    for (std::size_t v = 0; v < m.trainingViews.size(); ++v) {
+      TrainingViewData view = readWillowTrainingView(m.trainingViews[v]);
+      if (m.id == skipObject && int(v) == skipView)
+        *skipped = std::move(view);
+      else
+        t.add(view);
+    }
+    models.objects.push_back(t.finish());
+  }
+  return models;
+}
+
+// The scene moves: 12 cm aside, 30 cm further, turned 25 degrees.
+Eigen::Isometry3d sceneMotion() {
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  motion.translate(Eigen::Vector3d(0.12, -0.05, 0.3));
+  motion.rotate(Eigen::AngleAxisd(25 * M_PI / 180, Eigen::Vector3d(0.2, 1, 0.1).normalized()));
+  return motion;
+}
+
+TEST(Pose, RansacRecoversAKnownPoseAmongOutliers) {
+  const ModelSet models = trainAll();
+  const SiftIndex index(models);
+  // Half of object 3's model features, posed in the camera frame, and as many features of the
+  // other objects thrown in at random places (outliers).
+  const TrainedObject& target = models.objects[2];
+  const Eigen::Isometry3d truth = sceneMotion();
+  Features f;
+  const Features& m = target.of(Modality::Sift);
+  cv::RNG rng(5);
+  for (int i = 0; i < m.size(); i += 2) {
+    f.descriptors.push_back(m.descriptors.row(i));
+    f.points.push_back((truth * m.points[std::size_t(i)].cast<double>()).cast<float>());
+    f.pixels.emplace_back(0, 0);
+    const Features& other = models.objects[std::size_t(i / 2) % 2].of(Modality::Sift);
+    f.descriptors.push_back(other.descriptors.row(rng.uniform(0, other.size())));
+    f.points.emplace_back(float(rng.uniform(-0.2, 0.2)), float(rng.uniform(-0.2, 0.2)),
+                          float(rng.uniform(0.6, 1.2)));
+    f.pixels.emplace_back(0, 0);
+  }
+  const std::vector<PoseCandidate> poses = estimatePoses(index, f);
+  ASSERT_FALSE(poses.empty());
+  const PoseCandidate& best = poses.front();
+  EXPECT_EQ(best.object, 2);
+  const double dt = (best.pose.translation() - truth.translation()).norm();
+  const double dr = Eigen::AngleAxisd(best.pose.linear().transpose() * truth.linear()).angle();
+  EXPECT_LT(dt, 0.005) << "translation error " << dt;
+  EXPECT_LT(dr * 180 / M_PI, 2.0) << "rotation error (degrees) " << dr * 180 / M_PI;
+  EXPECT_EQ(int(best.inliers.size()), best.score);
+  EXPECT_GT(best.score, m.size() / 2 * 8 / 10);
+}
+
+// A view not in the model, from between two trained ones: the object is found at a pose that
+// puts its model where the truth does, up to the symmetry of its shape and printed design (the
+// generator prints a can's design twice around it, a box's front and back alike), so the
+// distance is ADD-S: each model point to the nearest model point at the true pose.
+TEST(Pose, AHeldOutViewIsFoundWhereItIs) {
+  for (int object : {2, 3}) {
+    TrainingViewData test;
+    const ModelSet models = trainAll(object, 5, &test);
+    cv::Mat mask = cv::Mat::zeros(test.cloud.size(), CV_8U);
+    for (int i : test.objectIndices)
+      mask.data[i] = 255;
+    FeatureParams fp;
+    fp.stride = 4;  // the small preset's training views are 320 x 240
+    Features f =
+        computeFeatures(Modality::Sift, {test.color, test.cloud, mask, test.intrinsics}, fp);
+    ASSERT_GT(f.size(), 50);
+    const Eigen::Isometry3d motion = sceneMotion();
+    transformPoints(f, motion.cast<float>());
+    const Eigen::Isometry3d truth = motion * test.cameraToObject.inverse();
+    const SiftIndex index(models);
+    const std::vector<PoseCandidate> poses = estimatePoses(index, f);
+    ASSERT_FALSE(poses.empty());
+    const PoseCandidate& best = poses.front();
+    EXPECT_EQ(models.objects[std::size_t(best.object)].objectId, object);
+    if (poses.size() > 1) {
+      EXPECT_GT(best.score, 2 * poses[1].score) << "a clear winner";
+    }
+    const std::vector<Eigen::Vector3f>& cloud = models.objects[std::size_t(object - 1)].cloud;
+    double sum = 0;
+    for (const Eigen::Vector3f& p : cloud) {
+      const Eigen::Vector3d a = best.pose * p.cast<double>();
+      double nearest = 1e9;
+      for (const Eigen::Vector3f& q : cloud)
+        nearest = std::min(nearest, (a - truth * q.cast<double>()).squaredNorm());
+      sum += std::sqrt(nearest);
+    }
+    EXPECT_LT(sum / double(cloud.size()), 0.005) << "object " << object << " ADD-S";
+  }
+}
+
+TEST(Pose, FeaturesOfNoKnownObjectGiveNoConfidentPose) {
+  const ModelSet models = trainAll();
+  // Random descriptors at random points: correspondences exist but agree on no rigid motion.
+  Features f;
+  f.descriptors.create(400, 128, CV_32F);
+  cv::randu(f.descriptors, 0, 120);
+  cv::RNG rng(3);
+  for (int i = 0; i < 400; ++i) {
+    f.points.emplace_back(float(rng.uniform(-0.1, 0.1)), float(rng.uniform(-0.1, 0.1)),
+                          float(rng.uniform(0.8, 1.0)));
+    f.pixels.emplace_back(0, 0);
+  }
+  const SiftIndex index(models);
+  for (const PoseCandidate& p : estimatePoses(index, f))
+    EXPECT_LT(p.score, 15) << "object " << p.object;
+}
+
+}  // namespace
+}  // namespace gts::detect
