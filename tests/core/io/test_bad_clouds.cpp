@@ -255,5 +255,25 @@ TEST(BadClouds, BlankHeaderLineIsRefusedBeforePcl) {
   EXPECT_EQ(readOrganizedPcd(write("crlf.pcd", crlf + body)).xyz.total(), 4u);
 }
 
+// Found by fuzzing (tests/fuzz/corpus/pcd/found-crash-header-line-in-body.pcd): PCL reads on past
+// DATA while the lines look like header lines, so a binary body starting with "COLUMNS" redefined
+// the fields and PCL asked for terabytes. Refused before PCL sees it.
+TEST(BadClouds, BinaryBodyThatReadsLikeAHeaderLineIsRefused) {
+  const std::string fields = header("x y z", "4 4 4", "F F F", "1 1 1", 2, 2, "binary");
+  std::string body(4 * 12, '\x01');
+  for (const std::string& start :
+       {std::string("COLUMNS "), std::string("\n\n# x\n"), std::string("\nFIELDSx")}) {
+    std::string bad = body;
+    bad.replace(0, start.size(), start);
+    const fs::path file = write("header-in-body.pcd", fields + bad);
+    expectError([&] { readOrganizedPcd(file); }, "header-in-body.pcd",
+                "body starts like a header line");
+  }
+  // A body that merely starts with a newline byte (a float's low byte, say) stays readable.
+  std::string ok = body;
+  ok[0] = '\n';
+  EXPECT_EQ(readOrganizedPcd(write("newline-body.pcd", fields + ok)).xyz.total(), 4u);
+}
+
 }  // namespace
 }  // namespace gts
