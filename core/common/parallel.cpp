@@ -1,16 +1,56 @@
 #include "gts/common/parallel.h"
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
 #include <tbb/blocked_range.h>
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 namespace gts {
 
-void parallelFor(std::size_t begin, std::size_t end, const std::function<void(std::size_t)>& body,
-                 int threads) {
-  if (begin >= end) return;
-  auto run = [&] {
+namespace {
+
+#if defined(__SANITIZE_THREAD__)
+// ThreadSanitizer cannot see the hand-overs inside TBB's scheduler (libtbb is not instrumented),
+// so it would report TBB's own bookkeeping as races. Under it the same loop runs on plain
+// threads it does see, and our code in `body` stays checked.
+void run(std::size_t begin, std::size_t end, const std::function<void(std::size_t)>& body,
+         int threads) {
+  const std::size_t n = end - begin;
+  const std::size_t workers = std::min<std::size_t>(
+      n, threads > 0 ? std::size_t(threads) : std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<std::size_t> next{begin};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex errorMutex;
+  auto work = [&] {
+    for (std::size_t i; !failed.load() && (i = next.fetch_add(1)) < end;) {
+      try {
+        body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(errorMutex);
+        if (!error) error = std::current_exception();
+        failed.store(true);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < workers; ++t)
+    pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool)
+    t.join();
+  if (error) std::rethrow_exception(error);
+}
+#else
+void run(std::size_t begin, std::size_t end, const std::function<void(std::size_t)>& body,
+         int threads) {
+  auto loop = [&] {
     // Grain 1: every index is a work item of its own (views and objects differ a lot in cost).
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(begin, end, 1),
@@ -21,11 +61,20 @@ void parallelFor(std::size_t begin, std::size_t end, const std::function<void(st
         tbb::simple_partitioner());
   };
   if (threads <= 0) {
-    run();
+    loop();
   } else {
     tbb::task_arena arena(threads);
-    arena.execute(run);
+    arena.execute(loop);
   }
+}
+#endif
+
+}  // namespace
+
+void parallelFor(std::size_t begin, std::size_t end, const std::function<void(std::size_t)>& body,
+                 int threads) {
+  if (begin >= end) return;
+  run(begin, end, body, threads);
 }
 
 }  // namespace gts

@@ -3,12 +3,9 @@
 #include <atomic>
 #include <mutex>
 
-#include <pcl/filters/voxel_grid.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-
 #include "gts/common/parallel.h"
 #include "gts/dataset/dataset.h"
+#include "gts/io/pcd_io.h"
 #include "gts/io/willow_format.h"
 
 namespace gts::detect {
@@ -55,23 +52,11 @@ void ObjectTrainer::add(const TrainingViewData& v) {
 // The model cloud on a voxel grid (PCL's, which averages each voxel's points and colours:
 // right for a cloud, unlike for descriptors).
 TrainedObject ObjectTrainer::finish() {
-  pcl::PointCloud<pcl::PointXYZRGB>::Ptr in(new pcl::PointCloud<pcl::PointXYZRGB>);
-  in->reserve(points_.size());
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    pcl::PointXYZRGB pt;
-    pt.x = points_[i].x(), pt.y = points_[i].y(), pt.z = points_[i].z();
-    pt.b = colors_[i][0], pt.g = colors_[i][1], pt.r = colors_[i][2];
-    in->push_back(pt);
-  }
-  pcl::PointCloud<pcl::PointXYZRGB> out;
-  pcl::VoxelGrid<pcl::PointXYZRGB> grid;
-  grid.setInputCloud(in);
-  const float leaf = float(params_.leaf);
-  grid.setLeafSize(leaf, leaf, leaf);
-  grid.filter(out);
-  for (const pcl::PointXYZRGB& p : out) {
-    object_.cloud.emplace_back(p.x, p.y, p.z);
-    object_.cloudColor.emplace_back(p.b, p.g, p.r);
+  const OrganizedCloud c = voxelGridCloud(points_, colors_, params_.leaf);
+  for (int i = 0; i < c.xyz.rows; ++i) {
+    const cv::Vec3f& p = c.xyz.at<cv::Vec3f>(i, 0);
+    object_.cloud.emplace_back(p[0], p[1], p[2]);
+    object_.cloudColor.push_back(c.color.at<cv::Vec3b>(i, 0));
   }
   points_.clear();
   colors_.clear();

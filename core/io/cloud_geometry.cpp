@@ -5,6 +5,10 @@
 #include <limits>
 #include <vector>
 
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
 #include "gts/common/error.h"
 #include "gts/dataset/plausible.h"
 #include "gts/io/pcd_io.h"
@@ -157,6 +161,33 @@ CameraIntrinsics intrinsicsFromCloud(const cv::Mat& xyz, const std::filesystem::
   const std::string problem = problemWithIntrinsics(k);
   if (!problem.empty()) throw fail("camera recovered from the cloud: " + problem);
   return k;
+}
+
+OrganizedCloud voxelGridCloud(const std::vector<Eigen::Vector3f>& points,
+                              const std::vector<cv::Vec3b>& colors, double leaf) {
+  pcl::PointCloud<pcl::PointXYZRGB>::Ptr in(new pcl::PointCloud<pcl::PointXYZRGB>);
+  in->reserve(points.size());
+  for (std::size_t i = 0; i < points.size() && i < colors.size(); ++i) {
+    pcl::PointXYZRGB p;
+    p.x = points[i].x(), p.y = points[i].y(), p.z = points[i].z();
+    p.b = colors[i][0], p.g = colors[i][1], p.r = colors[i][2];
+    in->push_back(p);
+  }
+  pcl::PointCloud<pcl::PointXYZRGB> out;
+  pcl::VoxelGrid<pcl::PointXYZRGB> grid;
+  grid.setInputCloud(in);
+  grid.setLeafSize(static_cast<float>(leaf), static_cast<float>(leaf), static_cast<float>(leaf));
+  grid.filter(out);
+  OrganizedCloud c;
+  const int n = static_cast<int>(out.size());
+  c.xyz.create(n, 1, CV_32FC3);
+  c.color.create(n, 1, CV_8UC3);
+  for (int i = 0; i < n; ++i) {
+    const auto& p = out[std::size_t(i)];
+    c.xyz.at<cv::Vec3f>(i, 0) = cv::Vec3f(p.x, p.y, p.z);
+    c.color.at<cv::Vec3b>(i, 0) = cv::Vec3b(p.b, p.g, p.r);
+  }
+  return c;
 }
 
 }  // namespace gts

@@ -3,10 +3,6 @@
 #include <cmath>
 #include <limits>
 
-#include <pcl/filters/voxel_grid.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-
 #include "gts/io/pcd_io.h"
 #include "gts/synth/camera_poses.h"
 
@@ -55,27 +51,9 @@ void ModelCloudBuilder::add(const TrainingViewData& view) {
 }
 
 void ModelCloudBuilder::build(double leaf, cv::Mat& xyz, cv::Mat& color) const {
-  pcl::PointCloud<pcl::PointXYZRGB>::Ptr in(new pcl::PointCloud<pcl::PointXYZRGB>);
-  in->reserve(points_.size());
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    pcl::PointXYZRGB p;
-    p.x = points_[i].x(), p.y = points_[i].y(), p.z = points_[i].z();
-    p.b = colors_[i][0], p.g = colors_[i][1], p.r = colors_[i][2];
-    in->push_back(p);
-  }
-  pcl::PointCloud<pcl::PointXYZRGB> out;
-  pcl::VoxelGrid<pcl::PointXYZRGB> grid;
-  grid.setInputCloud(in);
-  grid.setLeafSize(static_cast<float>(leaf), static_cast<float>(leaf), static_cast<float>(leaf));
-  grid.filter(out);
-  const int n = static_cast<int>(out.size());
-  xyz.create(n, 1, CV_32FC3);
-  color.create(n, 1, CV_8UC3);
-  for (int i = 0; i < n; ++i) {
-    const auto& p = out[i];
-    xyz.at<cv::Vec3f>(i, 0) = cv::Vec3f(p.x, p.y, p.z);
-    color.at<cv::Vec3b>(i, 0) = cv::Vec3b(p.b, p.g, p.r);
-  }
+  const OrganizedCloud c = voxelGridCloud(points_, colors_, leaf);
+  xyz = c.xyz;
+  color = c.color;
 }
 
 }  // namespace gts::synth

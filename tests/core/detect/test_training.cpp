@@ -2,6 +2,7 @@
 // back as written, and that stale, foreign or damaged folders are refused by name.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <fstream>
 
 #include <opencv2/core.hpp>
@@ -140,8 +141,9 @@ TEST(Training, DamagedOrForeignFoldersAreRefusedByName) {
 
 TEST(Training, CancelStopsTraining) {
   const auto d = openDataset(test::smallDetectDataset());
+  // Reports come under training's lock, but cancelled() is asked from every worker.
   struct CancelAfter : ProgressSink {
-    int reports = 0;
+    std::atomic<int> reports{0};
     void report(double, const std::string&) override { ++reports; }
     bool cancelled() const override { return reports > 3; }
   } progress;

@@ -1,7 +1,8 @@
 #pragma once
 // Progress and cancellation for long core work. The GUI shows it as a progress bar with Cancel,
 // the CLI as lines on stderr. Core functions call report() now and then and check cancelled();
-// throwIfCancelled() turns a request to stop into gts::Cancelled.
+// throwIfCancelled() turns a request to stop into gts::Cancelled. Parallel work calls report()
+// from one thread at a time (under its own lock) but may ask cancelled() from several at once.
 #include <atomic>
 #include <string>
 

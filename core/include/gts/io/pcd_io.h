@@ -1,6 +1,7 @@
 #pragma once
 // Organized XYZRGB(A) point clouds in PCD files, read and written with PCL, exchanged with the
 // rest of the core as OpenCV matrices (so no PCL header leaks out of core/io).
+#include <Eigen/Core>
 #include <algorithm>
 #include <filesystem>
 #include <string>
@@ -50,5 +51,10 @@ cv::Mat cloudFromDepth(const cv::Mat& depth, const CameraIntrinsics& k);
 // Least-squares pinhole intrinsics of an organized cloud: u = fx x/z + cx, v = fy y/z + cy over
 // all valid points. Throws gts::Error (naming `file`, for the message) with fewer than 100 points.
 CameraIntrinsics intrinsicsFromCloud(const cv::Mat& xyz, const std::filesystem::path& file = {});
+
+// Coloured points (BGR) on a voxel grid of `leaf` metres (PCL's VoxelGrid: each voxel's mean
+// point and colour), as N x 1 matrices: an object's model cloud from its views' points.
+OrganizedCloud voxelGridCloud(const std::vector<Eigen::Vector3f>& points,
+                              const std::vector<cv::Vec3b>& colors, double leaf);
 
 }  // namespace gts
