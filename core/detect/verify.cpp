@@ -1,0 +1,120 @@
+#include "gts/detect/verify.h"
+
+#include <algorithm>
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+#include <opencv2/core.hpp>
+
+namespace gts::detect {
+
+namespace {
+
+using Tree = pcl::KdTreeFLANN<pcl::PointXYZ>;
+
+std::unique_ptr<Tree> treeOf(const Features& f) {
+  if (f.size() == 0) return nullptr;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->reserve(std::size_t(f.size()));
+  for (const Eigen::Vector3f& p : f.points)
+    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  auto tree = std::make_unique<Tree>();
+  tree->setInputCloud(cloud);
+  return tree;
+}
+
+float descriptorDistance(const cv::Mat& a, int i, const cv::Mat& b, int j) {
+  return float(cv::norm(a.row(i), b.row(j), cv::NORM_L2));
+}
+
+}  // namespace
+
+Tolerances learnTolerances(const ModelSet& models, double radius) {
+  Tolerances t{};
+  for (int m = 0; m < kModalities; ++m) {
+    std::vector<float> same, apart;
+    for (std::size_t oi = 0; oi < models.objects.size(); ++oi) {
+      const Features& f = models.objects[oi].features[std::size_t(m)];
+      const auto tree = treeOf(f);
+      if (!tree) continue;
+      // A sample of each object's features is plenty.
+      const int step = std::max(1, f.size() / 2000);
+      std::vector<int> idx;
+      std::vector<float> d2;
+      for (int i = 0; i < f.size(); i += step) {
+        const Eigen::Vector3f& p = f.points[std::size_t(i)];
+        if (tree->radiusSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), radius, idx, d2) > 1) {
+          float best = 1e30f;
+          for (int j : idx)
+            if (j != i)
+              best = std::min(best, descriptorDistance(f.descriptors, i, f.descriptors, j));
+          same.push_back(best);
+        }
+        // A deterministic partner far away: the first one at least 5 cm off, from a stride.
+        for (int k = 1; k < 64; ++k) {
+          const int j =
+              int((std::size_t(i) * 7919u + std::size_t(k) * 104729u) % std::size_t(f.size()));
+          if ((f.points[std::size_t(j)] - p).norm() >= 0.05f) {
+            apart.push_back(descriptorDistance(f.descriptors, i, f.descriptors, j));
+            break;
+          }
+        }
+      }
+    }
+    if (same.empty() || apart.empty()) continue;
+    std::sort(same.begin(), same.end());
+    std::sort(apart.begin(), apart.end());
+    double bestGap = -1;
+    for (std::size_t i = 0; i < same.size(); ++i) {
+      const double below = double(i + 1) / double(same.size());
+      const double wrong =
+          double(std::upper_bound(apart.begin(), apart.end(), same[i]) - apart.begin()) /
+          double(apart.size());
+      if (below - wrong > bestGap) bestGap = below - wrong, t[std::size_t(m)] = same[i];
+    }
+  }
+  return t;
+}
+
+struct VerifyIndex::Impl {
+  const ModelSet& models;
+  std::vector<std::array<std::unique_ptr<Tree>, kModalities>> trees;
+};
+
+VerifyIndex::VerifyIndex(const ModelSet& models) : impl_(new Impl{models, {}}) {
+  impl_->trees.resize(models.objects.size());
+  for (std::size_t o = 0; o < models.objects.size(); ++o)
+    for (int m = 0; m < kModalities; ++m)
+      impl_->trees[o][std::size_t(m)] = treeOf(models.objects[o].features[std::size_t(m)]);
+}
+
+VerifyIndex::~VerifyIndex() = default;
+
+std::array<int, kModalities> VerifyIndex::verify(
+    int object, const Eigen::Isometry3d& pose, const std::array<const Features*, kModalities>& test,
+    double eps3d, const Tolerances& tolerances) const {
+  std::array<int, kModalities> scores{};
+  const Eigen::Isometry3f toModel = pose.inverse().cast<float>();
+  const TrainedObject& o = impl_->models.objects.at(std::size_t(object));
+  std::vector<int> idx;
+  std::vector<float> d2;
+  for (int m = 0; m < kModalities; ++m) {
+    const Tree* tree = impl_->trees[std::size_t(object)][std::size_t(m)].get();
+    const Features* f = test[std::size_t(m)];
+    if (!tree || !f) continue;
+    const Features& model = o.features[std::size_t(m)];
+    for (int j = 0; j < f->size(); ++j) {
+      const Eigen::Vector3f p = toModel * f->points[std::size_t(j)];
+      if (tree->radiusSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), eps3d, idx, d2) <= 0) continue;
+      for (int k : idx)
+        if (descriptorDistance(f->descriptors, j, model.descriptors, k) <
+            tolerances[std::size_t(m)]) {
+          ++scores[std::size_t(m)];
+          break;
+        }
+    }
+  }
+  return scores;
+}
+
+}  // namespace gts::detect

@@ -1,0 +1,46 @@
+#pragma once
+// Pose-based verification (Algorithm 2 of the paper): with a candidate pose, each test feature
+// is carried into the object's frame, the model features of one modality within eps3d of it
+// are looked up (a kd-tree over the model's points), and the test feature counts when one of
+// them is within that modality's descriptor tolerance. One score per modality: SIFT, colour and
+// shape.
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "gts/detect/features.h"
+#include "gts/detect/models.h"
+
+namespace gts::detect {
+
+// The descriptor distance under which two features count as the same (one per modality).
+using Tolerances = std::array<float, kModalities>;
+
+// Tolerances learnt from the models alone (never from test scenes). For each modality, two
+// distance samples per object: a feature to its nearest feature within `radius` (the same
+// surface point as another training view saw it: what a correct pose pairs up at test time),
+// and a feature to one at least 5 cm away (a wrong pose's pairs). The tolerance is the distance
+// that best tells them apart (the largest share of the first below it minus the share of the
+// second below it).
+Tolerances learnTolerances(const ModelSet& models, double radius = 0.0025);
+
+// Spatial indices over every object's features of every modality, built once per model set.
+class VerifyIndex {
+ public:
+  explicit VerifyIndex(const ModelSet& models);
+  ~VerifyIndex();
+  VerifyIndex(const VerifyIndex&) = delete;
+  VerifyIndex& operator=(const VerifyIndex&) = delete;
+
+  // Algorithm 2 for object `object` (index into the model set) at `pose` (model -> camera):
+  // per modality, the number of test features (points in the camera frame) confirmed.
+  std::array<int, kModalities> verify(int object, const Eigen::Isometry3d& pose,
+                                      const std::array<const Features*, kModalities>& test,
+                                      double eps3d, const Tolerances& tolerances) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gts::detect
