@@ -1,0 +1,80 @@
+#include "gts/detect/rules.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "gts/common/numbers.h"
+
+namespace gts::detect {
+
+const char* toString(Rule r) {
+  switch (r) {
+    case Rule::Declared:
+      return "declared";
+    case Rule::NoCandidate:
+      return "no_candidate";
+    case Rule::TooFewInliers:
+      return "too_few_inliers";
+    case Rule::RatioTest:
+      return "ratio_test";
+    case Rule::ColorCheck:
+      return "color_check";
+    case Rule::HalfOfScores:
+      return "half_of_scores";
+  }
+  return "?";
+}
+
+RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colorFeatures,
+                        const RuleParams& p) {
+  RuleDecision d;
+  if (candidates.empty()) {
+    d.reason = "no object has enough correspondences";
+    return d;
+  }
+  std::vector<const CandidateScores*> byRansac;
+  for (const CandidateScores& c : candidates)
+    byRansac.push_back(&c);
+  std::stable_sort(
+      byRansac.begin(), byRansac.end(),
+      [](const CandidateScores* a, const CandidateScores* b) { return a->ransac > b->ransac; });
+  const CandidateScores& best = *byRansac[0];
+  d.object = best.object;
+  const int second = byRansac.size() > 1 ? byRansac[1]->ransac : 0;
+  d.ratio = second > 0 ? double(best.ransac) / second : std::numeric_limits<double>::infinity();
+  d.colorRatio = colorFeatures > 0 ? double(best.verification[1]) / colorFeatures : 0.0;
+  // First in a score: no other candidate scores higher (ties count for each).
+  auto firstIn = [&](auto score) {
+    return std::none_of(candidates.begin(), candidates.end(),
+                        [&](const CandidateScores& c) { return score(c) > score(best); });
+  };
+  d.firstIn = firstIn([](const CandidateScores& c) { return c.ransac; });
+  for (int m = 0; m < 3; ++m)
+    d.firstIn += firstIn([m](const CandidateScores& c) { return c.verification[std::size_t(m)]; });
+
+  if (best.ransac < p.minRansac) {
+    d.rule = Rule::TooFewInliers;
+    d.reason =
+        "RANSAC score " + std::to_string(best.ransac) + " is below " + std::to_string(p.minRansac);
+  } else if (d.ratio < p.rNN) {
+    d.rule = Rule::RatioTest;
+    d.reason =
+        "ratio to the runner-up " + formatFixed(d.ratio, 2) + " is below " + formatFixed(p.rNN, 2);
+  } else if (!(d.colorRatio > p.rColor)) {
+    d.rule = Rule::ColorCheck;
+    d.reason = "colour confirms " + formatFixed(100 * d.colorRatio, 1) + " % of the cluster, " +
+               "not more than " + formatFixed(100 * p.rColor, 1) + " %";
+  } else if (d.firstIn < 2) {
+    d.rule = Rule::HalfOfScores;
+    d.reason = "first in " + std::to_string(d.firstIn) + " of the 4 model scores, not half";
+  } else {
+    d.declared = true;
+    d.rule = Rule::Declared;
+    d.reason = "ratio " + formatFixed(d.ratio, 2) + ", colour " +
+               formatFixed(100 * d.colorRatio, 1) + " %, first in " + std::to_string(d.firstIn) +
+               " of 4 scores";
+  }
+  return d;
+}
+
+}  // namespace gts::detect
