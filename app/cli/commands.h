@@ -18,5 +18,6 @@ void addScoreCommand(CLI::App& app, int& exitCode);
 void addExportCommand(CLI::App& app, int& exitCode);
 void addSensorStatsCommand(CLI::App& app, int& exitCode);
 void addTrainCommand(CLI::App& app, int& exitCode);
+void addDetectCommand(CLI::App& app, int& exitCode);
 
 }  // namespace gts::cli

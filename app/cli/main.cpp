@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   addExportCommand(app, exitCode);
   addSensorStatsCommand(app, exitCode);
   addTrainCommand(app, exitCode);
+  addDetectCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

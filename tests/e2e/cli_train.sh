@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # train on a small synthetic dataset: a models folder with every object, refused when it exists
-# (without --force) or lies inside the dataset; sensor-stats on the real Kinect scene.
+# (without --force) or lies inside the dataset; detect with it; sensor-stats on the real Kinect
+# scene.
 source "$(dirname "$0")/lib.sh"
 D="$WORK/small"
 M="$WORK/models"
@@ -18,6 +19,20 @@ expect_exit 0 "$CLI" train "$D" --out "$M" --force --quiet
 expect_exit 1 "$CLI" train "$D" --out "$D/models_here" --quiet
 expect_in "$WORK/err" "never written into a dataset"
 [ ! -e "$D/models_here" ] || fail "models written into the dataset"
+
+# detect with those models: BOP results and the JSON breakdown, which score reads; models of
+# another dataset are refused; existing results need --force.
+expect_exit 0 "$CLI" detect "$D" --models "$M" --out "$WORK/res.csv" --quiet
+grep -qE '^detected [0-9]+ objects in 2 views' "$WORK/out" || fail "detect summary"
+head -1 "$WORK/res.csv" | grep -q '^scene_id,im_id,obj_id,score,R,t,time$' || fail "CSV header"
+grep -q '"clusters"' "$WORK/res.json" || fail "breakdown"
+grep -q '"rule"' "$WORK/res.json" || fail "rule in breakdown"
+expect_exit 0 "$CLI" score "$D" --results "$WORK/res.csv"
+expect_exit 1 "$CLI" detect "$D" --models "$M" --out "$WORK/res.csv" --quiet
+expect_in "$WORK/err" "pass --force"
+expect_exit 0 "$CLI" synth --preset small --objects 3 --scenes 1 --views 1 --seed 7 --out "$WORK/other" --quiet
+expect_exit 1 "$CLI" detect "$WORK/other" --models "$M" --out "$WORK/o.csv" --quiet
+expect_in "$WORK/err" "was trained from"
 
 # sensor-stats on the real Kinect scene: the floor's bins and the depth step near 1 m.
 expect_exit 0 "$CLI" sensor-stats "$SHARED/data/pcl/milk_cartoon_all_small_clorox.pcd"

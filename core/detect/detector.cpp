@@ -1,0 +1,156 @@
+#include "gts/detect/detector.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include <opencv2/imgproc.hpp>
+
+namespace gts::detect {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// Metafeatures 1 and 2 of Table II: properties of the whole test image.
+struct ImageMetafeatures {
+  double medianSaturation = 0;  // HSV saturation in [0, 1]
+  double gradientShare = 0;     // pixels with gradient magnitude > 10 (grey levels)
+};
+
+ImageMetafeatures imageMetafeatures(const cv::Mat& bgr) {
+  ImageMetafeatures m;
+  if (bgr.empty()) return m;
+  cv::Mat hsv;
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+  int hist[256] = {};
+  for (int y = 0; y < hsv.rows; ++y)
+    for (int x = 0; x < hsv.cols; ++x)
+      ++hist[hsv.at<cv::Vec3b>(y, x)[1]];
+  const long half = long(hsv.total()) / 2;
+  long seen = 0;
+  for (int s = 0; s < 256; ++s)
+    if ((seen += hist[s]) > half) {
+      m.medianSaturation = s / 255.0;
+      break;
+    }
+  cv::Mat grey, gx, gy, mag;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  cv::Sobel(grey, gx, CV_32F, 1, 0);
+  cv::Sobel(grey, gy, CV_32F, 0, 1);
+  cv::magnitude(gx, gy, mag);
+  m.gradientShare = double(cv::countNonZero(mag > 10.0f)) / double(mag.total());
+  return m;
+}
+
+}  // namespace
+
+const char* metafeatureName(int i) {
+  static const char* names[kMetafeatures] = {"median_saturation", "gradient_share", "visible_ratio",
+                                             "first_ransac",      "first_color",    "first_shape",
+                                             "first_sift"};
+  return i >= 0 && i < kMetafeatures ? names[i] : "?";
+}
+
+Detector::Detector(const ModelSet& models, DetectorParams params)
+    : models_(models), params_(std::move(params)) {
+  tolerances_ = learnTolerances(models_);
+  sift_ = std::make_unique<SiftIndex>(models_, params_.pose);
+  verify_ = std::make_unique<VerifyIndex>(models_);
+}
+
+Detector::~Detector() = default;
+
+ViewDetections Detector::detect(const DetectionView& view) const {
+  ViewDetections out;
+  const auto start = Clock::now();
+  auto t = Clock::now();
+  out.segmentation = segmentTabletop(view, params_.segment);
+  out.times.segmentation = since(t);
+  const ImageMetafeatures image = imageMetafeatures(view.color);
+  for (const Cluster& cluster : out.segmentation.clusters) {
+    ClusterResult r;
+    t = Clock::now();
+    const FeatureInput in{view.color, view.cloud, cluster.mask, view.camera};
+    std::array<Features, kModalities> f;
+    for (int m = 0; m < kModalities; ++m) {
+      f[std::size_t(m)] = computeFeatures(Modality(m), in, params_.features);
+      r.features[std::size_t(m)] = f[std::size_t(m)].size();
+    }
+    out.times.features += since(t);
+
+    t = Clock::now();
+    std::vector<PoseCandidate> poses = estimatePoses(*sift_, f[0], params_.pose);
+    out.times.pose += since(t);
+    if (int(poses.size()) > params_.verifyTop) poses.resize(std::size_t(params_.verifyTop));
+
+    t = Clock::now();
+    const std::array<const Features*, kModalities> test{&f[0], &f[1], &f[2]};
+    std::vector<CandidateScores> scores;
+    for (const PoseCandidate& p : poses) {
+      CandidateResult c;
+      c.objectId = models_.objects[std::size_t(p.object)].objectId;
+      c.ransac = p.score;
+      c.pose = p.pose;
+      c.verification = verify_->verify(p.object, p.pose, test, params_.pose.eps3d, tolerances_);
+      r.candidates.push_back(c);
+      scores.push_back({int(r.candidates.size()) - 1,
+                        c.ransac,
+                        {c.verification[0], c.verification[1], c.verification[2]}});
+    }
+    out.times.verification += since(t);
+    r.decision = applyRules(scores, r.features[1], params_.rules);
+
+    // Metafeatures (Table II), per candidate.
+    auto first = [&](auto score, const CandidateResult& c) {
+      return std::none_of(r.candidates.begin(), r.candidates.end(),
+                          [&](const CandidateResult& o) { return score(o) > score(c); });
+    };
+    for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+      CandidateResult& c = r.candidates[i];
+      const int modelSize = models_.objects[std::size_t(poses[i].object)].of(Modality::Sift).size();
+      c.metafeatures = {
+          image.medianSaturation,
+          image.gradientShare,
+          modelSize > 0 ? double(cluster.pixels.size()) / modelSize : 0.0,
+          double(first([](const CandidateResult& o) { return o.ransac; }, c)),
+          double(first([](const CandidateResult& o) { return o.verification[1]; }, c)),
+          double(first([](const CandidateResult& o) { return o.verification[2]; }, c)),
+          double(first([](const CandidateResult& o) { return o.verification[0]; }, c))};
+    }
+    out.clusters.push_back(std::move(r));
+  }
+  out.times.total = since(start);
+  return out;
+}
+
+std::vector<Hypothesis> toHypotheses(const ViewDetections& d, int sceneId, int viewId) {
+  std::vector<Hypothesis> out;
+  for (const ClusterResult& r : d.clusters) {
+    if (r.decision.object < 0) continue;
+    const CandidateResult& c = r.candidates[std::size_t(r.decision.object)];
+    Hypothesis h;
+    h.sceneId = sceneId;
+    h.viewId = viewId;
+    h.objectId = c.objectId;
+    h.pose = c.pose;
+    h.score = double(c.ransac);
+    h.declared = r.decision.declared;
+    h.time = d.times.total;
+    h.source = HypothesisSource::BuiltIn;
+    h.origin = "gtstudio detector";
+    h.modalityScores = {
+        {"ransac", double(c.ransac)},           {"sift", double(c.verification[0])},
+        {"color", double(c.verification[1])},   {"shape", double(c.verification[2])},
+        {"color_ratio", r.decision.colorRatio}, {"ratio", r.decision.ratio}};
+    for (int i = 0; i < kMetafeatures; ++i)
+      h.metafeatures[metafeatureName(i)] = c.metafeatures[std::size_t(i)];
+    out.push_back(std::move(h));
+  }
+  return out;
+}
+
+}  // namespace gts::detect

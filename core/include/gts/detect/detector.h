@@ -1,0 +1,80 @@
+#pragma once
+// The detector facade: one view (colour, organized cloud, camera, gravity: no ground truth) and
+// the trained models in; per cluster of the view, every candidate object with its RANSAC score
+// and pose, its three verification scores and the metafeatures of Table II, and the rule that
+// declared or rejected the best candidate. The stages are the files beside this one.
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "gts/dataset/hypothesis.h"
+#include "gts/detect/features.h"
+#include "gts/detect/models.h"
+#include "gts/detect/pose.h"
+#include "gts/detect/rules.h"
+#include "gts/detect/segment.h"
+#include "gts/detect/verify.h"
+
+namespace gts::detect {
+
+struct DetectorParams {
+  FeatureParams features;  // stride 20 px at test time, as in the paper
+  SegmentParams segment;
+  PoseParams pose;
+  RuleParams rules;
+  int verifyTop = 5;  // candidates per cluster verified (best RANSAC scores first)
+};
+
+// Table II of the paper, for one candidate of one cluster.
+constexpr int kMetafeatures = 7;
+const char* metafeatureName(int i);
+
+struct CandidateResult {
+  int objectId = 0;
+  int ransac = 0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> camera
+  std::array<int, kModalities> verification{};             // sift, color, shape
+  std::array<double, kMetafeatures> metafeatures{};
+};
+
+struct ClusterResult {
+  std::array<int, kModalities> features{};  // test features of the cluster per modality
+  std::vector<CandidateResult> candidates;  // best RANSAC score first
+  RuleDecision decision;                    // decision.object indexes `candidates`
+};
+
+// Seconds per stage of one view, as the paper's Table VIII lists them.
+struct StageTimes {
+  double segmentation = 0, features = 0, pose = 0, verification = 0, total = 0;
+};
+
+struct ViewDetections {
+  Segmentation segmentation;
+  std::vector<ClusterResult> clusters;  // one per segmentation cluster, same order
+  StageTimes times;
+};
+
+class Detector {
+ public:
+  // Builds the indices (SIFT nearest neighbours, verification kd-trees) and learns the
+  // descriptor tolerances from the models. `models` must outlive the detector.
+  Detector(const ModelSet& models, DetectorParams params = {});
+  ~Detector();
+  const Tolerances& tolerances() const { return tolerances_; }
+  const DetectorParams& params() const { return params_; }
+  // Thread-safe: several views may be detected at once.
+  ViewDetections detect(const DetectionView& view) const;
+
+ private:
+  const ModelSet& models_;
+  DetectorParams params_;
+  Tolerances tolerances_{};
+  std::unique_ptr<SiftIndex> sift_;
+  std::unique_ptr<VerifyIndex> verify_;
+};
+
+// The hypotheses of one view: the best candidate of every cluster (declared or not, so the GUI
+// can show why), scored by its RANSAC score, with its verification scores and metafeatures.
+std::vector<Hypothesis> toHypotheses(const ViewDetections& d, int sceneId, int viewId);
+
+}  // namespace gts::detect
