@@ -15,10 +15,21 @@ namespace gts {
 
 namespace {
 
-#if defined(__SANITIZE_THREAD__)
-// ThreadSanitizer cannot see the hand-overs inside TBB's scheduler (libtbb is not instrumented),
-// so it would report TBB's own bookkeeping as races. Under it the same loop runs on plain
-// threads it does see, and our code in `body` stays checked.
+#if defined(__has_feature)
+#if __has_feature(thread_sanitizer) || __has_feature(address_sanitizer)
+#define GTS_PLAIN_THREADS 1
+#endif
+#endif
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+#define GTS_PLAIN_THREADS 1
+#endif
+
+#if defined(GTS_PLAIN_THREADS)
+// Under the sanitizers the same loop runs on plain threads that end with it. ThreadSanitizer
+// cannot see the hand-overs inside TBB's scheduler (libtbb is not instrumented) and would
+// report TBB's own bookkeeping as races; and TBB keeps its workers alive past main(), so the
+// per-thread data that libraries keep for them (OpenCV's) is still held at exit, which
+// LeakSanitizer reports as leaks. Our code in `body` stays checked either way.
 void run(std::size_t begin, std::size_t end, const std::function<void(std::size_t)>& body,
          int threads) {
   const std::size_t n = end - begin;
