@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "gts/common/numbers.h"
 #include "gts/annotate/project.h"
 #include "gts/export/export.h"
 #include "gts/io/open_dataset.h"
@@ -30,7 +31,8 @@ bool isInside(const fs::path& inner, const fs::path& outer) {
 
 void printSummary(const ExportReport& r, const std::string& from) {
   const ChangeCounts& t = r.summary.total;
-  std::printf("exported:   %d views from %s in %.2f s\n", r.views, from.c_str(), r.seconds);
+  std::printf("exported:   %d views from %s in %s s\n", r.views, from.c_str(),
+              formatFixed(r.seconds, 2).c_str());
   std::printf("label sets: original=%d vis=%d twenty=%d instances (source %d)\n", t.original, t.vis,
               t.twenty, t.sourceInstances);
   std::printf(

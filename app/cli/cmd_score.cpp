@@ -4,11 +4,15 @@
 // 20 % visible are don't-care: detecting them is neither a true nor a false positive). Given a
 // project file instead of a dataset, it scores the project's corrected ground truth.
 #include <cstdio>
+#include <iomanip>
+#include <locale>
+#include <sstream>
 #include <iostream>
 
 #include "commands.h"
 #include "gts/annotate/document.h"
 #include "gts/annotate/project.h"
+#include "gts/common/numbers.h"
 #include "gts/eval/evaluate.h"
 #include "gts/io/bop_results.h"
 #include "gts/io/open_dataset.h"
@@ -75,14 +79,28 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
     progress.done();
     for (const auto& [set, e] : all) {
       const Counts& c = e.total;
-      std::printf("%-10s %7d %7d %7d %8d %10.4f %8.4f %8.4f\n", toString(set), c.truePositives,
-                  c.falsePositives, c.falseNegatives, c.ignored, c.precision(), c.recall(), c.f1());
+      // Streams in the classic locale and the shared number formatting: no decimal commas.
+      std::ostringstream row;
+      row.imbue(std::locale::classic());
+      row << std::left << std::setw(10) << toString(set) << std::right << " " << std::setw(7)
+          << c.truePositives << " " << std::setw(7) << c.falsePositives << " " << std::setw(7)
+          << c.falseNegatives << " " << std::setw(8) << c.ignored << " " << std::setw(10)
+          << formatFixed(c.precision(), 4) << " " << std::setw(8) << formatFixed(c.recall(), 4)
+          << " " << std::setw(8) << formatFixed(c.f1(), 4) << "\n";
+      std::cout << row.str();
     }
     if (args->perScene) {
       for (const auto& [set, e] : all)
         for (const auto& s : e.scenes)
-          std::printf("  %-8s scene %-4d P %.4f  R %.4f  F %.4f\n", toString(set), s.sceneId,
-                      s.counts.precision(), s.counts.recall(), s.counts.f1());
+        {
+          std::ostringstream row;
+          row.imbue(std::locale::classic());
+          row << "  " << std::left << std::setw(8) << toString(set) << " scene " << std::setw(4)
+              << s.sceneId << " P " << formatFixed(s.counts.precision(), 4) << "  R "
+              << formatFixed(s.counts.recall(), 4) << "  F " << formatFixed(s.counts.f1(), 4)
+              << "\n";
+          std::cout << row.str();
+        }
     }
     if (!all.front().second.unknownViews.empty())
       std::cerr << "warning: " << all.front().second.unknownViews.size()
