@@ -80,14 +80,15 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features&
     const std::vector<Eigen::Vector3f>& modelPts = models.objects[o].of(Modality::Sift).points;
     std::mt19937 rng(params.seed + unsigned(o));
     std::uniform_int_distribution<std::size_t> pick(0, c.size() - 1);
-    auto countInliers = [&](const Eigen::Isometry3d& t, std::vector<int>* inliers) {
+    // The correspondences (indices into c) that pose t brings within eps3d.
+    auto countInliers = [&](const Eigen::Isometry3d& t, std::vector<std::size_t>* inliers) {
       int n = 0;
-      for (const auto& [ti, mi] : c) {
-        const Eigen::Vector3d d = t * modelPts[std::size_t(mi)].cast<double>() -
-                                  test.points[std::size_t(ti)].cast<double>();
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        const Eigen::Vector3d d = t * modelPts[std::size_t(c[i].second)].cast<double>() -
+                                  test.points[std::size_t(c[i].first)].cast<double>();
         if (d.squaredNorm() < eps2) {
           ++n;
-          if (inliers) inliers->push_back(ti);
+          if (inliers) inliers->push_back(i);
         }
       }
       return n;
@@ -122,26 +123,21 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features&
     }
     if (best.score < 3) continue;
     // Refit on the inliers, then count them again with the refined pose.
-    std::vector<int> inl;
+    std::vector<std::size_t> inl;
     countInliers(best.pose, &inl);
-    Eigen::Matrix3Xd mp(3, Eigen::Index(inl.size())), tp(3, Eigen::Index(inl.size()));
-    int k = 0;
-    for (const auto& [ti, mi] : c) {
-      const Eigen::Vector3d d = best.pose * modelPts[std::size_t(mi)].cast<double>() -
-                                test.points[std::size_t(ti)].cast<double>();
-      if (d.squaredNorm() < eps2) {
-        mp.col(k) = modelPts[std::size_t(mi)].cast<double>();
-        tp.col(k) = test.points[std::size_t(ti)].cast<double>();
-        ++k;
+    if (inl.size() >= 3) {
+      Eigen::Matrix3Xd mp(3, Eigen::Index(inl.size())), tp(3, Eigen::Index(inl.size()));
+      for (std::size_t k = 0; k < inl.size(); ++k) {
+        mp.col(Eigen::Index(k)) = modelPts[std::size_t(c[inl[k]].second)].cast<double>();
+        tp.col(Eigen::Index(k)) = test.points[std::size_t(c[inl[k]].first)].cast<double>();
       }
-    }
-    if (k >= 3) {
-      const Eigen::Isometry3d refined = rigid(mp.leftCols(k), tp.leftCols(k));
-      std::vector<int> refinedInliers;
+      const Eigen::Isometry3d refined = rigid(mp, tp);
+      std::vector<std::size_t> refinedInliers;
       const int n = countInliers(refined, &refinedInliers);
-      if (n >= best.score) best.pose = refined, best.score = n, inl = refinedInliers;
+      if (n >= best.score) best.pose = refined, best.score = n, inl = std::move(refinedInliers);
     }
-    best.inliers = std::move(inl);
+    for (std::size_t i : inl)
+      best.inliers.push_back(c[i].first);
     out.push_back(std::move(best));
   }
   std::sort(out.begin(), out.end(),
