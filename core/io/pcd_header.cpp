@@ -96,18 +96,19 @@ PcdHeaderText parsePcdHeader(const fs::path& file) {
       h.data = values[0];
       h.bodyOffset = offset;
       // PCL goes on reading header lines after DATA: a binary body whose first line (after
-      // empty ones) reads like a header line would be parsed as one, and PCL then crashed on
-      // the sizes it read there (found by fuzzing). Such a file cannot be read safely.
+      // empty and comment lines, which PCL skips without moving the body's start) reads like a
+      // header line would be parsed as one, and PCL then crashed on the sizes it read there
+      // (found by fuzzing). Such a file cannot be read safely. A body that merely starts with
+      // '#' (a compressed size's low byte, say) is read correctly by PCL and stays readable.
       if (h.data != "ascii")
         for (std::string next; std::getline(in, next);) {
-          if (next.empty()) continue;
           const auto nt = tokens(next);
+          if (next.empty() || (!nt.empty() && nt[0][0] == '#')) continue;
           static const char* keys[] = {"VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE", "COUNT",
                                        "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
           const bool headerLike =
-              !nt.empty() && (nt[0][0] == '#' ||
-                              std::any_of(std::begin(keys), std::end(keys),
-                                          [&](const char* k) { return nt[0].rfind(k, 0) == 0; }));
+              !nt.empty() && std::any_of(std::begin(keys), std::end(keys),
+                                         [&](const char* k) { return nt[0].rfind(k, 0) == 0; });
           if (headerLike)
             throw Error(file, "PCD body starts like a header line ('" + nt[0].substr(0, 20) +
                                   "'), which PCL would read as one");

@@ -262,7 +262,7 @@ TEST(BadClouds, BinaryBodyThatReadsLikeAHeaderLineIsRefused) {
   const std::string fields = header("x y z", "4 4 4", "F F F", "1 1 1", 2, 2, "binary");
   std::string body(4 * 12, '\x01');
   for (const std::string& start :
-       {std::string("COLUMNS "), std::string("\n\n# x\n"), std::string("\nFIELDSx")}) {
+       {std::string("COLUMNS "), std::string("\n\n# x\nWIDTH 9\n"), std::string("\nFIELDSx")}) {
     std::string bad = body;
     bad.replace(0, start.size(), start);
     const fs::path file = write("header-in-body.pcd", fields + bad);
@@ -273,6 +273,25 @@ TEST(BadClouds, BinaryBodyThatReadsLikeAHeaderLineIsRefused) {
   std::string ok = body;
   ok[0] = '\n';
   EXPECT_EQ(readOrganizedPcd(write("newline-body.pcd", fields + ok)).xyz.total(), 4u);
+}
+
+// A valid body whose first byte is '#' (the generator wrote such a binary_compressed training
+// view: its compressed size's low byte was 0x23) was refused as "starts like a header line".
+// PCL skips such a line and reads the body from where it starts, so must we.
+TEST(BadClouds, BinaryBodyStartingWithAHashIsRead) {
+  const std::string fields = header("x y z", "4 4 4", "F F F", "1 1 1", 2, 2, "binary");
+  std::string body(4 * 12, '\0');
+  for (int i = 0; i < 4; ++i) {
+    const float p[3] = {0.1f * float(i % 2) - 0.05f, 0.1f * float(i / 2) - 0.05f, 1.0f};
+    std::memcpy(&body[std::size_t(i) * 12], p, 12);
+  }
+  body[0] = '#';  // x of the first point: 0x23 as its lowest byte changes it by 1e-9
+  const OrganizedCloud c = readOrganizedPcd(write("hash-body.pcd", fields + body));
+  ASSERT_EQ(c.xyz.total(), 4u);
+  float x0;
+  std::memcpy(&x0, body.data(), 4);
+  EXPECT_EQ(c.xyz.at<cv::Vec3f>(0, 0)[0], x0);
+  EXPECT_FLOAT_EQ(c.xyz.at<cv::Vec3f>(1, 1)[1], 0.05f);
 }
 
 }  // namespace
