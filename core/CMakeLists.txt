@@ -33,7 +33,7 @@ gts_core_module(visibility PUBLIC_DEPS gts_render gts_dataset)
 # The detector: features, trained models (read through io, stored in a staged folder), the
 # pipeline's stages. PCL (plane, clusters) and OpenCV's SIFT and FLANN stay private.
 gts_core_module(detect PUBLIC_DEPS gts_dataset gts_io opencv_core
-  PRIVATE_DEPS gts_pcl opencv_imgproc opencv_features2d opencv_flann)
+  PRIVATE_DEPS gts_pcl opencv_imgproc opencv_features2d opencv_flann nlohmann_json::nlohmann_json)
 gts_core_module(annotate PUBLIC_DEPS gts_dataset gts_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # eval also measures sensors (sensor_stats): PCL's plane RANSAC stays private.
 gts_core_module(eval PUBLIC_DEPS gts_dataset

@@ -14,6 +14,7 @@
 #include "gts/common/parallel.h"
 #include "gts/dataset/dataset.h"
 #include "gts/detect/detector.h"
+#include "gts/detect/params.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/bop_results.h"
 #include "gts/io/open_dataset.h"
@@ -89,7 +90,7 @@ nlohmann::json breakdown(const detect::ViewDetections& d) {
 
 void addDetectCommand(CLI::App& app, int& exitCode) {
   struct Args {
-    std::string dataset, models, out;
+    std::string dataset, models, out, params;
     std::vector<int> scenes;
     int threads = 0;
     bool force = false, quiet = false;
@@ -103,6 +104,9 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--out,-o", args->out, "Results file RESULTS.csv (RESULTS.json beside it)")
       ->required();
   cmd->add_option("--scenes", args->scenes, "Only these scene ids");
+  cmd->add_option("--params", args->params,
+                  "JSON file overriding detector parameters (the paper's values are the "
+                  "defaults; unknown keys are an error)");
   cmd->add_option("--threads", args->threads, "Views detected at once (0 = all cores)")
       ->check(CLI::Range(0, 256));
   cmd->add_flag("--force", args->force, "Replace existing results files");
@@ -112,11 +116,13 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
     const fs::path json = fs::path(csv).replace_extension(".json");
     for (const fs::path& f : {csv, json})
       if (fs::exists(f) && !args->force) throw Error(f, "exists; pass --force to replace it");
+    const detect::DetectorParams params =
+        args->params.empty() ? detect::DetectorParams{} : detect::readDetectorParams(args->params);
     StderrProgress progress(args->quiet);
     const auto dataset = openDataset(args->dataset);
     const detect::ModelSet models = detect::readModelSet(args->models);
     detect::requireCurrent(models, *dataset, args->models);
-    const detect::Detector detector(models);
+    const detect::Detector detector(models, params);
 
     struct Item {
       std::size_t scene, view;
@@ -176,13 +182,15 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
       return std::make_pair(a["scene_id"].get<int>(), a["im_id"].get<int>()) <
              std::make_pair(b["scene_id"].get<int>(), b["im_id"].get<int>());
     });
-    const nlohmann::json doc = {{"models", args->models},
-                                {"dataset", args->dataset},
-                                {"tolerances",
-                                 {{"sift", detector.tolerances()[0]},
-                                  {"color", detector.tolerances()[1]},
-                                  {"shape", detector.tolerances()[2]}}},
-                                {"views", views}};
+    const nlohmann::json doc = {
+        {"models", args->models},
+        {"dataset", args->dataset},
+        {"params", nlohmann::json::parse(detect::detectorParamsJson(detector.params()))},
+        {"tolerances",
+         {{"sift", detector.tolerances()[0]},
+          {"color", detector.tolerances()[1]},
+          {"shape", detector.tolerances()[2]}}},
+        {"views", views}};
     writeBopResults(csv, results);
     writeTextAtomically(json, doc.dump(1) + "\n");
     int declared = 0, rejected = 0;

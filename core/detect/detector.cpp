@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include <opencv2/imgproc.hpp>
 
@@ -57,9 +58,19 @@ const char* metafeatureName(int i) {
 
 Detector::Detector(const ModelSet& models, DetectorParams params)
     : models_(models), params_(std::move(params)) {
+  // Test features must be described as the models' were: only where they are sampled is the
+  // detector's own choice.
+  const FeatureParams sampling = params_.features;
+  params_.features = models_.params.features;
+  params_.features.stride = sampling.stride;
+  params_.features.minFeatures = sampling.minFeatures;
+  params_.features.minStride = sampling.minStride;
   tolerances_ = learnTolerances(models_);
   sift_ = std::make_unique<SiftIndex>(models_, params_.pose);
   verify_ = std::make_unique<VerifyIndex>(models_);
+  if (std::isnan(params_.rules.rColor))
+    params_.rules.rColor =
+        verify_->learnColorRatio(params_.pose.eps3d, tolerances_[int(Modality::Color)]);
 }
 
 Detector::~Detector() = default;

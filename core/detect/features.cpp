@@ -19,9 +19,24 @@ bool hasDepth(const cv::Vec3f& p) {
 }
 
 // The grid pixels inside the mask that have depth.
-std::vector<cv::Point> gridPixels(const FeatureInput& in, int stride) {
+int strideFor(const FeatureInput& in, const FeatureParams& p) {
+  int s = std::max(1, p.stride);
+  if (p.minFeatures <= 0) return s;
+  int usable = 0;
+  for (int y = 0; y < in.mask.rows; ++y) {
+    const uchar* m = in.mask.ptr<uchar>(y);
+    const cv::Vec3f* c = in.cloud.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < in.mask.cols; ++x)
+      usable += m[x] && hasDepth(c[x]);
+  }
+  while (s > std::max(1, p.minStride) && usable / (s * s) < p.minFeatures)
+    --s;
+  return s;
+}
+
+std::vector<cv::Point> gridPixels(const FeatureInput& in, const FeatureParams& p) {
   std::vector<cv::Point> px;
-  const int s = std::max(1, stride);
+  const int s = strideFor(in, p);
   // Centred grid, so that a cluster's features do not all sit on its top-left edge.
   for (int y = s / 2; y < in.mask.rows; y += s) {
     const uchar* m = in.mask.ptr<uchar>(y);
@@ -37,28 +52,36 @@ Eigen::Vector3f pointAt(const cv::Mat& cloud, cv::Point p) {
   return {v[0], v[1], v[2]};
 }
 
-cv::Mat grey(const cv::Mat& bgr) {
-  cv::Mat g;
-  cv::cvtColor(bgr, g, cv::COLOR_BGR2GRAY);
-  return g;
+// The grey image of the masked pixels alone, black elsewhere. Training views show an object
+// alone (the generator's on black, a real turntable's masked), a test cluster shows it among
+// table and neighbours: describing both on black keeps a descriptor near the outline the same
+// in both, instead of mixing in whatever happened to be beside the object.
+cv::Mat maskedGrey(const FeatureInput& in) {
+  cv::Mat g, out = cv::Mat::zeros(in.color.size(), CV_8U);
+  cv::cvtColor(in.color, g, cv::COLOR_BGR2GRAY);
+  g.copyTo(out, in.mask);
+  return out;
 }
 
 Features siftFeatures(const FeatureInput& in, const FeatureParams& p) {
   Features f;
   std::vector<cv::KeyPoint> kps;
-  for (const cv::Point& px : gridPixels(in, p.stride)) {
+  const cv::Mat grey = maskedGrey(in);
+  for (const cv::Point& px : gridPixels(in, p)) {
     const double z = in.cloud.at<cv::Vec3f>(px)[2];
     const double patch =
         std::clamp(p.siftPatchMetres * in.camera.fx / z, p.minSiftPatchPx, p.maxSiftPatchPx);
-    const double size = patch / 3.0;  // OpenCV's descriptor grid spans 3 keypoint sizes
+    // OpenCV's 4 x 4 descriptor cells are 1.5 keypoint sizes wide each: the window spans 6.
+    const double size = patch / 6.0;
     kps.emplace_back(cv::Point2f(float(px.x), float(px.y)), float(size), 0.f);
   }
   if (kps.empty()) return f;
   // Upright descriptors: tabletop objects turn about the vertical, which the training views
-  // cover, while the camera barely rolls; a dominant orientation would add noise, not invariance.
+  // cover, while the camera barely rolls. (Turning each to its dominant orientation was
+  // measured: it found fewer objects on the default dataset.)
   cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
   cv::Mat desc;
-  sift->compute(grey(in.color), kps, desc);
+  sift->compute(grey, kps, desc);
   // compute() may drop keypoints it cannot describe; the survivors keep their positions.
   f.descriptors = desc;
   for (const cv::KeyPoint& k : kps) {
@@ -71,7 +94,7 @@ Features siftFeatures(const FeatureInput& in, const FeatureParams& p) {
 
 Features colorFeatures(const FeatureInput& in, const FeatureParams& p) {
   Features f;
-  const std::vector<cv::Point> px = gridPixels(in, p.stride);
+  const std::vector<cv::Point> px = gridPixels(in, p);
   if (px.empty()) return f;
   cv::Mat smooth, lab;
   cv::blur(in.color, smooth, cv::Size(3, 3));
@@ -90,11 +113,11 @@ Features colorFeatures(const FeatureInput& in, const FeatureParams& p) {
 
 Features shapeFeatures(const FeatureInput& in, const FeatureParams& p) {
   Features f;
-  const std::vector<cv::Point> px = gridPixels(in, p.stride);
+  const std::vector<cv::Point> px = gridPixels(in, p);
   if (px.empty()) return f;
   // Edge points: intensity edges inside the (slightly grown) mask, so the silhouette counts.
   cv::Mat edges, grown;
-  cv::Canny(grey(in.color), edges, p.edgeLow, p.edgeHigh);
+  cv::Canny(maskedGrey(in), edges, p.edgeLow, p.edgeHigh);
   cv::dilate(in.mask, grown, cv::Mat(), cv::Point(-1, -1), 2);
   std::vector<cv::Point> edgePts;
   int seen = 0;

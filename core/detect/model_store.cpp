@@ -55,6 +55,8 @@ struct Fnv {
 nlohmann::json paramsJson(const TrainingParams& p) {
   const FeatureParams& f = p.features;
   return {{"leaf", p.leaf},
+          {"hold_out_every", p.holdOutEvery},
+          {"hold_out_eps3d", p.holdOutEps3d},
           {"stride", f.stride},
           {"sift_patch_m", f.siftPatchMetres},
           {"sift_patch_px", {f.minSiftPatchPx, f.maxSiftPatchPx}},
@@ -67,6 +69,8 @@ TrainingParams paramsFrom(const nlohmann::json& j) {
   TrainingParams p;
   FeatureParams& f = p.features;
   p.leaf = j.at("leaf").get<double>();
+  p.holdOutEvery = j.at("hold_out_every").get<int>();
+  p.holdOutEps3d = j.at("hold_out_eps3d").get<double>();
   f.stride = j.at("stride").get<int>();
   f.siftPatchMetres = j.at("sift_patch_m").get<double>();
   f.minSiftPatchPx = j.at("sift_patch_px").at(0).get<double>();
@@ -120,24 +124,51 @@ class Reader {
   std::uint64_t size_ = 0;
 };
 
+void writeFeatures(std::ofstream& out, const Features& f) {
+  put(out, std::uint32_t(f.size()));
+  put(out, std::uint32_t(f.size() > 0 ? f.descriptors.cols : 0));
+  for (int i = 0; i < f.size(); ++i)
+    out.write(reinterpret_cast<const char*>(f.descriptors.ptr<float>(i)),
+              std::streamsize(sizeof(float) * std::size_t(f.descriptors.cols)));
+  for (const Eigen::Vector3f& p : f.points)
+    out.write(reinterpret_cast<const char*>(p.data()), sizeof(float) * 3);
+}
+
+void readFeatures(Reader& r, Features& f, const fs::path& file) {
+  const std::uint32_t n = r.count(1);
+  const auto cols = r.get<std::uint32_t>();
+  if (cols > 4096 || (n > 0 && cols == 0))
+    throw Error(file, "damaged model file: descriptor length " + std::to_string(cols));
+  if (std::uint64_t(n) * (cols + 3) * sizeof(float) > std::uint64_t(1) << 40)
+    throw Error(file, "damaged model file: too many features");
+  f.descriptors.create(int(n), int(cols), CV_32F);
+  for (std::uint32_t i = 0; i < n; ++i)
+    r.bytes(f.descriptors.ptr<float>(int(i)), sizeof(float) * cols);
+  f.points.resize(n);
+  for (Eigen::Vector3f& p : f.points) {
+    r.bytes(p.data(), sizeof(float) * 3);
+    if (!p.allFinite()) throw Error(file, "damaged model file: a feature point is not finite");
+  }
+  f.pixels.assign(n, cv::Point(-1, -1));
+}
+
 void writeObject(const TrainedObject& o, const fs::path& file) {
   writeAtomically(file, [&](const fs::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
     out.write(kMagic, sizeof kMagic);
     put(out, std::uint32_t(kModalities));
-    for (const Features& f : o.features) {
-      put(out, std::uint32_t(f.size()));
-      put(out, std::uint32_t(f.size() > 0 ? f.descriptors.cols : 0));
-      for (int i = 0; i < f.size(); ++i)
-        out.write(reinterpret_cast<const char*>(f.descriptors.ptr<float>(i)),
-                  std::streamsize(sizeof(float) * std::size_t(f.descriptors.cols)));
-      for (const Eigen::Vector3f& p : f.points)
-        out.write(reinterpret_cast<const char*>(p.data()), sizeof(float) * 3);
-    }
+    for (const Features& f : o.features)
+      writeFeatures(out, f);
     put(out, std::uint32_t(o.cloud.size()));
     for (std::size_t i = 0; i < o.cloud.size(); ++i) {
       out.write(reinterpret_cast<const char*>(o.cloud[i].data()), sizeof(float) * 3);
       out.write(reinterpret_cast<const char*>(&o.cloudColor[i][0]), 3);
+    }
+    put(out, std::uint32_t(o.heldOut.size()));
+    for (const TrainedObject::HeldOutView& h : o.heldOut) {
+      writeFeatures(out, h.color);
+      put(out, std::int32_t(h.begin));
+      put(out, std::int32_t(h.end));
     }
     if (!out) throw Error(tmp, "cannot be written");
   });
@@ -151,23 +182,8 @@ void readObject(TrainedObject& o, const fs::path& file) {
     throw Error(file, "not a GT Studio model file (or one of another version)");
   if (r.get<std::uint32_t>() != std::uint32_t(kModalities))
     throw Error(file, "damaged model file: wrong number of feature models");
-  for (Features& f : o.features) {
-    const std::uint32_t n = r.count(1);
-    const auto cols = r.get<std::uint32_t>();
-    if (cols > 4096 || (n > 0 && cols == 0))
-      throw Error(file, "damaged model file: descriptor length " + std::to_string(cols));
-    if (std::uint64_t(n) * (cols + 3) * sizeof(float) > std::uint64_t(1) << 40)
-      throw Error(file, "damaged model file: too many features");
-    f.descriptors.create(int(n), int(cols), CV_32F);
-    for (std::uint32_t i = 0; i < n; ++i)
-      r.bytes(f.descriptors.ptr<float>(int(i)), sizeof(float) * cols);
-    f.points.resize(n);
-    for (Eigen::Vector3f& p : f.points) {
-      r.bytes(p.data(), sizeof(float) * 3);
-      if (!p.allFinite()) throw Error(file, "damaged model file: a feature point is not finite");
-    }
-    f.pixels.assign(n, cv::Point(-1, -1));
-  }
+  for (Features& f : o.features)
+    readFeatures(r, f, file);
   const std::uint32_t n = r.count(15);
   o.cloud.resize(n);
   o.cloudColor.resize(n);
@@ -175,6 +191,15 @@ void readObject(TrainedObject& o, const fs::path& file) {
     r.bytes(o.cloud[i].data(), sizeof(float) * 3);
     r.bytes(&o.cloudColor[i][0], 3);
     if (!o.cloud[i].allFinite()) throw Error(file, "damaged model file: a point is not finite");
+  }
+  o.heldOut.resize(r.count(16));
+  const int colorRows = o.of(Modality::Color).size();
+  for (TrainedObject::HeldOutView& h : o.heldOut) {
+    readFeatures(r, h.color, file);
+    h.begin = r.get<std::int32_t>();
+    h.end = r.get<std::int32_t>();
+    if (h.begin < 0 || h.end < h.begin || h.end > colorRows)
+      throw Error(file, "damaged model file: a held-out view's rows are out of range");
   }
   if (!r.atEnd()) throw Error(file, "damaged model file: data after the end");
 }

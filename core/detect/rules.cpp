@@ -32,17 +32,24 @@ RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colo
     d.reason = "no object has enough correspondences";
     return d;
   }
+  auto colorRatio = [&](const CandidateScores& c) {
+    return colorFeatures > 0 ? double(c.verification[1]) / colorFeatures : 0.0;
+  };
   std::vector<const CandidateScores*> byRansac;
   for (const CandidateScores& c : candidates)
     byRansac.push_back(&c);
-  std::stable_sort(
-      byRansac.begin(), byRansac.end(),
-      [](const CandidateScores* a, const CandidateScores* b) { return a->ransac > b->ransac; });
+  // Plausible candidates (colour check passed) first, each group by RANSAC score.
+  std::stable_sort(byRansac.begin(), byRansac.end(),
+                   [&](const CandidateScores* a, const CandidateScores* b) {
+                     const bool pa = colorRatio(*a) > p.rColor, pb = colorRatio(*b) > p.rColor;
+                     return pa != pb ? pa : a->ransac > b->ransac;
+                   });
   const CandidateScores& best = *byRansac[0];
   d.object = best.object;
-  const int second = byRansac.size() > 1 ? byRansac[1]->ransac : 0;
+  d.colorRatio = colorRatio(best);
+  const bool rival = byRansac.size() > 1 && colorRatio(*byRansac[1]) > p.rColor;
+  const int second = rival ? byRansac[1]->ransac : 0;
   d.ratio = second > 0 ? double(best.ransac) / second : std::numeric_limits<double>::infinity();
-  d.colorRatio = colorFeatures > 0 ? double(best.verification[1]) / colorFeatures : 0.0;
   // First in a score: no other candidate scores higher (ties count for each).
   auto firstIn = [&](auto score) {
     return std::none_of(candidates.begin(), candidates.end(),
@@ -52,18 +59,18 @@ RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colo
   for (int m = 0; m < 3; ++m)
     d.firstIn += firstIn([m](const CandidateScores& c) { return c.verification[std::size_t(m)]; });
 
-  if (best.ransac < p.minRansac) {
+  if (!(d.colorRatio > p.rColor)) {
+    d.rule = Rule::ColorCheck;
+    d.reason = "colour confirms " + formatFixed(100 * d.colorRatio, 1) + " % of the cluster, " +
+               "not more than " + formatFixed(100 * p.rColor, 1) + " %";
+  } else if (best.ransac < p.minRansac) {
     d.rule = Rule::TooFewInliers;
     d.reason =
         "RANSAC score " + std::to_string(best.ransac) + " is below " + std::to_string(p.minRansac);
   } else if (d.ratio < p.rNN) {
     d.rule = Rule::RatioTest;
-    d.reason =
-        "ratio to the runner-up " + formatFixed(d.ratio, 2) + " is below " + formatFixed(p.rNN, 2);
-  } else if (!(d.colorRatio > p.rColor)) {
-    d.rule = Rule::ColorCheck;
-    d.reason = "colour confirms " + formatFixed(100 * d.colorRatio, 1) + " % of the cluster, " +
-               "not more than " + formatFixed(100 * p.rColor, 1) + " %";
+    d.reason = "ratio to the best other plausible candidate " + formatFixed(d.ratio, 2) +
+               " is below " + formatFixed(p.rNN, 2);
   } else if (d.firstIn < 2) {
     d.rule = Rule::HalfOfScores;
     d.reason = "first in " + std::to_string(d.firstIn) + " of the 4 model scores, not half";

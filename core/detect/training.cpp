@@ -34,11 +34,20 @@ void ObjectTrainer::add(const TrainingViewData& v) {
       v.color.empty() ? cv::Mat(v.cloud.size(), CV_8UC3, cv::Scalar(128, 128, 128)) : v.color;
   const FeatureInput in{color, v.cloud, mask, v.intrinsics};
   const Eigen::Isometry3f toObject = v.cameraToObject.cast<float>();
+  if (params_.holdOutEvery > 0 && (object_.trainingViews - 1) % params_.holdOutEvery == 0) {
+    TrainedObject::HeldOutView h;
+    h.color = computeFeatures(Modality::Color, in, testFeatureParams());
+    transformPoints(h.color, toObject);
+    h.begin = object_.features[int(Modality::Color)].size();
+    object_.heldOut.push_back(std::move(h));
+  }
   for (int m = 0; m < kModalities; ++m) {
     Features f = computeFeatures(Modality(m), in, params_.features);
     transformPoints(f, toObject);
     object_.features[m].append(voxelDownsample(f, params_.leaf));
   }
+  if (!object_.heldOut.empty() && object_.heldOut.back().end == 0)
+    object_.heldOut.back().end = object_.features[int(Modality::Color)].size();
   for (int idx : v.objectIndices) {
     if (idx < 0 || idx >= int(v.cloud.total())) continue;
     const int y = idx / v.cloud.cols, x = idx % v.cloud.cols;

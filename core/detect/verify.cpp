@@ -1,6 +1,7 @@
 #include "gts/detect/verify.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
@@ -115,6 +116,62 @@ std::array<int, kModalities> VerifyIndex::verify(
     }
   }
   return scores;
+}
+
+}  // namespace gts::detect
+
+namespace gts::detect {
+
+double VerifyIndex::learnColorRatio(double eps3d, float colorTolerance, double fallback) const {
+  const ModelSet& models = impl_->models;
+  const int color = int(Modality::Color);
+  // The share of `view`'s features confirmed by object `o`'s colour model, leaving out its rows
+  // [skipBegin, skipEnd).
+  auto share = [&](const Features& view, std::size_t o, int skipBegin, int skipEnd) {
+    const Tree* tree = impl_->trees[o][std::size_t(color)].get();
+    if (!tree) return 0.0;
+    const Features& model = models.objects[o].features[std::size_t(color)];
+    std::vector<int> idx;
+    std::vector<float> d2;
+    int confirmed = 0;
+    for (int j = 0; j < view.size(); ++j) {
+      const Eigen::Vector3f& p = view.points[std::size_t(j)];
+      tree->radiusSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), eps3d, idx, d2);
+      confirmed += std::any_of(idx.begin(), idx.end(), [&](int k) {
+        return (k < skipBegin || k >= skipEnd) &&
+               descriptorDistance(view.descriptors, j, model.descriptors, k) < colorTolerance;
+      });
+    }
+    return double(confirmed) / double(view.size());
+  };
+  std::vector<double> right, wrong;
+  int n = 0;
+  for (std::size_t a = 0; a < models.objects.size(); ++a)
+    for (const TrainedObject::HeldOutView& h : models.objects[a].heldOut) {
+      if (h.color.size() < 20) continue;  // a glimpse of the object says little
+      // At test time the pose is RANSAC's, not the truth: off by up to about 5 mm and 2 degrees
+      // (what test_pose asks of it). Each view is checked at such an error, in turn about
+      // each axis.
+      const Eigen::Vector3f axis = Eigen::Vector3f::Unit(n++ % 3);
+      const Eigen::Isometry3f off = Eigen::Translation3f(0.005f * axis.unitOrthogonal()) *
+                                    Eigen::AngleAxisf(float(2.0 * M_PI / 180.0), axis);
+      Features moved = h.color;
+      transformPoints(moved, off);
+      right.push_back(share(moved, a, h.begin, h.end));
+      for (std::size_t b = 0; b < models.objects.size(); ++b)
+        if (b != a) wrong.push_back(share(moved, b, 0, 0));
+    }
+  if (right.empty() || wrong.empty()) return fallback;
+  // Halfway between the 1 % tails: nearly every correct view confirms more, nearly every wrong
+  // object less, with a margin on each side for what a test view adds (RANSAC's pose error,
+  // mixed pixels at the outline, a neighbour merged into the cluster). The very extremes are
+  // single views and would set the threshold by chance.
+  std::sort(right.begin(), right.end());
+  std::sort(wrong.begin(), wrong.end());
+  const double lowRight = right[std::size_t(0.01 * double(right.size()))];
+  const double highWrong =
+      wrong[std::min(wrong.size() - 1, std::size_t(0.99 * double(wrong.size())))];
+  return std::clamp((lowRight + highWrong) / 2, 0.0, 1.0);
 }
 
 }  // namespace gts::detect

@@ -2,6 +2,8 @@
 // half-of-the-scores rule, each with a declared and a rejected case.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "gts/detect/rules.h"
 
 namespace gts::detect {
@@ -11,8 +13,19 @@ CandidateScores cand(int object, int ransac, int sift, int color, int shape) {
   return {object, ransac, {sift, color, shape}};
 }
 
+// The detector learns r_color from its models; here it is set.
+RuleParams rules(double rColor = 0.3) {
+  RuleParams p;
+  p.rColor = rColor;
+  return p;
+}
+
+RuleDecision decide(const std::vector<CandidateScores>& c, int colorFeatures) {
+  return applyRules(c, colorFeatures, rules());
+}
+
 TEST(Rules, AClearWinnerIsDeclared) {
-  const RuleDecision d = applyRules({cand(0, 90, 80, 70, 60), cand(1, 30, 20, 10, 50)}, 100);
+  const RuleDecision d = decide({cand(0, 90, 80, 70, 60), cand(1, 30, 20, 40, 50)}, 100);
   EXPECT_TRUE(d.declared);
   EXPECT_EQ(d.rule, Rule::Declared);
   EXPECT_EQ(d.object, 0);
@@ -20,44 +33,59 @@ TEST(Rules, AClearWinnerIsDeclared) {
   EXPECT_DOUBLE_EQ(d.colorRatio, 0.7);
   EXPECT_EQ(d.firstIn, 4);
   // Alone, with no runner-up, the ratio is infinite.
-  EXPECT_TRUE(applyRules({cand(3, 40, 30, 50, 20)}, 100).declared);
+  EXPECT_TRUE(decide({cand(3, 40, 30, 50, 20)}, 100).declared);
 }
 
 TEST(Rules, RatioTestRejectsTwoObjectsThatFitAlike) {
   // 1.4 < 1.5: too close to call; at exactly 1.5 it passes.
-  RuleDecision d = applyRules({cand(0, 70, 80, 70, 60), cand(1, 50, 20, 10, 10)}, 100);
+  RuleDecision d = decide({cand(0, 70, 80, 70, 60), cand(1, 50, 20, 40, 10)}, 100);
   EXPECT_FALSE(d.declared);
   EXPECT_EQ(d.rule, Rule::RatioTest);
   EXPECT_NE(d.reason.find("1.40"), std::string::npos) << d.reason;
-  EXPECT_TRUE(applyRules({cand(0, 75, 80, 70, 60), cand(1, 50, 20, 10, 10)}, 100).declared);
+  EXPECT_TRUE(decide({cand(0, 75, 80, 70, 60), cand(1, 50, 20, 40, 10)}, 100).declared);
 }
 
 TEST(Rules, ColourCheckRejectsAnotherFlavour) {
   // The pose fits by texture and shape, but the colour confirms only 20 % of the cluster.
-  RuleDecision d = applyRules({cand(0, 90, 80, 20, 60), cand(1, 30, 20, 10, 10)}, 100);
+  RuleDecision d = decide({cand(0, 90, 80, 20, 60), cand(1, 30, 20, 10, 10)}, 100);
   EXPECT_FALSE(d.declared);
   EXPECT_EQ(d.rule, Rule::ColorCheck);
-  RuleParams lenient;
-  lenient.rColor = 0.1;
   EXPECT_TRUE(
-      applyRules({cand(0, 90, 80, 20, 60), cand(1, 30, 20, 10, 10)}, 100, lenient).declared);
+      applyRules({cand(0, 90, 80, 20, 60), cand(1, 30, 20, 10, 10)}, 100, rules(0.1)).declared);
+}
+
+TEST(Rules, ALookAlikeThatColourRulesOutIsNoRival) {
+  // Same shape and print in another colour: RANSAC scores 80 and 70 (ratio 1.14), but the
+  // look-alike's colour confirms 10 % of the cluster. The right flavour is declared.
+  RuleDecision d = decide({cand(0, 80, 90, 95, 90), cand(1, 70, 88, 10, 90)}, 100);
+  EXPECT_TRUE(d.declared) << d.reason;
+  EXPECT_EQ(d.object, 0);
+  EXPECT_TRUE(std::isinf(d.ratio));
+  // The look-alike fitting best by RANSAC does not hide the right one behind it.
+  d = decide({cand(1, 80, 88, 10, 90), cand(0, 70, 90, 95, 90)}, 100);
+  EXPECT_TRUE(d.declared) << d.reason;
+  EXPECT_EQ(d.object, 0);
+  // Two candidates colour cannot tell apart are still rivals for the ratio test.
+  d = decide({cand(0, 80, 90, 95, 90), cand(1, 70, 88, 90, 90)}, 100);
+  EXPECT_EQ(d.rule, Rule::RatioTest);
 }
 
 TEST(Rules, TheBestMustLeadAtLeastHalfOfTheScores) {
   // Best by RANSAC only; the runner-up leads SIFT, colour and shape.
-  RuleDecision d = applyRules({cand(0, 90, 10, 40, 10), cand(1, 30, 80, 90, 60)}, 100);
+  RuleDecision d = decide({cand(0, 90, 10, 40, 10), cand(1, 30, 80, 90, 60)}, 100);
   EXPECT_FALSE(d.declared);
   EXPECT_EQ(d.rule, Rule::HalfOfScores);
   EXPECT_EQ(d.firstIn, 1);
   // Leading RANSAC and colour: two of four is half.
-  d = applyRules({cand(0, 90, 10, 95, 10), cand(1, 30, 80, 90, 60)}, 100);
+  d = decide({cand(0, 90, 10, 95, 10), cand(1, 30, 80, 90, 60)}, 100);
   EXPECT_TRUE(d.declared);
   EXPECT_EQ(d.firstIn, 2);
 }
 
 TEST(Rules, NothingToDeclare) {
-  EXPECT_EQ(applyRules({}, 100).rule, Rule::NoCandidate);
-  EXPECT_EQ(applyRules({cand(0, 3, 3, 3, 3)}, 100).rule, Rule::TooFewInliers);
+  EXPECT_EQ(decide({}, 100).rule, Rule::NoCandidate);
+  EXPECT_EQ(decide({cand(0, 3, 3, 90, 3)}, 100).rule, Rule::TooFewInliers);
+  EXPECT_EQ(decide({cand(0, 3, 3, 3, 3)}, 100).rule, Rule::ColorCheck);
 }
 
 }  // namespace

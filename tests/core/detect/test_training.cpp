@@ -79,6 +79,16 @@ TEST(Training, ModelsReadBackAsWrittenAndMatchTheirDataset) {
       EXPECT_EQ(a.features[m].points, b.features[m].points);
     }
     EXPECT_EQ(a.cloud, b.cloud);
+    // The held-out views (every 9th, from the first) with the colour rows their view added.
+    ASSERT_EQ(a.heldOut.size(), std::size_t((a.trainingViews + 8) / 9)) << a.name;
+    ASSERT_EQ(a.heldOut.size(), b.heldOut.size());
+    for (std::size_t h = 0; h < a.heldOut.size(); ++h) {
+      EXPECT_GT(a.heldOut[h].color.size(), 0);
+      EXPECT_LT(a.heldOut[h].begin, a.heldOut[h].end);
+      EXPECT_EQ(a.heldOut[h].begin, b.heldOut[h].begin);
+      EXPECT_EQ(a.heldOut[h].end, b.heldOut[h].end);
+      EXPECT_EQ(a.heldOut[h].color.points, b.heldOut[h].color.points);
+    }
   }
   EXPECT_NO_THROW(requireCurrent(back, *d, folder));
   // Written again without force: refused; with force: replaced.
@@ -126,12 +136,13 @@ TEST(Training, DamagedOrForeignFoldersAreRefusedByName) {
     std::ifstream in(folder / "models.json");
     std::getline(in, index, '\0');
   }
-  const auto at = index.find("\"version\": 1");
+  const std::string current = "\"version\": " + std::to_string(kModelsVersion);
+  const auto at = index.find(current);
   ASSERT_NE(at, std::string::npos);
-  std::string v2 = index;
-  v2.replace(at, 12, "\"version\": 2");
-  writeTextAtomically(folder / "models.json", v2);
-  expectError([&] { readModelSet(folder); }, "models version 2");
+  std::string other = index;
+  other.replace(at, current.size(), "\"version\": 99");
+  writeTextAtomically(folder / "models.json", other);
+  expectError([&] { readModelSet(folder); }, "models version 99");
   writeTextAtomically(folder / "models.json", index);
   // A truncated object file.
   const fs::path bin = folder / "object_1.bin";

@@ -8,6 +8,8 @@
 #include "gts/detect/training.h"
 #include "gts/detect/verify.h"
 #include "gts/io/willow_format.h"
+#include "gts/synth/objects.h"
+#include "gts/synth/textures.h"
 
 namespace gts::detect {
 namespace {
@@ -61,6 +63,51 @@ TEST(Verify, TheTruePoseIsConfirmedAndAWrongOneIsNot) {
   // Another object's models at the same pose confirm less by SIFT.
   const auto other = index.verify(0, truth, test, eps3d, tol);
   EXPECT_LT(other[0], good[0] / 2);
+}
+
+// r_color comes from the models alone: held-out training views at their true pose confirm
+// more of their colour than it, and the look-alike (same mesh and print, another hue) less.
+TEST(Verify, TheColourThresholdIsLearntFromHeldOutTrainingViews) {
+  const auto d = openDataset(test::smallDetectDataset());
+  NullProgress progress;
+  const ModelSet models = trainModels(*d, {}, progress).models;
+  const Tolerances tol = learnTolerances(models);
+  const VerifyIndex index(models);
+  const double rColor = index.learnColorRatio(0.01, tol[1]);
+  std::cout << "learnt r_color " << rColor << "\n";
+  EXPECT_GT(rColor, 0.3);
+  EXPECT_LT(rColor, 1.0);
+
+  // The generator's catalogue says which training object is a look-alike of which.
+  const auto catalogue = synth::buildCatalogue(test::smallDetectOptions(), synth::PhotoLibrary());
+  int original = -1, lookAlike = -1;
+  for (const synth::ObjectSpec& o : catalogue)
+    if (!o.imposter && o.family >= 0)
+      original = catalogue[std::size_t(o.family)].id, lookAlike = o.id;
+  ASSERT_GT(lookAlike, 0) << "the small preset has a look-alike pair";
+  auto indexOf = [&](int id) {
+    for (std::size_t i = 0; i < models.objects.size(); ++i)
+      if (models.objects[i].objectId == id) return int(i);
+    return -1;
+  };
+  const TrainedObject& a = models.objects[std::size_t(indexOf(original))];
+  ASSERT_FALSE(a.heldOut.empty());
+  for (const TrainedObject::HeldOutView& h : a.heldOut) {
+    const std::array<const Features*, kModalities> test{nullptr, &h.color, nullptr};
+    const double own =
+        double(index.verify(indexOf(original), Eigen::Isometry3d::Identity(), test, 0.01, tol)[1]) /
+        h.color.size();
+    const double other = double(index.verify(indexOf(lookAlike), Eigen::Isometry3d::Identity(),
+                                             test, 0.01, tol)[1]) /
+                         h.color.size();
+    EXPECT_GT(own, rColor);
+    EXPECT_LT(other, rColor) << "the look-alike's colour would pass";
+  }
+  // Models without held-out views fall back.
+  ModelSet bare = models;
+  for (TrainedObject& o : bare.objects)
+    o.heldOut.clear();
+  EXPECT_EQ(VerifyIndex(bare).learnColorRatio(0.01, tol[1], 0.5), 0.5);
 }
 
 }  // namespace

@@ -18,11 +18,13 @@
 namespace gts::detect {
 
 struct DetectorParams {
-  FeatureParams features;  // stride 20 px at test time, as in the paper
+  FeatureParams features = testFeatureParams();  // descriptors as the models were trained
   SegmentParams segment;
   PoseParams pose;
   RuleParams rules;
-  int verifyTop = 5;  // candidates per cluster verified (best RANSAC scores first)
+  // Candidates per cluster verified (best RANSAC scores first): a look-alike or two can push
+  // the right object down the RANSAC ranking, and verification is cheap.
+  int verifyTop = 10;
 };
 
 // Table II of the paper, for one candidate of one cluster.

@@ -32,6 +32,11 @@ struct Features {
 
 struct FeatureParams {
   int stride = 20;  // pixels between features (the paper: 20 at test time)
+  // A mask too small for minFeatures features at `stride` is sampled more finely (down to
+  // minStride): at 20 px a can 1 m away gets a dozen features, too few for a 3-point RANSAC to
+  // find a consensus. 0 keeps the stride fixed.
+  int minFeatures = 0;
+  int minStride = 4;
   // Width on the surface of the patch a SIFT descriptor describes (its 4 x 4 cells span three
   // times OpenCV's keypoint size), kept within [min, max] pixels.
   double siftPatchMetres = 0.04;
@@ -41,6 +46,13 @@ struct FeatureParams {
   double edgeLow = 40, edgeHigh = 120;  // Canny thresholds on the grey image
   int edgeStride = 2;                   // keep every edgeStride-th edge pixel in each direction
 };
+
+// At test time: the paper's 20 px stride, finer where a cluster would get fewer than 150.
+inline FeatureParams testFeatureParams() {
+  FeatureParams p;
+  p.minFeatures = 150;
+  return p;
+}
 
 // One view's input: colour, organized cloud (camera frame, NaN = no depth), a mask of the pixels
 // that belong to the object or cluster (CV_8U, non-zero = in), and the camera.

@@ -19,13 +19,15 @@ class Dataset;
 
 namespace gts::detect {
 
-constexpr int kModelsVersion = 1;
+constexpr int kModelsVersion = 2;  // 2: descriptors on the masked image
 
 struct TrainingParams {
   // Stride 4 px: the 0.5 cm voxel grid keeps at most one feature per 4-5 px at training
   // distances anyway (the paper computes every pixel, then downsamples).
   FeatureParams features{4};
-  double leaf = 0.005;  // voxel grid of each view's features and of the model cloud
+  double leaf = 0.005;         // voxel grid of each view's features and of the model cloud
+  int holdOutEvery = 9;        // views 0, 9, 18, ... are also checked as held-out test views
+  double holdOutEps3d = 0.01;  // the detector's default 3D tolerance (PoseParams::eps3d)
 };
 
 // One object's models, all in the object (model) frame, metres.
@@ -36,6 +38,14 @@ struct TrainedObject {
   std::array<Features, kModalities> features;  // indexed by Modality
   std::vector<Eigen::Vector3f> cloud;          // model point cloud for verification
   std::vector<cv::Vec3b> cloudColor;           // BGR, one per cloud point
+  // Held-out training views described as a test view would be (colour features, object frame),
+  // with the rows [begin, end) their own view added to the colour model, to leave out when they
+  // are checked against it (see learnColorRatio).
+  struct HeldOutView {
+    Features color;
+    int begin = 0, end = 0;
+  };
+  std::vector<HeldOutView> heldOut;
   const Features& of(Modality m) const { return features[static_cast<int>(m)]; }
 };
 

@@ -1,12 +1,19 @@
 #pragma once
-// The hand-set rules that declare a detection without blending (section V-A/B of the paper):
-// for one cluster, the candidate with the best RANSAC score is declared only when
-// - the ratio test passes: its RANSAC score is at least rNN times the runner-up's;
-// - the colour check passes: its colour verification score is more than rColor of the cluster's
-//   colour features;
+// The hand-set rules that declare a detection without blending (section V-A/B of the paper),
+// for one cluster:
+// - the colour ratio check: a candidate is plausible when its colour verification score is more
+//   than rColor of the cluster's colour features;
+// - the best candidate is the plausible one with the highest RANSAC score (when none is
+//   plausible, the highest RANSAC score, rejected by the colour check);
+// - the ratio test: its RANSAC score is at least rNN times the best other plausible one's. A
+//   look-alike (the same shape and print in another colour) fits the same SIFT features with the
+//   same pose and would fail every ratio test, though colour tells it apart at once: the paper
+//   brings colour in for exactly these (its Odwalla flavours), so a rival colour rules out is no
+//   rival;
 // - it ranks first in at least half of the model scores (RANSAC, SIFT, colour, shape).
 // The decision says which rule declared or rejected it, for the GUI and the breakdown.
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,9 +27,11 @@ struct CandidateScores {
 };
 
 struct RuleParams {
-  double rNN = 1.5;     // the paper's ratio
-  double rColor = 0.3;  // share of the cluster's colour features the pose must confirm
-  int minRansac = 5;    // fewer consistent features are no pose at all
+  double rNN = 1.5;  // the paper's ratio
+  // Share of the cluster's colour features the pose must confirm. NaN: learnt from the models'
+  // held-out training views (learnColorRatio), which the Detector does on construction.
+  double rColor = std::numeric_limits<double>::quiet_NaN();
+  int minRansac = 5;  // fewer consistent features are no pose at all
 };
 
 enum class Rule { Declared, NoCandidate, TooFewInliers, RatioTest, ColorCheck, HalfOfScores };

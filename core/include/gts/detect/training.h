@@ -2,7 +2,9 @@
 // Training: per object, from its training views (an organized cloud, a colour image, the
 // object's pixels and the view's pose in the object frame), the SIFT, colour and shape feature
 // models, each view's features voxel-grid downsampled before they are merged, and the object's
-// model cloud. Objects are trained in parallel.
+// model cloud. Objects are trained in parallel. Every holdOutEvery-th view is also described as
+// a test view would be and kept with the models: the detector learns its colour threshold from
+// them, without any test scene.
 #include <string>
 #include <vector>
 

@@ -38,6 +38,16 @@ class VerifyIndex {
                                       const std::array<const Features*, kModalities>& test,
                                       double eps3d, const Tolerances& tolerances) const;
 
+  // The colour ratio check's threshold r_color, learnt from the models alone (the paper sets
+  // it by leave-one-out over test scenes, which would tune it on the scenes being scored). Each
+  // held-out training view (see ObjectTrainer) is verified with colour at its true pose against
+  // its own object's colour model without the view's own rows (what a correct detection finds)
+  // and against every other object's at the same pose (a wrong object: for a look-alike, whose
+  // frame and shape are the same, exactly the confusion the check is for). r_color is halfway
+  // between the lowest 1 % of the first and the highest 1 % of the second. `fallback` when the
+  // models hold no held-out views.
+  double learnColorRatio(double eps3d, float colorTolerance, double fallback = 0.5) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

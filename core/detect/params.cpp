@@ -1,0 +1,148 @@
+#include "gts/detect/params.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <variant>
+
+#include <nlohmann/json.hpp>
+
+#include "gts/common/error.h"
+
+namespace gts::detect {
+
+namespace {
+
+// One named parameter: where it lives and the smallest value that makes sense.
+struct Field {
+  const char* key;
+  std::variant<int*, double*, unsigned*> value;
+  double min;
+};
+struct Section {
+  const char* key;
+  std::vector<Field> fields;
+};
+
+std::vector<Section> sectionsOf(DetectorParams& p) {
+  return {
+      {"features",
+       {{"stride", &p.features.stride, 1},
+        {"min_features", &p.features.minFeatures, 0},
+        {"min_stride", &p.features.minStride, 1}}},
+      {"segment",
+       {{"plane_threshold", &p.segment.planeThreshold, 1e-4},
+        {"gravity_eps_deg", &p.segment.gravityEpsDeg, 0},
+        {"max_planes", &p.segment.maxPlanes, 1},
+        {"min_plane_share", &p.segment.minPlaneShare, 0},
+        {"min_support_of_best", &p.segment.minSupportOfBest, 0},
+        {"min_height", &p.segment.minHeight, 0},
+        {"max_height", &p.segment.maxHeight, 0},
+        {"cluster_tolerance", &p.segment.clusterTolerance, 1e-4},
+        {"min_cluster_points", &p.segment.minClusterPoints, 1},
+        {"max_cluster_extent", &p.segment.maxClusterExtent, 0},
+        {"max_distance", &p.segment.maxDistance, 0},
+        {"max_float", &p.segment.maxFloat, 0},
+        {"support_margin", &p.segment.supportMargin, 0}}},
+      {"pose",
+       {{"neighbours", &p.pose.neighbours, 1},
+        {"checks", &p.pose.checks, 1},
+        {"iterations", &p.pose.iterations, 1},
+        {"eps3d", &p.pose.eps3d, 1e-4},
+        {"min_correspondences", &p.pose.minCorrespondences, 3},
+        {"seed", &p.pose.seed, 0}}},
+      {"rules",
+       {{"r_nn", &p.rules.rNN, 0},
+        {"r_color", &p.rules.rColor, 0},
+        {"min_ransac", &p.rules.minRansac, 0}}},
+  };
+}
+
+std::string knownKeys(const std::vector<Field>& fields) {
+  std::string s;
+  for (const Field& f : fields)
+    s += (s.empty() ? "" : ", ") + std::string(f.key);
+  return s;
+}
+
+void assign(const Field& f, const nlohmann::json& v, const std::filesystem::path& source,
+            const std::string& where) {
+  if (!v.is_number())
+    throw Error(source, where + " must be a number, not " + std::string(v.type_name()));
+  const double d = v.get<double>();
+  if (!(d >= f.min))
+    throw Error(source, where + " must be at least " + nlohmann::json(f.min).dump());
+  std::visit(
+      [&](auto* target) {
+        using T = std::remove_pointer_t<decltype(target)>;
+        if (!std::is_same_v<T, double> && (!v.is_number_integer() || d > 1e9))
+          throw Error(source, where + " must be a whole number");
+        *target = T(d);
+      },
+      f.value);
+}
+
+}  // namespace
+
+DetectorParams parseDetectorParams(const std::string& text, const std::filesystem::path& source,
+                                   DetectorParams base) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(source, std::string("is not valid JSON: ") + e.what());
+  }
+  if (!doc.is_object()) throw Error(source, "must be a JSON object of parameter groups");
+  std::vector<Section> sections = sectionsOf(base);
+  for (const auto& [key, value] : doc.items()) {
+    if (key == "verify_top") {
+      assign({"verify_top", &base.verifyTop, 1}, value, source, "verify_top");
+      continue;
+    }
+    auto s = std::find_if(sections.begin(), sections.end(),
+                          [&](const Section& x) { return key == x.key; });
+    if (s == sections.end())
+      throw Error(source, "unknown parameter group \"" + key +
+                              "\" (known: features, segment, pose, rules, verify_top)");
+    if (!value.is_object()) throw Error(source, "\"" + key + "\" must be an object");
+    for (const auto& [name, v] : value.items()) {
+      auto f = std::find_if(s->fields.begin(), s->fields.end(),
+                            [&](const Field& x) { return name == x.key; });
+      if (f == s->fields.end())
+        throw Error(source, "unknown parameter \"" + key + "." + name + "\" (known in " + key +
+                                ": " + knownKeys(s->fields) + ")");
+      assign(*f, v, source, key + "." + name);
+    }
+  }
+  return base;
+}
+
+DetectorParams readDetectorParams(const std::filesystem::path& file, DetectorParams base) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(file, "cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseDetectorParams(text.str(), file, std::move(base));
+}
+
+std::string detectorParamsJson(const DetectorParams& params) {
+  DetectorParams p = params;
+  nlohmann::json doc = nlohmann::json::object();
+  for (const Section& s : sectionsOf(p)) {
+    nlohmann::json group = nlohmann::json::object();
+    for (const Field& f : s.fields)
+      std::visit(
+          [&](auto* v) {
+            // A value still to be learnt (r_color before the detector has its models) is left
+            // out, so that reading the document back leaves it to be learnt.
+            if (std::isfinite(double(*v))) group[f.key] = *v;
+          },
+          f.value);
+    doc[s.key] = group;
+  }
+  doc["verify_top"] = p.verifyTop;
+  return doc.dump(1);
+}
+
+}  // namespace gts::detect

@@ -1,0 +1,71 @@
+// The detector's parameters file (detect --params): overrides applied, defaults kept, and every
+// mistake refused by name: a misspelt key must never silently keep its default.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gts/common/error.h"
+#include "gts/detect/params.h"
+
+namespace gts::detect {
+namespace {
+
+void expectRefused(const std::string& text, const std::string& words) {
+  try {
+    parseDetectorParams(text, "P.json");
+    FAIL() << "accepted: " << text;
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("P.json"), std::string::npos) << what;
+    EXPECT_NE(what.find(words), std::string::npos) << what;
+  }
+}
+
+TEST(DetectorParams, OverridesAreAppliedAndTheRestKeepThePapersValues) {
+  const DetectorParams p = parseDetectorParams(
+      R"({"rules": {"r_nn": 2.0, "r_color": 0.5}, "pose": {"iterations": 300},
+          "features": {"stride": 10}, "verify_top": 3})",
+      "P.json");
+  EXPECT_DOUBLE_EQ(p.rules.rNN, 2.0);
+  EXPECT_DOUBLE_EQ(p.rules.rColor, 0.5);
+  EXPECT_EQ(p.pose.iterations, 300);
+  EXPECT_EQ(p.features.stride, 10);
+  EXPECT_EQ(p.verifyTop, 3);
+  const DetectorParams defaults;
+  EXPECT_DOUBLE_EQ(p.pose.eps3d, defaults.pose.eps3d);
+  EXPECT_DOUBLE_EQ(p.segment.planeThreshold, defaults.segment.planeThreshold);
+  EXPECT_EQ(defaults.features.stride, 20);  // the paper's test-time stride
+  EXPECT_DOUBLE_EQ(defaults.rules.rNN, 1.5);
+  EXPECT_TRUE(std::isnan(defaults.rules.rColor));  // learnt from the models
+  // An empty object changes nothing.
+  EXPECT_EQ(parseDetectorParams("{}", "P.json").pose.iterations, defaults.pose.iterations);
+}
+
+TEST(DetectorParams, MistakesAreRefusedByName) {
+  expectRefused(R"({"pose": {"neighbors": 3}})", "pose.neighbors");
+  expectRefused(R"({"pose": {"neighbors": 3}})", "neighbours");  // lists what it knows
+  expectRefused(R"({"ransac": {}})", "unknown parameter group \"ransac\"");
+  expectRefused(R"({"pose": {"iterations": "many"}})", "must be a number");
+  expectRefused(R"({"pose": {"iterations": 2.5}})", "whole number");
+  expectRefused(R"({"pose": {"eps3d": -1}})", "at least");
+  expectRefused(R"({"rules": 1.5})", "must be an object");
+  expectRefused(R"([1, 2])", "JSON object");
+  expectRefused(R"({"rules": {"r_nn": 1.5})", "not valid JSON");
+}
+
+TEST(DetectorParams, EveryParameterRoundTrips) {
+  DetectorParams p;
+  p.rules.rColor = 0.42;
+  p.segment.maxDistance = 2.5;
+  p.pose.seed = 7;
+  const DetectorParams q = parseDetectorParams(detectorParamsJson(p), "P.json");
+  EXPECT_DOUBLE_EQ(q.rules.rColor, 0.42);
+  EXPECT_DOUBLE_EQ(q.segment.maxDistance, 2.5);
+  EXPECT_EQ(q.pose.seed, 7u);
+  EXPECT_EQ(detectorParamsJson(q), detectorParamsJson(p));
+  // r_color still to be learnt stays so.
+  EXPECT_TRUE(std::isnan(parseDetectorParams(detectorParamsJson({}), "P.json").rules.rColor));
+}
+
+}  // namespace
+}  // namespace gts::detect
