@@ -151,7 +151,7 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
             if (dataset->gravity && view->cameraToScene)
               gravity = view->cameraToScene->linear().transpose() * *dataset->gravity;
             const detect::ViewDetections d =
-                detector.detect({view->color, view->cloud, view->intrinsics, gravity});
+                detector.detect({view->color, view->cloud, view->intrinsics, gravity}, &progress);
             std::lock_guard<std::mutex> lock(mutex);
             results.setView(view->sceneId, view->viewId,
                             detect::toHypotheses(d, view->sceneId, view->viewId));
@@ -159,9 +159,16 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
             v["scene_id"] = view->sceneId;
             v["im_id"] = view->viewId;
             views.push_back(std::move(v));
+          } catch (const Cancelled&) {
+            return;  // reported once below
           } catch (const Error& e) {
             std::lock_guard<std::mutex> lock(mutex);
             failures.push_back(e.what());
+          } catch (const std::exception& e) {  // OpenCV's or PCL's own: still one view's failure
+            std::lock_guard<std::mutex> lock(mutex);
+            const auto& v = dataset->scenes()[it.scene].views[it.view];
+            failures.push_back("scene " + std::to_string(dataset->scenes()[it.scene].id) +
+                               " view " + std::to_string(v.id) + ": " + e.what());
           }
           const int n = ++done;
           std::lock_guard<std::mutex> lock(mutex);

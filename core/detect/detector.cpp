@@ -75,14 +75,18 @@ Detector::Detector(const ModelSet& models, DetectorParams params)
 
 Detector::~Detector() = default;
 
-ViewDetections Detector::detect(const DetectionView& view) const {
+ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* cancel) const {
+  auto checkCancel = [cancel] {
+    if (cancel) cancel->throwIfCancelled();
+  };
   ViewDetections out;
   const auto start = Clock::now();
   auto t = Clock::now();
-  out.segmentation = segmentTabletop(view, params_.segment);
+  out.segmentation = segmentTabletop(view, params_.segment, cancel);
   out.times.segmentation = since(t);
   const ImageMetafeatures image = imageMetafeatures(view.color);
   for (const Cluster& cluster : out.segmentation.clusters) {
+    checkCancel();
     ClusterResult r;
     t = Clock::now();
     const FeatureInput in{view.color, view.cloud, cluster.mask, view.camera};
@@ -92,9 +96,10 @@ ViewDetections Detector::detect(const DetectionView& view) const {
       r.features[std::size_t(m)] = f[std::size_t(m)].size();
     }
     out.times.features += since(t);
+    checkCancel();
 
     t = Clock::now();
-    std::vector<PoseCandidate> poses = estimatePoses(*sift_, f[0], params_.pose);
+    std::vector<PoseCandidate> poses = estimatePoses(*sift_, f[0], params_.pose, cancel);
     out.times.pose += since(t);
     if (int(poses.size()) > params_.verifyTop) poses.resize(std::size_t(params_.verifyTop));
 
@@ -102,6 +107,7 @@ ViewDetections Detector::detect(const DetectionView& view) const {
     const std::array<const Features*, kModalities> test{&f[0], &f[1], &f[2]};
     std::vector<CandidateScores> scores;
     for (const PoseCandidate& p : poses) {
+      checkCancel();
       CandidateResult c;
       c.objectId = models_.objects[std::size_t(p.object)].objectId;
       c.ransac = p.score;

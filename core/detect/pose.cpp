@@ -63,7 +63,7 @@ Eigen::Isometry3d rigid(const Eigen::Matrix3Xd& model, const Eigen::Matrix3Xd& t
 }  // namespace
 
 std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features& test,
-                                         const PoseParams& params) {
+                                         const PoseParams& params, const ProgressSink* cancel) {
   const ModelSet& models = index.models();
   const auto matches = index.match(test);
   // Correspondences per object: (test feature, model feature).
@@ -75,6 +75,7 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features&
   std::vector<PoseCandidate> out;
   const double eps2 = params.eps3d * params.eps3d;
   for (std::size_t o = 0; o < corr.size(); ++o) {
+    if (cancel) cancel->throwIfCancelled();
     const auto& c = corr[o];
     if (int(c.size()) < std::max(3, params.minCorrespondences)) continue;
     const std::vector<Eigen::Vector3f>& modelPts = models.objects[o].of(Modality::Sift).points;

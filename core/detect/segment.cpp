@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include <pcl/ModelCoefficients.h>
+#include <pcl/console/print.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
@@ -18,7 +20,7 @@ namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-bool valid(const cv::Vec3f& p) {
+bool isValid(const cv::Vec3f& p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && p[2] > 0;
 }
 
@@ -27,14 +29,19 @@ struct Plane {
   int support = 0;        // inliers among the RANSAC sample
 };
 
+void checkCancel(const ProgressSink* cancel) {
+  if (cancel) cancel->throwIfCancelled();
+}
+
 // Planes by RANSAC, one after another on what the previous ones left.
 std::vector<Plane> findPlanes(const Cloud::Ptr& sample, const DetectionView& view,
-                              const SegmentParams& p) {
+                              const SegmentParams& p, const ProgressSink* cancel) {
   std::vector<Plane> planes;
   Cloud::Ptr rest(new Cloud(*sample));
   const std::size_t minSupport =
       std::max<std::size_t>(200, std::size_t(p.minPlaneShare * double(sample->size())));
   for (int k = 0; k < p.maxPlanes && rest->size() >= minSupport; ++k) {
+    checkCancel(cancel);
     pcl::SACSegmentation<pcl::PointXYZ> seg;
     seg.setOptimizeCoefficients(true);
     seg.setMethodType(pcl::SAC_RANSAC);
@@ -69,6 +76,54 @@ std::vector<Plane> findPlanes(const Cloud::Ptr& sample, const DetectionView& vie
   return planes;
 }
 
+// PCL's Euclidean clustering on one point per cubic voxel of clusterVoxel metres, each point
+// then joining its voxel's cluster. On every point it took 0.65 s per view (a radius search per
+// point, each finding hundreds of neighbours within the tolerance at tabletop range) and so
+// was longer than a Cancel may wait; on the voxels it takes a fraction of that. Clusters of
+// fewer than minClusterPoints points are dropped.
+std::vector<pcl::PointIndices> euclideanClusters(const Cloud& points, const SegmentParams& p) {
+  struct KeyHash {
+    std::size_t operator()(const Eigen::Vector3i& k) const {
+      return std::size_t(k.x()) * 73856093u ^ std::size_t(k.y()) * 19349663u ^
+             std::size_t(k.z()) * 83492791u;
+    }
+  };
+  std::unordered_map<Eigen::Vector3i, int, KeyHash> voxelIndex;
+  Cloud::Ptr voxels(new Cloud);
+  std::vector<int> voxelOf(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3f q = points[i].getVector3fMap();
+    const Eigen::Vector3i key = (q / float(p.clusterVoxel)).array().floor().cast<int>();
+    const auto [it, added] = voxelIndex.emplace(key, int(voxels->size()));
+    if (added) voxels->push_back(points[i]);
+    voxelOf[i] = it->second;
+  }
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(voxels);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(p.clusterTolerance);
+  ec.setMinClusterSize(1);
+  ec.setMaxClusterSize(int(voxels->size()));
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(voxels);
+  std::vector<pcl::PointIndices> voxelClusters;
+  ec.extract(voxelClusters);
+  std::vector<int> label(voxels->size(), -1);
+  for (std::size_t c = 0; c < voxelClusters.size(); ++c)
+    for (int v : voxelClusters[c].indices)
+      label[std::size_t(v)] = int(c);
+  std::vector<pcl::PointIndices> clusters(voxelClusters.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (label[std::size_t(voxelOf[i])] >= 0)
+      clusters[std::size_t(label[std::size_t(voxelOf[i])])].indices.push_back(int(i));
+  clusters.erase(std::remove_if(clusters.begin(), clusters.end(),
+                                [&](const pcl::PointIndices& c) {
+                                  return int(c.indices.size()) < p.minClusterPoints;
+                                }),
+                 clusters.end());
+  return clusters;
+}
+
 // An orthonormal basis (u, v) of the plane.
 void planeBasis(const Eigen::Vector3d& n, Eigen::Vector3d& u, Eigen::Vector3d& v) {
   u = n.unitOrthogonal();
@@ -77,18 +132,37 @@ void planeBasis(const Eigen::Vector3d& n, Eigen::Vector3d& u, Eigen::Vector3d& v
 
 }  // namespace
 
-Segmentation segmentTabletop(const DetectionView& view, const SegmentParams& p) {
+Segmentation segmentTabletop(const DetectionView& view, const SegmentParams& p,
+                             const ProgressSink* cancel) {
+  // PCL's RANSAC reports every degenerate sample and every view without a plane on stderr: in
+  // a run over hundreds of views that buries the progress and the real errors, and a view
+  // without a table is an answer here (no clusters), not an error.
+  static const bool quiet = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)quiet;
   Segmentation s;
   const cv::Mat& xyz = view.cloud;
   if (xyz.empty() || xyz.type() != CV_32FC3) return s;
+  // Planes are searched on an even sample of at most planeSamplePoints: a RANSAC iteration
+  // scans every point, and on a view without a second good plane all 500 run (0.65 s on
+  // 20 000 points, longer than a Cancel may wait); the plane found is then applied to every
+  // pixel below.
+  int valid = 0;
+  for (int y = 0; y < xyz.rows; ++y)
+    for (int x = 0; x < xyz.cols; ++x)
+      valid += isValid(xyz.at<cv::Vec3f>(y, x));
+  const int stride =
+      std::max(1, int(std::ceil(std::sqrt(double(valid) / double(p.planeSamplePoints)))));
   Cloud::Ptr sample(new Cloud);
-  for (int y = 0; y < xyz.rows; y += 2)
-    for (int x = 0; x < xyz.cols; x += 2) {
+  for (int y = 0; y < xyz.rows; y += stride)
+    for (int x = 0; x < xyz.cols; x += stride) {
       const cv::Vec3f& q = xyz.at<cv::Vec3f>(y, x);
-      if (valid(q)) sample->push_back(pcl::PointXYZ(q[0], q[1], q[2]));
+      if (isValid(q)) sample->push_back(pcl::PointXYZ(q[0], q[1], q[2]));
     }
-  if (sample->size() < 500) return s;
-  const std::vector<Plane> planes = findPlanes(sample, view, p);
+  if (sample->size() < 300) return s;
+  const std::vector<Plane> planes = findPlanes(sample, view, p, cancel);
   if (planes.empty()) return s;
   // With gravity the highest well-supported plane is the table (a floor lies below it, the tops
   // of boxes standing on it above it with a fraction of its support); without, the best
@@ -114,7 +188,7 @@ Segmentation segmentTabletop(const DetectionView& view, const SegmentParams& p) 
   for (int y = 0; y < xyz.rows; ++y)
     for (int x = 0; x < xyz.cols; ++x) {
       const cv::Vec3f& q = xyz.at<cv::Vec3f>(y, x);
-      if (!valid(q)) continue;
+      if (!isValid(q)) continue;
       const Eigen::Vector3d pt(q[0], q[1], q[2]);
       const double h = n.dot(pt) + s.plane[3];
       if (std::fabs(h) < p.planeThreshold) {
@@ -129,16 +203,9 @@ Segmentation segmentTabletop(const DetectionView& view, const SegmentParams& p) 
   if (support.size() >= 3) cv::convexHull(support, hull);
   if (above->size() < std::size_t(p.minClusterPoints) || hull.size() < 3) return s;
 
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(above);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(p.clusterTolerance);
-  ec.setMinClusterSize(p.minClusterPoints);
-  ec.setMaxClusterSize(int(above->size()));
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(above);
-  std::vector<pcl::PointIndices> found;
-  ec.extract(found);
+  checkCancel(cancel);
+  const std::vector<pcl::PointIndices> found = euclideanClusters(*above, p);
+  checkCancel(cancel);
 
   struct Part {
     std::vector<int> points;  // indices into `above`

@@ -64,8 +64,9 @@ class Detector {
   ~Detector();
   const Tolerances& tolerances() const { return tolerances_; }
   const DetectorParams& params() const { return params_; }
-  // Thread-safe: several views may be detected at once.
-  ViewDetections detect(const DetectionView& view) const;
+  // Thread-safe: several views may be detected at once. Throws gts::Cancelled soon (between
+  // stages, clusters and candidates: well within 200 ms) once `cancel` is cancelled.
+  ViewDetections detect(const DetectionView& view, const ProgressSink* cancel = nullptr) const;
 
  private:
   const ModelSet& models_;

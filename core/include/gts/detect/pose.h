@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "gts/common/progress.h"
 #include "gts/detect/features.h"
 #include "gts/detect/models.h"
 
@@ -57,7 +58,9 @@ class SiftIndex {
 
 // RANSAC per object for one cluster's SIFT features (points in the camera frame), best first.
 // Objects with fewer than minCorrespondences correspondences are left out.
+// Throws gts::Cancelled between objects once `cancel` is cancelled.
 std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features& test,
-                                         const PoseParams& params = {});
+                                         const PoseParams& params = {},
+                                         const ProgressSink* cancel = nullptr);
 
 }  // namespace gts::detect

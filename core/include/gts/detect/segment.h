@@ -11,6 +11,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "gts/common/progress.h"
 #include "gts/dataset/camera.h"
 
 namespace gts::detect {
@@ -27,11 +28,13 @@ struct SegmentParams {
   double planeThreshold = 0.012;    // RANSAC inlier distance, metres
   double gravityEpsDeg = 15.0;      // plane normal within this of the gravity vector
   int maxPlanes = 4;                // planes tried, highest supported one kept
+  int planeSamplePoints = 8000;     // the planes are searched on an even sample of this size
   double minPlaneShare = 0.05;      // a plane needs this share of the valid points
   double minSupportOfBest = 0.5;    // the table: the highest plane with this share of the best's
   double minHeight = 0.008;         // above the plane, metres (its noise stays below)
   double maxHeight = 0.45;          // objects on a table are shorter than this
   double clusterTolerance = 0.012;  // Euclidean clustering distance, metres
+  double clusterVoxel = 0.004;      // clustered on one point per voxel of this side, metres
   int minClusterPoints = 300;
   double maxClusterExtent = 0.45;  // largest side of an object's box, metres
   // Clusters whose centre is farther from the camera are the room's clutter (a Kinect's depth
@@ -61,7 +64,9 @@ struct Segmentation {
   int droppedClusters = 0;  // found but not on the support, too far, too big or too small
 };
 
-// Never throws on a view without a plane or clusters: it then has none.
-Segmentation segmentTabletop(const DetectionView& view, const SegmentParams& params = {});
+// Never throws on a view without a plane or clusters: it then has none. Throws gts::Cancelled
+// between its steps once `cancel` is cancelled.
+Segmentation segmentTabletop(const DetectionView& view, const SegmentParams& params = {},
+                             const ProgressSink* cancel = nullptr);
 
 }  // namespace gts::detect
