@@ -33,7 +33,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 # Only the PCL modules the core uses; io pulls in VTK libraries underneath, which is fine: the
 # project's own core code includes no VTK header.
-find_package(PCL 1.12 REQUIRED COMPONENTS common io filters sample_consensus search kdtree segmentation)
+find_package(PCL 1.12 REQUIRED COMPONENTS common io filters sample_consensus search kdtree segmentation
+  registration)
 
 add_subdirectory(core)
 add_subdirectory(app)

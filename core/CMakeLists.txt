@@ -34,6 +34,9 @@ gts_core_module(visibility PUBLIC_DEPS gts_render gts_dataset)
 # pipeline's stages. PCL (plane, clusters) and OpenCV's SIFT and FLANN stay private.
 gts_core_module(detect PUBLIC_DEPS gts_dataset gts_io opencv_core
   PRIVATE_DEPS gts_pcl opencv_imgproc opencv_features2d opencv_flann nlohmann_json::nlohmann_json)
+# PCL's ICP templates inline Eigen's SSE loads, which GCC 12 flags as reading past a 3-vector
+# (-Warray-bounds, a known false positive for Eigen's unaligned packet loads); only there.
+set_source_files_properties(detect/refine.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
 gts_core_module(annotate PUBLIC_DEPS gts_dataset gts_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # eval also measures sensors (sensor_stats): PCL's plane RANSAC stays private.
 gts_core_module(eval PUBLIC_DEPS gts_dataset

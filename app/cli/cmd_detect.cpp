@@ -54,6 +54,7 @@ nlohmann::json breakdown(const detect::ViewDetections& d) {
                             {"color", k.verification[1]},
                             {"shape", k.verification[2]},
                             {"pose_model_to_camera_3x4_m", poseJson(k.pose)},
+                            {"ransac_pose_3x4_m", poseJson(k.ransacPose)},
                             {"metafeatures", meta}});
     }
     const int best = r.decision.object;

@@ -68,6 +68,7 @@ Detector::Detector(const ModelSet& models, DetectorParams params)
   tolerances_ = learnTolerances(models_);
   sift_ = std::make_unique<SiftIndex>(models_, params_.pose);
   verify_ = std::make_unique<VerifyIndex>(models_);
+  refine_ = std::make_unique<RefineIndex>(models_);
   if (std::isnan(params_.rules.rColor))
     params_.rules.rColor =
         verify_->learnColorRatio(params_.pose.eps3d, tolerances_[int(Modality::Color)]);
@@ -111,7 +112,7 @@ ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* c
       CandidateResult c;
       c.objectId = models_.objects[std::size_t(p.object)].objectId;
       c.ransac = p.score;
-      c.pose = p.pose;
+      c.pose = c.ransacPose = p.pose;
       c.verification = verify_->verify(p.object, p.pose, test, params_.pose.eps3d, tolerances_);
       r.candidates.push_back(c);
       scores.push_back({int(r.candidates.size()) - 1,
@@ -120,6 +121,20 @@ ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* c
     }
     out.times.verification += since(t);
     r.decision = applyRules(scores, r.features[1], params_.rules);
+    if (r.decision.declared) {
+      checkCancel();
+      t = Clock::now();
+      std::vector<Eigen::Vector3f> points;
+      points.reserve(cluster.pixels.size());
+      for (int px : cluster.pixels) {
+        const cv::Vec3f& q = view.cloud.at<cv::Vec3f>(px / view.cloud.cols, px % view.cloud.cols);
+        if (std::isfinite(q[2])) points.emplace_back(q[0], q[1], q[2]);
+      }
+      CandidateResult& d = r.candidates[std::size_t(r.decision.object)];
+      d.pose = refine_->refine(poses[std::size_t(r.decision.object)].object, d.ransacPose, points,
+                               params_.refine);
+      out.times.pose += since(t);
+    }
 
     // Metafeatures (Table II), per candidate.
     auto first = [&](auto score, const CandidateResult& c) {

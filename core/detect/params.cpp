@@ -54,6 +54,10 @@ std::vector<Section> sectionsOf(DetectorParams& p) {
         {"eps3d", &p.pose.eps3d, 1e-4},
         {"min_correspondences", &p.pose.minCorrespondences, 3},
         {"seed", &p.pose.seed, 0}}},
+      {"refine",
+       {{"max_distance", &p.refine.maxDistance, 1e-4},
+        {"iterations", &p.refine.iterations, 0},
+        {"max_points", &p.refine.maxPoints, 10}}},
       {"rules",
        {{"r_nn", &p.rules.rNN, 0},
         {"r_color", &p.rules.rColor, 0},
@@ -106,7 +110,7 @@ DetectorParams parseDetectorParams(const std::string& text, const std::filesyste
                           [&](const Section& x) { return key == x.key; });
     if (s == sections.end())
       throw Error(source, "unknown parameter group \"" + key +
-                              "\" (known: features, segment, pose, rules, verify_top)");
+                              "\" (known: features, segment, pose, refine, rules, verify_top)");
     if (!value.is_object()) throw Error(source, "\"" + key + "\" must be an object");
     for (const auto& [name, v] : value.items()) {
       auto f = std::find_if(s->fields.begin(), s->fields.end(),

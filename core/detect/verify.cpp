@@ -34,30 +34,36 @@ Tolerances learnTolerances(const ModelSet& models, double radius) {
   Tolerances t{};
   for (int m = 0; m < kModalities; ++m) {
     std::vector<float> same, apart;
-    for (std::size_t oi = 0; oi < models.objects.size(); ++oi) {
-      const Features& f = models.objects[oi].features[std::size_t(m)];
-      const auto tree = treeOf(f);
-      if (!tree) continue;
-      // A sample of each object's features is plenty.
-      const int step = std::max(1, f.size() / 2000);
-      std::vector<int> idx;
-      std::vector<float> d2;
-      for (int i = 0; i < f.size(); i += step) {
-        const Eigen::Vector3f& p = f.points[std::size_t(i)];
-        if (tree->radiusSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), radius, idx, d2) > 1) {
-          float best = 1e30f;
-          for (int j : idx)
-            if (j != i)
-              best = std::min(best, descriptorDistance(f.descriptors, i, f.descriptors, j));
-          same.push_back(best);
-        }
-        // A deterministic partner far away: the first one at least 5 cm off, from a stride.
-        for (int k = 1; k < 64; ++k) {
-          const int j =
-              int((std::size_t(i) * 7919u + std::size_t(k) * 104729u) % std::size_t(f.size()));
-          if ((f.points[std::size_t(j)] - p).norm() >= 0.05f) {
-            apart.push_back(descriptorDistance(f.descriptors, i, f.descriptors, j));
-            break;
+    // With a single training view no point is seen twice, and nothing lies within `radius` of
+    // a feature but itself: its nearest neighbours on the voxel grid (a leaf or two away, what
+    // a small pose error pairs it with) stand in for a second look.
+    for (double r = radius; same.empty() && r <= 4 * radius; r += radius) {
+      apart.clear();
+      for (std::size_t oi = 0; oi < models.objects.size(); ++oi) {
+        const Features& f = models.objects[oi].features[std::size_t(m)];
+        const auto tree = treeOf(f);
+        if (!tree) continue;
+        // A sample of each object's features is plenty.
+        const int step = std::max(1, f.size() / 2000);
+        std::vector<int> idx;
+        std::vector<float> d2;
+        for (int i = 0; i < f.size(); i += step) {
+          const Eigen::Vector3f& p = f.points[std::size_t(i)];
+          if (tree->radiusSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), r, idx, d2) > 1) {
+            float best = 1e30f;
+            for (int j : idx)
+              if (j != i)
+                best = std::min(best, descriptorDistance(f.descriptors, i, f.descriptors, j));
+            same.push_back(best);
+          }
+          // A deterministic partner far away: the first one at least 5 cm off, from a stride.
+          for (int k = 1; k < 64; ++k) {
+            const int j =
+                int((std::size_t(i) * 7919u + std::size_t(k) * 104729u) % std::size_t(f.size()));
+            if ((f.points[std::size_t(j)] - p).norm() >= 0.05f) {
+              apart.push_back(descriptorDistance(f.descriptors, i, f.descriptors, j));
+              break;
+            }
           }
         }
       }

@@ -11,6 +11,7 @@
 #include "gts/detect/features.h"
 #include "gts/detect/models.h"
 #include "gts/detect/pose.h"
+#include "gts/detect/refine.h"
 #include "gts/detect/rules.h"
 #include "gts/detect/segment.h"
 #include "gts/detect/verify.h"
@@ -22,6 +23,7 @@ struct DetectorParams {
   SegmentParams segment;
   PoseParams pose;
   RuleParams rules;
+  RefineParams refine;  // of the declared candidate's pose
   // Candidates per cluster verified (best RANSAC scores first): a look-alike or two can push
   // the right object down the RANSAC ranking, and verification is cheap.
   int verifyTop = 10;
@@ -34,8 +36,9 @@ const char* metafeatureName(int i);
 struct CandidateResult {
   int objectId = 0;
   int ransac = 0;
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> camera
-  std::array<int, kModalities> verification{};             // sift, color, shape
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> camera (refined if declared)
+  Eigen::Isometry3d ransacPose = Eigen::Isometry3d::Identity();  // as RANSAC found it
+  std::array<int, kModalities> verification{};                   // sift, color, shape
   std::array<double, kMetafeatures> metafeatures{};
 };
 
@@ -74,6 +77,7 @@ class Detector {
   Tolerances tolerances_{};
   std::unique_ptr<SiftIndex> sift_;
   std::unique_ptr<VerifyIndex> verify_;
+  std::unique_ptr<RefineIndex> refine_;
 };
 
 // The hypotheses of one view: the best candidate of every cluster (declared or not, so the GUI
