@@ -33,6 +33,16 @@ expect_in "$WORK/err" "pass --force"
 expect_exit 0 "$CLI" synth --preset small --objects 3 --scenes 1 --views 1 --seed 7 --out "$WORK/other" --quiet
 expect_exit 1 "$CLI" detect "$WORK/other" --models "$M" --out "$WORK/o.csv" --quiet
 expect_in "$WORK/err" "was trained from"
+# --params: an override is used (the breakdown lists it), a misspelt key is refused by name.
+printf '{"rules": {"r_nn": 2.5}, "pose": {"iterations": 400}}\n' > "$WORK/params.json"
+expect_exit 0 "$CLI" detect "$D" --models "$M" --out "$WORK/p.csv" --params "$WORK/params.json" --quiet
+grep -Eq '"r_nn": 2\.5' "$WORK/p.json" || fail "r_nn override not in the breakdown"
+grep -Eq '"iterations": 400' "$WORK/p.json" || fail "iterations override not in the breakdown"
+grep -Eq '"r_color": 0\.[0-9]+' "$WORK/p.json" || fail "learnt r_color not in the breakdown"
+printf '{"rules": {"rnn": 2.5}}\n' > "$WORK/params.json"
+expect_exit 1 "$CLI" detect "$D" --models "$M" --out "$WORK/q.csv" --params "$WORK/params.json" --quiet
+expect_in "$WORK/err" 'unknown parameter "rules.rnn"'
+[ ! -e "$WORK/q.csv" ] || fail "results written despite a bad parameters file"
 
 # sensor-stats on the real Kinect scene: the floor's bins and the depth step near 1 m.
 expect_exit 0 "$CLI" sensor-stats "$SHARED/data/pcl/milk_cartoon_all_small_clorox.pcd"
