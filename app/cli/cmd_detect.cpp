@@ -53,6 +53,7 @@ nlohmann::json breakdown(const detect::ViewDetections& d) {
                             {"sift", k.verification[0]},
                             {"color", k.verification[1]},
                             {"shape", k.verification[2]},
+                            {"color_on_surface", k.colorOnSurface},
                             {"pose_model_to_camera_3x4_m", poseJson(k.pose)},
                             {"ransac_pose_3x4_m", poseJson(k.ransacPose)},
                             {"metafeatures", meta}});

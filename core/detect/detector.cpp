@@ -113,11 +113,15 @@ ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* c
       c.objectId = models_.objects[std::size_t(p.object)].objectId;
       c.ransac = p.score;
       c.pose = c.ransacPose = p.pose;
-      c.verification = verify_->verify(p.object, p.pose, test, params_.pose.eps3d, tolerances_);
+      std::array<int, kModalities> onSurface{};
+      c.verification =
+          verify_->verify(p.object, p.pose, test, params_.pose.eps3d, tolerances_, &onSurface);
+      c.colorOnSurface = onSurface[1];
       r.candidates.push_back(c);
       scores.push_back({int(r.candidates.size()) - 1,
                         c.ransac,
-                        {c.verification[0], c.verification[1], c.verification[2]}});
+                        {c.verification[0], c.verification[1], c.verification[2]},
+                        c.colorOnSurface});
     }
     out.times.verification += since(t);
     r.decision = applyRules(scores, r.features[1], params_.rules);

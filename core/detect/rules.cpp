@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "gts/common/numbers.h"
+#include "gts/detect/verify.h"
 
 namespace gts::detect {
 
@@ -33,7 +34,8 @@ RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colo
     return d;
   }
   auto colorRatio = [&](const CandidateScores& c) {
-    return colorFeatures > 0 ? double(c.verification[1]) / colorFeatures : 0.0;
+    return colorShare(c.verification[1], c.colorOnSurface >= 0 ? c.colorOnSurface : colorFeatures,
+                      colorFeatures);
   };
   std::vector<const CandidateScores*> byRansac;
   for (const CandidateScores& c : candidates)

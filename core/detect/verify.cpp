@@ -30,6 +30,11 @@ float descriptorDistance(const cv::Mat& a, int i, const cv::Mat& b, int j) {
 
 }  // namespace
 
+double colorShare(int confirmed, int onSurface, int features) {
+  const double of = std::max(double(onSurface), 0.5 * double(features));
+  return of > 0 ? double(confirmed) / of : 0.0;
+}
+
 Tolerances learnTolerances(const ModelSet& models, double radius) {
   Tolerances t{};
   for (int m = 0; m < kModalities; ++m) {
@@ -99,8 +104,9 @@ VerifyIndex::~VerifyIndex() = default;
 
 std::array<int, kModalities> VerifyIndex::verify(
     int object, const Eigen::Isometry3d& pose, const std::array<const Features*, kModalities>& test,
-    double eps3d, const Tolerances& tolerances) const {
+    double eps3d, const Tolerances& tolerances, std::array<int, kModalities>* onSurface) const {
   std::array<int, kModalities> scores{};
+  if (onSurface) onSurface->fill(0);
   const Eigen::Isometry3f toModel = pose.inverse().cast<float>();
   const TrainedObject& o = impl_->models.objects.at(std::size_t(object));
   std::vector<int> idx;
@@ -113,6 +119,7 @@ std::array<int, kModalities> VerifyIndex::verify(
     for (int j = 0; j < f->size(); ++j) {
       const Eigen::Vector3f p = toModel * f->points[std::size_t(j)];
       if (tree->radiusSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), eps3d, idx, d2) <= 0) continue;
+      if (onSurface) ++(*onSurface)[std::size_t(m)];
       for (int k : idx)
         if (descriptorDistance(f->descriptors, j, model.descriptors, k) <
             tolerances[std::size_t(m)]) {
@@ -123,10 +130,6 @@ std::array<int, kModalities> VerifyIndex::verify(
   }
   return scores;
 }
-
-}  // namespace gts::detect
-
-namespace gts::detect {
 
 double VerifyIndex::learnColorRatio(double eps3d, float colorTolerance, double fallback) const {
   const ModelSet& models = impl_->models;
@@ -139,16 +142,19 @@ double VerifyIndex::learnColorRatio(double eps3d, float colorTolerance, double f
     const Features& model = models.objects[o].features[std::size_t(color)];
     std::vector<int> idx;
     std::vector<float> d2;
-    int confirmed = 0;
+    int confirmed = 0, near = 0;
     for (int j = 0; j < view.size(); ++j) {
       const Eigen::Vector3f& p = view.points[std::size_t(j)];
       tree->radiusSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), eps3d, idx, d2);
+      bool anyNear = false;
       confirmed += std::any_of(idx.begin(), idx.end(), [&](int k) {
-        return (k < skipBegin || k >= skipEnd) &&
-               descriptorDistance(view.descriptors, j, model.descriptors, k) < colorTolerance;
+        if (k >= skipBegin && k < skipEnd) return false;
+        anyNear = true;
+        return descriptorDistance(view.descriptors, j, model.descriptors, k) < colorTolerance;
       });
+      near += anyNear;
     }
-    return double(confirmed) / double(view.size());
+    return colorShare(confirmed, near, view.size());
   };
   std::vector<double> right, wrong;
   int n = 0;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "gts/detect/rules.h"
+#include "gts/detect/verify.h"
 
 namespace gts::detect {
 namespace {
@@ -68,6 +69,25 @@ TEST(Rules, ALookAlikeThatColourRulesOutIsNoRival) {
   // Two candidates colour cannot tell apart are still rivals for the ratio test.
   d = decide({cand(0, 80, 90, 95, 90), cand(1, 70, 88, 90, 90)}, 100);
   EXPECT_EQ(d.rule, Rule::RatioTest);
+}
+
+TEST(Rules, TheColourRatioCountsWhatThePosePutsOnTheObject) {
+  // Two touching objects clustered as one: the pose puts 50 of the 100 colour features on the
+  // object and colour confirms 45 of them (90 %), though only 45 % of the cluster.
+  CandidateScores merged = cand(0, 90, 80, 45, 60);
+  merged.colorOnSurface = 50;
+  RuleDecision d = applyRules({merged}, 100, rules(0.8));
+  EXPECT_TRUE(d.declared) << d.reason;
+  EXPECT_DOUBLE_EQ(d.colorRatio, 0.9);
+  // A pose that explains a sliver of the cluster is judged on at least half of it.
+  CandidateScores sliver = cand(0, 90, 80, 10, 60);
+  sliver.colorOnSurface = 10;
+  d = applyRules({sliver}, 100, rules(0.8));
+  EXPECT_EQ(d.rule, Rule::ColorCheck);
+  EXPECT_DOUBLE_EQ(d.colorRatio, 0.2);
+  EXPECT_DOUBLE_EQ(colorShare(45, 50, 100), 0.9);
+  EXPECT_DOUBLE_EQ(colorShare(10, 10, 100), 0.2);
+  EXPECT_DOUBLE_EQ(colorShare(0, 0, 0), 0.0);
 }
 
 TEST(Rules, TheBestMustLeadAtLeastHalfOfTheScores) {

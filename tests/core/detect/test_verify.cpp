@@ -94,12 +94,13 @@ TEST(Verify, TheColourThresholdIsLearntFromHeldOutTrainingViews) {
   ASSERT_FALSE(a.heldOut.empty());
   for (const TrainedObject::HeldOutView& h : a.heldOut) {
     const std::array<const Features*, kModalities> test{nullptr, &h.color, nullptr};
-    const double own =
-        double(index.verify(indexOf(original), Eigen::Isometry3d::Identity(), test, 0.01, tol)[1]) /
-        h.color.size();
-    const double other = double(index.verify(indexOf(lookAlike), Eigen::Isometry3d::Identity(),
-                                             test, 0.01, tol)[1]) /
-                         h.color.size();
+    auto share = [&](int object) {
+      std::array<int, kModalities> onSurface{};
+      const auto confirmed =
+          index.verify(object, Eigen::Isometry3d::Identity(), test, 0.01, tol, &onSurface);
+      return colorShare(confirmed[1], onSurface[1], h.color.size());
+    };
+    const double own = share(indexOf(original)), other = share(indexOf(lookAlike));
     EXPECT_GT(own, rColor);
     EXPECT_LT(other, rColor) << "the look-alike's colour would pass";
   }

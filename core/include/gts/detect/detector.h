@@ -39,6 +39,7 @@ struct CandidateResult {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> camera (refined if declared)
   Eigen::Isometry3d ransacPose = Eigen::Isometry3d::Identity();  // as RANSAC found it
   std::array<int, kModalities> verification{};                   // sift, color, shape
+  int colorOnSurface = 0;  // colour features the pose puts on the object (colorShare)
   std::array<double, kMetafeatures> metafeatures{};
 };
 

@@ -16,8 +16,11 @@
 namespace gts::detect {
 
 struct PoseParams {
-  int neighbours = 8;     // nearest model features looked up per test feature (all objects)
-  int checks = 64;        // FLANN leaves visited per query
+  // Nearest model features looked up per test feature among all objects' (the paper looks up
+  // each object's nearest; one shared index is what keeps 35 objects near the cost of 10). 24
+  // found more objects than 8 on the default dataset; 48 no more than 24.
+  int neighbours = 24;
+  int checks = 128;  // FLANN leaves visited per query
   int iterations = 1000;  // RANSAC draws per object
   double eps3d = 0.01;    // metres
   int minCorrespondences = 5;

@@ -2,7 +2,9 @@
 // The hand-set rules that declare a detection without blending (section V-A/B of the paper),
 // for one cluster:
 // - the colour ratio check: a candidate is plausible when its colour verification score is more
-//   than rColor of the cluster's colour features;
+//   than rColor of the cluster's colour features that its pose puts on the object (no fewer
+//   than half of them: colorShare), so that two touching objects clustered as one can each
+//   pass;
 // - the best candidate is the plausible one with the highest RANSAC score (when none is
 //   plausible, the highest RANSAC score, rejected by the colour check);
 // - the ratio test: its RANSAC score is at least rNN times the best other plausible one's. A
@@ -24,6 +26,8 @@ struct CandidateScores {
   int object = -1;                    // index into the model set
   int ransac = 0;                     // s_NN
   std::array<int, 3> verification{};  // s_sift, s_color, s_shape
+  // Colour features the pose puts on the object's surface (see colorShare); -1: all of them.
+  int colorOnSurface = -1;
 };
 
 struct RuleParams {

@@ -24,6 +24,13 @@ using Tolerances = std::array<float, kModalities>;
 // second below it).
 Tolerances learnTolerances(const ModelSet& models, double radius = 0.0025);
 
+// The colour ratio of the colour ratio check: confirmed colour features over the cluster's
+// features the pose puts on the object's surface, but over no fewer than half of all of them.
+// A cluster that merged two touching objects holds the other's features too; over all of them
+// neither object's colour could reach r_color. The floor keeps a pose that explains a sliver of
+// the cluster from passing on that sliver.
+double colorShare(int confirmed, int onSurface, int features);
+
 // Spatial indices over every object's features of every modality, built once per model set.
 class VerifyIndex {
  public:
@@ -33,10 +40,13 @@ class VerifyIndex {
   VerifyIndex& operator=(const VerifyIndex&) = delete;
 
   // Algorithm 2 for object `object` (index into the model set) at `pose` (model -> camera):
-  // per modality, the number of test features (points in the camera frame) confirmed.
+  // per modality, the number of test features (points in the camera frame) confirmed. With
+  // `onSurface`, also the number that have any model feature within eps3d: the part of the
+  // cluster the pose puts on the object at all.
   std::array<int, kModalities> verify(int object, const Eigen::Isometry3d& pose,
                                       const std::array<const Features*, kModalities>& test,
-                                      double eps3d, const Tolerances& tolerances) const;
+                                      double eps3d, const Tolerances& tolerances,
+                                      std::array<int, kModalities>* onSurface = nullptr) const;
 
   // The colour ratio check's threshold r_color, learnt from the models alone (the paper sets
   // it by leave-one-out over test scenes, which would tune it on the scenes being scored). Each
