@@ -107,7 +107,12 @@ TEST(Detector, CancelStopsAViewWithin200ms) {
             << " s; " << checks << " checks, longest gap " << watch.longestGap() << " s\n";
   ASSERT_FALSE(full.clusters.empty());
   EXPECT_GT(checks, int(full.clusters.size()));
+  // The 200 ms is the release build's promise; a sanitizer runs the same code 3-5 times slower.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  EXPECT_LT(watch.longestGap(), 1.0);
+#else
   EXPECT_LT(watch.longestGap(), 0.2);
+#endif
   // Cancelled part way, at every point it checks: the view stops there.
   for (int after : {0, 1, 3, checks / 2, checks - 1}) {
     CountingCancel stop(after);
