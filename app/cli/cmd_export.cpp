@@ -6,8 +6,8 @@
 #include <iostream>
 
 #include "commands.h"
-#include "gts/common/numbers.h"
 #include "gts/annotate/project.h"
+#include "gts/common/numbers.h"
 #include "gts/export/export.h"
 #include "gts/io/open_dataset.h"
 #include "stderr_progress.h"

@@ -5,9 +5,9 @@
 // project file instead of a dataset, it scores the project's corrected ground truth.
 #include <cstdio>
 #include <iomanip>
+#include <iostream>
 #include <locale>
 #include <sstream>
-#include <iostream>
 
 #include "commands.h"
 #include "gts/annotate/document.h"
@@ -91,8 +91,7 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
     }
     if (args->perScene) {
       for (const auto& [set, e] : all)
-        for (const auto& s : e.scenes)
-        {
+        for (const auto& s : e.scenes) {
           std::ostringstream row;
           row.imbue(std::locale::classic());
           row << "  " << std::left << std::setw(8) << toString(set) << " scene " << std::setw(4)

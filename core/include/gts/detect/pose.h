@@ -20,7 +20,7 @@ struct PoseParams {
   // each object's nearest; one shared index is what keeps 35 objects near the cost of 10). 24
   // found more objects than 8 on the default dataset; 48 no more than 24.
   int neighbours = 24;
-  int checks = 128;  // FLANN leaves visited per query
+  int checks = 128;       // FLANN leaves visited per query
   int iterations = 1000;  // RANSAC draws per object
   double eps3d = 0.01;    // metres
   int minCorrespondences = 5;
