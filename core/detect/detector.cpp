@@ -65,9 +65,9 @@ Detector::Detector(const ModelSet& models, DetectorParams params)
   params_.features.stride = sampling.stride;
   params_.features.minFeatures = sampling.minFeatures;
   params_.features.minStride = sampling.minStride;
-  tolerances_ = learnTolerances(models_);
   sift_ = std::make_unique<SiftIndex>(models_, params_.pose);
   verify_ = std::make_unique<VerifyIndex>(models_);
+  tolerances_ = verify_->learnTolerances();
   refine_ = std::make_unique<RefineIndex>(models_);
   if (std::isnan(params_.rules.rColor))
     params_.rules.rColor =

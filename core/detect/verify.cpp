@@ -35,7 +35,22 @@ double colorShare(int confirmed, int onSurface, int features) {
   return of > 0 ? double(confirmed) / of : 0.0;
 }
 
-Tolerances learnTolerances(const ModelSet& models, double radius) {
+struct VerifyIndex::Impl {
+  const ModelSet& models;
+  std::vector<std::array<std::unique_ptr<Tree>, kModalities>> trees;
+};
+
+VerifyIndex::VerifyIndex(const ModelSet& models) : impl_(new Impl{models, {}}) {
+  impl_->trees.resize(models.objects.size());
+  for (std::size_t o = 0; o < models.objects.size(); ++o)
+    for (int m = 0; m < kModalities; ++m)
+      impl_->trees[o][std::size_t(m)] = treeOf(models.objects[o].features[std::size_t(m)]);
+}
+
+VerifyIndex::~VerifyIndex() = default;
+
+Tolerances VerifyIndex::learnTolerances(double radius) const {
+  const ModelSet& models = impl_->models;
   Tolerances t{};
   for (int m = 0; m < kModalities; ++m) {
     std::vector<float> same, apart;
@@ -46,7 +61,7 @@ Tolerances learnTolerances(const ModelSet& models, double radius) {
       apart.clear();
       for (std::size_t oi = 0; oi < models.objects.size(); ++oi) {
         const Features& f = models.objects[oi].features[std::size_t(m)];
-        const auto tree = treeOf(f);
+        const Tree* tree = impl_->trees[oi][std::size_t(m)].get();
         if (!tree) continue;
         // A sample of each object's features is plenty.
         const int step = std::max(1, f.size() / 2000);
@@ -87,20 +102,6 @@ Tolerances learnTolerances(const ModelSet& models, double radius) {
   }
   return t;
 }
-
-struct VerifyIndex::Impl {
-  const ModelSet& models;
-  std::vector<std::array<std::unique_ptr<Tree>, kModalities>> trees;
-};
-
-VerifyIndex::VerifyIndex(const ModelSet& models) : impl_(new Impl{models, {}}) {
-  impl_->trees.resize(models.objects.size());
-  for (std::size_t o = 0; o < models.objects.size(); ++o)
-    for (int m = 0; m < kModalities; ++m)
-      impl_->trees[o][std::size_t(m)] = treeOf(models.objects[o].features[std::size_t(m)]);
-}
-
-VerifyIndex::~VerifyIndex() = default;
 
 std::array<int, kModalities> VerifyIndex::verify(
     int object, const Eigen::Isometry3d& pose, const std::array<const Features*, kModalities>& test,

@@ -31,7 +31,8 @@ TEST(Verify, TheTruePoseIsConfirmedAndAWrongOneIsNot) {
     models.objects.push_back(t.finish());
   }
   const double eps3d = 0.01;
-  const Tolerances tol = learnTolerances(models);
+  const VerifyIndex index(models);
+  const Tolerances tol = index.learnTolerances();
   std::cout << "tolerances: sift " << tol[0] << ", colour " << tol[1] << ", shape " << tol[2]
             << "\n";
   for (float t : tol)
@@ -48,7 +49,6 @@ TEST(Verify, TheTruePoseIsConfirmedAndAWrongOneIsNot) {
     f[std::size_t(m)] =
         computeFeatures(Modality(m), {held.color, held.cloud, mask, held.intrinsics}, fp);
   const std::array<const Features*, kModalities> test{&f[0], &f[1], &f[2]};
-  const VerifyIndex index(models);
   const Eigen::Isometry3d truth = held.cameraToObject.inverse();
   Eigen::Isometry3d off = truth;
   off.pretranslate(Eigen::Vector3d(0.03, 0.0, 0.0));
@@ -71,8 +71,8 @@ TEST(Verify, TheColourThresholdIsLearntFromHeldOutTrainingViews) {
   const auto d = openDataset(test::smallDetectDataset());
   NullProgress progress;
   const ModelSet models = trainModels(*d, {}, progress).models;
-  const Tolerances tol = learnTolerances(models);
   const VerifyIndex index(models);
+  const Tolerances tol = index.learnTolerances();
   const double rColor = index.learnColorRatio(0.01, tol[1]);
   std::cout << "learnt r_color " << rColor << "\n";
   EXPECT_GT(rColor, 0.3);

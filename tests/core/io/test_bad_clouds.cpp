@@ -233,16 +233,22 @@ TEST(BadMeshes, FaceIndicesThatAreNotVertexNumbers) {
   }
 }
 
-// Found by fuzzing (tests/fuzz/corpus/pcd/found-crash-blank-header-line.pcd): PCL stops reading
-// a header at a line of blanks and then crashed reading the body; such a header is refused
-// before PCL sees it. Empty lines and CRLF line ends stay readable.
-TEST(BadClouds, BlankHeaderLineIsRefusedBeforePcl) {
-  const std::string fields = header("x y z", "4 4 4", "F F F", "1 1 1", 2, 2, "binary");
+// The binary body of a 2 x 2 cloud of x y z floats, 1 m in front of the camera.
+std::string twoByTwoBody() {
   std::string body(4 * 12, '\0');
   for (int i = 0; i < 4; ++i) {
     const float p[3] = {0.1f * float(i % 2) - 0.05f, 0.1f * float(i / 2) - 0.05f, 1.0f};
     std::memcpy(&body[std::size_t(i) * 12], p, 12);
   }
+  return body;
+}
+
+// Found by fuzzing (tests/fuzz/corpus/pcd/found-crash-blank-header-line.pcd): PCL stops reading
+// a header at a line of blanks and then crashed reading the body; such a header is refused
+// before PCL sees it. Empty lines and CRLF line ends stay readable.
+TEST(BadClouds, BlankHeaderLineIsRefusedBeforePcl) {
+  const std::string fields = header("x y z", "4 4 4", "F F F", "1 1 1", 2, 2, "binary");
+  std::string body = twoByTwoBody();
   const fs::path blank = write("blank.pcd", "\r\n" + fields + body);
   expectError([&] { readOrganizedPcd(blank); }, "blank.pcd", "line 1 is blank");
   const fs::path spaces = write("spaces.pcd", "  \n" + fields + body);
@@ -280,11 +286,7 @@ TEST(BadClouds, BinaryBodyThatReadsLikeAHeaderLineIsRefused) {
 // PCL skips such a line and reads the body from where it starts, so must we.
 TEST(BadClouds, BinaryBodyStartingWithAHashIsRead) {
   const std::string fields = header("x y z", "4 4 4", "F F F", "1 1 1", 2, 2, "binary");
-  std::string body(4 * 12, '\0');
-  for (int i = 0; i < 4; ++i) {
-    const float p[3] = {0.1f * float(i % 2) - 0.05f, 0.1f * float(i / 2) - 0.05f, 1.0f};
-    std::memcpy(&body[std::size_t(i) * 12], p, 12);
-  }
+  std::string body = twoByTwoBody();
   body[0] = '#';  // x of the first point: 0x23 as its lowest byte changes it by 1e-9
   const OrganizedCloud c = readOrganizedPcd(write("hash-body.pcd", fields + body));
   ASSERT_EQ(c.xyz.total(), 4u);

@@ -16,14 +16,6 @@ namespace gts::detect {
 // The descriptor distance under which two features count as the same (one per modality).
 using Tolerances = std::array<float, kModalities>;
 
-// Tolerances learnt from the models alone (never from test scenes). For each modality, two
-// distance samples per object: a feature to its nearest feature within `radius` (the same
-// surface point as another training view saw it: what a correct pose pairs up at test time),
-// and a feature to one at least 5 cm away (a wrong pose's pairs). The tolerance is the distance
-// that best tells them apart (the largest share of the first below it minus the share of the
-// second below it).
-Tolerances learnTolerances(const ModelSet& models, double radius = 0.0025);
-
 // The colour ratio of the colour ratio check: confirmed colour features over the cluster's
 // features the pose puts on the object's surface, but over no fewer than half of all of them.
 // A cluster that merged two touching objects holds the other's features too; over all of them
@@ -38,6 +30,14 @@ class VerifyIndex {
   ~VerifyIndex();
   VerifyIndex(const VerifyIndex&) = delete;
   VerifyIndex& operator=(const VerifyIndex&) = delete;
+
+  // Tolerances learnt from the models alone (never from test scenes). For each modality, two
+  // distance samples per object: a feature to its nearest feature within `radius` (the same
+  // surface point as another training view saw it: what a correct pose pairs up at test time),
+  // and a feature to one at least 5 cm away (a wrong pose's pairs). The tolerance is the distance
+  // that best tells them apart (the largest share of the first below it minus the share of the
+  // second below it).
+  Tolerances learnTolerances(double radius = 0.0025) const;
 
   // Algorithm 2 for object `object` (index into the model set) at `pose` (model -> camera):
   // per modality, the number of test features (points in the camera frame) confirmed. With
