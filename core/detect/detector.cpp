@@ -136,7 +136,7 @@ ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* c
       }
       CandidateResult& d = r.candidates[std::size_t(r.decision.object)];
       d.pose = refine_->refine(poses[std::size_t(r.decision.object)].object, d.ransacPose, points,
-                               params_.refine);
+                               params_.refine, cancel);
       out.times.pose += since(t);
     }
 

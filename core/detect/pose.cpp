@@ -33,20 +33,30 @@ SiftIndex::SiftIndex(const ModelSet& models, const PoseParams& params)
 
 SiftIndex::~SiftIndex() = default;
 
-std::vector<std::vector<SiftIndex::Match>> SiftIndex::match(const Features& test) const {
+std::vector<std::vector<SiftIndex::Match>> SiftIndex::match(const Features& test,
+                                                            const ProgressSink* cancel) const {
   std::vector<std::vector<Match>> out(std::size_t(test.size()));
   if (!impl_->index || test.size() == 0) return out;
   const int k = std::min(params_.neighbours, impl_->descriptors.rows);
+  // In blocks of rows with a cancellation check between them: a large cluster's few thousand
+  // descriptors take a tenth of a second in one search.
+  constexpr int kBlock = 256;
   cv::Mat nn, dist;
-  impl_->index->knnSearch(test.descriptors, nn, dist, k, cv::flann::SearchParams(params_.checks));
-  for (int i = 0; i < test.size(); ++i) {
-    std::vector<Match>& m = out[std::size_t(i)];
-    for (int j = 0; j < k; ++j) {
-      const int r = nn.at<int>(i, j);
-      if (r < 0 || r >= int(impl_->object.size())) continue;
-      const int o = impl_->object[std::size_t(r)];
-      if (std::any_of(m.begin(), m.end(), [o](const Match& x) { return x.object == o; })) continue;
-      m.push_back({o, impl_->row[std::size_t(r)], dist.at<float>(i, j)});
+  for (int begin = 0; begin < test.size(); begin += kBlock) {
+    if (cancel) cancel->throwIfCancelled();
+    const int end = std::min(test.size(), begin + kBlock);
+    impl_->index->knnSearch(test.descriptors.rowRange(begin, end), nn, dist, k,
+                            cv::flann::SearchParams(params_.checks));
+    for (int i = begin; i < end; ++i) {
+      std::vector<Match>& m = out[std::size_t(i)];
+      for (int j = 0; j < k; ++j) {
+        const int r = nn.at<int>(i - begin, j);
+        if (r < 0 || r >= int(impl_->object.size())) continue;
+        const int o = impl_->object[std::size_t(r)];
+        if (std::any_of(m.begin(), m.end(), [o](const Match& x) { return x.object == o; }))
+          continue;
+        m.push_back({o, impl_->row[std::size_t(r)], dist.at<float>(i - begin, j)});
+      }
     }
   }
   return out;
@@ -65,7 +75,7 @@ Eigen::Isometry3d rigid(const Eigen::Matrix3Xd& model, const Eigen::Matrix3Xd& t
 std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features& test,
                                          const PoseParams& params, const ProgressSink* cancel) {
   const ModelSet& models = index.models();
-  const auto matches = index.match(test);
+  const auto matches = index.match(test, cancel);
   // Correspondences per object: (test feature, model feature).
   std::vector<std::vector<std::pair<int, int>>> corr(models.objects.size());
   for (int i = 0; i < test.size(); ++i)

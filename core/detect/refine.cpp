@@ -1,5 +1,7 @@
 #include "gts/detect/refine.h"
 
+#include <algorithm>
+
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
 #include <pcl/search/kdtree.h>
@@ -33,7 +35,8 @@ RefineIndex::~RefineIndex() = default;
 
 Eigen::Isometry3d RefineIndex::refine(int object, const Eigen::Isometry3d& pose,
                                       const std::vector<Eigen::Vector3f>& points,
-                                      const RefineParams& params) const {
+                                      const RefineParams& params,
+                                      const ProgressSink* cancel) const {
   const auto o = std::size_t(object);
   if (params.iterations <= 0 || o >= impl_->clouds.size() || !impl_->trees[o] || points.size() < 10)
     return pose;
@@ -51,14 +54,31 @@ Eigen::Isometry3d RefineIndex::refine(int object, const Eigen::Isometry3d& pose,
   icp.setInputTarget(impl_->clouds[o]);
   icp.setSearchMethodTarget(impl_->trees[o], true);  // built once, shared by every call
   icp.setMaxCorrespondenceDistance(params.maxDistance);
-  icp.setMaximumIterations(params.iterations);
   icp.setTransformationEpsilon(1e-8);
+  // PCL's align() cannot be interrupted and 20 iterations on 1000+ points take up to 0.12 s
+  // (longer under load than a Cancel may wait), so ICP runs in rounds of a few iterations,
+  // each starting where the last one stopped, with a cancellation check between them.
+  constexpr int kRound = 5;
+  Eigen::Matrix4f guess = Eigen::Matrix4f::Identity();
+  bool converged = false;
   Cloud aligned;
-  icp.align(aligned);
-  if (!icp.hasConverged()) return pose;
+  for (int done = 0; done < params.iterations; done += kRound) {
+    if (cancel) cancel->throwIfCancelled();
+    icp.setMaximumIterations(std::min(kRound, params.iterations - done));
+    icp.align(aligned, guess);
+    if (!icp.hasConverged()) break;
+    converged = true;
+    guess = icp.getFinalTransformation();
+    // Converged on its own (the step fell below epsilon) rather than by running out of
+    // iterations: further rounds would not move it.
+    if (icp.getConvergeCriteria()->getConvergenceState() !=
+        pcl::registration::DefaultConvergenceCriteria<float>::CONVERGENCE_CRITERIA_ITERATIONS)
+      break;
+  }
+  if (!converged) return pose;
   // ICP moved the cluster by `m` in the model frame: the model sits at pose * m^-1.
   Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
-  m.matrix() = icp.getFinalTransformation().cast<double>();
+  m.matrix() = guess.cast<double>();
   return pose * m.inverse();
 }
 

@@ -10,7 +10,6 @@
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 #include <opencv2/imgproc.hpp>
 
@@ -76,12 +75,15 @@ std::vector<Plane> findPlanes(const Cloud::Ptr& sample, const DetectionView& vie
   return planes;
 }
 
-// PCL's Euclidean clustering on one point per cubic voxel of clusterVoxel metres, each point
-// then joining its voxel's cluster. On every point it took 0.65 s per view (a radius search per
-// point, each finding hundreds of neighbours within the tolerance at tabletop range) and so
-// was longer than a Cancel may wait; on the voxels it takes a fraction of that. Clusters of
-// fewer than minClusterPoints points are dropped.
-std::vector<pcl::PointIndices> euclideanClusters(const Cloud& points, const SegmentParams& p) {
+// Euclidean clustering on one point per cubic voxel of clusterVoxel metres, each point then
+// joining its voxel's cluster. On every point it took 0.65 s per view (a radius search per
+// point, each finding hundreds of neighbours within the tolerance at tabletop range); on the
+// voxels a tenth of that. The region growing is PCL's extractEuclideanClusters written out on
+// PCL's kd-tree only so that it can check for a Cancel as it goes: PCL's call cannot be
+// interrupted and took up to 0.13 s, 0.25 s on a loaded machine. Clusters of fewer than
+// minClusterPoints points are dropped.
+std::vector<pcl::PointIndices> euclideanClusters(const Cloud& points, const SegmentParams& p,
+                                                 const ProgressSink* cancel) {
   struct KeyHash {
     std::size_t operator()(const Eigen::Vector3i& k) const {
       return std::size_t(k.x()) * 73856093u ^ std::size_t(k.y()) * 19349663u ^
@@ -98,21 +100,28 @@ std::vector<pcl::PointIndices> euclideanClusters(const Cloud& points, const Segm
     if (added) voxels->push_back(points[i]);
     voxelOf[i] = it->second;
   }
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(voxels);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(p.clusterTolerance);
-  ec.setMinClusterSize(1);
-  ec.setMaxClusterSize(int(voxels->size()));
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(voxels);
-  std::vector<pcl::PointIndices> voxelClusters;
-  ec.extract(voxelClusters);
+  pcl::search::KdTree<pcl::PointXYZ> tree(false);
+  tree.setInputCloud(voxels);
   std::vector<int> label(voxels->size(), -1);
-  for (std::size_t c = 0; c < voxelClusters.size(); ++c)
-    for (int v : voxelClusters[c].indices)
-      label[std::size_t(v)] = int(c);
-  std::vector<pcl::PointIndices> clusters(voxelClusters.size());
+  std::vector<int> queue, found;
+  std::vector<float> dist;
+  int nClusters = 0, visited = 0;
+  for (std::size_t seed = 0; seed < voxels->size(); ++seed) {
+    if (label[seed] >= 0) continue;
+    queue.assign(1, int(seed));
+    label[seed] = nClusters;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      if (++visited % 2048 == 0) checkCancel(cancel);
+      tree.radiusSearch((*voxels)[std::size_t(queue[q])], p.clusterTolerance, found, dist);
+      for (int j : found)
+        if (label[std::size_t(j)] < 0) {
+          label[std::size_t(j)] = nClusters;
+          queue.push_back(j);
+        }
+    }
+    ++nClusters;
+  }
+  std::vector<pcl::PointIndices> clusters(static_cast<std::size_t>(nClusters));
   for (std::size_t i = 0; i < points.size(); ++i)
     if (label[std::size_t(voxelOf[i])] >= 0)
       clusters[std::size_t(label[std::size_t(voxelOf[i])])].indices.push_back(int(i));
@@ -204,7 +213,7 @@ Segmentation segmentTabletop(const DetectionView& view, const SegmentParams& p,
   if (above->size() < std::size_t(p.minClusterPoints) || hull.size() < 3) return s;
 
   checkCancel(cancel);
-  const std::vector<pcl::PointIndices> found = euclideanClusters(*above, p);
+  const std::vector<pcl::PointIndices> found = euclideanClusters(*above, p, cancel);
   checkCancel(cancel);
 
   struct Part {

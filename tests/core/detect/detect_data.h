@@ -1,7 +1,10 @@
 #pragma once
 // A small generated dataset shared by the detector's tests (made once per test binary: the
 // generator's small preset with 4 objects and 1 scene), opened with the real reader.
+#include <algorithm>
+#include <chrono>
 #include <memory>
+#include <mutex>
 
 #include "gts/common/progress.h"
 #include "gts/dataset/dataset.h"
@@ -30,5 +33,30 @@ inline const std::filesystem::path& smallDetectDataset() {
   }();
   return dir;
 }
+
+// Asks to stop after `after` checks, and keeps the longest time between two checks: how long a
+// Cancel could wait.
+class CountingCancel : public ProgressSink {
+ public:
+  explicit CountingCancel(int after = -1) : after_(after) {}
+  void report(double, const std::string&) override {}
+  bool cancelled() const override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    longest_ = std::max(longest_, std::chrono::duration<double>(now - last_).count());
+    last_ = now;
+    ++checks_;
+    return after_ >= 0 && checks_ > after_;
+  }
+  double longestGap() const { return longest_; }
+  int checks() const { return checks_; }
+
+ private:
+  int after_;
+  mutable std::mutex mutex_;
+  mutable int checks_ = 0;
+  mutable std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  mutable double longest_ = 0;
+};
 
 }  // namespace gts::test

@@ -2,10 +2,8 @@
 // metafeatures and decision; a view without table or objects gives nothing and no error.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <iostream>
-#include <mutex>
 
 #include "detect_data.h"
 #include "gts/detect/detector.h"
@@ -66,31 +64,6 @@ TEST(Detector, AViewWithoutTableOrObjectsGivesNothing) {
   EXPECT_TRUE(toHypotheses(r, 1, 1).empty());
 }
 
-// Asks to stop after `after` checks, and keeps the longest time between two checks: how long a
-// Cancel could wait.
-class CountingCancel : public ProgressSink {
- public:
-  explicit CountingCancel(int after = -1) : after_(after) {}
-  void report(double, const std::string&) override {}
-  bool cancelled() const override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto now = std::chrono::steady_clock::now();
-    longest_ = std::max(longest_, std::chrono::duration<double>(now - last_).count());
-    last_ = now;
-    ++checks_;
-    return after_ >= 0 && checks_ > after_;
-  }
-  double longestGap() const { return longest_; }
-  int checks() const { return checks_; }
-
- private:
-  int after_;
-  mutable std::mutex mutex_;
-  mutable int checks_ = 0;
-  mutable std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-  mutable double longest_ = 0;
-};
-
 TEST(Detector, CancelStopsAViewWithin200ms) {
   const auto d = openDataset(test::smallDetectDataset());
   const Detector detector(models());
@@ -98,7 +71,7 @@ TEST(Detector, CancelStopsAViewWithin200ms) {
   const Eigen::Vector3d g = view->cameraToScene->linear().transpose() * *d->gravity;
   const DetectionView in{view->color, view->cloud, view->intrinsics, g};
   // Not cancelled: every stage asks often enough that a Cancel would wait less than 200 ms.
-  CountingCancel watch;
+  test::CountingCancel watch;
   const ViewDetections full = detector.detect(in, &watch);
   const int checks = watch.checks();
   watch.cancelled();  // the time from the last check to the end counts too
@@ -115,7 +88,7 @@ TEST(Detector, CancelStopsAViewWithin200ms) {
 #endif
   // Cancelled part way, at every point it checks: the view stops there.
   for (int after : {0, 1, 3, checks / 2, checks - 1}) {
-    CountingCancel stop(after);
+    test::CountingCancel stop(after);
     EXPECT_THROW(detector.detect(in, &stop), Cancelled) << "after " << after << " checks";
   }
 }

@@ -69,6 +69,37 @@ TEST(Pose, RansacRecoversAKnownPoseAmongOutliers) {
   EXPECT_GT(best.score, m.size() / 2 * 8 / 10);
 }
 
+// Matching a large cluster's descriptors asks for a Cancel between blocks of them (one search
+// over all of them took a tenth of a second) and stops when told.
+TEST(Pose, MatchingAsksForACancelBetweenBlocksOfFeatures) {
+  const ModelSet models = trainAll();
+  const SiftIndex index(models);
+  Features f;
+  for (const TrainedObject& o : models.objects)
+    for (int i = 0; i < o.of(Modality::Sift).size() && f.size() < 1000; ++i) {
+      f.descriptors.push_back(o.of(Modality::Sift).descriptors.row(i));
+      f.points.push_back(o.of(Modality::Sift).points[std::size_t(i)]);
+      f.pixels.emplace_back(0, 0);
+    }
+  ASSERT_EQ(f.size(), 1000);
+  test::CountingCancel count;
+  const auto all = index.match(f, &count);
+  EXPECT_EQ(count.checks(), 4);  // blocks of 256
+  EXPECT_EQ(all.size(), 1000u);
+  // The matches are those of one search over every feature.
+  const auto whole = index.match(f);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    ASSERT_EQ(all[i].size(), whole[i].size());
+    for (std::size_t j = 0; j < all[i].size(); ++j)
+      EXPECT_EQ(all[i][j].feature, whole[i][j].feature);
+  }
+  for (int after : {0, 2}) {
+    test::CountingCancel stop(after);
+    EXPECT_THROW(index.match(f, &stop), Cancelled);
+    EXPECT_THROW(estimatePoses(index, f, {}, &stop), Cancelled);
+  }
+}
+
 // A view not in the model, from between two trained ones: the object is found at a pose that
 // puts its model where the truth does, up to the symmetry of its shape and printed design (the
 // generator prints a can's design twice around it, a box's front and back alike), so the

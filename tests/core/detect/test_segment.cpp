@@ -92,6 +92,25 @@ TEST(Segment, NoTableOrNoObjectsGiveNoClustersAndNoError) {
   EXPECT_TRUE(s.clusters.empty());
 }
 
+// The clustering itself asks for a Cancel as it grows its clusters (PCL's clustering call could
+// not be interrupted and on a loaded machine kept a Cancel waiting a quarter of a second), and
+// stops at whichever check it is told to.
+TEST(Segment, ClusteringAsksForACancelAsItGrows) {
+  const DetectionView v = realMilkScene();
+  SegmentParams p;
+  p.clusterVoxel = 0.002;  // more voxels, so more checks on this one scene
+  test::CountingCancel count;
+  const Segmentation s = segmentTabletop(v, p, &count);
+  ASSERT_EQ(s.clusters.size(), 3u);
+  // Up to one check per plane searched, one before and one after the clustering: the rest are
+  // the clustering's own.
+  EXPECT_GT(count.checks(), p.maxPlanes + 2 + 2);
+  for (int after = 0; after < count.checks(); ++after) {
+    test::CountingCancel stop(after);
+    EXPECT_THROW(segmentTabletop(v, p, &stop), Cancelled) << "after " << after << " checks";
+  }
+}
+
 TEST(Segment, GeneratedViewsWithGravityOneClusterPerStandingObject) {
   const auto d = openDataset(test::smallDetectDataset());
   ASSERT_TRUE(d->gravity);

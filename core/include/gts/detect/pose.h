@@ -45,11 +45,13 @@ class SiftIndex {
 
   // For each test feature, its nearest model feature of each object among the `neighbours`
   // found: (object index, model feature index), nearest first, at most one per object.
+  // Checks `cancel` between blocks of test features.
   struct Match {
     int object, feature;
     float distance;
   };
-  std::vector<std::vector<Match>> match(const Features& test) const;
+  std::vector<std::vector<Match>> match(const Features& test,
+                                        const ProgressSink* cancel = nullptr) const;
   const ModelSet& models() const { return models_; }
 
  private:

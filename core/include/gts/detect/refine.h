@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "gts/common/progress.h"
 #include "gts/detect/models.h"
 
 namespace gts::detect {
@@ -30,10 +31,11 @@ class RefineIndex {
   RefineIndex& operator=(const RefineIndex&) = delete;
 
   // `pose` (model -> camera) refined on `points` (camera frame); `pose` itself when ICP does
-  // not converge or there is too little to align. Thread-safe.
+  // not converge or there is too little to align. Checks `cancel` between rounds of ICP
+  // iterations. Thread-safe.
   Eigen::Isometry3d refine(int object, const Eigen::Isometry3d& pose,
-                           const std::vector<Eigen::Vector3f>& points,
-                           const RefineParams& params) const;
+                           const std::vector<Eigen::Vector3f>& points, const RefineParams& params,
+                           const ProgressSink* cancel = nullptr) const;
 
  private:
   struct Impl;
