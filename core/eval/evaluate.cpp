@@ -2,7 +2,21 @@
 
 #include <set>
 
+#include "gts/common/error.h"
+
 namespace gts {
+
+std::map<int, Eigen::Vector3d> modelCentresOf(const Dataset& dataset) {
+  std::map<int, Eigen::Vector3d> out;
+  for (const ObjectModel& m : dataset.models()) {
+    try {
+      out[m.id] = boundingBoxCentre(*dataset.mesh(m.id));
+    } catch (const Error&) {
+      // No usable mesh: its origin stands in, as MatchOptions documents.
+    }
+  }
+  return out;
+}
 
 Evaluation evaluate(const Dataset& dataset, const HypothesisSet& hypotheses,
                     const MatchOptions& options, LabelSet labels, ProgressSink& progress,
@@ -18,6 +32,10 @@ Evaluation evaluate(const Dataset& dataset, const InstancesOf& instancesOf,
   Evaluation out;
   out.labels = labels;
   out.options = options;
+  // Poses are compared at the model centres (as the GUI's per-view overlay does): without them
+  // a tall object's origin at its base turned a correct, symmetric flip into a miss.
+  for (const auto& [id, centre] : modelCentresOf(dataset))
+    out.options.modelCentres.emplace(id, centre);
 
   const auto& scenes = dataset.scenes();
   std::size_t total = 0;
@@ -47,7 +65,7 @@ Evaluation evaluate(const Dataset& dataset, const InstancesOf& instancesOf,
       v.sceneId = scene.id;
       v.viewId = viewId;
       v.match =
-          matchView(instancesOf(si, vi), hypotheses.forView(scene.id, viewId), options, labels);
+          matchView(instancesOf(si, vi), hypotheses.forView(scene.id, viewId), out.options, labels);
       sceneEval.counts += v.match.counts;
       out.views.push_back(std::move(v));
       any = true;

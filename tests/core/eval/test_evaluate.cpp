@@ -2,6 +2,8 @@
 // view scope, results for views the dataset lacks, progress and cancel.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
 #include <ostream>
 
 #include "gts/eval/evaluate.h"
@@ -39,10 +41,18 @@ class MemoryBackend : public DatasetBackend {
     }
     return out;
   }
-  Mesh loadMesh(const ObjectModel&) const override { return {}; }
+  // A 10 x 10 x 30 cm box with its origin at a corner of its base, as many meshes have it.
+  Mesh loadMesh(const ObjectModel&) const override {
+    Mesh m;
+    for (int i = 0; i < 8; ++i)
+      m.vertices.emplace_back(i & 1 ? 0.1f : 0.f, i & 2 ? 0.1f : 0.f, i & 4 ? 0.3f : 0.f);
+    m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                   {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    return m;
+  }
 };
 
-Dataset makeDataset() {
+Dataset makeDataset(std::vector<ObjectModel> models = {}) {
   std::vector<SceneInfo> scenes(2);
   for (int s = 0; s < 2; ++s) {
     scenes[s].id = 10 + s;
@@ -53,7 +63,7 @@ Dataset makeDataset() {
       scenes[s].views.push_back(vi);
     }
   }
-  return Dataset("/mem", std::make_unique<MemoryBackend>(), {}, scenes);
+  return Dataset("/mem", std::make_unique<MemoryBackend>(), std::move(models), scenes);
 }
 
 Hypothesis hyp(int scene, int view, int object, double score, double xOffset = 0.0) {
@@ -169,6 +179,37 @@ TEST(Evaluate, ViewsWithHypothesesScopeSkipsViewsNeverRun) {
   ASSERT_EQ(e.scenes.size(), 2u);
   EXPECT_EQ(e.scenes[1].counts, (Counts{0, 0, 1, 0, 0}));
   EXPECT_EQ(e.total, (Counts{4, 1, 3, 0, 0}));
+}
+
+// A detection of a symmetric box turned half a turn about its vertical axis is right: poses are
+// compared at the model's centre, not at its origin (at a corner of the base, 14 cm from where
+// the flipped pose puts it). The CLI and the GUI's score panel compared origins and counted it
+// a false positive while the per-view overlay, which used centres, showed it true.
+TEST(Evaluate, PosesAreComparedAtTheModelCentre) {
+  std::vector<ObjectModel> models(3);
+  for (int o = 0; o < 3; ++o)
+    models[std::size_t(o)].id = o + 1;
+  const Dataset d = makeDataset(models);
+  const std::map<int, Eigen::Vector3d> centres = modelCentresOf(d);
+  ASSERT_EQ(centres.size(), 3u);
+  EXPECT_TRUE(centres.at(2).isApprox(Eigen::Vector3d(0.05, 0.05, 0.15), 1e-6));
+
+  Hypothesis flipped = hyp(10, 0, 1, 0.9);
+  const Eigen::Vector3d c(0.05, 0.05, 0.15);
+  const Eigen::Isometry3d gt = Eigen::Translation3d(0.2, 0, 1) * Eigen::Isometry3d::Identity();
+  flipped.pose = gt * Eigen::Translation3d(c) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()) *
+                 Eigen::Translation3d(-c);
+  ASSERT_GT((flipped.pose.translation() - gt.translation()).norm(), 0.1);
+  HypothesisSet set;
+  set.add(flipped);
+  NullProgress progress;
+  const Evaluation e = evaluate(d, set, MatchOptions{}, LabelSet::Original, progress);
+  EXPECT_EQ(e.views[0].match.counts, (Counts{1, 0, 0, 0, 0}));
+  EXPECT_EQ(e.options.modelCentres.size(), 3u);
+  // Without meshes the origins are all there is.
+  const Evaluation bare =
+      evaluate(makeDataset(), set, MatchOptions{}, LabelSet::Original, progress);
+  EXPECT_EQ(bare.views[0].match.counts, (Counts{0, 1, 1, 0, 0}));
 }
 
 TEST(Evaluate, StopsWhenCancelled) {

@@ -3,6 +3,7 @@
 // per-view results (for the GUI's TP/FP/FN overlay), per-scene and whole-dataset counts.
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -47,9 +48,13 @@ struct Evaluation {
   std::vector<HypothesisSet::ViewKey> unknownViews;
 };
 
-// Reads each view's ground truth with Dataset::instances (no images are loaded). Reports
-// progress per view and throws gts::Cancelled when asked to stop; a view whose annotation files
-// are bad throws the dataset's gts::Error.
+// The centre of the bounding box of every model with a usable mesh, by object id.
+std::map<int, Eigen::Vector3d> modelCentresOf(const Dataset& dataset);
+
+// Centres missing from options.modelCentres are filled with modelCentresOf(dataset)
+// (Evaluation::options shows what was used). Reads each view's ground truth with Dataset::instances
+// (no images are loaded). Reports progress per view and throws gts::Cancelled when asked to stop; a
+// view whose annotation files are bad throws the dataset's gts::Error.
 Evaluation evaluate(const Dataset& dataset, const HypothesisSet& hypotheses,
                     const MatchOptions& options, LabelSet labels, ProgressSink& progress,
                     ViewScope scope = ViewScope::AllViews);
