@@ -89,6 +89,21 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
           << " " << std::setw(8) << formatFixed(c.f1(), 4) << "\n";
       std::cout << row.str();
     }
+    // Detections on imposters (the same hypotheses under every label set: take the first).
+    {
+      const Counts& c = all.front().second.total;
+      const int declared = c.truePositives + c.falsePositives + c.ignored;
+      std::ostringstream row;
+      row.imbue(std::locale::classic());
+      if (dataset->imposters.empty())
+        row << "imposters: the dataset records none\n";
+      else
+        row << "imposters: " << c.onImposters << " of " << declared
+            << " declared detections stand on one of the " << dataset->imposters.size()
+            << " recorded imposters ("
+            << formatFixed(declared > 0 ? 100.0 * c.onImposters / declared : 0.0, 2) << " %)\n";
+      std::cout << row.str();
+    }
     if (args->perScene) {
       for (const auto& [set, e] : all)
         for (const auto& s : e.scenes) {

@@ -23,13 +23,14 @@ Counts& Counts::operator+=(const Counts& o) {
   falseNegatives += o.falseNegatives;
   ignored += o.ignored;
   notDeclared += o.notDeclared;
+  onImposters += o.onImposters;
   return *this;
 }
 
 bool operator==(const Counts& a, const Counts& b) {
   return a.truePositives == b.truePositives && a.falsePositives == b.falsePositives &&
          a.falseNegatives == b.falseNegatives && a.ignored == b.ignored &&
-         a.notDeclared == b.notDeclared;
+         a.notDeclared == b.notDeclared && a.onImposters == b.onImposters;
 }
 
 }  // namespace gts

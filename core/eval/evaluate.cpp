@@ -3,6 +3,7 @@
 #include <set>
 
 #include "gts/common/error.h"
+#include "gts/eval/imposters.h"
 
 namespace gts {
 
@@ -64,8 +65,17 @@ Evaluation evaluate(const Dataset& dataset, const InstancesOf& instancesOf,
       v.viewIndex = vi;
       v.sceneId = scene.id;
       v.viewId = viewId;
-      v.match =
-          matchView(instancesOf(si, vi), hypotheses.forView(scene.id, viewId), out.options, labels);
+      const std::vector<Hypothesis>& hyps = hypotheses.forView(scene.id, viewId);
+      v.match = matchView(instancesOf(si, vi), hyps, out.options, labels);
+      if (const auto& cameraToScene = scene.views[vi].cameraToScene)
+        for (std::size_t h = 0; h < hyps.size(); ++h) {
+          if (v.match.hypotheses[h].status != HypothesisStatus::FalsePositive) continue;
+          const auto c = out.options.modelCentres.find(hyps[h].objectId);
+          const Eigen::Vector3d centre =
+              c == out.options.modelCentres.end() ? Eigen::Vector3d::Zero() : c->second;
+          if (imposterAt(dataset.imposters, scene.id, *cameraToScene * (hyps[h].pose * centre)))
+            ++v.match.counts.onImposters;
+        }
       sceneEval.counts += v.match.counts;
       out.views.push_back(std::move(v));
       any = true;

@@ -51,6 +51,10 @@ class FanOutWriter : public DatasetWriter {
     for (DatasetWriter* w : writers_)
       w->setGravity(g);
   }
+  void addImposter(const ImposterPlacement& imposter) override {
+    for (DatasetWriter* w : writers_)
+      w->addImposter(imposter);
+  }
   void finish() override {
     each([](DatasetWriter& w) { w.finish(); });
   }
@@ -213,6 +217,10 @@ ExportReport exportCorrected(const AnnotationDocument& doc, const fs::path& out,
   if (dataset.gravity) {
     full.setGravity(*dataset.gravity);
     variants.setGravity(*dataset.gravity);
+  }
+  for (const ImposterPlacement& imposter : dataset.imposters) {
+    full.addImposter(imposter);
+    variants.addImposter(imposter);
   }
   full.finish();
   variants.finish();

@@ -270,6 +270,7 @@ std::unique_ptr<Dataset> openBopDataset(const fs::path& root) {
   auto dataset =
       std::make_unique<Dataset>(root, std::move(backend), std::move(models), std::move(scenes));
   dataset->gravity = sidecar.gravity;
+  dataset->imposters = sidecar.imposters;
   dataset->notes = std::move(notes);
   return dataset;
 }

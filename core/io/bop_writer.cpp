@@ -207,6 +207,9 @@ class BopWriter : public DatasetWriter {
   void setGravity(const Eigen::Vector3d& gravityInSceneFrame) override {
     sidecar_.gravity = gravityInSceneFrame;
   }
+  void addImposter(const ImposterPlacement& imposter) override {
+    sidecar_.imposters.push_back(imposter);
+  }
 
   void finish() override {
     for (const auto& [id, scene] : test_)

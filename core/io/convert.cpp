@@ -109,6 +109,8 @@ std::vector<std::string> convertDataset(const Dataset& source, DatasetFormat for
     }
   }
   if (source.gravity) writer->setGravity(*source.gravity);
+  for (const ImposterPlacement& imposter : source.imposters)
+    writer->addImposter(imposter);
   step("writing index files");
   writer->finish();
   progress.throwIfCancelled();

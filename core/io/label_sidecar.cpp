@@ -1,5 +1,7 @@
 #include "gts/io/label_sidecar.h"
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "gts/common/error.h"
@@ -10,6 +12,53 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace gts {
+
+namespace {
+
+std::vector<double> numbers(const json& e, const char* key, std::size_t n, const fs::path& file) {
+  const auto v = e.at(key).get<std::vector<double>>();
+  if (v.size() != n)
+    throw Error(
+        file, "imposter \"" + std::string(key) + "\" must hold " + std::to_string(n) + " numbers");
+  for (double x : v)
+    if (!std::isfinite(x))
+      throw Error(file, "imposter \"" + std::string(key) + "\" holds a non-finite number");
+  return v;
+}
+
+// {"scene", "name", "model_to_scene" (4 x 4 row-major, metres), "bounds_min", "bounds_max"}.
+ImposterPlacement imposterFromJson(const json& e, const fs::path& file) {
+  ImposterPlacement p;
+  p.sceneId = e.at("scene").get<int>();
+  p.name = e.value("name", std::string());
+  const auto m = numbers(e, "model_to_scene", 16, file);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      p.modelToScene.matrix()(r, c) = m[std::size_t(4 * r + c)];
+  const std::string problem = problemWithPose(p.modelToScene);
+  if (!problem.empty()) throw Error(file, "imposter \"model_to_scene\": " + problem);
+  const auto lo = numbers(e, "bounds_min", 3, file), hi = numbers(e, "bounds_max", 3, file);
+  p.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(lo[0], lo[1], lo[2]),
+                                 Eigen::Vector3d(hi[0], hi[1], hi[2]));
+  if (p.bounds.isEmpty()) throw Error(file, "imposter bounds: a minimum above its maximum");
+  return p;
+}
+
+json imposterJson(const ImposterPlacement& p) {
+  std::vector<double> m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      m.push_back(p.modelToScene.matrix()(r, c));
+  const Eigen::Vector3d& lo = p.bounds.min();
+  const Eigen::Vector3d& hi = p.bounds.max();
+  return {{"scene", p.sceneId},
+          {"name", p.name},
+          {"model_to_scene", m},
+          {"bounds_min", {lo.x(), lo.y(), lo.z()}},
+          {"bounds_max", {hi.x(), hi.y(), hi.z()}}};
+}
+
+}  // namespace
 
 void LabelSidecar::record(int sceneId, int viewId, const GtInstance& inst) {
   labels[{sceneId, viewId, inst.objectId, inst.instanceIndex}] = {inst.label, inst.provenance};
@@ -37,6 +86,8 @@ LabelSidecar LabelSidecar::read(const fs::path& datasetRoot) {
       if (!problem.empty()) throw Error(file, "\"gravity\": " + problem);
       sidecar.gravity->normalize();
     }
+    for (const auto& e : j.value("imposters", json::array()))
+      sidecar.imposters.push_back(imposterFromJson(e, file));
     for (const auto& e : j.value("labels", json::array())) {
       Entry entry{visibilityLabelFromString(e.at("label").get<std::string>()),
                   provenanceFromString(e.value("provenance", std::string("source")))};
@@ -69,6 +120,12 @@ void LabelSidecar::write(const fs::path& datasetRoot) const {
                     {"provenance", toString(entry.provenance)}});
   }
   j["labels"] = list;
+  if (!imposters.empty()) {
+    json placed = json::array();
+    for (const ImposterPlacement& p : imposters)
+      placed.push_back(imposterJson(p));
+    j["imposters"] = placed;
+  }
   writeTextAtomically(datasetRoot / kFileName, j.dump(1) + "\n");
 }
 

@@ -254,11 +254,13 @@ std::unique_ptr<Dataset> openWillowDataset(const fs::path& root) {
     listing.notes.push_back(std::string("Visibility labels and gravity from ") +
                             LabelSidecar::kFileName + ".");
   const auto gravity = sidecar.gravity;
+  auto imposters = sidecar.imposters;
   auto dataset = std::make_unique<Dataset>(
       root, std::make_unique<detail::WillowBackend>(std::move(annotations), std::move(sidecar)),
       std::move(models), std::move(scenes));
   dataset->notes = std::move(listing.notes);
   dataset->gravity = gravity;
+  dataset->imposters = std::move(imposters);
   return dataset;
 }
 

@@ -146,6 +146,9 @@ class WillowWriter : public DatasetWriter {
   void setGravity(const Eigen::Vector3d& gravityInSceneFrame) override {
     sidecar_.gravity = gravityInSceneFrame;
   }
+  void addImposter(const ImposterPlacement& imposter) override {
+    sidecar_.imposters.push_back(imposter);
+  }
 
   void finish() override { sidecar_.write(root_); }
 

@@ -141,6 +141,12 @@ SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesyste
   }
 
   for (const SceneLayout& layout : layouts) {
+    // Recorded so that `score` can tell detections on them from other false positives.
+    for (const Placement& p : layout.placements) {
+      const ObjectSpec& spec = ctx.catalogue()[std::size_t(p.object)];
+      if (spec.imposter)
+        writer->addImposter({layout.sceneId, spec.name, p.modelToScene, spec.bounds()});
+    }
     const std::vector<RenderItem> items = ctx.sceneItems(layout);
     SceneInfo info;
     info.id = layout.sceneId;

@@ -17,6 +17,9 @@ expect_row "$WORK/out" vis '$3 != 0' \
   "vis: detections of fully occluded objects must be false positives"
 expect_row "$WORK/out" twenty '$5 != 0 && $3 == 0' \
   "twenty: detections of objects below 20 % visible must be ignored, not false positives"
+# The generator records its imposters; the ground truth stands on none of them.
+grep -Eq '^imposters: 0 of [0-9]+ declared detections stand on one of the [1-9][0-9]* recorded imposters \(0\.00 %\)$' \
+  "$WORK/out" || fail "score must count the detections on the generator's imposters"
 
 # A project that removes one labelled instance the results detect: scored on the project, that
 # detection is a false positive under the original labels; the dataset's own score is unchanged.

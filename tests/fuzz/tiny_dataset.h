@@ -54,6 +54,13 @@ inline void writeTinyDataset(DatasetFormat format, const std::filesystem::path& 
     writer->writeView(scene, view);
   }
   writer->setGravity(Eigen::Vector3d(0, 1, 0));
+  ImposterPlacement imposter;
+  imposter.sceneId = 1;
+  imposter.name = "imposter";
+  imposter.modelToScene.translation() = Eigen::Vector3d(0.2, 0.0, 0.8);
+  imposter.bounds =
+      Eigen::AlignedBox3d(Eigen::Vector3d(-0.03, -0.03, 0), Eigen::Vector3d(0.03, 0.03, 0.1));
+  writer->addImposter(imposter);
   writer->finish();
 }
 

@@ -7,13 +7,15 @@
 #include <ostream>
 
 #include "gts/eval/evaluate.h"
+#include "gts/eval/imposters.h"
 
 namespace gts {
 
 // Readable failure messages for Counts comparisons.
 inline void PrintTo(const Counts& c, std::ostream* os) {
   *os << "{TP " << c.truePositives << ", FP " << c.falsePositives << ", FN " << c.falseNegatives
-      << ", ignored " << c.ignored << ", not declared " << c.notDeclared << "}";
+      << ", ignored " << c.ignored << ", not declared " << c.notDeclared << ", on imposters "
+      << c.onImposters << "}";
 }
 
 namespace {
@@ -210,6 +212,42 @@ TEST(Evaluate, PosesAreComparedAtTheModelCentre) {
   const Evaluation bare =
       evaluate(makeDataset(), set, MatchOptions{}, LabelSet::Original, progress);
   EXPECT_EQ(bare.views[0].match.counts, (Counts{0, 1, 1, 0, 0}));
+}
+
+// A false positive whose model centre stands on a recorded imposter is counted as such; one
+// elsewhere is not, and neither is a view without a camera pose (nowhere to place it).
+TEST(Evaluate, CountsTheFalsePositivesThatStandOnAnImposter) {
+  Dataset d = makeDataset();
+  ImposterPlacement imposter;
+  imposter.sceneId = 10;
+  imposter.name = "imposter_1";
+  // Camera 1 m above the scene origin: the camera point (0.6, 0, 1) is the scene's (0.6, 0, 0).
+  imposter.modelToScene.translation() = Eigen::Vector3d(0.6, 0, 0);
+  imposter.bounds =
+      Eigen::AlignedBox3d(Eigen::Vector3d(-0.05, -0.05, -0.1), Eigen::Vector3d(0.05, 0.05, 0.1));
+  d.imposters.push_back(imposter);
+  std::vector<SceneInfo> scenes = d.scenes();
+  Eigen::Isometry3d cameraToScene = Eigen::Isometry3d::Identity();
+  cameraToScene.translation() = Eigen::Vector3d(0, 0, -1);
+  scenes[0].views[0].cameraToScene = cameraToScene;
+  Dataset posed("/mem", std::make_unique<MemoryBackend>(), {}, scenes);
+  posed.imposters = d.imposters;
+
+  HypothesisSet set;
+  set.add(hyp(10, 0, 1, 0.9));        // right
+  set.add(hyp(10, 0, 3, 0.8));        // object 3 at x = 0.6: on the imposter
+  set.add(hyp(10, 0, 5, 0.7));        // object 5 at x = 1.0: nothing there
+  set.add(hyp(10, 1, 3, 0.8, -0.1));  // a view without a camera pose
+  NullProgress progress;
+  const Evaluation e = evaluate(posed, set, MatchOptions{}, LabelSet::Original, progress);
+  Counts expected{1, 2, 0, 0, 0};
+  expected.onImposters = 1;
+  EXPECT_EQ(e.views[0].match.counts, expected);
+  EXPECT_EQ(e.views[1].match.counts.onImposters, 0);
+  EXPECT_EQ(e.total.onImposters, 1);
+  EXPECT_EQ(imposterAt(posed.imposters, 10, Eigen::Vector3d(0.66, 0, 0.05)), &posed.imposters[0]);
+  EXPECT_EQ(imposterAt(posed.imposters, 10, Eigen::Vector3d(0.68, 0, 0.05)), nullptr);
+  EXPECT_EQ(imposterAt(posed.imposters, 11, Eigen::Vector3d(0.6, 0, 0)), nullptr);
 }
 
 TEST(Evaluate, StopsWhenCancelled) {

@@ -118,6 +118,29 @@ TEST_F(WillowErrors, BadSidecarFailsOpening) {
   expectErrorNaming([&] { openWillowDataset(root_); }, "gtstudio_dataset.json");
 }
 
+TEST_F(WillowErrors, BadImposterInTheSidecarFailsOpening) {
+  const std::string box = R"("bounds_min": [-0.1, -0.1, 0], "bounds_max": [0.1, 0.1, 0.2])";
+  const std::string identity = "[1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]";
+  for (const std::string& imposter :
+       {R"({"scene": 1, "model_to_scene": [1, 0, 0], )" + box + "}",
+        R"({"scene": 1, "model_to_scene": [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], )" + box + "}",
+        R"({"scene": 1, "model_to_scene": )" + identity +
+            R"(, "bounds_min": [1, 1, 1], "bounds_max": [0, 0, 0]})",
+        R"({"model_to_scene": )" + identity + ", " + box + "}"}) {
+    std::ofstream(root_ / "gtstudio_dataset.json", std::ios::trunc)
+        << R"({"format": "gtstudio-dataset-sidecar", "imposters": [)" << imposter << "]}";
+    SCOPED_TRACE(imposter);
+    expectErrorNaming([&] { openWillowDataset(root_); }, "gtstudio_dataset.json");
+  }
+  std::ofstream(root_ / "gtstudio_dataset.json", std::ios::trunc)
+      << R"({"imposters": [{"scene": 1, "name": "mug", "model_to_scene": )" << identity << ", "
+      << box << "}]}";
+  const auto d = openWillowDataset(root_);
+  ASSERT_EQ(d->imposters.size(), 1u);
+  EXPECT_EQ(d->imposters[0].name, "mug");
+  EXPECT_DOUBLE_EQ(d->imposters[0].bounds.max().z(), 0.2);
+}
+
 // "unexpected error: stoi" named no file.
 TEST_F(WillowErrors, InstanceNumberTooLargeForAnInt) {
   const fs::path file = ann("cloud_0000000000_object_03_12345678901234.txt");

@@ -8,11 +8,13 @@
 
 #include <opencv2/core.hpp>
 
+#include "gts/io/convert.h"
 #include "gts/io/open_dataset.h"
 #include "gts/io/pcd_io.h"
 #include "gts/io/willow_format.h"
 #include "gts/synth/camera_poses.h"
 #include "gts/synth/generator.h"
+#include "gts/synth/scene_layout.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -193,6 +195,47 @@ TEST(SynthDataset, BopOutputCarriesTheSameStatistics) {
       EXPECT_EQ(r.bboxVisib, c.bboxVisib);
       EXPECT_NEAR(r.visibFract, c.visibFract, 1e-6);
       EXPECT_EQ(cv::countNonZero(view->masksVisib[i]), c.pxCountVisib);
+    }
+  }
+}
+
+// Every imposter the layouts place is recorded (no standard layout has a place for it, so the
+// label sidecar holds it) where it stands, reads back from both formats and survives a
+// conversion: `score` counts the detections on them.
+TEST(SynthDataset, ImpostersAreRecordedWhereTheyStand) {
+  NullProgress progress;
+  SynthOptions o = SynthOptions::small();
+  o.scenes = 2;
+  o.viewsPerScene = 1;
+  const SynthContext ctx(o);
+  std::vector<ImposterPlacement> expected;
+  for (int s = 0; s < o.scenes; ++s) {
+    const SceneLayout layout = layoutScene(o, ctx.catalogue(), s);
+    for (const Placement& p : layout.placements)
+      if (ctx.catalogue()[std::size_t(p.object)].imposter)
+        expected.push_back({layout.sceneId, ctx.catalogue()[std::size_t(p.object)].name,
+                            p.modelToScene, ctx.catalogue()[std::size_t(p.object)].bounds()});
+  }
+  ASSERT_GE(expected.size(), 2u);
+  const fs::path willow = test::freshDir("synth_imposters"), bop = test::freshDir("synth_imp_bop");
+  synthesizeDataset(o, willow, progress);
+  auto ds = openDataset(willow);
+  convertDataset(*ds, DatasetFormat::Bop, bop, {}, progress);
+  for (const auto& read : {ds->imposters, openDataset(bop)->imposters}) {
+    ASSERT_EQ(read.size(), expected.size());
+    for (std::size_t i = 0; i < read.size(); ++i) {
+      EXPECT_EQ(read[i].sceneId, expected[i].sceneId);
+      EXPECT_EQ(read[i].name, expected[i].name);
+      EXPECT_LT((read[i].modelToScene.matrix() - expected[i].modelToScene.matrix()).norm(), 1e-9);
+      EXPECT_LT((read[i].bounds.min() - expected[i].bounds.min()).norm(), 1e-9);
+      EXPECT_LT((read[i].bounds.max() - expected[i].bounds.max()).norm(), 1e-9);
+      // Standing on the table (z = 0 in the scene frame), not under or above it.
+      double lowest = 1e9;
+      for (int c = 0; c < 8; ++c)
+        lowest = std::min(
+            lowest,
+            (read[i].modelToScene * read[i].bounds.corner(Eigen::AlignedBox3d::CornerType(c))).z());
+      EXPECT_NEAR(lowest, 0.0, 0.002) << read[i].name;
     }
   }
 }

@@ -57,7 +57,8 @@ class Dataset {
   std::size_t cachedViewCount() const;
 
   // Facts about the dataset that are not in the per-view files.
-  std::optional<Eigen::Vector3d> gravity;  // in the scene frame, unit length
+  std::optional<Eigen::Vector3d> gravity;    // in the scene frame, unit length
+  std::vector<ImposterPlacement> imposters;  // when the dataset records them (generated ones)
   // What the reader assumed or worked around, in words for the user.
   std::vector<std::string> notes;
 

@@ -47,6 +47,16 @@ struct VisibilityStats {
   Eigen::Vector4i bboxVisib{-1, -1, 0, 0};
 };
 
+// An object standing in a scene that is none of the dataset's objects (the generator's
+// imposters). It is not ground truth; a detection on it is a false positive of its own kind,
+// which `score` counts.
+struct ImposterPlacement {
+  int sceneId = 0;   // SceneInfo::id
+  std::string name;  // e.g. the generator's catalogue name
+  Eigen::Isometry3d modelToScene = Eigen::Isometry3d::Identity();
+  Eigen::AlignedBox3d bounds;  // in its model frame, metres
+};
+
 struct GtInstance {
   int objectId = 0;
   int instanceIndex = 0;  // K in TUW names: the k-th instance of this object in the view

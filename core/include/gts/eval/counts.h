@@ -10,6 +10,9 @@ struct Counts {
   int falseNegatives = 0;
   int ignored = 0;      // declared hypotheses matched to a don't-care instance: neither TP nor FP
   int notDeclared = 0;  // hypotheses below the threshold: not evaluated
+  // Of falsePositives: detections standing on an imposter the dataset records (an object that
+  // is none of the dataset's, which the paper's detector should reject).
+  int onImposters = 0;
 
   // The 0/0 cases are defined so that doing nothing wrong scores 1: precision is 1 when nothing
   // was declared (no false claims), recall is 1 when there was nothing to find. F is

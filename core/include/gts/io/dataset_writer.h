@@ -39,6 +39,8 @@ class DatasetWriter {
   // A test view with its ground truth (instances, their stats and masks when present).
   virtual void writeView(const SceneInfo& scene, const View& view) = 0;
   virtual void setGravity(const Eigen::Vector3d& gravityInSceneFrame) = 0;
+  // An imposter standing in a scene (kept in the label sidecar: no standard layout has a place).
+  virtual void addImposter(const ImposterPlacement& imposter) = 0;
   // Index files (BOP json, label sidecar). Nothing of the dataset is complete before this.
   virtual void finish() = 0;
 };

@@ -1,8 +1,8 @@
 #pragma once
 // GT Studio's sidecar `gtstudio_dataset.json` at a dataset's root. It carries what the standard
 // layouts have no place for (visibility labels with provenance, the gravity vector, the
-// generator's settings), so a dataset round-trips between formats without losing them. Readers
-// use it when present and ignore its absence.
+// generator's settings and imposters), so a dataset round-trips between formats without losing
+// them. Readers use it when present and ignore its absence.
 #include <Eigen/Core>
 #include <filesystem>
 #include <map>
@@ -25,6 +25,7 @@ struct LabelSidecar {
   // (scene id, view id, object id, instance index) -> label
   std::map<std::tuple<int, int, int, int>, Entry> labels;
   std::optional<Eigen::Vector3d> gravity;
+  std::vector<ImposterPlacement> imposters;
   std::string generator;  // free text, e.g. the synth settings
 
   void record(int sceneId, int viewId, const GtInstance& inst);
