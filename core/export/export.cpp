@@ -5,15 +5,14 @@
 #include "gts/export/export.h"
 
 #include <chrono>
-#include <exception>
 #include <functional>
-#include <future>
 #include <memory>
 
 #include "change_recorder.h"
 #include "corrected_view.h"
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
+#include "gts/common/parallel.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/bop_format.h"
 #include "gts/io/convert.h"
@@ -60,25 +59,10 @@ class FanOutWriter : public DatasetWriter {
   }
 
  private:
-  // Runs `f` on every writer, waits for all of them, then rethrows the first failure.
+  // Runs `f` on every writer at once (on the core's parallel loop) and rethrows the first
+  // failure once the others have stopped.
   void each(const std::function<void(DatasetWriter&)>& f) {
-    std::vector<std::future<void>> others;
-    for (std::size_t i = 1; i < writers_.size(); ++i)
-      others.push_back(std::async(std::launch::async, [&f, w = writers_[i]] { f(*w); }));
-    std::exception_ptr failure;
-    try {
-      if (!writers_.empty()) f(*writers_.front());
-    } catch (...) {
-      failure = std::current_exception();
-    }
-    for (auto& o : others) {
-      try {
-        o.get();
-      } catch (...) {
-        if (!failure) failure = std::current_exception();
-      }
-    }
-    if (failure) std::rethrow_exception(failure);
+    parallelFor(0, writers_.size(), [&](std::size_t i) { f(*writers_[i]); });
   }
 
   std::vector<DatasetWriter*> writers_;

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <mutex>
 #include <string>
-#include <system_error>
 #include <thread>
 
 #include "gts/common/error.h"
+#include "gts/common/parallel.h"
 #include "gts/dataset/plausible.h"
 #include "render_impl.h"
 
@@ -190,26 +190,13 @@ RenderOutput Renderer::render(const CameraIntrinsics& camera,
 
   int threads = options.threads > 0 ? options.threads : int(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, frame.tileCount());
+  // Each of `threads` workers of the core's loop takes tiles from a shared counter until none
+  // are left (tiles differ in cost: the background is cheap), so a worker that starts late or
+  // not at all only leaves more tiles to the others.
   std::atomic<int> nextTile{0};
-  const auto work = [&frame, &nextTile] { render_detail::traceTiles(frame, nextTile); };
-  // traceTiles cannot throw, but starting a thread can: the workers already started are joined
-  // however this function is left (a joinable std::thread destroyed would end the program).
-  struct Joiner {
-    std::vector<std::thread> threads;
-    ~Joiner() {
-      for (auto& t : threads)
-        if (t.joinable()) t.join();
-    }
-  } workers;
-  workers.threads.reserve(std::size_t(threads - 1));
-  for (int t = 1; t < threads; ++t) {
-    try {
-      workers.threads.emplace_back(work);
-    } catch (const std::system_error&) {
-      break;  // out of threads: the ones already running (and this one) take all the tiles
-    }
-  }
-  work();  // the calling thread works too
+  parallelFor(
+      0, std::size_t(threads), [&](std::size_t) { render_detail::traceTiles(frame, nextTile); },
+      threads);
   return out;
 }
 

@@ -1,13 +1,14 @@
 // The dataset loop: presets, training objects, test scenes, progress, cancellation and the
-// writer. View rendering runs on worker threads; writing stays on the calling thread and in
+// writer. Views are rendered on the core's parallel loop; they are written one at a time and in
 // order, so the output is the same whatever the thread timing.
 #include "gts/synth/synthesize.h"
 
-#include <deque>
-#include <future>
-#include <thread>
+#include <mutex>
+#include <optional>
+#include <vector>
 
 #include "gts/common/error.h"
+#include "gts/common/parallel.h"
 #include "gts/io/staged_folder.h"
 #include "gts/synth/generator.h"
 
@@ -64,21 +65,25 @@ void validate(const SynthOptions& o) {
           "image sizes must be at least 16 x 16");
 }
 
-// Runs produce(i) for i in [0, n) on up to `threads` workers ahead of the consumer and hands
-// the results to consume(i, result) on this thread, strictly in order.
+// Runs produce(i) for i in [0, n) on the core's parallel loop and consume(i, result) strictly
+// in order, one at a time (the writer takes one part at a time, and the output must not depend
+// on the scheduling): whichever worker finishes a result hands over every result that is next
+// in line, so writing overlaps with producing and nothing waits. n is a scene's views or an
+// object's training views, so at most that many results are held at once.
 template <class T, class Produce, class Consume>
-void orderedParallel(int n, int threads, Produce produce, Consume consume) {
-  std::deque<std::future<T>> pending;
-  int next = 0;
-  auto launch = [&]() { pending.push_back(std::async(std::launch::async, produce, next++)); };
-  while (next < n && static_cast<int>(pending.size()) < threads)
-    launch();
-  for (int i = 0; i < n; ++i) {
-    T value = pending.front().get();
-    pending.pop_front();
-    if (next < n) launch();
-    consume(i, std::move(value));
-  }
+void orderedParallel(int n, Produce produce, Consume consume) {
+  std::vector<std::optional<T>> results(std::size_t(std::max(0, n)));
+  std::mutex mutex;
+  std::size_t next = 0;  // the first result not yet consumed
+  parallelFor(0, results.size(), [&](std::size_t i) {
+    T value = produce(int(i));
+    std::lock_guard<std::mutex> lock(mutex);
+    results[i] = std::move(value);
+    for (; next < results.size() && results[next]; ++next) {
+      consume(int(next), std::move(*results[next]));
+      results[next].reset();
+    }
+  });
 }
 
 }  // namespace
@@ -88,7 +93,6 @@ SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesyste
   validate(options);
   progress.report(0.0, "making objects and textures");
   SynthContext ctx(options);
-  const int threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   std::vector<SceneLayout> layouts;
   for (int s = 0; s < options.scenes; ++s)
     layouts.push_back(layoutScene(options, ctx.catalogue(), s));
@@ -125,8 +129,7 @@ SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesyste
     const std::string stage = "object " + std::to_string(i + 1) + "/" +
                               std::to_string(options.objects) + " (" + spec.name + ")";
     orderedParallel<TrainingViewData>(
-        static_cast<int>(poses.size()), threads,
-        [&](int v) { return ctx.trainingView(i, v, poses[v]); },
+        static_cast<int>(poses.size()), [&](int v) { return ctx.trainingView(i, v, poses[v]); },
         [&](int v, TrainingViewData&& view) {
           progress.throwIfCancelled();
           cloud.add(view);
@@ -155,7 +158,7 @@ SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesyste
     const std::string stage =
         "scene " + std::to_string(layout.sceneId) + "/" + std::to_string(options.scenes);
     orderedParallel<View>(
-        nViews, threads, [&](int v) { return ctx.testView(layout, items, v); },
+        nViews, [&](int v) { return ctx.testView(layout, items, v); },
         [&](int v, View&& view) {
           progress.throwIfCancelled();
           if (observer) observer(info, view);

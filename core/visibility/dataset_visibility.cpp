@@ -1,15 +1,13 @@
 #include "gts/visibility/dataset_visibility.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <condition_variable>
-#include <exception>
 #include <map>
 #include <mutex>
 #include <thread>
 
 #include "gts/common/error.h"
+#include "gts/common/parallel.h"
 
 namespace gts {
 
@@ -212,65 +210,24 @@ DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
   // core when there are as many workers as cores; threads within a view would only contend).
   const int renderThreads = threads > 1 ? std::max(1, hardware / threads) : 0;
 
-  // Workers take views from a shared counter; this thread reports progress and watches for
-  // cancel, since a ProgressSink need not be thread-safe.
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex mutex;
-  std::condition_variable wake;
+  // Views on the core's loop; a worker reports under the lock (a sink takes one report at a
+  // time) and each view checks for cancel before it starts.
+  std::mutex reportMutex;
   std::size_t done = 0;
-  std::exception_ptr failure;
-  auto work = [&]() {
-    for (;;) {
-      if (stop.load()) return;
-      const std::size_t t = next.fetch_add(1);
-      if (t >= tasks.size()) return;
-      try {
+  parallelFor(
+      0, tasks.size(),
+      [&](std::size_t t) {
+        progress.throwIfCancelled();
         out.views[t] = computeView(dataset, renderer, handles, tasks[t], options, renderThreads);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        stop.store(true);
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      ++done;
-      wake.notify_all();
-    }
-  };
-  // Joins the workers however this function is left (a sink's report() may throw too).
-  struct Pool {
-    std::atomic<bool>& stop;
-    std::vector<std::thread> threads;
-    ~Pool() {
-      stop.store(true);
-      for (auto& t : threads)
-        t.join();
-    }
-  } pool{stop, {}};
-  for (int t = 0; t < threads; ++t)
-    pool.threads.emplace_back(work);
-  // Cancel is checked before completion on every round, so a request seen before this returns
-  // always ends in gts::Cancelled, never in a partial result.
-  bool cancelled = false;
-  {
-    std::unique_lock<std::mutex> lock(mutex);
-    for (;;) {
-      if ((cancelled = progress.cancelled())) break;
-      if (done == tasks.size() || failure) break;
-      wake.wait_for(lock, std::chrono::milliseconds(50));
-      const std::size_t d = done;
-      lock.unlock();
-      progress.report(double(d) / double(tasks.size()),
-                      "visibility: view " + std::to_string(d) + "/" + std::to_string(tasks.size()));
-      lock.lock();
-    }
-  }
-  stop.store(true);
-  for (auto& t : pool.threads)
-    t.join();
-  pool.threads.clear();
-  if (cancelled) throw Cancelled();
-  if (failure) std::rethrow_exception(failure);
+        std::lock_guard<std::mutex> lock(reportMutex);
+        ++done;
+        progress.report(
+            double(done) / double(tasks.size()),
+            "visibility: view " + std::to_string(done) + "/" + std::to_string(tasks.size()));
+      },
+      options.threads > 0 ? threads : 0);
+  // A request seen before this returns always ends in gts::Cancelled, never in a result.
+  progress.throwIfCancelled();
   out.seconds = secondsSince(start);
   progress.report(1.0, "visibility: done");
   return out;

@@ -1,6 +1,6 @@
 #pragma once
-// Visibility of every ground-truth instance of a whole dataset: computeVisibility per view on a
-// pool of threads sharing one Renderer (each mesh added once), the sensitivity to delta, the
+// Visibility of every ground-truth instance of a whole dataset: computeVisibility per view on the
+// core's parallel loop, sharing one Renderer (each mesh added once), the sensitivity to delta, the
 // auto label under a LabelPolicy and the "needs review" flag. The dataset itself is not changed:
 // applyAutoLabels() turns a view's results into labels when a caller wants them.
 #include <cstddef>
