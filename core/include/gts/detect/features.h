@@ -37,7 +37,7 @@ struct FeatureParams {
   // find a consensus. 0 keeps the stride fixed.
   int minFeatures = 0;
   int minStride = 4;
-  // Width on the surface of the patch a SIFT descriptor describes (its 4 x 4 cells span three
+  // Width on the surface of the patch a SIFT descriptor describes (its 4 x 4 cells span six
   // times OpenCV's keypoint size), kept within [min, max] pixels.
   double siftPatchMetres = 0.04;
   double minSiftPatchPx = 12.0, maxSiftPatchPx = 72.0;
