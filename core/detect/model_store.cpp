@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "gts/dataset/dataset.h"
 #include "gts/detect/models.h"
 #include "gts/io/atomic_file.h"
@@ -216,12 +217,21 @@ std::string trainingInputHash(const Dataset& dataset, const TrainingParams& para
   h.add(paramsJson(params).dump());
   for (const ObjectModel& m : dataset.models()) {
     h.add(std::to_string(m.id));
-    for (const TrainingView& v : m.trainingViews)
-      for (const fs::path& f : {v.cloud, v.indices, v.pose, v.color})
+    for (const TrainingView& v : m.trainingViews) {
+      for (const fs::path& f : {v.cloud, v.indices, v.pose, v.color, v.depth, v.mask})
         if (!f.empty()) {
           h.add(f.filename().string());
           h.addFile(f);
         }
+      // BOP: the camera and the pose come from the scene's index, not from a file of their own.
+      if (v.cameraToObject)
+        for (int i = 0; i < 16; ++i)
+          h.add(formatNumber(v.cameraToObject->matrix()(i / 4, i % 4)));
+      if (v.intrinsics)
+        for (double x :
+             {v.intrinsics->fx, v.intrinsics->fy, v.intrinsics->cx, v.intrinsics->cy, v.depthScale})
+          h.add(formatNumber(x));
+    }
   }
   return h.hex();
 }

@@ -6,7 +6,7 @@
 #include "gts/common/parallel.h"
 #include "gts/dataset/dataset.h"
 #include "gts/io/pcd_io.h"
-#include "gts/io/willow_format.h"
+#include "gts/io/training_view.h"
 
 namespace gts::detect {
 
@@ -109,7 +109,7 @@ TrainingRun trainModels(const Dataset& dataset, const TrainingParams& params,
         ObjectTrainer trainer(m.id, m.name, params);
         for (const TrainingView& v : m.trainingViews) {
           progress.throwIfCancelled();
-          trainer.add(readWillowTrainingView(v));
+          trainer.add(readTrainingView(v));
           const int n = ++done;
           std::lock_guard<std::mutex> lock(reportMutex);
           progress.report(0.98 * n / std::max(1, totalViews),

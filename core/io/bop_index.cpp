@@ -56,7 +56,7 @@ fs::path findSplit(const fs::path& root, std::vector<std::string>& notes) {
     for (const auto& o : others)
       if (o != split.filename().string()) unused.push_back(o);
     if (!unused.empty()) {
-      note += "; other splits not read:";
+      note += "; other splits not read as test scenes:";
       for (const auto& u : unused)
         note += " " + u + "/";
     }

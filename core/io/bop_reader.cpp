@@ -12,6 +12,7 @@
 #include "bop_images.h"
 #include "bop_index.h"
 #include "bop_json.h"
+#include "bop_training_views.h"
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
 #include "gts/dataset/plausible.h"
@@ -252,8 +253,8 @@ std::unique_ptr<Dataset> openBopDataset(const fs::path& root) {
   else
     for (const auto& [id, folder] : bop::sceneFolders(split))
       scenes.push_back(readScene(id, folder, sidecar, *backend, objectIds));
-  if (fs::is_directory(root / "train") && split.filename() != "train")
-    notes.push_back("BOP: training views in train/ are not read");
+  if (const fs::path train = bop::findTrainingSplit(root, split); !train.empty())
+    bop::addTrainingViews(train, models, notes);
 
   for (int id : objectIds) {
     if (std::any_of(models.begin(), models.end(), [&](const ObjectModel& m) { return m.id == id; }))

@@ -7,7 +7,7 @@
 #include "gts/common/error.h"
 #include "gts/io/pcd_io.h"
 #include "gts/io/staged_folder.h"
-#include "gts/io/willow_format.h"
+#include "gts/io/training_view.h"
 
 namespace fs = std::filesystem;
 
@@ -75,7 +75,7 @@ void writeModels(const Dataset& source, DatasetWriter& writer,
     for (std::size_t i = 0; i < model.trainingViews.size(); ++i) {
       step("training view " + std::to_string(i + 1) + "/" +
            std::to_string(model.trainingViews.size()) + " of " + model.name);
-      writer.writeTrainingView(model, int(i), readWillowTrainingView(model.trainingViews[i]));
+      writer.writeTrainingView(model, int(i), readTrainingView(model.trainingViews[i]));
     }
   }
 }

@@ -44,6 +44,16 @@ expect_exit 1 "$CLI" detect "$D" --models "$M" --out "$WORK/q.csv" --params "$WO
 expect_in "$WORK/err" 'unknown parameter "rules.rnn"'
 [ ! -e "$WORK/q.csv" ] || fail "results written despite a bad parameters file"
 
+# A BOP dataset trains from its train/ split: the same training views as the TUW copy of the
+# same dataset, so the same feature counts.
+expect_exit 0 "$CLI" convert "$D" --to bop --out "$WORK/bop" --quiet
+expect_exit 0 "$CLI" train "$WORK/bop" --out "$WORK/bop_models" --quiet
+grep -qE '^trained 3 objects from [0-9]+ views' "$WORK/out" || fail "BOP training views not read"
+expect_exit 0 "$CLI" train "$D" --out "$WORK/tuw_models" --quiet
+[ "$(grep '^features:' "$WORK/out")" = "$(cd "$WORK" && "$CLI" train bop --out bop_models2 --quiet | grep '^features:')" ] ||
+  fail "BOP and TUW training views give different features"
+expect_exit 0 "$CLI" detect "$WORK/bop" --models "$WORK/bop_models" --out "$WORK/bop.csv" --quiet
+
 # sensor-stats on the real Kinect scene: the floor's bins and the depth step near 1 m.
 expect_exit 0 "$CLI" sensor-stats "$SHARED/data/pcl/milk_cartoon_all_small_clorox.pcd"
 grep -qE '^  1\.0-1\.1 m +[0-9]+ +[0-9.]+ mm +[0-9.]+ mm$' "$WORK/out" || fail "1.0 m bin"

@@ -11,8 +11,11 @@
 #include "gts/io/atomic_file.h"
 #include "gts/io/bop_format.h"
 #include "gts/io/open_dataset.h"
+#include "gts/io/pcd_io.h"
+#include "gts/io/training_view.h"
 #include "test_bop_data.h"
 #include "test_support.h"
+#include "test_willow_data.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -221,6 +224,57 @@ TEST(BopRoundTrip, TrainingViewsGoToTheTrainSplit) {
   const Eigen::Isometry3d m2c = tv.cameraToObject.inverse();
   EXPECT_NEAR(gt.at("7")[0].at("cam_t_m2c")[1].get<double>(), m2c.translation().y() * 1e3, 1e-9);
   EXPECT_EQ(gt.at("7")[0].at("obj_id"), 1);
+}
+
+// Training views written to train/ are read back (they were written and then ignored): each
+// annotated instance of a train/ image is a training view of its object, with the colour, the
+// depth as a cloud, the object's pixels from its visible mask and the pose from scene_gt.json.
+TEST(BopRoundTrip, TrainingViewsReadBack) {
+  const auto d = test::makeBopTestData();
+  const fs::path root = test::freshDir("bop_train_read");
+  auto writer = makeBopWriter(root);
+  writer->writeModel(d.models[0], d.meshes[0], cv::Mat(), cv::Mat());
+  writer->writeView(d.scene, d.views[0]);  // a test split, so train/ holds the training views
+  std::vector<TrainingViewData> written;
+  for (int i = 0; i < 2; ++i) {
+    TrainingViewData tv;
+    tv.intrinsics = d.views[0].intrinsics;
+    tv.color = d.views[0].color.clone();
+    tv.color.at<cv::Vec3b>(2, 2) = cv::Vec3b(10, 20, 30 + i);
+    tv.cloud = cloudFromDepth(cv::Mat(48, 64, CV_32F, cv::Scalar(0.5f + 0.1f * i)), tv.intrinsics);
+    tv.objectIndices = {0, 65, 64 * 47 + 63 - i};
+    tv.cameraToObject = test::testPose(0.4 + i, {0, 0, 1}, {0.1, 0.2, -0.5});
+    writer->writeTrainingView(d.models[0], i, tv);
+    written.push_back(tv);
+  }
+  writer->finish();
+
+  const auto ds = openDataset(root);
+  const ObjectModel* m = ds->model(d.models[0].id);
+  ASSERT_NE(m, nullptr);
+  ASSERT_EQ(m->trainingViews.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const TrainingViewData r = readTrainingView(m->trainingViews[i]);
+    const TrainingViewData& w = written[i];
+    EXPECT_TRUE(sameImage(r.color, w.color));
+    EXPECT_EQ(r.objectIndices, w.objectIndices);
+    expectPoseNear(r.cameraToObject, w.cameraToObject);
+    EXPECT_DOUBLE_EQ(r.intrinsics.fx, w.intrinsics.fx);
+    EXPECT_DOUBLE_EQ(r.intrinsics.cy, w.intrinsics.cy);
+    EXPECT_EQ(r.intrinsics.width, 64);
+    ASSERT_EQ(r.cloud.size(), w.cloud.size());
+    EXPECT_NEAR(r.cloud.at<cv::Vec3f>(10, 20)[2], w.cloud.at<cv::Vec3f>(10, 20)[2], 1e-4);
+    EXPECT_NEAR(r.cloud.at<cv::Vec3f>(10, 20)[0], w.cloud.at<cv::Vec3f>(10, 20)[0], 1e-4);
+  }
+
+  // A mask of another size, and a colour image given as depth: refused with the file named.
+  const fs::path train = root / "train" / "000001";
+  cv::imwrite((train / "mask_visib" / "000001_000000.png").string(),
+              cv::Mat(10, 10, CV_8U, cv::Scalar(255)));
+  test::expectErrorNaming([&] { readTrainingView(m->trainingViews[1]); }, "000001_000000.png");
+  fs::copy_file(train / "rgb" / "000000.png", train / "depth" / "000000.png",
+                fs::copy_options::overwrite_existing);
+  test::expectErrorNaming([&] { readTrainingView(m->trainingViews[0]); }, "000000.png");
 }
 
 TEST(BopRoundTrip, ViewsOfDifferentSizesAndJpegColour) {

@@ -23,11 +23,19 @@ VisibilityLabel visibilityLabelFromString(const std::string& s);
 Provenance provenanceFromString(const std::string& s);
 
 // One training view of an object (TUW: models/object_NN/views/).
+// One training view of an object, as its layout stores it. TUW: cloud, indices and pose files
+// (colour PNG optional). BOP (train*/NNNNNN/): colour, depth and the object's visible mask as
+// images, the camera and the pose from the scene's JSON index (read at open).
 struct TrainingView {
-  std::filesystem::path cloud;    // organized XYZRGB PCD
-  std::filesystem::path indices;  // object pixel indices (txt or PCD)
-  std::filesystem::path pose;     // 4x4 pose file
-  std::filesystem::path color;    // PNG, when the layout has one
+  std::filesystem::path cloud;                      // TUW: organized XYZRGB PCD
+  std::filesystem::path indices;                    // TUW: object pixel indices (txt or PCD)
+  std::filesystem::path pose;                       // TUW: 4x4 pose file
+  std::filesystem::path color;                      // PNG, when the layout has one
+  std::filesystem::path depth;                      // BOP: 16-bit depth PNG
+  std::filesystem::path mask;                       // BOP: the object's mask_visib (or mask) PNG
+  double depthScale = 1.0;                          // BOP: depth unit in mm
+  std::optional<CameraIntrinsics> intrinsics;       // BOP: cam_K (size from the images)
+  std::optional<Eigen::Isometry3d> cameraToObject;  // BOP: the inverse of scene_gt's pose
 };
 
 struct ObjectModel {
