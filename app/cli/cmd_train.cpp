@@ -57,6 +57,8 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
               << "features: sift " << features[0] << ", colour " << features[1] << ", shape "
               << features[2] << "\n"
               << "wrote " << args->out << "\n";
+    for (const std::string& note : run.rendered)
+      std::cout << "note: " << note << "\n";
     for (const std::string& note : run.notes)
       std::cout << "note: " << note << "\n";
     exitCode = run.notes.empty() ? kOk : kIncomplete;

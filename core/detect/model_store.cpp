@@ -58,6 +58,7 @@ nlohmann::json paramsJson(const TrainingParams& p) {
   return {{"leaf", p.leaf},
           {"hold_out_every", p.holdOutEvery},
           {"hold_out_eps3d", p.holdOutEps3d},
+          {"rendered_views", p.renderedViews},
           {"stride", f.stride},
           {"sift_patch_m", f.siftPatchMetres},
           {"sift_patch_px", {f.minSiftPatchPx, f.maxSiftPatchPx}},
@@ -72,6 +73,7 @@ TrainingParams paramsFrom(const nlohmann::json& j) {
   p.leaf = j.at("leaf").get<double>();
   p.holdOutEvery = j.at("hold_out_every").get<int>();
   p.holdOutEps3d = j.at("hold_out_eps3d").get<double>();
+  p.renderedViews = j.value("rendered_views", p.renderedViews);
   f.stride = j.at("stride").get<int>();
   f.siftPatchMetres = j.at("sift_patch_m").get<double>();
   f.minSiftPatchPx = j.at("sift_patch_px").at(0).get<double>();
@@ -217,6 +219,11 @@ std::string trainingInputHash(const Dataset& dataset, const TrainingParams& para
   h.add(paramsJson(params).dump());
   for (const ObjectModel& m : dataset.models()) {
     h.add(std::to_string(m.id));
+    // Rendered training views come from the mesh (and its texture beside it).
+    if (m.trainingViews.empty() && !m.meshFile.empty()) {
+      h.add(m.meshFile.filename().string());
+      h.addFile(m.meshFile);
+    }
     for (const TrainingView& v : m.trainingViews) {
       for (const fs::path& f : {v.cloud, v.indices, v.pose, v.color, v.depth, v.mask})
         if (!f.empty()) {

@@ -1,10 +1,14 @@
 #include "gts/detect/training.h"
 
 #include <atomic>
+#include <map>
+#include <memory>
 #include <mutex>
 
+#include "gts/common/error.h"
 #include "gts/common/parallel.h"
 #include "gts/dataset/dataset.h"
+#include "gts/detect/rendered_views.h"
 #include "gts/io/pcd_io.h"
 #include "gts/io/training_view.h"
 
@@ -88,11 +92,33 @@ TrainingRun trainModels(const Dataset& dataset, const TrainingParams& params,
   run.models.params = params;
   run.models.inputHash = trainingInputHash(dataset, params);
   std::vector<const ObjectModel*> todo;
+  // Objects without training views but with a coloured mesh are trained on rendered views.
+  std::map<int, std::shared_ptr<RenderedViews>> rendered;
   int totalViews = 0;
   for (const ObjectModel& m : dataset.models()) {
     if (m.trainingViews.empty()) {
-      run.notes.push_back("object " + std::to_string(m.id) + " (" + m.name +
-                          ") has no training views: not trained");
+      std::shared_ptr<const Mesh> mesh;
+      try {
+        mesh = dataset.mesh(m.id);
+      } catch (const Error&) {
+      }
+      const std::string what = "object " + std::to_string(m.id) + " (" + m.name + ")";
+      if (!mesh) {
+        run.notes.push_back(what + " has neither training views nor a mesh: not trained");
+        continue;
+      }
+      if (!hasColour(*mesh)) {
+        run.notes.push_back(what +
+                            " has no training views and its mesh no texture or vertex colours: "
+                            "not trained");
+        continue;
+      }
+      auto views = std::make_shared<RenderedViews>(mesh, params.renderedViews, unsigned(m.id));
+      run.rendered.push_back(what + " has no training views: trained on " +
+                             std::to_string(views->count()) + " views rendered from its mesh");
+      totalViews += views->count();
+      rendered[m.id] = std::move(views);
+      todo.push_back(&m);
       continue;
     }
     todo.push_back(&m);
@@ -107,9 +133,12 @@ TrainingRun trainModels(const Dataset& dataset, const TrainingParams& params,
       [&](std::size_t i) {
         const ObjectModel& m = *todo[i];
         ObjectTrainer trainer(m.id, m.name, params);
-        for (const TrainingView& v : m.trainingViews) {
+        const auto r = rendered.find(m.id);
+        const int views = r != rendered.end() ? r->second->count() : int(m.trainingViews.size());
+        for (int v = 0; v < views; ++v) {
           progress.throwIfCancelled();
-          trainer.add(readTrainingView(v));
+          trainer.add(r != rendered.end() ? r->second->view(v)
+                                          : readTrainingView(m.trainingViews[std::size_t(v)]));
           const int n = ++done;
           std::lock_guard<std::mutex> lock(reportMutex);
           progress.report(0.98 * n / std::max(1, totalViews),

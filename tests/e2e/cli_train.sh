@@ -53,6 +53,13 @@ expect_exit 0 "$CLI" train "$D" --out "$WORK/tuw_models" --quiet
 [ "$(grep '^features:' "$WORK/out")" = "$(cd "$WORK" && "$CLI" train bop --out bop_models2 --quiet | grep '^features:')" ] ||
   fail "BOP and TUW training views give different features"
 expect_exit 0 "$CLI" detect "$WORK/bop" --models "$WORK/bop_models" --out "$WORK/bop.csv" --quiet
+# Without train/, every object (textured meshes) trains on 40 views rendered from its mesh.
+rm -rf "$WORK/bop/train"
+expect_exit 0 "$CLI" train "$WORK/bop" --out "$WORK/rendered_models" --quiet
+[ "$(grep -c 'trained on 40 views rendered from its mesh' "$WORK/out")" = 3 ] ||
+  fail "objects without training views must train on rendered views"
+expect_exit 0 "$CLI" detect "$WORK/bop" --models "$WORK/rendered_models" --out "$WORK/r.csv" --quiet
+grep -qE '^detected [1-9][0-9]* objects' "$WORK/out" || fail "nothing detected with rendered models"
 
 # sensor-stats on the real Kinect scene: the floor's bins and the depth step near 1 m.
 expect_exit 0 "$CLI" sensor-stats "$SHARED/data/pcl/milk_cartoon_all_small_clorox.pcd"

@@ -3,14 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <fstream>
 
 #include <opencv2/core.hpp>
 
 #include "detect_data.h"
 #include "gts/common/error.h"
+#include "gts/detect/rendered_views.h"
 #include "gts/detect/training.h"
 #include "gts/io/atomic_file.h"
+#include "gts/io/convert.h"
 
 namespace fs = std::filesystem;
 
@@ -159,6 +162,61 @@ TEST(Training, CancelStopsTraining) {
     bool cancelled() const override { return reports > 3; }
   } progress;
   EXPECT_THROW(trainModels(*d, {}, progress), Cancelled);
+}
+
+}  // namespace
+}  // namespace gts::detect
+
+namespace gts::detect {
+namespace {
+
+// A dataset with meshes but no training views (a BOP dataset without train/): every object
+// whose mesh has colour is trained on 40 views rendered around it, each showing the object
+// where its pose says; a mesh without colour is named in a note and not trained.
+TEST(Training, ObjectsWithoutTrainingViewsTrainOnViewsRenderedFromTheirMesh) {
+  const auto source = openDataset(test::smallDetectDataset());
+  const auto bop = test::freshDir("detect_no_train");
+  NullProgress progress;
+  convertDataset(*source, DatasetFormat::Bop, bop, {}, progress);
+  std::filesystem::remove_all(bop / "train");
+  const auto d = openDataset(bop);
+  for (const ObjectModel& m : d->models())
+    ASSERT_TRUE(m.trainingViews.empty());
+
+  const auto mesh = d->mesh(d->models()[0].id);
+  ASSERT_TRUE(hasColour(*mesh));
+  const RenderedViews views(mesh, 40, 1);
+  EXPECT_EQ(views.count(), 40);
+  const Eigen::Vector3d centre = 0.5 * (mesh->minCorner() + mesh->maxCorner()).cast<double>();
+  for (int v : {0, 13, 39}) {
+    const TrainingViewData view = views.view(v);
+    ASSERT_GT(view.objectIndices.size(), 1000u) << "view " << v;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (int idx : view.objectIndices) {
+      const cv::Vec3f p = view.cloud.at<cv::Vec3f>(idx / view.cloud.cols, idx % view.cloud.cols);
+      if (!std::isfinite(p[2])) continue;
+      mean += view.cameraToObject * Eigen::Vector3d(p[0], p[1], p[2]);
+      ++n;
+    }
+    ASSERT_GT(n, 0);
+    EXPECT_LT((mean / n - centre).norm(), 0.5 * mesh->diameter()) << "view " << v;
+  }
+
+  const TrainingRun run = trainModels(*d, {}, progress);
+  EXPECT_TRUE(run.notes.empty());
+  EXPECT_EQ(run.rendered.size(), d->models().size());
+  ASSERT_EQ(run.models.objects.size(), d->models().size());
+  for (const TrainedObject& o : run.models.objects) {
+    EXPECT_EQ(o.trainingViews, 40);
+    EXPECT_GT(o.of(Modality::Sift).size(), 1000);
+    EXPECT_GT(o.cloud.size(), 500u);
+  }
+
+  Mesh grey = *mesh;
+  grey.texture = cv::Mat();
+  grey.colors.clear();
+  EXPECT_FALSE(hasColour(grey));
 }
 
 }  // namespace

@@ -28,6 +28,7 @@ struct TrainingParams {
   double leaf = 0.005;         // voxel grid of each view's features and of the model cloud
   int holdOutEvery = 9;        // views 0, 9, 18, ... are also checked as held-out test views
   double holdOutEps3d = 0.01;  // the detector's default 3D tolerance (PoseParams::eps3d)
+  int renderedViews = 40;      // rendered from the mesh of an object without training views
 };
 
 // One object's models, all in the object (model) frame, metres.

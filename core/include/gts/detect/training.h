@@ -37,10 +37,14 @@ struct TrainingRun {
   ModelSet models;
   int views = 0;                   // training views read
   std::vector<std::string> notes;  // objects that could not be trained, and why
+  // Objects without training views trained on views rendered from their coloured mesh.
+  std::vector<std::string> rendered;
 };
 
 // Every object of `dataset` that has training views (read with the dataset's reader; a view
-// that cannot be read is an error naming its file). Reports per view; cancellable.
+// that cannot be read is an error naming its file), and every object without them whose mesh
+// has colour, on TrainingParams::renderedViews views rendered from it (see rendered_views.h).
+// Reports per view; cancellable.
 TrainingRun trainModels(const Dataset& dataset, const TrainingParams& params,
                         ProgressSink& progress, int threads = 0);
 
