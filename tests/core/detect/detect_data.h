@@ -8,6 +8,7 @@
 
 #include "gts/common/progress.h"
 #include "gts/dataset/dataset.h"
+#include "gts/detect/training.h"
 #include "gts/io/open_dataset.h"
 #include "gts/synth/synthesize.h"
 #include "test_support.h"
@@ -32,6 +33,16 @@ inline const std::filesystem::path& smallDetectDataset() {
     return d;
   }();
   return dir;
+}
+
+// The shared dataset's models with default training (trained once per test binary).
+inline const detect::ModelSet& smallDetectModels() {
+  static const detect::ModelSet m = [] {
+    const auto d = openDataset(smallDetectDataset());
+    NullProgress progress;
+    return detect::trainModels(*d, {}, progress).models;
+  }();
+  return m;
 }
 
 // Asks to stop after `after` checks, and keeps the longest time between two checks: how long a

@@ -13,12 +13,7 @@ namespace gts::detect {
 namespace {
 
 const ModelSet& models() {
-  static const ModelSet m = [] {
-    const auto d = openDataset(test::smallDetectDataset());
-    NullProgress progress;
-    return trainModels(*d, {}, progress).models;
-  }();
-  return m;
+  return test::smallDetectModels();
 }
 
 TEST(Detector, EveryClusterGetsItsCandidatesScoresAndADecision) {

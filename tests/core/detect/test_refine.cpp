@@ -14,12 +14,7 @@ namespace gts::detect {
 namespace {
 
 const ModelSet& models() {
-  static const ModelSet m = [] {
-    const auto d = openDataset(test::smallDetectDataset());
-    NullProgress progress;
-    return trainModels(*d, {}, progress).models;
-  }();
-  return m;
+  return test::smallDetectModels();
 }
 
 struct Case {
