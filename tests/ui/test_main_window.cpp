@@ -278,6 +278,39 @@ class MainWindowTest : public QObject {
     QCOMPARE(w.browser()->topLevelItemCount(), 3);
   }
 
+  void theShownRowsOutliveTheDatasetTheyCameFrom() {
+    // Opening another dataset lets the old one go while its view's rows are still on show (the
+    // new first view is loading): painting them read a freed Dataset (a crash under ThreadSanitizer
+    // in CI). The table now shares the dataset it names objects from.
+    MainWindow w;
+    w.setErrorDialogsEnabled(false);
+    w.show();
+    open(w);
+    QAbstractItemModel* rows = w.instanceTable()->model();
+    const QString name = rows->index(0, gts::ui::InstanceTableModel::Object).data().toString();
+    QVERIFY(!name.isEmpty() && !name.startsWith("?"));
+
+    QString paintedMeanwhile;
+    connect(&w, &MainWindow::datasetOpened, this, [&] {
+      w.instanceTable()->viewport()->repaint();
+      paintedMeanwhile = rows->index(0, gts::ui::InstanceTableModel::Object).data().toString();
+    });
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.openDataset(dataset_);
+    QVERIFY(shown.wait(30000));
+    QCOMPARE(paintedMeanwhile, name);
+
+    // The model on its own: the dataset handed to it stays alive as long as it shows rows.
+    gts::ui::InstanceTableModel model;
+    std::shared_ptr<const gts::Dataset> dataset = gts::openDataset(dataset_.toStdString());
+    const std::weak_ptr<const gts::Dataset> watch = dataset;
+    model.setBundle(w.currentBundle(), std::move(dataset));
+    QVERIFY(!watch.expired());
+    QCOMPARE(model.index(0, gts::ui::InstanceTableModel::Object).data().toString(), name);
+    model.setBundle(nullptr, nullptr);
+    QVERIFY(watch.expired());
+  }
+
   void exportsAndReloadsIdentically() {
     MainWindow w;
     w.setErrorDialogsEnabled(false);

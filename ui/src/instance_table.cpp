@@ -92,10 +92,10 @@ double sensitivitySpread(const InstanceVisibility& v) {
 InstanceTableModel::InstanceTableModel(QObject* parent) : QAbstractTableModel(parent) {}
 
 void InstanceTableModel::setBundle(std::shared_ptr<const ViewBundle> bundle,
-                                   const Dataset* dataset) {
+                                   std::shared_ptr<const Dataset> dataset) {
   beginResetModel();
   bundle_ = std::move(bundle);
-  dataset_ = dataset;
+  dataset_ = std::move(dataset);
   endResetModel();
 }
 
@@ -248,9 +248,10 @@ InstanceTable::InstanceTable(QWidget* parent) : QTableView(parent) {
   });
 }
 
-void InstanceTable::setBundle(std::shared_ptr<const ViewBundle> bundle, const Dataset* dataset) {
+void InstanceTable::setBundle(std::shared_ptr<const ViewBundle> bundle,
+                              std::shared_ptr<const Dataset> dataset) {
   updating_ = true;
-  model_->setBundle(std::move(bundle), dataset);
+  model_->setBundle(std::move(bundle), std::move(dataset));
   resizeColumnsToContents();
   updating_ = false;
 }

@@ -256,7 +256,7 @@ void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
   selectedHypothesis_ = -1;
   cloudView_->setBundle(bundle_);
   imageView_->setBundle(bundle_, bundle_->hypothesisMasks);
-  instances_->setBundle(bundle_, dataset_.get());
+  instances_->setBundle(bundle_, dataset_);
   hypothesisTable_->setBundle(bundle_);
   selectInstance(selectedInstance_);
 }
@@ -288,7 +288,7 @@ void MainWindow::showEmptyView(const QString& error) {
   cloudView_->setBundle(nullptr);
   imageView_->setBundle(nullptr);
   imageView_->setPlaceholderText("This view cannot be loaded:\n\n" + error);
-  instances_->setBundle(nullptr, dataset_.get());
+  instances_->setBundle(nullptr, dataset_);
   hypothesisTable_->setBundle(nullptr);
   selectInstance(-1);
   markBrowserItem(error);

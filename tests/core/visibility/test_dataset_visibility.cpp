@@ -84,7 +84,8 @@ std::unique_ptr<Dataset> makeDataset(int failingView = -1) {
                                    std::vector<SceneInfo>{scene});
 }
 
-// Reports are recorded; cancelled() turns true on its n-th call (never when n = 0).
+// Reports are recorded; cancelled() turns true on its n-th call (never when n = 0). Views run in
+// parallel and ask cancelled() from several workers at once (progress.h), so the count is atomic.
 class ScriptedProgress : public ProgressSink {
  public:
   explicit ScriptedProgress(int cancelOnCall = 0) : cancelOnCall_(cancelOnCall) {}
@@ -94,7 +95,7 @@ class ScriptedProgress : public ProgressSink {
 
  private:
   int cancelOnCall_;
-  mutable int calls_ = 0;
+  mutable std::atomic<int> calls_{0};
 };
 
 TEST(DatasetVisibility, EveryViewComputedAndObjectsWithoutMeshSkipped) {

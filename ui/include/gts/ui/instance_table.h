@@ -32,7 +32,7 @@ class InstanceTableModel : public QAbstractTableModel {
     ColumnCount
   };
   explicit InstanceTableModel(QObject* parent = nullptr);
-  void setBundle(std::shared_ptr<const ViewBundle> bundle, const Dataset* dataset);
+  void setBundle(std::shared_ptr<const ViewBundle> bundle, std::shared_ptr<const Dataset> dataset);
 
   int rowCount(const QModelIndex& parent = {}) const override;
   int columnCount(const QModelIndex& parent = {}) const override;
@@ -47,14 +47,16 @@ class InstanceTableModel : public QAbstractTableModel {
 
  private:
   std::shared_ptr<const ViewBundle> bundle_;
-  const Dataset* dataset_ = nullptr;
+  // Shared, not borrowed: the rows of the view shown paint until the next view replaces them,
+  // which may be after the window has opened another dataset and let this one go.
+  std::shared_ptr<const Dataset> dataset_;
 };
 
 class InstanceTable : public QTableView {
   Q_OBJECT
  public:
   explicit InstanceTable(QWidget* parent = nullptr);
-  void setBundle(std::shared_ptr<const ViewBundle> bundle, const Dataset* dataset);
+  void setBundle(std::shared_ptr<const ViewBundle> bundle, std::shared_ptr<const Dataset> dataset);
   // Selects the row of instance `index` (-1 clears) without emitting instanceSelected.
   void selectInstance(int index);
   int selectedInstance() const;
