@@ -8,8 +8,6 @@
 #include <QLabel>
 #include <QLockFile>
 #include <QMessageBox>
-#include <QProgressBar>
-#include <QPushButton>
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
@@ -22,10 +20,11 @@
 #include "gts/annotate/history.h"
 #include "gts/dataset/dataset.h"
 #include "gts/ui/cloud_view.h"
-#include "gts/ui/gui_progress.h"
 #include "gts/ui/hypothesis_table.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_table.h"
+#include "gts/ui/job_manager.h"
+#include "gts/ui/jobs_bar.h"
 #include "gts/ui/properties_panel.h"
 #include "gts/ui/score_panel.h"
 #include "gts/ui/undo_adapter.h"
@@ -38,7 +37,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setWindowTitle("GT Studio");
   setObjectName("MainWindow");
   undoStack_ = new QUndoStack(this);
-  cancelToken_ = std::make_shared<CancelToken>();
+  jobs_ = new JobManager(this);
 
   cloudView_ = new CloudView(this);
   cloudView_->setObjectName("CloudView");
@@ -102,7 +101,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 }
 
 MainWindow::~MainWindow() {
-  cancelToken_->cancelled = true;
+  // No worker may outlive the window with a job of it still running.
+  jobs_->cancelAllAndWait();
   delete undoAdapter_;  // before the history it observes is destroyed with the members
   undoAdapter_ = nullptr;
 }
@@ -181,16 +181,8 @@ void MainWindow::buildStatusBar() {
   cursorLabel_->setObjectName("CursorLabel");
   cursorLabel_->setMinimumWidth(260);
   statusBar()->addPermanentWidget(cursorLabel_);
-  progress_ = new QProgressBar(this);
-  progress_->setObjectName("Progress");
-  progress_->setMaximumWidth(180);
-  progress_->setVisible(false);
-  statusBar()->addPermanentWidget(progress_);
-  cancel_ = new QPushButton("Cancel", this);
-  cancel_->setObjectName("CancelButton");
-  cancel_->setVisible(false);
-  connect(cancel_, &QPushButton::clicked, this, [this] { cancelToken_->cancelled = true; });
-  statusBar()->addPermanentWidget(cancel_);
+  jobsBar_ = new JobsBar(jobs_, this);
+  statusBar()->addPermanentWidget(jobsBar_);
 }
 
 void MainWindow::setTabbedViews(bool tabbed) {
@@ -215,18 +207,6 @@ void MainWindow::setTabbedViews(bool tabbed) {
     setCentralWidget(splitter_);
     splitter_->setVisible(true);
   }
-}
-
-void MainWindow::setBusy(const QString& what, bool cancellable) {
-  statusLabel_->setText(what);
-  progress_->setRange(0, 0);
-  progress_->setVisible(true);
-  cancel_->setVisible(cancellable);
-}
-
-void MainWindow::setIdle() {
-  progress_->setVisible(false);
-  cancel_->setVisible(false);
 }
 
 void MainWindow::reportError(const QString& message) {

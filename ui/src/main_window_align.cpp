@@ -42,26 +42,25 @@ std::optional<Eigen::Vector3d> pointAt(const CameraIntrinsics& k, int u, int v, 
 }  // namespace
 
 void MainWindow::snapSelected() {
-  if (!selectedKey() || snapping_) return;
+  if (!selectedKey() || jobs_->running(JobKind::Snap)) return;
   const auto mesh = bundle_->meshes[selectedInstance_];
   if (!mesh) {
     reportError("Cannot snap: the object has no mesh");
     return;
   }
-  snapping_ = true;
   const auto view = bundle_->view;
   const Eigen::Isometry3d start = selectedPose();
   const int scene = bundle_->sceneIndex, viewIndex = bundle_->viewIndex,
             instance = selectedInstance_;
-  setBusy("Snapping the pose to the observed points (ICP) …", false);
-  runInBackground<SnapResult>(
-      this,
-      [view, mesh, start] {
+  const JobPtr job =
+      jobs_->start(JobKind::Snap, "Snapping the pose to the observed points (ICP)", false);
+  if (!job) return;
+  runJob<SnapResult>(
+      this, jobs_, job,
+      [view, mesh, start](Job&) {
         return std::make_shared<SnapResult>(snapPose(view->cloud, *mesh, start));
       },
       [this, scene, viewIndex, instance, start](const Outcome<SnapResult>& result) {
-        snapping_ = false;
-        setIdle();
         if (!result.value) {
           reportError("Snap failed: " + result.error);
           Q_EMIT snapped(false);

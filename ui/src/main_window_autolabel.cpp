@@ -10,7 +10,6 @@
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
 #include "gts/render/renderer.h"
-#include "gts/ui/gui_progress.h"
 #include "gts/ui/main_window.h"
 #include "gts/visibility/dataset_visibility.h"
 #include "run_in_background.h"
@@ -26,13 +25,17 @@ struct DatasetLabels {
 }  // namespace
 
 void MainWindow::autoLabelDataset() {
-  if (!dataset_ || !document_ || exporting_ || labelling_) {
-    reportError(!dataset_    ? "Open a dataset first"
-                : labelling_ ? "The automatic labels are being computed already"
-                             : "Cannot label now: an export is running");
+  if (!dataset_ || !document_) {
+    reportError("Open a dataset first");
     return;
   }
-  labelling_ = true;
+  QString refusal;
+  const JobPtr job = jobs_->start(JobKind::AutoLabel, "Computing the visibility of every instance",
+                                  true, &refusal);
+  if (!job) {
+    reportError("Cannot label now: " + refusal);
+    return;
+  }
   // The labels are computed for the document as it is now; a result for another document or
   // a later state (an edit moved a pose meanwhile) is dropped rather than applied stale.
   const AnnotationDocument* forDocument = document_.get();
@@ -47,23 +50,19 @@ void MainWindow::autoLabelDataset() {
     for (std::size_t v = 0; v < dataset_->scenes()[s].views.size(); ++v)
       truth->push_back({s, v, document_->instances(s, v), document_->keys(s, v)});
 
-  auto token = std::make_shared<CancelToken>();
-  cancelToken_ = token;
-  auto progress = std::make_shared<GuiProgress>(progress_, token);
-  setBusy("Computing the visibility of every instance …", true);
   auto dataset = dataset_;
-  runInBackground<DatasetLabels>(
-      this,
-      [dataset, truth, progress] {
+  runJob<DatasetLabels>(
+      this, jobs_, job,
+      [dataset, truth](Job& progress) {
         auto out = std::make_shared<DatasetLabels>();
         const DatasetVisibilityOptions options;  // occluder-aware rule, default policy
         Renderer renderer;
         const auto handles = addDatasetMeshes(*dataset, renderer, out->notes);
         for (std::size_t i = 0; i < truth->size(); ++i) {
-          progress->throwIfCancelled();
+          progress.throwIfCancelled();
           const ViewTruth& t = (*truth)[i];
-          progress->report(double(i) / double(truth->size()),
-                           "Visibility of " + dataset->scenes()[t.scene].name);
+          progress.report(double(i) / double(truth->size()),
+                          "Visibility of " + dataset->scenes()[t.scene].name);
           const auto view = dataset->view(t.scene, t.view);
           const ViewResult r =
               computeInstancesVisibility(*view, t.instances, renderer, handles, options);
@@ -75,12 +74,10 @@ void MainWindow::autoLabelDataset() {
             out->labels.push_back({t.keys[k], ir.autoLabel, ir.fraction});
           }
         }
-        progress->report(1.0, "Visibility done");
+        progress.report(1.0, "Visibility done");
         return out;
       },
       [this, forDocument, forRevision](const Outcome<DatasetLabels>& result) {
-        labelling_ = false;
-        setIdle();
         if (!result.value) {
           reportError("Automatic labels failed: " + result.error);
           Q_EMIT datasetAutoLabelled(-1);

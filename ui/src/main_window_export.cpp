@@ -21,39 +21,35 @@
 #include "gts/dataset/dataset.h"
 #include "gts/export/export.h"
 #include "gts/io/convert.h"
-#include "gts/ui/gui_progress.h"
 #include "gts/ui/main_window.h"
 #include "number_text.h"
 #include "run_in_background.h"
 
 namespace gts::ui {
 
-std::shared_ptr<GuiProgress> MainWindow::beginExport(const QString& refusal, const QString& what) {
-  const QString why = exporting_ ? QString("an export is already running") : refusal;
-  if (!why.isEmpty()) {
+JobPtr MainWindow::beginExport(const QString& refusal, const QString& what) {
+  QString why = refusal;
+  JobPtr job;
+  if (why.isEmpty()) job = jobs_->start(JobKind::Export, what, true, &why);
+  if (!job) {
     reportError("Cannot export: " + why);
     Q_EMIT exportFailed(why);
-    return nullptr;
   }
-  exporting_ = true;
-  auto token = std::make_shared<CancelToken>();
-  cancelToken_ = token;
-  setBusy(what, true);
-  return std::make_shared<GuiProgress>(progress_, token);
+  return job;
 }
 
 void MainWindow::exportDataset(const QString& format, const QString& folder, bool force) {
   const auto progress =
-      beginExport(dataset_ ? QString() : "open a dataset first", "Exporting to " + folder + " …");
+      beginExport(dataset_ ? QString() : "open a dataset first", "Exporting to " + folder);
   if (!progress) return;
   auto dataset = dataset_;
-  runInBackground<QString>(
-      this,
-      [dataset, format, folder, force, progress] {
+  runJob<QString>(
+      this, jobs_, progress,
+      [dataset, format, folder, force](Job& progress) {
         std::vector<std::string> notes;
         try {
           notes = convertDataset(*dataset, datasetFormatFromString(format.toStdString()),
-                                 folder.toStdString(), WriterOptions{force}, *progress);
+                                 folder.toStdString(), WriterOptions{force}, progress);
         } catch (const Cancelled&) {
           throw Error("cancelled (nothing was written to the output folder)");
         }
@@ -63,8 +59,6 @@ void MainWindow::exportDataset(const QString& format, const QString& folder, boo
         return std::make_shared<QString>(message);
       },
       [this, folder](const Outcome<QString>& result) {
-        exporting_ = false;
-        setIdle();
         if (!result.value) {
           reportError("Export failed: " + result.error);
           Q_EMIT exportFailed(result.error);
@@ -79,7 +73,7 @@ void MainWindow::exportCorrected(const QString& folder, bool willow, bool bop, b
   const auto progress = beginExport(!document_        ? "open a dataset first"
                                     : !willow && !bop ? "choose Willow or BOP"
                                                       : "",
-                                    "Exporting the corrected ground truth to " + folder + " …");
+                                    "Exporting the corrected ground truth to " + folder);
   if (!progress) return;
   // The document is the GUI thread's: the worker gets its own copy of the corrections.
   auto doc = std::make_shared<const AnnotationDocument>(*document_);
@@ -87,15 +81,13 @@ void MainWindow::exportCorrected(const QString& folder, bool willow, bool bop, b
   options.willow = willow;
   options.bop = bop;
   options.force = force;
-  runInBackground<ExportReport>(
-      this,
-      [doc, folder, options, progress] {
+  runJob<ExportReport>(
+      this, jobs_, progress,
+      [doc, folder, options](Job& progress) {
         return std::make_shared<ExportReport>(
-            gts::exportCorrected(*doc, folder.toStdString(), options, *progress));
+            gts::exportCorrected(*doc, folder.toStdString(), options, progress));
       },
       [this, folder](const Outcome<ExportReport>& result) {
-        exporting_ = false;
-        setIdle();
         if (!result.value) {
           reportError("Export failed: " + result.error +
                       (result.error == "cancelled" ? " (nothing was written)" : ""));

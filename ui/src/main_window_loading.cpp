@@ -1,9 +1,8 @@
 // Main window: opening datasets, importing results and loading views, all off the GUI thread.
-// Each request gets an id; a result whose id is no longer the newest is dropped, so a slow load
-// can never overwrite what the user moved on to.
+// Each is a job: a newer open, view load or import supersedes the older one, whose result is
+// then dropped, so a slow load can never overwrite what the user moved on to.
 #include <QElapsedTimer>
 #include <QLabel>
-#include <QProgressBar>
 #include <QSignalBlocker>
 #include <QStatusBar>
 #include <QTreeWidget>
@@ -16,7 +15,6 @@
 #include "gts/io/bop_results.h"
 #include "gts/io/open_dataset.h"
 #include "gts/ui/bundle_builder.h"
-#include "gts/ui/gui_progress.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/main_window.h"
 #include "run_in_background.h"
@@ -31,22 +29,18 @@ struct Opened {
 }  // namespace
 
 void MainWindow::openDataset(const QString& path) {
-  const quint64 request = ++openRequest_;
-  cancelToken_->cancelled = true;  // a new dataset supersedes whatever was running
-  cancelToken_ = std::make_shared<CancelToken>();
-  auto progress = std::make_shared<GuiProgress>(progress_, cancelToken_);
-  setBusy("Opening " + path + " …", true);
-  runInBackground<Opened>(
-      this,
-      [path, progress] {
+  // A new dataset supersedes the work on the open one, not a running export (JobManager).
+  const JobPtr job = jobs_->start(JobKind::Open, "Opening " + path, true);
+  statusLabel_->setText("Opening " + path + " …");
+  runJob<Opened>(
+      this, jobs_, job,
+      [path](Job& progress) {
         auto opened = std::make_shared<Opened>();
         opened->dataset = gts::openDataset(path.toStdString());
-        opened->summary = summarizeDataset(*opened->dataset, *progress);
+        opened->summary = summarizeDataset(*opened->dataset, progress);
         return opened;
       },
-      [this, request, path](const Outcome<Opened>& result) {
-        if (request != openRequest_) return;
-        setIdle();
+      [this, path](const Outcome<Opened>& result) {
         if (!result.value) {
           // The previous dataset stays open.
           statusLabel_->setText(dataset_ ? QString::fromStdString(dataset_->root().string())
@@ -91,16 +85,13 @@ void MainWindow::openDataset(const QString& path) {
 }
 
 void MainWindow::importResults(const QString& file) {
-  const quint64 request = ++importRequest_;
-  setBusy("Importing " + file + " …", false);
-  runInBackground<HypothesisSet>(
-      this,
-      [file] {
+  const JobPtr job = jobs_->start(JobKind::Import, "Importing " + file, false);
+  runJob<HypothesisSet>(
+      this, jobs_, job,
+      [file](Job&) {
         return std::make_shared<HypothesisSet>(readBopResults(file.toStdString()).hypotheses);
       },
-      [this, request, file](const Outcome<HypothesisSet>& result) {
-        if (request != importRequest_) return;
-        setIdle();
+      [this, file](const Outcome<HypothesisSet>& result) {
         if (!result.value) {
           reportError("Cannot import results: " + result.error);
           Q_EMIT importFailed(result.error);
@@ -201,9 +192,10 @@ void MainWindow::prefetchNext() {
   if (dataset_->scenes()[s].views.empty()) return;
   auto builder = builder_;
   const BundleBuilder::HypothesisInput input = inputFor(s, v);
-  runInBackground<bool>(
-      this,
-      [builder, input, s, v] {
+  const JobPtr job = jobs_->start(JobKind::Prefetch, "Preparing the next view", false);
+  runJob<bool>(
+      this, jobs_, job,
+      [builder, input, s, v](Job&) {
         builder->cached(s, v, input);
         return std::make_shared<bool>(true);
       },
@@ -225,7 +217,6 @@ void MainWindow::rebuildCurrentView() {
 
 void MainWindow::showView(int sceneIndex, int viewIndex) {
   if (!builder_) return;
-  const quint64 request = ++viewRequest_;
   currentScene_ = sceneIndex;
   currentViewIndex_ = viewIndex;
   {
@@ -237,22 +228,22 @@ void MainWindow::showView(int sceneIndex, int viewIndex) {
       browser_->scrollToItem(sceneItem->child(viewIndex));
     }
   }
-  setBusy(QString("Loading %1, view %2 …")
-              .arg(QString::fromStdString(dataset_->scenes()[sceneIndex].name))
-              .arg(dataset_->scenes()[sceneIndex].views[viewIndex].id),
-          false);
+  const QString what = QString("Loading %1, view %2")
+                           .arg(QString::fromStdString(dataset_->scenes()[sceneIndex].name))
+                           .arg(dataset_->scenes()[sceneIndex].views[viewIndex].id);
+  statusLabel_->setText(what + " …");
+  // A newer view load supersedes this one: the user moved on, its view is dropped.
+  const JobPtr job = jobs_->start(JobKind::ViewLoad, what, false);
   auto builder = builder_;
   const BundleBuilder::HypothesisInput input = inputFor(sceneIndex, viewIndex);
   auto timer = std::make_shared<QElapsedTimer>();
   timer->start();
-  runInBackground<ViewBundle>(
-      this,
-      [builder, input, sceneIndex, viewIndex] {
+  runJob<ViewBundle>(
+      this, jobs_, job,
+      [builder, input, sceneIndex, viewIndex](Job&) {
         return std::const_pointer_cast<ViewBundle>(builder->cached(sceneIndex, viewIndex, input));
       },
-      [this, request, timer](const Outcome<ViewBundle>& result) {
-        if (request != viewRequest_) return;  // the user moved on: drop the stale view
-        setIdle();
+      [this, timer](const Outcome<ViewBundle>& result) {
         if (!result.value) {
           showEmptyView(result.error);
           reportError("Cannot load view: " + result.error);

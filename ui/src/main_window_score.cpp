@@ -57,9 +57,10 @@ void MainWindow::rescore() {
   auto hypotheses = hypotheses_;
   const int edits = int(document_->changeLog().size());
   const int hypothesisCount = int(hypotheses_->size());
-  runInBackground<Scores>(
-      this,
-      [dataset, hypotheses, truth, options] {
+  const JobPtr job = jobs_->start(JobKind::Score, "Scoring the detections", false);
+  runJob<Scores>(
+      this, jobs_, job,
+      [dataset, hypotheses, truth, options](Job&) {
         auto out = std::make_shared<Scores>();
         const InstancesOf instancesOf = [&](std::size_t s, std::size_t v) {
           return (*truth)[s][v];

@@ -19,6 +19,7 @@
 #include <memory>
 
 #include "gts/common/error.h"
+#include "gts/ui/job_manager.h"
 
 namespace gts::ui {
 
@@ -89,6 +90,23 @@ void runInBackground(QObject* owner, Work work, Done done) {
   });
   detail::handOver();
   QThreadPool::globalInstance()->start(task);
+}
+
+// Runs `work(Job&)` for a job the manager started and calls `done` with its outcome on the GUI
+// thread, unless the job was superseded meanwhile (its result is dropped) or the owner is gone.
+// The job ends Finished, Cancelled or Failed by its outcome, and its status bar row goes.
+template <typename T, typename Work, typename Done>
+void runJob(QObject* owner, JobManager* jobs, JobPtr job, Work work, Done done) {
+  QPointer<JobManager> manager(jobs);
+  runInBackground<T>(
+      owner, [job, work] { return work(*job); },
+      [manager, job, done](const Outcome<T>& outcome) {
+        if (!manager) return;
+        const JobState state = outcome.value                           ? JobState::Finished
+                               : outcome.error.startsWith("cancelled") ? JobState::Cancelled
+                                                                       : JobState::Failed;
+        if (manager->finish(job, state)) done(outcome);
+      });
 }
 
 }  // namespace gts::ui

@@ -1,7 +1,8 @@
 #pragma once
 // GT Studio's main window: dataset browser, instances, properties and hypotheses docks around a
-// 3D view and a 2D image view with synchronised selection. Datasets, views and result files load
-// off the GUI thread; a result for a request that is no longer current is dropped.
+// 3D view and a 2D image view with synchronised selection. Datasets, views, result files,
+// exports, labels and scores are background jobs of one JobManager (its rules say which
+// supersede or refuse which); the result of a superseded job is dropped.
 #include <QMainWindow>
 #include <QString>
 #include <memory>
@@ -38,6 +39,9 @@ struct Project;
 namespace ui {
 
 class CloudView;
+class JobManager;
+class JobsBar;
+class Job;
 class HypothesisTable;
 class ImageView;
 class InstanceTable;
@@ -150,6 +154,9 @@ class MainWindow : public QMainWindow {
   CloudView* cloudView() const { return cloudView_; }
   ImageView* imageView() const { return imageView_; }
   InstanceTable* instanceTable() const { return instances_; }
+  // The background jobs and their status bar rows.
+  JobManager* jobs() const { return jobs_; }
+  JobsBar* jobsBar() const { return jobsBar_; }
   HypothesisTable* hypothesisTable() const { return hypothesisTable_; }
   PropertiesPanel* propertiesPanel() const { return properties_; }
   QUndoStack* undoStack() const { return undoStack_; }
@@ -198,17 +205,15 @@ class MainWindow : public QMainWindow {
   void populateBrowser(const DatasetSummary& summary);
   void onBrowserSelection();
   void reportError(const QString& message);
-  void setBusy(const QString& what, bool cancellable);
-  void setIdle();
   void stepView(int step);
   void stepScene(int step);
   void rebuildCurrentView();
   bool restorePendingProject();
   void resetDocument();
   void showExportDialog();
-  // Starts an export job: its progress (with Cancel) in the status bar; nullptr, with the
-  // reason reported, when `refusal` is set or an export is running.
-  std::shared_ptr<class GuiProgress> beginExport(const QString& refusal, const QString& what);
+  // Starts an export job (its row, with Cancel, in the status bar); nullptr, with the reason
+  // reported, when `refusal` is set or a running job refuses it (JobManager's rules).
+  std::shared_ptr<Job> beginExport(const QString& refusal, const QString& what);
   Project currentProject() const;
   void buildPoseMenu();
   void updatePoseGizmo();
@@ -268,18 +273,14 @@ class MainWindow : public QMainWindow {
 
   QLabel* statusLabel_ = nullptr;
   QLabel* cursorLabel_ = nullptr;
-  QProgressBar* progress_ = nullptr;
-  QPushButton* cancel_ = nullptr;
-  std::shared_ptr<struct CancelToken> cancelToken_;
+  JobManager* jobs_ = nullptr;  // every background job, its progress and its cancel
+  JobsBar* jobsBar_ = nullptr;
 
   QString projectFile_;
   QStringList resultFiles_;                         // the results files loaded, for the project
   std::shared_ptr<struct PendingProject> pending_;  // a project whose dataset is being opened
   QString lastError_;
   bool errorDialogs_ = true;
-  bool exporting_ = false;
-  bool snapping_ = false;
-  bool labelling_ = false;  // the whole-dataset automatic labels are being computed
   bool gizmoEnabled_ = true;
   std::optional<Eigen::Isometry3d> previewPose_;  // the newest dragged pose not yet previewed
   bool previewScheduled_ = false;
@@ -292,7 +293,6 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<QLockFile> autosaveLock_;  // held while lastAutosave_ is this session's
   long autosavedRevision_ = 0;               // revision_ when it was written
   bool restoredUnsaved_ = false;  // the corrections came from an autosave and are not saved
-  quint64 openRequest_ = 0, viewRequest_ = 0, importRequest_ = 0;  // newest request ids
 };
 
 }  // namespace ui

@@ -1,0 +1,195 @@
+// Background jobs: the manager's rules (what supersedes, what is refused, what runs alongside),
+// one status bar row per job with its own Cancel, and the window's real jobs under those rules:
+// each of these was a bug when every job shared one progress bar, one Cancel token and a set of
+// busy flags.
+#include <QVTKOpenGLNativeWidget.h>
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QSurfaceFormat>
+#include <QThreadPool>
+#include <QtTest>
+#include <filesystem>
+
+#include "gts/ui/job_manager.h"
+#include "gts/ui/jobs_bar.h"
+#include "gts/ui/main_window.h"
+#include "ui_test_support.h"
+
+namespace fs = std::filesystem;
+using gts::ui::Job;
+using gts::ui::JobKind;
+using gts::ui::JobManager;
+using gts::ui::JobPtr;
+using gts::ui::JobsBar;
+using gts::ui::JobState;
+using gts::ui::MainWindow;
+
+namespace {
+QString rowName(const JobsBar& bar, int i) {
+  QWidget* row = bar.row(i);
+  auto* label = row ? row->findChild<QLabel*>("JobName") : nullptr;
+  return label ? label->accessibleName() : QString();  // the text may be elided
+}
+
+// The status bar row of the job named `name`, or null.
+QWidget* rowOf(const JobsBar& bar, const QString& name) {
+  for (int i = 0; i < bar.rowCount(); ++i)
+    if (rowName(bar, i) == name) return bar.row(i);
+  return nullptr;
+}
+}  // namespace
+
+class JobsTest : public QObject {
+  Q_OBJECT
+ private:
+  QString dataset_;
+
+ private Q_SLOTS:
+  void initTestCase() {
+    dataset_ = gts::uitest::syntheticDataset("small-jobs", gts::SynthOptions::small());
+  }
+
+  void rulesSupersedeRefuseAndRunAlongside() {
+    JobManager jobs;
+    const JobPtr exportJob = jobs.start(JobKind::Export, "export", true);
+    QVERIFY(exportJob);
+    // Opening a dataset leaves the export alone (it used to cancel whatever token was current).
+    const JobPtr open = jobs.start(JobKind::Open, "open", true);
+    QVERIFY(open);
+    QVERIFY(!exportJob->cancelled());
+    QVERIFY(jobs.isCurrent(exportJob));
+    // A second export, and the labels, are refused while the export runs; so is an export
+    // while the labels run.
+    QString why;
+    QVERIFY(!jobs.start(JobKind::Export, "export 2", true, &why));
+    QVERIFY(why.contains("export"));
+    QVERIFY(!jobs.start(JobKind::AutoLabel, "labels", true, &why));
+    QVERIFY(jobs.finish(exportJob, JobState::Finished));
+    const JobPtr labels = jobs.start(JobKind::AutoLabel, "labels", true);
+    QVERIFY(labels);
+    QVERIFY(!jobs.start(JobKind::Export, "export 3", true, &why));
+    QVERIFY(why.contains("automatic labels"));
+    // A newer view load supersedes the older: cancelled at once, its result dropped.
+    const JobPtr a = jobs.start(JobKind::ViewLoad, "view a", false);
+    const JobPtr b = jobs.start(JobKind::ViewLoad, "view b", false);
+    QVERIFY(a->cancelled());
+    QVERIFY(a->state() == JobState::Superseded);
+    QVERIFY(!jobs.finish(a, JobState::Finished));
+    QVERIFY(jobs.finish(b, JobState::Finished));
+    // A new open supersedes the work on the old dataset: the labels and the older open.
+    const JobPtr reopen = jobs.start(JobKind::Open, "open again", true);
+    QVERIFY(labels->cancelled() && open->cancelled());
+    QCOMPARE(int(jobs.active().size()), 1);
+    QCOMPARE(jobs.active().front(), reopen);
+  }
+
+  void theFirstJobToFinishLeavesTheOthersRowAndCancel() {
+    JobManager jobs;
+    JobsBar bar(&jobs);
+    const JobPtr first = jobs.start(JobKind::Export, "Exporting to /tmp/x", true);
+    const JobPtr second = jobs.start(JobKind::Open, "Opening /tmp/y", true);
+    jobs.start(JobKind::Prefetch, "Preparing the next view", false);  // not shown
+    QCOMPARE(bar.rowCount(), 2);
+    second->report(0.5, "half way");
+    QTest::qWait(250);  // the bar shows progress ten times a second
+    auto* secondBar = rowOf(bar, "Opening /tmp/y")->findChild<QProgressBar*>("JobProgress");
+    QCOMPARE(secondBar->value(), 500);
+    // Cancel on a row cancels that row's job only.
+    rowOf(bar, "Opening /tmp/y")->findChild<QPushButton*>("JobCancel")->click();
+    QVERIFY(second->cancelled());
+    QVERIFY(!first->cancelled());
+    // The first to finish takes only its own row away.
+    jobs.finish(second, JobState::Cancelled);
+    QCOMPARE(bar.rowCount(), 1);
+    QWidget* left = rowOf(bar, "Exporting to /tmp/x");
+    QVERIFY(left);
+    QVERIFY(left->findChild<QPushButton*>("JobCancel")->isEnabled());
+    jobs.finish(first, JobState::Finished);
+    QCOMPARE(bar.rowCount(), 0);
+  }
+
+  void openingADatasetLeavesARunningExportAlone() {
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    const fs::path out = fs::path(GTS_TEST_TMP) / "export_during_open";
+    fs::remove_all(out);
+    QSignalSpy exported(&w, &MainWindow::exported);
+    QSignalSpy failed(&w, &MainWindow::exportFailed);
+    w.exportCorrected(QString::fromStdString(out.string()), true, false, false);
+    QSignalSpy opened(&w, &MainWindow::datasetOpened);
+    w.openDataset(dataset_);
+    QVERIFY(exported.wait(120000));
+    QCOMPARE(failed.count(), 0);
+    QVERIFY(fs::exists(out / "willow-vis"));
+    QVERIFY(opened.count() == 1 || opened.wait(30000));
+  }
+
+  void aViewSwitchKeepsTheExportsRowAndCancel() {
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    const fs::path out = fs::path(GTS_TEST_TMP) / "export_during_switch";
+    fs::remove_all(out);
+    QSignalSpy exported(&w, &MainWindow::exported);
+    w.exportCorrected(QString::fromStdString(out.string()), false, true, false);
+    const QString name =
+        "Exporting the corrected ground truth to " + QString::fromStdString(out.string());
+    QVERIFY(rowOf(*w.jobsBar(), name));
+    // Going to another view shows that load's row beside the export's; the export keeps its
+    // Cancel (a view switch used to hide both).
+    w.showView(0, 1);
+    QWidget* row = rowOf(*w.jobsBar(), name);
+    QVERIFY(row);
+    QVERIFY(rowOf(*w.jobsBar(), "Loading T_01_synth, view 1"));
+    for (int i = 0; i < w.jobsBar()->rowCount(); ++i)  // only the newest view load has a row
+      QVERIFY(rowName(*w.jobsBar(), i) == name ||
+              rowName(*w.jobsBar(), i) == "Loading T_01_synth, view 1");
+    QVERIFY(w.jobsBar()->isVisibleTo(&w));
+    auto* cancel = row->findChild<QPushButton*>("JobCancel");
+    QVERIFY(cancel && cancel->isVisibleTo(&w) && cancel->isEnabled());
+    w.grab().save(QString(GTS_TEST_TMP) + "/jobs_during_export.png");  // to look at
+    QVERIFY(exported.wait(120000));
+    QVERIFY(!rowOf(*w.jobsBar(), name));
+  }
+
+  void anExportIsRefusedWhileTheLabelsAreComputed() {
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    QSignalSpy labelled(&w, &MainWindow::datasetAutoLabelled);
+    QSignalSpy failed(&w, &MainWindow::exportFailed);
+    w.autoLabelDataset();
+    const fs::path out = fs::path(GTS_TEST_TMP) / "export_during_labels";
+    fs::remove_all(out);
+    w.exportCorrected(QString::fromStdString(out.string()), true, true, false);
+    QCOMPARE(failed.count(), 1);  // at once, before anything is written
+    QVERIFY(failed.front().front().toString().contains("automatic labels"));
+    QVERIFY(labelled.wait(120000));
+    QVERIFY(labelled.front().front().toInt() >= 0);
+    QVERIFY(!fs::exists(out));
+  }
+
+  void closingTheWindowCancelsAndWaitsForItsJobs() {
+    const fs::path out = fs::path(GTS_TEST_TMP) / "export_at_close";
+    fs::remove_all(out);
+    {
+      MainWindow w;
+      QVERIFY(gts::uitest::openInWindow(w, dataset_));
+      w.exportCorrected(QString::fromStdString(out.string()), true, true, false);
+      QVERIFY(w.jobs()->running(JobKind::Export));
+    }
+    // Once the window is gone no worker of it runs, and the cancelled export left nothing
+    // half-written where the user asked for it.
+    QCOMPARE(QThreadPool::globalInstance()->activeThreadCount(), 0);
+    QVERIFY(!fs::exists(out) || fs::is_empty(out));
+  }
+};
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  JobsTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_jobs.moc"

@@ -1,0 +1,99 @@
+#pragma once
+// Every background job of the window (opening a dataset, loading a view, importing results,
+// exporting, whole-dataset labels, scoring, snapping) is a Job with its own name, progress,
+// cancel and state, started through one JobManager. The manager holds the rules of which jobs
+// run together: a new job may supersede older ones (cancelled at once; whatever they deliver
+// later is dropped) or be refused while a conflicting one runs. The status bar shows one row per
+// active job (JobsBar).
+//
+// Rules (JobManager::meet):
+// - opening a dataset supersedes everything that works on the open one (view loads, prefetch,
+//   import, labels, scoring, snap) and an older open, but not an export: an export writes a
+//   snapshot taken when it started and is the user's to cancel;
+// - a view load, an import, a prefetch or a scoring run supersedes an older one of its kind;
+// - an export is refused while another export or the whole-dataset labels run (it would write
+//   the labels as they were before those land), and the labels are refused during an export;
+// - a snap is refused while another snap runs.
+#include <QObject>
+#include <QString>
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "gts/common/progress.h"
+
+namespace gts::ui {
+
+enum class JobKind { Open, ViewLoad, Prefetch, Import, Export, AutoLabel, Score, Snap };
+enum class JobState { Running, Finished, Failed, Cancelled, Superseded };
+
+// A job as the worker sees it (a ProgressSink: report() and cancelled() from any thread) and as
+// the GUI thread sees it (name, state, the newest progress).
+class Job : public ProgressSink {
+ public:
+  Job(JobKind kind, QString name, bool cancellable);
+
+  JobKind kind() const { return kind_; }
+  const QString& name() const { return name_; }
+  bool cancellable() const { return cancellable_; }
+  // Shown in the status bar (a prefetch is not: the user did not ask for it).
+  bool shown() const { return kind_ != JobKind::Prefetch && kind_ != JobKind::Score; }
+
+  void report(double fraction, const std::string& stage) override;
+  bool cancelled() const override { return cancel_.load(); }
+  void cancel() { cancel_.store(true); }
+
+  struct Progress {
+    double fraction = -1;  // -1: nothing reported yet (a busy indicator)
+    std::string stage;
+  };
+  Progress progress() const;
+  JobState state() const { return state_; }  // GUI thread
+
+ private:
+  friend class JobManager;
+  const JobKind kind_;
+  const QString name_;
+  const bool cancellable_;
+  std::atomic<bool> cancel_{false};
+  mutable std::mutex mutex_;  // guards progress_
+  Progress progress_;
+  JobState state_ = JobState::Running;
+};
+
+using JobPtr = std::shared_ptr<Job>;
+
+class JobManager : public QObject {
+  Q_OBJECT
+ public:
+  explicit JobManager(QObject* parent = nullptr);
+  ~JobManager() override;
+
+  // What a new job of kind `incoming` does to a running one of kind `running`.
+  enum class Meeting { Alongside, Supersedes, RefusedBy };
+  static Meeting meet(JobKind incoming, JobKind running);
+
+  // Starts a job under the rules: older jobs it supersedes are cancelled and dropped. Null when
+  // a running job refuses it; `refusal` then says which.
+  JobPtr start(JobKind kind, const QString& name, bool cancellable, QString* refusal = nullptr);
+  // The job's work has delivered; false when it was superseded (drop the result).
+  bool finish(const JobPtr& job, JobState state);
+  bool isCurrent(const JobPtr& job) const;
+
+  const std::vector<JobPtr>& active() const { return active_; }
+  // The running job of `kind`, if any.
+  JobPtr running(JobKind kind) const;
+  void cancel(const JobPtr& job);
+  // Cancels every job and waits until no work of any is left on the thread pool (closing).
+  void cancelAllAndWait();
+
+ Q_SIGNALS:
+  void changed();  // a job started or ended
+
+ private:
+  std::vector<JobPtr> active_;
+};
+
+}  // namespace gts::ui

@@ -1,0 +1,121 @@
+#include "gts/ui/job_manager.h"
+
+#include <QThreadPool>
+#include <algorithm>
+
+namespace gts::ui {
+
+Job::Job(JobKind kind, QString name, bool cancellable)
+    : kind_(kind), name_(std::move(name)), cancellable_(cancellable) {}
+
+void Job::report(double fraction, const std::string& stage) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  progress_.fraction = std::clamp(fraction, 0.0, 1.0);
+  progress_.stage = stage;
+}
+
+Job::Progress Job::progress() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return progress_;
+}
+
+JobManager::JobManager(QObject* parent) : QObject(parent) {}
+
+JobManager::~JobManager() {
+  cancelAllAndWait();
+}
+
+JobManager::Meeting JobManager::meet(JobKind incoming, JobKind running) {
+  switch (incoming) {
+    case JobKind::Open:
+      return running == JobKind::Export ? Meeting::Alongside : Meeting::Supersedes;
+    case JobKind::ViewLoad:
+    case JobKind::Prefetch:
+    case JobKind::Import:
+    case JobKind::Score:
+      return running == incoming ? Meeting::Supersedes : Meeting::Alongside;
+    case JobKind::Export:
+    case JobKind::AutoLabel:
+      return running == JobKind::Export || running == JobKind::AutoLabel ? Meeting::RefusedBy
+                                                                         : Meeting::Alongside;
+    case JobKind::Snap:
+      return running == JobKind::Snap ? Meeting::RefusedBy : Meeting::Alongside;
+  }
+  return Meeting::Alongside;
+}
+
+namespace {
+QString refusalText(const Job& running) {
+  switch (running.kind()) {
+    case JobKind::Export:
+      return "an export is running (" + running.name() + ")";
+    case JobKind::AutoLabel:
+      return "the automatic labels are being computed";
+    case JobKind::Snap:
+      return "a snap is running";
+    default:
+      return running.name() + " is running";
+  }
+}
+}  // namespace
+
+JobPtr JobManager::start(JobKind kind, const QString& name, bool cancellable, QString* refusal) {
+  for (const JobPtr& j : active_)
+    if (meet(kind, j->kind()) == Meeting::RefusedBy) {
+      if (refusal) *refusal = refusalText(*j);
+      return nullptr;
+    }
+  std::vector<JobPtr> kept;
+  for (const JobPtr& j : active_) {
+    if (meet(kind, j->kind()) == Meeting::Supersedes) {
+      j->cancel();
+      j->state_ = JobState::Superseded;
+    } else {
+      kept.push_back(j);
+    }
+  }
+  active_ = std::move(kept);
+  auto job = std::make_shared<Job>(kind, name, cancellable);
+  active_.push_back(job);
+  Q_EMIT changed();
+  return job;
+}
+
+bool JobManager::isCurrent(const JobPtr& job) const {
+  return std::find(active_.begin(), active_.end(), job) != active_.end();
+}
+
+bool JobManager::finish(const JobPtr& job, JobState state) {
+  const auto it = std::find(active_.begin(), active_.end(), job);
+  if (it == active_.end()) return false;  // superseded: its result is no longer wanted
+  job->state_ = state;
+  active_.erase(it);
+  Q_EMIT changed();
+  return true;
+}
+
+JobPtr JobManager::running(JobKind kind) const {
+  for (const JobPtr& j : active_)
+    if (j->kind() == kind) return j;
+  return nullptr;
+}
+
+void JobManager::cancel(const JobPtr& job) {
+  if (job && job->cancellable()) job->cancel();
+}
+
+void JobManager::cancelAllAndWait() {
+  for (const JobPtr& j : active_) {
+    j->cancel();
+    j->state_ = JobState::Cancelled;
+  }
+  const bool had = !active_.empty();
+  active_.clear();
+  // The work of every job (superseded ones too) runs on Qt's global pool; once it has returned,
+  // nothing of this window is touched by a worker any more. Deliveries still queued are dropped
+  // by their owner guard.
+  QThreadPool::globalInstance()->waitForDone();
+  if (had) Q_EMIT changed();
+}
+
+}  // namespace gts::ui
