@@ -20,12 +20,14 @@
 #include "gts/annotate/history.h"
 #include "gts/dataset/dataset.h"
 #include "gts/ui/cloud_view.h"
+#include "gts/ui/export_controller.h"
 #include "gts/ui/hypothesis_table.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_table.h"
 #include "gts/ui/job_manager.h"
 #include "gts/ui/jobs_bar.h"
 #include "gts/ui/properties_panel.h"
+#include "gts/ui/score_controller.h"
 #include "gts/ui/score_panel.h"
 #include "gts/ui/undo_adapter.h"
 #include "gts/ui/view_bundle.h"
@@ -38,6 +40,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setObjectName("MainWindow");
   undoStack_ = new QUndoStack(this);
   jobs_ = new JobManager(this);
+  exports_ = new ExportController(*this, this);
+  connect(exports_, &ExportController::exported, this, &MainWindow::exported);
+  connect(exports_, &ExportController::exportFailed, this, &MainWindow::exportFailed);
 
   cloudView_ = new CloudView(this);
   cloudView_->setObjectName("CloudView");
@@ -53,6 +58,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setCentralWidget(splitter_);
 
   buildDocks();
+  scoring_ = new ScoreController(*this, scores_, this);
+  connect(scoring_, &ScoreController::rescored, this, &MainWindow::rescored);
   buildStatusBar();
   buildMenus();
 
@@ -170,7 +177,6 @@ void MainWindow::buildDocks() {
   makeDock("Hypotheses", "HypothesesDock", hypothesisTable_, Qt::RightDockWidgetArea);
   scores_ = new ScorePanel(this);
   makeDock("Scores", "ScoresDock", scores_, Qt::RightDockWidgetArea);
-  connect(scores_, &ScorePanel::rescoreRequested, this, &MainWindow::rescore);
 }
 
 void MainWindow::buildStatusBar() {
@@ -207,6 +213,26 @@ void MainWindow::setTabbedViews(bool tabbed) {
     setCentralWidget(splitter_);
     splitter_->setVisible(true);
   }
+}
+
+void MainWindow::exportDataset(const QString& format, const QString& folder, bool force) {
+  exports_->exportDataset(format, folder, force);
+}
+
+void MainWindow::exportCorrected(const QString& folder, bool willow, bool bop, bool force) {
+  exports_->exportCorrected(folder, willow, bop, force);
+}
+
+void MainWindow::scheduleRescore() {
+  scoring_->schedule();
+}
+
+void MainWindow::rescore() {
+  scoring_->rescore();
+}
+
+void MainWindow::showStatus(const QString& message, int milliseconds) {
+  statusBar()->showMessage(message, milliseconds);
 }
 
 void MainWindow::reportError(const QString& message) {

@@ -12,6 +12,7 @@
 #include <QUndoStack>
 
 #include "gts/ui/cloud_view.h"
+#include "gts/ui/export_controller.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/main_window.h"
 
@@ -68,8 +69,7 @@ void MainWindow::buildMenus() {
           &QAction::triggered, this, saveAs);
   refreshRecentMenu();
   file->addSeparator();
-  connect(makeAction(file, "actionExport", "&Export…", Qt::CTRL | Qt::Key_E), &QAction::triggered,
-          this, &MainWindow::showExportDialog);
+  file->addAction(exports_->exportAction());
   file->addSeparator();
   connect(makeAction(file, "actionQuit", "&Quit", QKeySequence::Quit), &QAction::triggered, this,
           &MainWindow::close);

@@ -14,6 +14,7 @@
 #include "gts/annotate/keys.h"
 #include "gts/dataset/types.h"
 #include "gts/ui/bundle_builder.h"
+#include "gts/ui/window_context.h"
 
 class QAction;
 class QLabel;
@@ -49,7 +50,7 @@ class PropertiesPanel;
 class ScorePanel;
 struct ViewBundle;
 
-class MainWindow : public QMainWindow {
+class MainWindow : public QMainWindow, private WindowContext {
   Q_OBJECT
  public:
   explicit MainWindow(QWidget* parent = nullptr);
@@ -141,7 +142,7 @@ class MainWindow : public QMainWindow {
   // none left.
   void selectNextNeedingReview();
   const AnnotationDocument* document() const { return document_.get(); }
-  History* history() const { return history_.get(); }
+  History* history() const override { return history_.get(); }
 
   const Dataset* dataset() const { return dataset_.get(); }
   std::shared_ptr<const ViewBundle> currentBundle() const { return bundle_; }
@@ -170,7 +171,7 @@ class MainWindow : public QMainWindow {
   QString lastError() const { return lastError_; }
   // Hypotheses scoring below are drawn dimmed and not counted (Detection -> Score threshold).
   void setScoreThreshold(double minScore);
-  double scoreThreshold() const { return scoreThreshold_; }
+  double scoreThreshold() const override { return scoreThreshold_; }
   // Scores the hypotheses again against the corrected labels (the Scores dock); rescored
   // follows. Runs by itself after every edit, import and threshold change.
   void rescore();
@@ -204,16 +205,19 @@ class MainWindow : public QMainWindow {
   void buildStatusBar();
   void populateBrowser(const DatasetSummary& summary);
   void onBrowserSelection();
-  void reportError(const QString& message);
+  // WindowContext: what the controllers see of the window.
+  std::shared_ptr<Dataset> openDatasetPtr() const override { return dataset_; }
+  AnnotationDocument* openDocument() const override { return document_.get(); }
+  long revision() const override { return revision_; }
+  JobManager& jobManager() const override { return *jobs_; }
+  std::shared_ptr<const HypothesisSet> loadedHypotheses() const override { return hypotheses_; }
+  void reportError(const QString& message) override;
+  void showStatus(const QString& message, int milliseconds) override;
   void stepView(int step);
   void stepScene(int step);
   void rebuildCurrentView();
   bool restorePendingProject();
   void resetDocument();
-  void showExportDialog();
-  // Starts an export job (its row, with Cancel, in the status bar); nullptr, with the reason
-  // reported, when `refusal` is set or a running job refuses it (JobManager's rules).
-  std::shared_ptr<Job> beginExport(const QString& refusal, const QString& what);
   Project currentProject() const;
   void buildPoseMenu();
   void updatePoseGizmo();
@@ -260,8 +264,7 @@ class MainWindow : public QMainWindow {
   InstanceTable* instances_ = nullptr;
   PropertiesPanel* properties_ = nullptr;
   ScorePanel* scores_ = nullptr;
-  QTimer* scoreTimer_ = nullptr;
-  quint64 scoreRequest_ = 0;
+  class ScoreController* scoring_ = nullptr;
   HypothesisTable* hypothesisTable_ = nullptr;
   CloudView* cloudView_ = nullptr;
   ImageView* imageView_ = nullptr;
@@ -274,6 +277,7 @@ class MainWindow : public QMainWindow {
   QLabel* statusLabel_ = nullptr;
   QLabel* cursorLabel_ = nullptr;
   JobManager* jobs_ = nullptr;  // every background job, its progress and its cancel
+  class ExportController* exports_ = nullptr;
   JobsBar* jobsBar_ = nullptr;
 
   QString projectFile_;

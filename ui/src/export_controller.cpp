@@ -1,7 +1,9 @@
-// Main window: File -> Export, off the GUI thread with progress and Cancel. The corrected ground
-// truth (the project's corrections applied, visibility recomputed on the corrected poses) goes
-// out as Willow / Willow-Vis / Willow-20 and BOP with a change summary (gts/export); or the
-// dataset as it is in one other layout. The source dataset is never written.
+// File -> Export. The corrected ground truth (the project's corrections applied, visibility
+// recomputed on the corrected poses) goes out as Willow / Willow-Vis / Willow-20 and BOP with a
+// change summary (gts/export); or the dataset as it is in one other layout.
+#include "gts/ui/export_controller.h"
+
+#include <QAction>
 #include <QButtonGroup>
 #include <QCheckBox>
 #include <QComboBox>
@@ -11,40 +13,48 @@
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLineEdit>
-#include <QProgressBar>
 #include <QPushButton>
 #include <QRadioButton>
-#include <QStatusBar>
 
 #include "gts/annotate/document.h"
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
 #include "gts/export/export.h"
 #include "gts/io/convert.h"
-#include "gts/ui/main_window.h"
+#include "gts/ui/job_manager.h"
+#include "gts/ui/window_context.h"
 #include "number_text.h"
 #include "run_in_background.h"
 
 namespace gts::ui {
 
-JobPtr MainWindow::beginExport(const QString& refusal, const QString& what) {
+ExportController::ExportController(WindowContext& context, QWidget* dialogParent)
+    : QObject(dialogParent), context_(context), dialogParent_(dialogParent) {
+  exportAction_ = new QAction("&Export…", this);
+  exportAction_->setObjectName("actionExport");
+  exportAction_->setShortcut(Qt::CTRL | Qt::Key_E);
+  exportAction_->setShortcutContext(Qt::ApplicationShortcut);
+  connect(exportAction_, &QAction::triggered, this, &ExportController::showDialog);
+}
+
+JobPtr ExportController::begin(const QString& refusal, const QString& what) {
   QString why = refusal;
   JobPtr job;
-  if (why.isEmpty()) job = jobs_->start(JobKind::Export, what, true, &why);
+  if (why.isEmpty()) job = context_.jobManager().start(JobKind::Export, what, true, &why);
   if (!job) {
-    reportError("Cannot export: " + why);
+    context_.reportError("Cannot export: " + why);
     Q_EMIT exportFailed(why);
   }
   return job;
 }
 
-void MainWindow::exportDataset(const QString& format, const QString& folder, bool force) {
+void ExportController::exportDataset(const QString& format, const QString& folder, bool force) {
+  auto dataset = context_.openDatasetPtr();
   const auto progress =
-      beginExport(dataset_ ? QString() : "open a dataset first", "Exporting to " + folder);
+      begin(dataset ? QString() : "open a dataset first", "Exporting to " + folder);
   if (!progress) return;
-  auto dataset = dataset_;
   runJob<QString>(
-      this, jobs_, progress,
+      this, &context_.jobManager(), progress,
       [dataset, format, folder, force](Job& progress) {
         std::vector<std::string> notes;
         try {
@@ -60,37 +70,38 @@ void MainWindow::exportDataset(const QString& format, const QString& folder, boo
       },
       [this, folder](const Outcome<QString>& result) {
         if (!result.value) {
-          reportError("Export failed: " + result.error);
+          context_.reportError("Export failed: " + result.error);
           Q_EMIT exportFailed(result.error);
           return;
         }
-        statusBar()->showMessage(*result.value, 8000);
+        context_.showStatus(*result.value, 8000);
         Q_EMIT exported(folder);
       });
 }
 
-void MainWindow::exportCorrected(const QString& folder, bool willow, bool bop, bool force) {
-  const auto progress = beginExport(!document_        ? "open a dataset first"
-                                    : !willow && !bop ? "choose Willow or BOP"
-                                                      : "",
-                                    "Exporting the corrected ground truth to " + folder);
+void ExportController::exportCorrected(const QString& folder, bool willow, bool bop, bool force) {
+  const AnnotationDocument* document = context_.openDocument();
+  const auto progress = begin(!document         ? "open a dataset first"
+                              : !willow && !bop ? "choose Willow or BOP"
+                                                : "",
+                              "Exporting the corrected ground truth to " + folder);
   if (!progress) return;
   // The document is the GUI thread's: the worker gets its own copy of the corrections.
-  auto doc = std::make_shared<const AnnotationDocument>(*document_);
+  auto doc = std::make_shared<const AnnotationDocument>(*document);
   ExportOptions options;
   options.willow = willow;
   options.bop = bop;
   options.force = force;
   runJob<ExportReport>(
-      this, jobs_, progress,
+      this, &context_.jobManager(), progress,
       [doc, folder, options](Job& progress) {
         return std::make_shared<ExportReport>(
             gts::exportCorrected(*doc, folder.toStdString(), options, progress));
       },
       [this, folder](const Outcome<ExportReport>& result) {
         if (!result.value) {
-          reportError("Export failed: " + result.error +
-                      (result.error == "cancelled" ? " (nothing was written)" : ""));
+          context_.reportError("Export failed: " + result.error +
+                               (result.error == "cancelled" ? " (nothing was written)" : ""));
           Q_EMIT exportFailed(result.error);
           return;
         }
@@ -106,17 +117,17 @@ void MainWindow::exportCorrected(const QString& folder, bool willow, bool bop, b
                               .arg(ExportLayout::kChangesMd);
         for (const std::string& n : result.value->cleanup)
           message += "; " + QString::fromStdString(n);
-        statusBar()->showMessage(message, 15000);
+        context_.showStatus(message, 15000);
         Q_EMIT exported(folder);
       });
 }
 
-void MainWindow::showExportDialog() {
-  if (!dataset_) {
-    reportError("Open a dataset first");
+void ExportController::showDialog() {
+  if (!context_.openDatasetPtr()) {
+    context_.reportError("Open a dataset first");
     return;
   }
-  QDialog dialog(this);
+  QDialog dialog(dialogParent_);
   dialog.setWindowTitle("Export");
   auto* form = new QFormLayout(&dialog);
   // What: the corrected label sets (the usual case), or the dataset as it is in another layout.
