@@ -19,6 +19,7 @@
 #include "gts/annotate/document.h"
 #include "gts/annotate/history.h"
 #include "gts/dataset/dataset.h"
+#include "gts/ui/auto_label_controller.h"
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/export_controller.h"
 #include "gts/ui/hypothesis_table.h"
@@ -41,6 +42,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   undoStack_ = new QUndoStack(this);
   jobs_ = new JobManager(this);
   exports_ = new ExportController(*this, this);
+  autoLabels_ = new AutoLabelController(*this, this);
+  connect(autoLabels_, &AutoLabelController::datasetLabelled, this,
+          &MainWindow::datasetAutoLabelled);
   connect(exports_, &ExportController::exported, this, &MainWindow::exported);
   connect(exports_, &ExportController::exportFailed, this, &MainWindow::exportFailed);
 
@@ -221,6 +225,10 @@ void MainWindow::exportDataset(const QString& format, const QString& folder, boo
 
 void MainWindow::exportCorrected(const QString& folder, bool willow, bool bop, bool force) {
   exports_->exportCorrected(folder, willow, bop, force);
+}
+
+void MainWindow::autoLabelDataset() {
+  autoLabels_->labelDataset();
 }
 
 void MainWindow::scheduleRescore() {

@@ -11,6 +11,7 @@
 #include <QSettings>
 #include <QUndoStack>
 
+#include "gts/ui/auto_label_controller.h"
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/export_controller.h"
 #include "gts/ui/image_view.h"
@@ -101,9 +102,7 @@ void MainWindow::buildMenus() {
   connect(makeAction(edit, "actionApplyAutoLabels", "Apply &automatic labels to this view",
                      Qt::CTRL | Qt::Key_L),
           &QAction::triggered, this, &MainWindow::applyAutoLabels);
-  connect(makeAction(edit, "actionAutoLabelDataset", "Apply automatic labels to the &whole dataset",
-                     Qt::CTRL | Qt::SHIFT | Qt::Key_L),
-          &QAction::triggered, this, &MainWindow::autoLabelDataset);
+  edit->addAction(autoLabels_->datasetAction());
   connect(
       makeAction(edit, "actionNextReview", "Next instance needing &review", Qt::CTRL | Qt::Key_R),
       &QAction::triggered, this, &MainWindow::selectNextNeedingReview);

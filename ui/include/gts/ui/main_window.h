@@ -278,6 +278,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   QLabel* cursorLabel_ = nullptr;
   JobManager* jobs_ = nullptr;  // every background job, its progress and its cancel
   class ExportController* exports_ = nullptr;
+  class AutoLabelController* autoLabels_ = nullptr;
   JobsBar* jobsBar_ = nullptr;
 
   QString projectFile_;

@@ -1,8 +1,6 @@
-// Main window: automatic visibility labels for the whole dataset. The corrected instances of
-// every view (edited poses included) are taken from the document on the GUI thread; a worker
-// renders them view by view against the observed depth, with progress and Cancel; the labels
-// then land as one undoable step that leaves every manual label alone.
-#include <QStatusBar>
+#include "gts/ui/auto_label_controller.h"
+
+#include <QAction>
 
 #include "gts/annotate/commands.h"
 #include "gts/annotate/document.h"
@@ -10,7 +8,8 @@
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
 #include "gts/render/renderer.h"
-#include "gts/ui/main_window.h"
+#include "gts/ui/job_manager.h"
+#include "gts/ui/window_context.h"
 #include "gts/visibility/dataset_visibility.h"
 #include "run_in_background.h"
 
@@ -24,35 +23,45 @@ struct DatasetLabels {
 };
 }  // namespace
 
-void MainWindow::autoLabelDataset() {
-  if (!dataset_ || !document_) {
-    reportError("Open a dataset first");
+AutoLabelController::AutoLabelController(WindowContext& context, QObject* parent)
+    : QObject(parent), context_(context) {
+  datasetAction_ = new QAction("Apply automatic labels to the &whole dataset", this);
+  datasetAction_->setObjectName("actionAutoLabelDataset");
+  datasetAction_->setShortcut(Qt::CTRL | Qt::SHIFT | Qt::Key_L);
+  datasetAction_->setShortcutContext(Qt::ApplicationShortcut);
+  connect(datasetAction_, &QAction::triggered, this, &AutoLabelController::labelDataset);
+}
+
+void AutoLabelController::labelDataset() {
+  const std::shared_ptr<Dataset> dataset = context_.openDatasetPtr();
+  AnnotationDocument* document = context_.openDocument();
+  if (!dataset || !document) {
+    context_.reportError("Open a dataset first");
     return;
   }
   QString refusal;
-  const JobPtr job = jobs_->start(JobKind::AutoLabel, "Computing the visibility of every instance",
-                                  true, &refusal);
+  const JobPtr job = context_.jobManager().start(
+      JobKind::AutoLabel, "Computing the visibility of every instance", true, &refusal);
   if (!job) {
-    reportError("Cannot label now: " + refusal);
+    context_.reportError("Cannot label now: " + refusal);
     return;
   }
   // The labels are computed for the document as it is now; a result for another document or
   // a later state (an edit moved a pose meanwhile) is dropped rather than applied stale.
-  const AnnotationDocument* forDocument = document_.get();
-  const long forRevision = revision_;
+  const AnnotationDocument* forDocument = document;
+  const long forRevision = context_.revision();
   struct ViewTruth {
     std::size_t scene, view;
     std::vector<GtInstance> instances;
     std::vector<InstanceKey> keys;
   };
   auto truth = std::make_shared<std::vector<ViewTruth>>();
-  for (std::size_t s = 0; s < dataset_->scenes().size(); ++s)
-    for (std::size_t v = 0; v < dataset_->scenes()[s].views.size(); ++v)
-      truth->push_back({s, v, document_->instances(s, v), document_->keys(s, v)});
+  for (std::size_t s = 0; s < dataset->scenes().size(); ++s)
+    for (std::size_t v = 0; v < dataset->scenes()[s].views.size(); ++v)
+      truth->push_back({s, v, document->instances(s, v), document->keys(s, v)});
 
-  auto dataset = dataset_;
   runJob<DatasetLabels>(
-      this, jobs_, job,
+      this, &context_.jobManager(), job,
       [dataset, truth](Job& progress) {
         auto out = std::make_shared<DatasetLabels>();
         const DatasetVisibilityOptions options;  // occluder-aware rule, default policy
@@ -79,36 +88,36 @@ void MainWindow::autoLabelDataset() {
       },
       [this, forDocument, forRevision](const Outcome<DatasetLabels>& result) {
         if (!result.value) {
-          reportError("Automatic labels failed: " + result.error);
-          Q_EMIT datasetAutoLabelled(-1);
+          context_.reportError("Automatic labels failed: " + result.error);
+          Q_EMIT datasetLabelled(-1);
           return;
         }
-        if (document_.get() != forDocument || revision_ != forRevision) {
-          reportError(
+        if (context_.openDocument() != forDocument || context_.revision() != forRevision) {
+          context_.reportError(
               "The corrections changed while the automatic labels were computed: run it "
               "again to label the current state");
-          Q_EMIT datasetAutoLabelled(-1);
+          Q_EMIT datasetLabelled(-1);
           return;
         }
         std::size_t changed = 0;
         try {
-          auto command = makeAutoLabelCommand(*document_, result.value->labels,
+          auto command = makeAutoLabelCommand(*context_.openDocument(), result.value->labels,
                                               "automatic visibility, whole dataset");
           changed = command->size();
-          history_->execute(std::move(command));
+          context_.history()->execute(std::move(command));
         } catch (const std::exception& e) {
-          reportError("Cannot apply the automatic labels: " + QString::fromUtf8(e.what()));
-          Q_EMIT datasetAutoLabelled(-1);
+          context_.reportError("Cannot apply the automatic labels: " + QString::fromUtf8(e.what()));
+          Q_EMIT datasetLabelled(-1);
           return;
         }
-        statusBar()->showMessage(
+        context_.showStatus(
             QString("Automatic labels: %1 instances computed, %2 labels changed (manual ones "
                     "kept), %3 need review")
                 .arg(result.value->computed)
                 .arg(changed)
                 .arg(result.value->needsReview),
             15000);
-        Q_EMIT datasetAutoLabelled(int(changed));
+        Q_EMIT datasetLabelled(int(changed));
       });
 }
 
