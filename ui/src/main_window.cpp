@@ -19,6 +19,7 @@
 #include "gts/annotate/document.h"
 #include "gts/annotate/history.h"
 #include "gts/dataset/dataset.h"
+#include "gts/ui/align_controller.h"
 #include "gts/ui/auto_label_controller.h"
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/export_controller.h"
@@ -64,6 +65,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   buildDocks();
   scoring_ = new ScoreController(*this, scores_, this);
   connect(scoring_, &ScoreController::rescored, this, &MainWindow::rescored);
+  align_ = new AlignController(*this, imageView_, properties_, this);
+  connect(align_, &AlignController::snapped, this, &MainWindow::snapped);
   buildStatusBar();
   buildMenus();
 
@@ -225,6 +228,25 @@ void MainWindow::exportDataset(const QString& format, const QString& folder, boo
 
 void MainWindow::exportCorrected(const QString& folder, bool willow, bool bop, bool force) {
   exports_->exportCorrected(folder, willow, bop, force);
+}
+
+void MainWindow::snapSelected() {
+  align_->snapSelected();
+}
+void MainWindow::startPlacement() {
+  align_->startPlacement();
+}
+bool MainWindow::placementPick(int u, int v) {
+  return align_->placementPick(u, v);
+}
+bool MainWindow::applyPlacement() {
+  return align_->applyPlacement();
+}
+void MainWindow::cancelPlacement() {
+  align_->cancelPlacement();
+}
+bool MainWindow::isPlacing() const {
+  return align_->isPlacing();
 }
 
 void MainWindow::autoLabelDataset() {

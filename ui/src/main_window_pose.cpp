@@ -14,6 +14,7 @@
 #include "gts/annotate/history.h"
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
+#include "gts/ui/align_controller.h"
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_table.h"
@@ -204,7 +205,7 @@ void MainWindow::buildPoseMenu() {
   }
   menu->addSeparator();
   menu->addAction("Nudges: Shift = ×10, Ctrl = ×0.1")->setEnabled(false);
-  buildAlignActions(menu);
+  align_->addActions(menu);
 
   connect(properties_, &PropertiesPanel::poseEntered, this,
           [this](const Eigen::Isometry3d& pose) { setSelectedPose(pose, "typed"); });

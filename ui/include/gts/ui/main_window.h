@@ -112,7 +112,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   // --- Pose correction of the selected instance (main_window_pose.cpp) ------------------------
   // Sets its pose (model -> camera) as one undoable edit, in every view of the scene where the
   // views have camera poses; false when nothing is selected or the edit failed.
-  bool setSelectedPose(const Eigen::Isometry3d& pose, const QString& why);
+  bool setSelectedPose(const Eigen::Isometry3d& pose, const QString& why) override;
   // Moves it by `translation` (metres) and turns it by `rotation` (axis * angle, radians) about
   // its centre, both in the camera frame (the keyboard nudges).
   void nudgeSelected(const Eigen::Vector3d& translation, const Eigen::Vector3d& rotation);
@@ -133,7 +133,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   bool placementPick(int u, int v);
   bool applyPlacement();
   void cancelPlacement();
-  bool isPlacing() const { return placement_ != nullptr; }
+  bool isPlacing() const;
   // Computes the visibility of every corrected instance of the dataset in the background
   // (progress, Cancel) and applies the automatic labels as one undoable step; manual labels
   // stay. datasetAutoLabelled(changed labels, or -1 on failure) follows.
@@ -145,9 +145,9 @@ class MainWindow : public QMainWindow, private WindowContext {
   History* history() const override { return history_.get(); }
 
   const Dataset* dataset() const { return dataset_.get(); }
-  std::shared_ptr<const ViewBundle> currentBundle() const { return bundle_; }
+  std::shared_ptr<const ViewBundle> currentBundle() const override { return bundle_; }
   std::shared_ptr<const View> currentView() const;
-  int selectedInstance() const { return selectedInstance_; }
+  int selectedInstance() const override { return selectedInstance_; }
   int selectedHypothesis() const { return selectedHypothesis_; }
   const HypothesisSet* hypotheses() const { return hypotheses_.get(); }
 
@@ -212,7 +212,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   JobManager& jobManager() const override { return *jobs_; }
   std::shared_ptr<const HypothesisSet> loadedHypotheses() const override { return hypotheses_; }
   void reportError(const QString& message) override;
-  void showStatus(const QString& message, int milliseconds) override;
+  void showStatus(const QString& message, int milliseconds = 0) override;
   void stepView(int step);
   void stepScene(int step);
   void rebuildCurrentView();
@@ -221,14 +221,13 @@ class MainWindow : public QMainWindow, private WindowContext {
   Project currentProject() const;
   void buildPoseMenu();
   void updatePoseGizmo();
-  void scopeToViews(QAction* action);  // a pose key: active while a view has the focus  // shows
-                                       // the gizmo on the selected instance, or hides it
+  void scopeToViews(
+      QAction* action) override;  // a pose key: active while a view has the focus  // shows
+                                  // the gizmo on the selected instance, or hides it
   void scheduleRescore();
-  void buildAlignActions(QMenu* menu);
-  void setPlacementActive(bool on);
-  std::optional<InstanceKey> selectedKey() const;
-  Eigen::Vector3d selectedCentre() const;  // the selected instance's posed model centre
-  Eigen::Isometry3d selectedPose() const;  // its pose in the document
+  std::optional<InstanceKey> selectedKey() const override;
+  Eigen::Vector3d selectedCentre() const;           // the selected instance's posed model centre
+  Eigen::Isometry3d selectedPose() const override;  // its pose in the document
   void autosaveIfChanged();
   void discardAutosave();
   void releaseAutosave();
@@ -279,6 +278,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   JobManager* jobs_ = nullptr;  // every background job, its progress and its cancel
   class ExportController* exports_ = nullptr;
   class AutoLabelController* autoLabels_ = nullptr;
+  class AlignController* align_ = nullptr;
   JobsBar* jobsBar_ = nullptr;
 
   QString projectFile_;
@@ -292,7 +292,6 @@ class MainWindow : public QMainWindow, private WindowContext {
   std::tuple<int, int, int> previewFor_{-1, -1, -1};  // scene, view, instance of previewPose_
   int previewCount_ = 0;
   double previewSeconds_ = 0;
-  std::shared_ptr<struct Placement> placement_;  // point pairs being picked
   QTimer* autosaveTimer_ = nullptr;
   QString lastAutosave_;                     // the sidecar this session writes (or restored from)
   std::unique_ptr<QLockFile> autosaveLock_;  // held while lastAutosave_ is this session's

@@ -4,6 +4,13 @@
 // more of the window than this, so it can be read (and tested) on its own.
 #include <QString>
 #include <memory>
+#include <optional>
+
+#include <Eigen/Geometry>
+
+#include "gts/annotate/keys.h"
+
+class QAction;
 
 namespace gts {
 class AnnotationDocument;
@@ -13,6 +20,7 @@ class HypothesisSet;
 namespace ui {
 
 class JobManager;
+struct ViewBundle;
 
 class WindowContext {
  public:
@@ -29,7 +37,18 @@ class WindowContext {
   virtual JobManager& jobManager() const = 0;
   // An error for the user: the status line, and a dialog unless dialogs are off (tests).
   virtual void reportError(const QString& message) = 0;
-  virtual void showStatus(const QString& message, int milliseconds) = 0;
+  // A passing message on the status line (0 ms: until the next one; an empty one clears it).
+  virtual void showStatus(const QString& message, int milliseconds = 0) = 0;
+
+  // The view shown (null while none is) and the instance selected in it (-1: none).
+  virtual std::shared_ptr<const ViewBundle> currentBundle() const = 0;
+  virtual int selectedInstance() const = 0;
+  virtual std::optional<InstanceKey> selectedKey() const = 0;
+  virtual Eigen::Isometry3d selectedPose() const = 0;  // its pose in the document
+  // Sets its pose as one undoable edit (every view of the scene); false when nothing changed.
+  virtual bool setSelectedPose(const Eigen::Isometry3d& pose, const QString& why) = 0;
+  // A pose key: active while the 3D or the 2D view has the focus.
+  virtual void scopeToViews(QAction* action) = 0;
 };
 
 }  // namespace ui
