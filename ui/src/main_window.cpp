@@ -22,6 +22,7 @@
 #include "gts/ui/align_controller.h"
 #include "gts/ui/auto_label_controller.h"
 #include "gts/ui/cloud_view.h"
+#include "gts/ui/detection_controller.h"
 #include "gts/ui/export_controller.h"
 #include "gts/ui/hypothesis_table.h"
 #include "gts/ui/image_view.h"
@@ -66,6 +67,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   scoring_ = new ScoreController(*this, scores_, this);
   connect(scoring_, &ScoreController::rescored, this, &MainWindow::rescored);
   align_ = new AlignController(*this, imageView_, properties_, this);
+  detection_ = new DetectionController(*this, this);
+  connect(detection_, &DetectionController::resultsChanged, this, &MainWindow::rebuildCurrentView);
+  connect(detection_, &DetectionController::hypothesesImported, this,
+          &MainWindow::hypothesesImported);
+  connect(detection_, &DetectionController::importFailed, this, &MainWindow::importFailed);
   connect(align_, &AlignController::snapped, this, &MainWindow::snapped);
   buildStatusBar();
   buildMenus();
@@ -247,6 +253,22 @@ void MainWindow::cancelPlacement() {
 }
 bool MainWindow::isPlacing() const {
   return align_->isPlacing();
+}
+
+void MainWindow::importResults(const QString& file) {
+  detection_->importResults(file);
+}
+void MainWindow::setScoreThreshold(double minScore) {
+  detection_->setScoreThreshold(minScore);
+}
+double MainWindow::scoreThreshold() const {
+  return detection_->scoreThreshold();
+}
+const HypothesisSet* MainWindow::hypotheses() const {
+  return detection_->hypotheses().get();
+}
+std::shared_ptr<const HypothesisSet> MainWindow::loadedHypotheses() const {
+  return detection_->hypotheses();
 }
 
 void MainWindow::autoLabelDataset() {

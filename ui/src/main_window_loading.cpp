@@ -12,9 +12,9 @@
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
 #include "gts/dataset/summary.h"
-#include "gts/io/bop_results.h"
 #include "gts/io/open_dataset.h"
 #include "gts/ui/bundle_builder.h"
+#include "gts/ui/detection_controller.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/main_window.h"
 #include "run_in_background.h"
@@ -75,34 +75,11 @@ void MainWindow::openDataset(const QString& path) {
                                   .arg(dataset_->viewCount()));
         setWindowTitle("GT Studio — " + path);
         addRecent(path);
-        hypotheses_.reset();
-        resultFiles_.clear();
+        detection_->clear();
         scheduleRescore();  // clears the scores of the previous dataset
         Q_EMIT datasetOpened(path);
         if (restorePendingProject()) return;
         if (!dataset_->scenes().empty() && !dataset_->scenes()[0].views.empty()) showView(0, 0);
-      });
-}
-
-void MainWindow::importResults(const QString& file) {
-  const JobPtr job = jobs_->start(JobKind::Import, "Importing " + file, false);
-  runJob<HypothesisSet>(
-      this, jobs_, job,
-      [file](Job&) {
-        return std::make_shared<HypothesisSet>(readBopResults(file.toStdString()).hypotheses);
-      },
-      [this, file](const Outcome<HypothesisSet>& result) {
-        if (!result.value) {
-          reportError("Cannot import results: " + result.error);
-          Q_EMIT importFailed(result.error);
-          return;
-        }
-        hypotheses_ = result.value;
-        resultFiles_ = QStringList{file};
-        statusBar()->showMessage(
-            QString("Imported %1 hypotheses from %2").arg(hypotheses_->size()).arg(file), 8000);
-        rebuildCurrentView();
-        Q_EMIT hypothesesImported(int(hypotheses_->size()));
       });
 }
 
@@ -168,8 +145,8 @@ void MainWindow::stepScene(int step) {
 
 BundleBuilder::HypothesisInput MainWindow::inputFor(int sceneIndex, int viewIndex) const {
   BundleBuilder::HypothesisInput input;
-  input.hypotheses = hypotheses_;
-  input.match.minScore = scoreThreshold_;
+  input.hypotheses = detection_->hypotheses();
+  input.match.minScore = detection_->scoreThreshold();
   if (document_) {
     // The document lives on the GUI thread: its view of the ground truth is taken here and
     // handed to the worker by value.
@@ -202,11 +179,6 @@ void MainWindow::prefetchNext() {
       [](const Outcome<bool>&) {
         // A failure is reported when the user actually goes there.
       });
-}
-
-void MainWindow::setScoreThreshold(double minScore) {
-  scoreThreshold_ = minScore;
-  rebuildCurrentView();
 }
 
 void MainWindow::rebuildCurrentView() {

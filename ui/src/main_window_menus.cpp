@@ -4,7 +4,6 @@
 #include <QApplication>
 #include <QDockWidget>
 #include <QFileDialog>
-#include <QInputDialog>
 #include <QKeySequence>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -13,6 +12,7 @@
 
 #include "gts/ui/auto_label_controller.h"
 #include "gts/ui/cloud_view.h"
+#include "gts/ui/detection_controller.h"
 #include "gts/ui/export_controller.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/main_window.h"
@@ -210,27 +210,7 @@ void MainWindow::buildMenus() {
   buildPoseMenu();
 
   QMenu* detection = menuBar()->addMenu("&Detection");
-  connect(makeAction(detection, "actionImportResults", "&Import results (BOP CSV)…",
-                     Qt::CTRL | Qt::Key_I),
-          &QAction::triggered, this, [this] {
-            const QString file = QFileDialog::getOpenFileName(this, "Import detection results", {},
-                                                              "BOP results (*.csv);;All files (*)");
-            if (!file.isEmpty()) importResults(file);
-          });
-  connect(makeAction(detection, "actionScoreThreshold", "Score &threshold…", {}),
-          &QAction::triggered, this, [this] {
-            bool ok = false;
-            const double t = QInputDialog::getDouble(
-                this, "Score threshold", "Hypotheses scoring below are dimmed and not counted:",
-                scoreThreshold_ < -1e299 ? 0.0 : scoreThreshold_, -1e9, 1e9, 4, &ok);
-            if (ok) setScoreThreshold(t);
-          });
-  connect(makeAction(detection, "actionClearHypotheses", "&Clear hypotheses", {}),
-          &QAction::triggered, this, [this] {
-            hypotheses_.reset();
-            resultFiles_.clear();
-            rebuildCurrentView();
-          });
+  detection_->addActions(detection);
 
   QMenu* help = menuBar()->addMenu("&Help");
   connect(makeAction(help, "actionShortcuts", "&Keyboard shortcuts", QKeySequence::HelpContents),

@@ -10,6 +10,7 @@
 #include "gts/annotate/project.h"
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
+#include "gts/ui/detection_controller.h"
 #include "gts/ui/main_window.h"
 #include "gts/ui/undo_adapter.h"
 #include "pending_project.h"
@@ -100,9 +101,9 @@ bool MainWindow::restorePendingProject() {
   restoredUnsaved_ = pending->restored;
   setWindowTitle("GT Studio — " + (projectFile_.isEmpty() ? QString("untitled") : projectFile_) +
                  (restoredUnsaved_ ? " (restored, not saved)" : ""));
-  if (p.scoreThreshold) scoreThreshold_ = *p.scoreThreshold;
+  if (p.scoreThreshold) detection_->setScoreThreshold(*p.scoreThreshold);
   for (const auto& f : p.resultFiles)
-    importResults(QString::fromStdString(f.string()));
+    detection_->importResults(QString::fromStdString(f.string()));
   const bool viewValid = p.sceneIndex >= 0 && p.sceneIndex < int(dataset_->scenes().size()) &&
                          p.viewIndex >= 0 &&
                          p.viewIndex < int(dataset_->scenes()[p.sceneIndex].views.size());
@@ -118,9 +119,9 @@ Project MainWindow::currentProject() const {
   Project p;
   p.dataset = dataset_->root();
   if (document_) document_->storeIn(p);  // the corrections travel with the project
-  for (const QString& r : resultFiles_)
+  for (const QString& r : detection_->resultFiles())
     p.resultFiles.push_back(r.toStdString());
-  if (scoreThreshold_ > -1e299) p.scoreThreshold = scoreThreshold_;
+  if (detection_->scoreThreshold() > -1e299) p.scoreThreshold = detection_->scoreThreshold();
   p.sceneIndex = currentScene_;
   p.viewIndex = currentViewIndex_;
   return p;

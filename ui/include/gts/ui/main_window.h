@@ -149,7 +149,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   std::shared_ptr<const View> currentView() const;
   int selectedInstance() const override { return selectedInstance_; }
   int selectedHypothesis() const { return selectedHypothesis_; }
-  const HypothesisSet* hypotheses() const { return hypotheses_.get(); }
+  const HypothesisSet* hypotheses() const;
 
   QTreeWidget* browser() const { return browser_; }
   CloudView* cloudView() const { return cloudView_; }
@@ -171,7 +171,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   QString lastError() const { return lastError_; }
   // Hypotheses scoring below are drawn dimmed and not counted (Detection -> Score threshold).
   void setScoreThreshold(double minScore);
-  double scoreThreshold() const override { return scoreThreshold_; }
+  double scoreThreshold() const override;
   // Scores the hypotheses again against the corrected labels (the Scores dock); rescored
   // follows. Runs by itself after every edit, import and threshold change.
   void rescore();
@@ -210,7 +210,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   AnnotationDocument* openDocument() const override { return document_.get(); }
   long revision() const override { return revision_; }
   JobManager& jobManager() const override { return *jobs_; }
-  std::shared_ptr<const HypothesisSet> loadedHypotheses() const override { return hypotheses_; }
+  std::shared_ptr<const HypothesisSet> loadedHypotheses() const override;
   void reportError(const QString& message) override;
   void showStatus(const QString& message, int milliseconds = 0) override;
   void stepView(int step);
@@ -248,7 +248,6 @@ class MainWindow : public QMainWindow, private WindowContext {
 
   std::shared_ptr<Dataset> dataset_;
   std::shared_ptr<BundleBuilder> builder_;
-  std::shared_ptr<const HypothesisSet> hypotheses_;
   std::shared_ptr<AnnotationDocument> document_;  // the corrections; GUI thread only
   std::unique_ptr<History> history_;
   class UndoAdapter* undoAdapter_ = nullptr;
@@ -257,7 +256,6 @@ class MainWindow : public QMainWindow, private WindowContext {
   std::shared_ptr<const ViewBundle> bundle_;
   int currentScene_ = -1, currentViewIndex_ = -1;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;
-  double scoreThreshold_ = -1e300;
 
   QTreeWidget* browser_ = nullptr;
   InstanceTable* instances_ = nullptr;
@@ -279,10 +277,10 @@ class MainWindow : public QMainWindow, private WindowContext {
   class ExportController* exports_ = nullptr;
   class AutoLabelController* autoLabels_ = nullptr;
   class AlignController* align_ = nullptr;
+  class DetectionController* detection_ = nullptr;  // the results loaded and their threshold
   JobsBar* jobsBar_ = nullptr;
 
   QString projectFile_;
-  QStringList resultFiles_;                         // the results files loaded, for the project
   std::shared_ptr<struct PendingProject> pending_;  // a project whose dataset is being opened
   QString lastError_;
   bool errorDialogs_ = true;
