@@ -7,6 +7,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSignalSpy>
+#include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QThreadPool>
 #include <QtTest>
@@ -151,6 +152,20 @@ class JobsTest : public QObject {
     w.grab().save(QString(GTS_TEST_TMP) + "/jobs_during_export.png");  // to look at
     QVERIFY(exported.wait(120000));
     QVERIFY(!rowOf(*w.jobsBar(), name));
+  }
+
+  void theStatusLineDoesNotGoBackToAFinishedJob() {
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    const fs::path out = fs::path(GTS_TEST_TMP) / "export_status";
+    fs::remove_all(out);
+    QSignalSpy exported(&w, &MainWindow::exported);
+    w.exportCorrected(QString::fromStdString(out.string()), false, true, false);
+    QVERIFY(exported.wait(120000));
+    // Once "Exported …" passes, the status line does not say "Exporting …" again (an export
+    // used to write that into the permanent label, which came back after the message).
+    w.statusBar()->clearMessage();
+    QVERIFY(!w.findChild<QLabel*>("StatusLabel")->text().contains("Exporting"));
   }
 
   void anExportIsRefusedWhileTheLabelsAreComputed() {

@@ -200,12 +200,16 @@ class MainWindowTest : public QObject {
         w.instanceTable()->model()->index(0, gts::ui::InstanceTableModel::Edited).data().toString(),
         QString("edited"));
     QVERIFY(w.undoStack()->canUndo());
+    // The title says there are unsaved changes (Qt's "*" where the title has "[*]").
+    QVERIFY(w.windowTitle().endsWith("[*]"));
+    QVERIFY(w.isWindowModified());
 
     shown.clear();
     QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);  // undo
     QVERIFY(shown.wait(20000));
     QVERIFY(w.currentBundle()->view->instances[0].label == before.label);
     QVERIFY(!w.currentBundle()->edited[0]);
+    QVERIFY(!w.isWindowModified());  // undone back to what was opened
     shown.clear();
     QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);  // redo
     QVERIFY(shown.wait(20000));
@@ -213,8 +217,11 @@ class MainWindowTest : public QObject {
 
     // Saved with the project, the edit comes back in a new window; the source is untouched.
     const QString project = QString(GTS_TEST_TMP) + "/edits.gtsproj";
+    QVERIFY(w.isWindowModified());
     QVERIFY(w.saveProject(project));
     QVERIFY(w.undoStack()->isClean());
+    QVERIFY(!w.isWindowModified());
+    QVERIFY(w.windowTitle().endsWith("[*]"));  // the marker's place stays for the next edit
     MainWindow again;
     again.setErrorDialogsEnabled(false);
     again.show();

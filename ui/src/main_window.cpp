@@ -42,6 +42,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setWindowTitle("GT Studio");
   setObjectName("MainWindow");
   undoStack_ = new QUndoStack(this);
+  // The title's "[*]" shows "*" while there are edits the project file does not hold.
+  connect(undoStack_, &QUndoStack::cleanChanged, this,
+          [this] { setWindowModified(hasUnsavedChanges()); });
   jobs_ = new JobManager(this);
   exports_ = new ExportController(*this, this);
   autoLabels_ = new AutoLabelController(*this, this);

@@ -73,7 +73,8 @@ void MainWindow::openDataset(const QString& path) {
                                   .arg(QString::fromStdString(dataset_->format()))
                                   .arg(dataset_->scenes().size())
                                   .arg(dataset_->viewCount()));
-        setWindowTitle("GT Studio — " + path);
+        setWindowTitle("GT Studio — " + path + "[*]");
+        setWindowModified(hasUnsavedChanges());
         addRecent(path);
         detection_->clear();
         scheduleRescore();  // clears the scores of the previous dataset

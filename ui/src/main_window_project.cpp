@@ -100,7 +100,8 @@ bool MainWindow::restorePendingProject() {
   projectFile_ = pending->file;
   restoredUnsaved_ = pending->restored;
   setWindowTitle("GT Studio — " + (projectFile_.isEmpty() ? QString("untitled") : projectFile_) +
-                 (restoredUnsaved_ ? " (restored, not saved)" : ""));
+                 (restoredUnsaved_ ? " (restored, not saved)" : "") + "[*]");
+  setWindowModified(hasUnsavedChanges());
   if (p.scoreThreshold) detection_->setScoreThreshold(*p.scoreThreshold);
   for (const auto& f : p.resultFiles)
     detection_->importResults(QString::fromStdString(f.string()));
@@ -143,7 +144,8 @@ bool MainWindow::saveProject(const QString& file) {
   restoredUnsaved_ = false;
   if (history_) history_->setClean();
   undoStack_->setClean();
-  setWindowTitle("GT Studio — " + projectFile_);
+  setWindowTitle("GT Studio — " + projectFile_ + "[*]");
+  setWindowModified(hasUnsavedChanges());
   statusBar()->showMessage("Saved " + file, 5000);
   return true;
 }
