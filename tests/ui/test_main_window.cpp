@@ -5,9 +5,12 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <QAction>
 #include <QDockWidget>
+#include <QLineEdit>
+#include <QScreen>
 #include <QSignalSpy>
 #include <QSurfaceFormat>
 #include <QTableView>
+#include <QTableWidget>
 #include <QTreeWidget>
 #include <QUndoStack>
 #include <QtTest>
@@ -28,6 +31,7 @@
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_table.h"
 #include "gts/ui/main_window.h"
+#include "gts/ui/shortcuts_dialog.h"
 #include "gts/ui/view_bundle.h"
 #include "ui_test_support.h"
 
@@ -316,6 +320,35 @@ class MainWindowTest : public QObject {
     QCOMPARE(model.index(0, gts::ui::InstanceTableModel::Object).data().toString(), name);
     model.setBundle(nullptr, nullptr);
     QVERIFY(watch.expired());
+  }
+
+  void theShortcutListFitsOnTheScreenScrollsAndFilters() {
+    // F1's list was one message box taller than the screen: its second half could not be read.
+    MainWindow w;
+    w.resize(1600, 1000);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    const QList<QAction*> actions = w.findChildren<QAction*>();
+    int withKeys = 0;
+    for (const QAction* a : actions)
+      withKeys += !a->shortcut().isEmpty() && !a->text().isEmpty();
+    QVERIFY(withKeys > 30);
+    gts::ui::ShortcutsDialog dialog(actions, &w);
+    dialog.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&dialog));
+    QVERIFY(dialog.frameGeometry().height() <= dialog.screen()->availableGeometry().height());
+    QTableWidget* table = dialog.table();
+    QCOMPARE(table->rowCount(), withKeys);
+    // Every row can be reached: the last one scrolls into the table's view.
+    QTableWidgetItem* last = table->item(table->rowCount() - 1, 1);
+    table->scrollToItem(last);
+    QVERIFY(table->viewport()->rect().contains(table->visualItemRect(last)));
+    // Typing filters by key or by action.
+    dialog.grab().save(out("shortcuts.png"));  // to look at
+    QTest::keyClicks(dialog.filter(), "snap");
+    QVERIFY(dialog.visibleRows() >= 1 && dialog.visibleRows() < withKeys);
+    for (int r = 0; r < table->rowCount(); ++r)
+      if (!table->isRowHidden(r)) QVERIFY(table->item(r, 1)->text().contains("Snap"));
   }
 
   void exportsAndReloadsIdentically() {

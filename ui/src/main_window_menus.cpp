@@ -16,6 +16,7 @@
 #include "gts/ui/export_controller.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/main_window.h"
+#include "gts/ui/shortcuts_dialog.h"
 
 namespace gts::ui {
 
@@ -226,17 +227,8 @@ void MainWindow::buildMenus() {
 }
 
 void MainWindow::showShortcuts() {
-  QString rows;
-  for (QAction* a : findChildren<QAction*>()) {
-    if (a->shortcut().isEmpty() || a->text().isEmpty()) continue;
-    rows += QString("<tr><td><b>%1</b></td><td>%2</td></tr>")
-                .arg(a->shortcut().toString(QKeySequence::NativeText).toHtmlEscaped(),
-                     a->text().remove('&').toHtmlEscaped());
-  }
-  QMessageBox box(this);
-  box.setWindowTitle("Keyboard shortcuts");
-  box.setText("<table cellspacing=6>" + rows + "</table>");
-  box.exec();
+  ShortcutsDialog dialog(findChildren<QAction*>(), this);
+  dialog.exec();
 }
 
 void MainWindow::addRecent(const QString& path) {
