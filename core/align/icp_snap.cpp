@@ -160,6 +160,15 @@ Eigen::Isometry3d orthonormalized(const Eigen::Isometry3d& pose) {
 
 }  // namespace
 
+bool improves(const SnapResult& r) {
+  if (r.inliersAfter <= 0) return false;
+  if (r.inliersBefore <= 0) return true;  // nothing was supported before
+  const double support = double(r.inliersAfter) / double(r.inliersBefore);
+  if (support >= 1.05) return true;
+  return support >= 0.95 && std::isfinite(r.residualAfter) && std::isfinite(r.residualBefore) &&
+         r.residualAfter < r.residualBefore;
+}
+
 SnapResult snapPose(const cv::Mat& cloud, const Mesh& mesh, const Eigen::Isometry3d& initialPose,
                     const SnapOptions& options) {
   validate(cloud, mesh, initialPose, options);

@@ -7,6 +7,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QStandardItemModel>
 #include <QSurfaceFormat>
@@ -211,8 +212,32 @@ class PoseEditTest : public QObject {
              qPrintable(QString("after snap: %1 mm, %2 deg").arg(dt).arg(dr)));
     // The residual before and after is shown, and the snap is one undoable step.
     QVERIFY(w.propertiesPanel()->alignmentText().contains("residual"));
+    // A second snap of a pose in place is applied only if it fits better (it once took
+    // 1.66 -> 1.67 mm); kept, the pose is exactly the first snap's.
+    const Eigen::Isometry3d snappedOnce = pose(w, box);
+    snapped.clear();
+    QTest::keyClick(&w, Qt::Key_S);
+    QVERIFY(snapped.wait(30000));
+    if (snapped.front().front().toBool()) {
+      QVERIFY(shown.wait(20000));
+      // Applied: the fit the dock reports is better (lower residual, or clearly more support).
+      const QRegularExpression fit(
+          R"(residual ([0-9.]+) mm → ([0-9.]+) mm \(([0-9]+) → ([0-9]+) inlier)");
+      const auto m = fit.match(w.propertiesPanel()->alignmentText());
+      QVERIFY2(m.hasMatch(), qPrintable(w.propertiesPanel()->alignmentText()));
+      QVERIFY(m.captured(2).toDouble() < m.captured(1).toDouble() ||
+              m.captured(4).toDouble() >= 1.05 * m.captured(3).toDouble());
+    } else {
+      QVERIFY(pose(w, box).isApprox(snappedOnce, 1e-12));
+    }
+    QVERIFY(distanceMm(pose(w, box), truth) < 5.0);
     shown.clear();
     QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    if (snapped.front().front().toBool()) {  // undo the second snap, then the first
+      QVERIFY(shown.wait(20000));
+      shown.clear();
+      QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+    }
     QVERIFY(shown.wait(20000));
     QVERIFY(distanceMm(pose(w, box), truth) > 14.0);
   }

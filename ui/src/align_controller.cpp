@@ -79,7 +79,6 @@ void AlignController::snapSelected() {
                            .arg(r.inliersAfter)
                            .arg(r.iterations);
         if (!r.converged) text += "\n" + QString::fromStdString(r.message);
-        properties_->setAlignmentText(text);
         // Applied only if the user is still on that instance, and only if ICP got somewhere.
         // ... and only if nothing moved the instance meanwhile (a nudge, an undo, a reload).
         const auto now = context_.currentBundle();
@@ -87,12 +86,16 @@ void AlignController::snapSelected() {
                           context_.selectedInstance() == instance && context_.selectedKey() &&
                           context_.selectedPose().isApprox(start, 1e-12);
         const bool moved = !r.pose.isApprox(start, 1e-12);
-        if (same && moved && r.inliersAfter > 0)
+        // ... and only if it fits better: a second snap must not make the fit worse.
+        const bool better = improves(r);
+        if (!better) text += "\nKept the pose: the snap would not improve the fit";
+        properties_->setAlignmentText(text);
+        if (same && moved && better)
           context_.setSelectedPose(
               r.pose,
               QString("ICP snap, residual %1 → %2").arg(mm(r.residualBefore), mm(r.residualAfter)));
         context_.showStatus(text.section('\n', 0, 0), 10000);
-        Q_EMIT snapped(same && moved && r.inliersAfter > 0);
+        Q_EMIT snapped(same && moved && better);
       });
 }
 

@@ -56,5 +56,51 @@ TEST(IcpSnapSynthetic, SnapsVisibleInstancesOfClutteredViews) {
   EXPECT_GE(tried, 8) << "the small preset should show several well-visible instances";
 }
 
+TEST(IcpSnapImproves, AWorseFitIsNoImprovement) {
+  SnapResult r;
+  r.inliersBefore = r.inliersAfter = 900;
+  r.residualBefore = 0.00166;
+  r.residualAfter = 0.00167;  // what a second snap once applied: 1.66 -> 1.67 mm
+  EXPECT_FALSE(improves(r));
+  std::swap(r.residualBefore, r.residualAfter);
+  EXPECT_TRUE(improves(r));
+  r.inliersAfter = 800;  // lower residual on a good deal less support
+  EXPECT_FALSE(improves(r));
+  r.inliersBefore = 300;  // back onto the surface: much more support, residual a little higher
+  r.inliersAfter = 900;
+  r.residualBefore = 0.0015;
+  r.residualAfter = 0.0018;
+  EXPECT_TRUE(improves(r));
+  r.inliersAfter = 0;
+  EXPECT_FALSE(improves(r));
+}
+
+TEST(IcpSnapImproves, TheFirstSnapImprovesAndASecondOneNeverMakesTheFitWorse) {
+  SynthContext ctx(SynthOptions::small());
+  std::map<int, const ObjectSpec*> specOf;
+  for (const ObjectSpec& o : ctx.catalogue())
+    specOf[o.id] = &o;
+  const SceneLayout layout = layoutScene(ctx.options(), ctx.catalogue(), 0);
+  const View view = ctx.testView(layout, ctx.sceneItems(layout), 0);
+  int tried = 0;
+  for (const GtInstance& g : view.instances) {
+    if (!g.visibleFraction || *g.visibleFraction < 0.5) continue;
+    const Mesh& mesh = *specOf.at(g.objectId)->mesh;
+    const SnapResult first =
+        snapPose(view.cloud, mesh,
+                 aligntest::perturb(g.pose, Eigen::Vector3d(0.01, -0.008, 0.008),
+                                    Eigen::Vector3d(1, 2, 0.5), 5.0));
+    EXPECT_TRUE(improves(first)) << first.message;
+    const SnapResult second = snapPose(view.cloud, mesh, first.pose);
+    // Applied only when it improves; then it is no worse by both measures' margins.
+    if (improves(second)) {
+      EXPECT_TRUE(second.inliersAfter >= 1.05 * second.inliersBefore ||
+                  second.residualAfter < second.residualBefore);
+    }
+    ++tried;
+  }
+  EXPECT_GE(tried, 2);
+}
+
 }  // namespace
 }  // namespace gts

@@ -60,6 +60,13 @@ struct SnapResult {
   std::string message;  // always set: a one-line summary, or why it did not converge
 };
 
+// Whether the snapped pose fits the observed points better than the pose it started from, so
+// that applying it is an improvement: clearly more support (5 % more inliers, as when a pose
+// slides back onto its surface), or no less support (at most 5 % fewer inliers) with a lower
+// residual. A second snap of a pose already in place gives a residual a hundredth of a
+// millimetre either way; a worse one must not be applied.
+bool improves(const SnapResult& result);
+
 // `cloud`: organized CV_32FC3 camera-frame XYZ in metres, NaN = no measurement. `initialPose`:
 // model -> camera. Throws gts::Error for invalid input (empty or non-CV_32FC3 cloud, empty or
 // degenerate mesh, non-finite pose, nonsensical options); never for too few observed points,
