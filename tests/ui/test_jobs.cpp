@@ -34,6 +34,13 @@ QString rowName(const JobsBar& bar, int i) {
   return label ? label->accessibleName() : QString();  // the text may be elided
 }
 
+// GTS_TEST_TMP/<name>, empty: where a test exports to.
+fs::path freshOutput(const char* name) {
+  const fs::path out = fs::path(GTS_TEST_TMP) / name;
+  fs::remove_all(out);
+  return out;
+}
+
 // The status bar row of the job named `name`, or null.
 QWidget* rowOf(const JobsBar& bar, const QString& name) {
   for (int i = 0; i < bar.rowCount(); ++i)
@@ -114,8 +121,7 @@ class JobsTest : public QObject {
   void openingADatasetLeavesARunningExportAlone() {
     MainWindow w;
     QVERIFY(gts::uitest::openInWindow(w, dataset_));
-    const fs::path out = fs::path(GTS_TEST_TMP) / "export_during_open";
-    fs::remove_all(out);
+    const fs::path out = freshOutput("export_during_open");
     QSignalSpy exported(&w, &MainWindow::exported);
     QSignalSpy failed(&w, &MainWindow::exportFailed);
     w.exportCorrected(QString::fromStdString(out.string()), true, false, false);
@@ -130,8 +136,7 @@ class JobsTest : public QObject {
   void aViewSwitchKeepsTheExportsRowAndCancel() {
     MainWindow w;
     QVERIFY(gts::uitest::openInWindow(w, dataset_));
-    const fs::path out = fs::path(GTS_TEST_TMP) / "export_during_switch";
-    fs::remove_all(out);
+    const fs::path out = freshOutput("export_during_switch");
     QSignalSpy exported(&w, &MainWindow::exported);
     w.exportCorrected(QString::fromStdString(out.string()), false, true, false);
     const QString name =
@@ -157,8 +162,7 @@ class JobsTest : public QObject {
   void theStatusLineDoesNotGoBackToAFinishedJob() {
     MainWindow w;
     QVERIFY(gts::uitest::openInWindow(w, dataset_));
-    const fs::path out = fs::path(GTS_TEST_TMP) / "export_status";
-    fs::remove_all(out);
+    const fs::path out = freshOutput("export_status");
     QSignalSpy exported(&w, &MainWindow::exported);
     w.exportCorrected(QString::fromStdString(out.string()), false, true, false);
     QVERIFY(exported.wait(120000));
@@ -174,8 +178,7 @@ class JobsTest : public QObject {
     QSignalSpy labelled(&w, &MainWindow::datasetAutoLabelled);
     QSignalSpy failed(&w, &MainWindow::exportFailed);
     w.autoLabelDataset();
-    const fs::path out = fs::path(GTS_TEST_TMP) / "export_during_labels";
-    fs::remove_all(out);
+    const fs::path out = freshOutput("export_during_labels");
     w.exportCorrected(QString::fromStdString(out.string()), true, true, false);
     QCOMPARE(failed.count(), 1);  // at once, before anything is written
     QVERIFY(failed.front().front().toString().contains("automatic labels"));
@@ -185,8 +188,7 @@ class JobsTest : public QObject {
   }
 
   void closingTheWindowCancelsAndWaitsForItsJobs() {
-    const fs::path out = fs::path(GTS_TEST_TMP) / "export_at_close";
-    fs::remove_all(out);
+    const fs::path out = freshOutput("export_at_close");
     {
       MainWindow w;
       QVERIFY(gts::uitest::openInWindow(w, dataset_));

@@ -197,34 +197,25 @@ void AlignController::setPlacementActive(bool on) {
 
 void AlignController::addActions(QMenu* menu) {
   menu->addSeparator();
-  auto* snap = new QAction("&Snap to the observed points (ICP)", this);
-  menu->addAction(snap);
-  snap->setObjectName("actionSnap");
-  snap->setShortcut(Qt::Key_S);
-  context_.scopeToViews(snap);
-  connect(snap, &QAction::triggered, this, &AlignController::snapSelected);
-  auto* place = new QAction("&Place by point pairs…", this);
-  menu->addAction(place);
-  place->setObjectName("actionPlace");
-  place->setShortcut(Qt::Key_P);
-  context_.scopeToViews(place);
-  connect(place, &QAction::triggered, this, &AlignController::startPlacement);
-  auto* apply = new QAction("Apply the placement", this);
-  menu->addAction(apply);
-  apply->setObjectName("actionApplyPlacement");
-  apply->setShortcuts({Qt::Key_Return, Qt::Key_Enter});
-  context_.scopeToViews(apply);
-  connect(apply, &QAction::triggered, this, &AlignController::applyPlacement);
-  auto* cancel = new QAction("Cancel the placement", this);
-  menu->addAction(cancel);
-  cancel->setObjectName("actionCancelPlacement");
-  cancel->setShortcut(Qt::Key_Escape);
-  context_.scopeToViews(cancel);
-  connect(cancel, &QAction::triggered, this, &AlignController::cancelPlacement);
-  apply->setEnabled(false);
-  cancel->setEnabled(false);
-  apply_ = apply;
-  cancel_ = cancel;
+  // Each is a pose key: active while the 3D or the 2D view has the focus.
+  auto add = [&](const char* name, const QString& text, const QList<QKeySequence>& keys,
+                 auto slot) {
+    auto* a = new QAction(text, this);
+    menu->addAction(a);
+    a->setObjectName(name);
+    a->setShortcuts(keys);
+    context_.scopeToViews(a);
+    connect(a, &QAction::triggered, this, slot);
+    return a;
+  };
+  add("actionSnap", "&Snap to the observed points (ICP)", {Qt::Key_S},
+      &AlignController::snapSelected);
+  add("actionPlace", "&Place by point pairs…", {Qt::Key_P}, &AlignController::startPlacement);
+  apply_ = add("actionApplyPlacement", "Apply the placement", {Qt::Key_Return, Qt::Key_Enter},
+               &AlignController::applyPlacement);
+  cancel_ = add("actionCancelPlacement", "Cancel the placement", {Qt::Key_Escape},
+                &AlignController::cancelPlacement);
+  setPlacementActive(false);
 }
 
 }  // namespace gts::ui

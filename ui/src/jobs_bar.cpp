@@ -73,7 +73,7 @@ void JobsBar::rebuild() {
     }
     layout_->addWidget(w);
     w->show();  // now, not when the layout gets to it on the next event loop turn
-    rows_.push_back({job, w});
+    rows_.push_back({job, w, bar});
   }
   setVisible(!rows_.empty());
   if (rows_.empty())
@@ -86,10 +86,9 @@ void JobsBar::rebuild() {
 void JobsBar::refresh() {
   for (const Row& r : rows_) {
     const Job::Progress p = r.job->progress();
-    auto* bar = r.widget->findChild<QProgressBar*>("JobProgress");
-    if (!bar || p.fraction < 0) continue;
-    bar->setRange(0, 1000);
-    bar->setValue(int(p.fraction * 1000));
+    if (p.fraction < 0) continue;
+    r.bar->setRange(0, 1000);
+    r.bar->setValue(int(p.fraction * 1000));
     r.widget->setToolTip(QString::fromStdString(p.stage));
   }
 }

@@ -70,12 +70,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   scoring_ = new ScoreController(*this, scores_, this);
   connect(scoring_, &ScoreController::rescored, this, &MainWindow::rescored);
   align_ = new AlignController(*this, imageView_, properties_, this);
+  connect(align_, &AlignController::snapped, this, &MainWindow::snapped);
   detection_ = new DetectionController(*this, this);
   connect(detection_, &DetectionController::resultsChanged, this, &MainWindow::rebuildCurrentView);
   connect(detection_, &DetectionController::hypothesesImported, this,
           &MainWindow::hypothesesImported);
   connect(detection_, &DetectionController::importFailed, this, &MainWindow::importFailed);
-  connect(align_, &AlignController::snapped, this, &MainWindow::snapped);
   buildStatusBar();
   buildMenus();
 

@@ -9,6 +9,7 @@
 #include "gts/ui/job_manager.h"
 
 class QHBoxLayout;
+class QProgressBar;
 class QTimer;
 
 namespace gts::ui {
@@ -31,6 +32,7 @@ class JobsBar : public QWidget {
   struct Row {
     JobPtr job;
     QWidget* widget;
+    QProgressBar* bar;
   };
   std::vector<Row> rows_;
 };
