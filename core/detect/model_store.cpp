@@ -219,7 +219,8 @@ std::string trainingInputHash(const Dataset& dataset, const TrainingParams& para
   h.add(paramsJson(params).dump());
   for (const ObjectModel& m : dataset.models()) {
     h.add(std::to_string(m.id));
-    // Rendered training views come from the mesh (and its texture beside it).
+    // Rendered training views come from the mesh file. The texture it names is not hashed (its
+    // name is inside the mesh file): replacing only a texture image is not seen as stale.
     if (m.trainingViews.empty() && !m.meshFile.empty()) {
       h.add(m.meshFile.filename().string());
       h.addFile(m.meshFile);
