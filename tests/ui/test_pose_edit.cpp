@@ -220,12 +220,13 @@ class PoseEditTest : public QObject {
     QVERIFY(snapped.wait(30000));
     if (snapped.front().front().toBool()) {
       QVERIFY(shown.wait(20000));
-      // Applied: the fit the dock reports is better (lower residual, or clearly more support).
+      // Applied: the fit the dock reports is no worse (lower residual, or clearly more support);
+      // it shows the residuals to 0.01 mm, so a slightly lower one may read the same.
       const QRegularExpression fit(
           R"(residual ([0-9.]+) mm → ([0-9.]+) mm \(([0-9]+) → ([0-9]+) inlier)");
       const auto m = fit.match(w.propertiesPanel()->alignmentText());
       QVERIFY2(m.hasMatch(), qPrintable(w.propertiesPanel()->alignmentText()));
-      QVERIFY(m.captured(2).toDouble() < m.captured(1).toDouble() ||
+      QVERIFY(m.captured(2).toDouble() <= m.captured(1).toDouble() ||
               m.captured(4).toDouble() >= 1.05 * m.captured(3).toDouble());
     } else {
       QVERIFY(pose(w, box).isApprox(snappedOnce, 1e-12));
