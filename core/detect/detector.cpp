@@ -117,6 +117,14 @@ ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* c
       c.verification =
           verify_->verify(p.object, p.pose, test, params_.pose.eps3d, tolerances_, &onSurface);
       c.colorOnSurface = onSurface[1];
+      const Features& model = models_.objects[std::size_t(p.object)].of(Modality::Sift);
+      c.inliers.reserve(p.inliers.size());
+      for (std::size_t k = 0; k < p.inliers.size(); ++k) {
+        const std::size_t t = std::size_t(p.inliers[k]);
+        const cv::Point px = f[0].pixels[t];
+        c.inliers.push_back({Eigen::Vector2i(px.x, px.y), f[0].points[t],
+                             model.points[std::size_t(p.modelInliers[k])]});
+      }
       r.candidates.push_back(c);
       scores.push_back({int(r.candidates.size()) - 1,
                         c.ransac,

@@ -147,8 +147,10 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features&
       const int n = countInliers(refined, &refinedInliers);
       if (n >= best.score) best.pose = refined, best.score = n, inl = std::move(refinedInliers);
     }
-    for (std::size_t i : inl)
+    for (std::size_t i : inl) {
       best.inliers.push_back(c[i].first);
+      best.modelInliers.push_back(c[i].second);
+    }
     out.push_back(std::move(best));
   }
   std::sort(out.begin(), out.end(),

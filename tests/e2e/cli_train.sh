@@ -36,9 +36,9 @@ expect_in "$WORK/err" "was trained from"
 # --params: an override is used (the breakdown lists it), a misspelt key is refused by name.
 printf '{"rules": {"r_nn": 2.5}, "pose": {"iterations": 400}}\n' > "$WORK/params.json"
 expect_exit 0 "$CLI" detect "$D" --models "$M" --out "$WORK/p.csv" --params "$WORK/params.json" --quiet
-grep -Eq '"r_nn": 2\.5' "$WORK/p.json" || fail "r_nn override not in the breakdown"
-grep -Eq '"iterations": 400' "$WORK/p.json" || fail "iterations override not in the breakdown"
-grep -Eq '"r_color": 0\.[0-9]+' "$WORK/p.json" || fail "learnt r_color not in the breakdown"
+grep -Eq '"r_nn": ?2\.5' "$WORK/p.json" || fail "r_nn override not in the breakdown"
+grep -Eq '"iterations": ?400' "$WORK/p.json" || fail "iterations override not in the breakdown"
+grep -Eq '"r_color": ?0\.[0-9]+' "$WORK/p.json" || fail "learnt r_color not in the breakdown"
 printf '{"rules": {"rnn": 2.5}}\n' > "$WORK/params.json"
 expect_exit 1 "$CLI" detect "$D" --models "$M" --out "$WORK/q.csv" --params "$WORK/params.json" --quiet
 expect_in "$WORK/err" 'unknown parameter "rules.rnn"'

@@ -33,6 +33,13 @@ struct DetectorParams {
 constexpr int kMetafeatures = 7;
 const char* metafeatureName(int i);
 
+// One RANSAC inlier: a test feature and the model feature it matched.
+struct Correspondence {
+  Eigen::Vector2i pixel = Eigen::Vector2i::Zero();  // the test feature's pixel (x, y)
+  Eigen::Vector3f test = Eigen::Vector3f::Zero();   // its point, camera frame, metres
+  Eigen::Vector3f model = Eigen::Vector3f::Zero();  // the model feature's point, object frame
+};
+
 struct CandidateResult {
   int objectId = 0;
   int ransac = 0;
@@ -41,6 +48,7 @@ struct CandidateResult {
   std::array<int, kModalities> verification{};                   // sift, color, shape
   int colorOnSurface = 0;  // colour features the pose puts on the object (colorShare)
   std::array<double, kMetafeatures> metafeatures{};
+  std::vector<Correspondence> inliers;  // the SIFT correspondences the RANSAC pose explains
 };
 
 struct ClusterResult {

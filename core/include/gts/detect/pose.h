@@ -32,7 +32,8 @@ struct PoseCandidate {
   int score = 0;    // s_NN: test features consistent with the pose (Algorithm 1)
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> camera
   int correspondences = 0;
-  std::vector<int> inliers;  // test feature indices
+  std::vector<int> inliers;       // test feature indices
+  std::vector<int> modelInliers;  // their model features (same order), of `object`'s SIFT model
 };
 
 // The SIFT models of all objects in one index.
