@@ -32,12 +32,7 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
                 "Replace a non-empty models folder once the new models are complete");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
-    const fs::path out = fs::weakly_canonical(args->out);
-    const fs::path root = fs::weakly_canonical(args->dataset);
-    const auto rel = out.lexically_relative(root);
-    if (!rel.empty() && *rel.begin() != "..")
-      throw Error(args->out, "is inside the dataset " + args->dataset +
-                                 "; models are never written into a dataset");
+    detect::requireOutsideDataset(args->out, args->dataset);
     StderrProgress progress(args->quiet);
     const auto dataset = openDataset(args->dataset);
     const auto start = std::chrono::steady_clock::now();

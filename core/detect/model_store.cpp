@@ -318,4 +318,14 @@ void requireCurrent(const ModelSet& set, const Dataset& dataset, const fs::path&
                                      " (its training views differ; train on this dataset)");
 }
 
+void requireOutsideDataset(const std::filesystem::path& folder,
+                           const std::filesystem::path& datasetRoot) {
+  const auto out = std::filesystem::weakly_canonical(folder);
+  const auto root = std::filesystem::weakly_canonical(datasetRoot);
+  const auto rel = out.lexically_relative(root);
+  if (!rel.empty() && *rel.begin() != "..")
+    throw Error(folder, "is inside the dataset " + datasetRoot.string() +
+                            "; models are never written into a dataset");
+}
+
 }  // namespace gts::detect

@@ -91,6 +91,30 @@ class JobsTest : public QObject {
     QVERIFY(labels->cancelled() && open->cancelled());
     QCOMPARE(int(jobs.active().size()), 1);
     QCOMPARE(jobs.active().front(), reopen);
+    // Training and detection refuse each other and themselves, and run beside an export.
+    QVERIFY(jobs.finish(reopen, JobState::Finished));
+    const JobPtr exporting = jobs.start(JobKind::Export, "export 4", true);
+    const JobPtr train = jobs.start(JobKind::Train, "train", true);
+    QVERIFY(train && exporting);
+    QVERIFY(!jobs.start(JobKind::Detect, "detect", true, &why));
+    QVERIFY(why.contains("trained"));
+    QVERIFY(!jobs.start(JobKind::Train, "train 2", true, &why));
+    QVERIFY(jobs.finish(train, JobState::Finished));
+    const JobPtr detect = jobs.start(JobKind::Detect, "Detecting in scene 1", true);
+    QVERIFY(detect);
+    QVERIFY(!jobs.start(JobKind::Detect, "detect 2", true, &why));
+    QVERIFY(why.contains("Detecting in scene 1"));
+    QVERIFY(!jobs.start(JobKind::Train, "train 3", true, &why));
+    // Cancel is announced once, so an owner can end its job without waiting for its worker.
+    QSignalSpy asked(&jobs, &JobManager::cancelRequested);
+    jobs.cancel(detect);
+    jobs.cancel(detect);
+    QCOMPARE(asked.count(), 1);
+    QVERIFY(!exporting->cancelled());
+    // A dataset open supersedes a detection.
+    jobs.start(JobKind::Open, "open 3", true);
+    QVERIFY(!jobs.isCurrent(detect));
+    QVERIFY(jobs.isCurrent(exporting));
   }
 
   void theFirstJobToFinishLeavesTheOthersRowAndCancel() {

@@ -3,6 +3,7 @@
 #include <opencv2/core.hpp>
 
 #include "gts/common/error.h"
+#include "gts/detect/detector.h"
 #include "gts/visibility/label_policy.h"
 #include "gts/visibility/review.h"
 #include "gts/visibility/sensitivity.h"
@@ -118,8 +119,17 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
       if (bundle->meshes[i] && !options.modelCentres.count(view.instances[i].objectId))
         options.modelCentres[view.instances[i].objectId] = boundingBoxCentre(*bundle->meshes[i]);
     const ViewMatch match = matchView(view.instances, hyps, options, input.labels);
+    // The detector gives one hypothesis per cluster with a candidate, in cluster order.
+    std::vector<int> clusterOf;
+    if (input.detections)
+      for (std::size_t c = 0; c < input.detections->clusters.size(); ++c)
+        if (input.detections->clusters[c].decision.object >= 0) clusterOf.push_back(int(c));
+    if (clusterOf.size() != hyps.size()) clusterOf.assign(hyps.size(), -1);
     for (std::size_t h = 0; h < hyps.size(); ++h) {
+      if (!input.showRejected && !hyps[h].declared) continue;
       HypothesisOverlay o;
+      o.setIndex = int(h);
+      o.cluster = clusterOf[h];
       o.objectId = hyps[h].objectId;
       o.pose = hyps[h].pose;
       o.score = hyps[h].score;
@@ -142,8 +152,13 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
       bundle->missed[i] = match.instances[i].status == GtStatus::Missed;
   }
 
-  // The table plane, where the scene frame is known to be the table's (z up, gravity -z).
-  if (view.cameraToScene && dataset_->gravity) {
+  bundle->detections = input.detections;
+  // The table plane: the one the detector found, else where the scene frame is known to be the
+  // table's (z up, gravity -z).
+  if (input.detections && input.detections->segmentation.hasPlane) {
+    bundle->tablePlane = input.detections->segmentation.plane;
+    bundle->tablePlaneDetected = true;
+  } else if (view.cameraToScene && dataset_->gravity) {
     const Eigen::Isometry3d sceneToCamera = view.cameraToScene->inverse();
     const Eigen::Vector3d up = -dataset_->gravity->normalized();
     const Eigen::Vector3d n = sceneToCamera.linear() * up;
@@ -155,8 +170,9 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
 
 std::shared_ptr<const ViewBundle> BundleBuilder::cached(int sceneIndex, int viewIndex,
                                                         const HypothesisInput& input) {
-  const CacheKey key{sceneIndex,           viewIndex,         input.hypotheses.get(),
-                     input.match.minScore, int(input.labels), input.revision};
+  const CacheKey key{
+      sceneIndex,           viewIndex,         input.hypothesesVersion, input.showRejected,
+      input.match.minScore, int(input.labels), input.revision};
   std::promise<std::shared_ptr<const ViewBundle>> promise;
   std::shared_future<std::shared_ptr<const ViewBundle>> future;
   bool owner = false;

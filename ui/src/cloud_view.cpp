@@ -151,6 +151,15 @@ int CloudView::selectedHypothesis() const {
   return scene_->selectedHypothesis();
 }
 
+void CloudView::setCandidate(std::shared_ptr<const CandidateOverlay> candidate) {
+  scene_->setCandidate(std::move(candidate));
+  requestRender();
+}
+
+int CloudView::candidateLineCount() const {
+  return scene_->candidateLineCount();
+}
+
 void CloudView::resetCamera() {
   vtkCamera* camera = renderer()->GetActiveCamera();
   camera->SetPosition(0, 0, 0);

@@ -139,6 +139,7 @@ bool CloudScene::setBundle(std::shared_ptr<const ViewBundle> bundle) {
                         bundle->sceneIndex == bundle_->sceneIndex &&
                         bundle->viewIndex == bundle_->viewIndex;
   bundle_ = std::move(bundle);
+  if (!sameView) setCandidate(nullptr);
   const View* view = bundle_ ? bundle_->view.get() : nullptr;
   cloud_.build(view, bundle_ ? bundle_->tablePlane : std::nullopt);
   cloud_.applyColorMode(colorMode_);

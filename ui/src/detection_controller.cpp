@@ -1,11 +1,17 @@
+// The Detection menu, results files (import, save, with the project) and the threshold.
 #include "gts/ui/detection_controller.h"
 
 #include <QAction>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QInputDialog>
 #include <QMenu>
+#include <QTimer>
+#include <filesystem>
 
+#include "detection_state.h"
 #include "gts/dataset/hypothesis.h"
+#include "gts/detect/breakdown.h"
 #include "gts/io/bop_results.h"
 #include "gts/ui/job_manager.h"
 #include "gts/ui/window_context.h"
@@ -14,56 +20,189 @@
 namespace gts::ui {
 
 DetectionController::DetectionController(WindowContext& context, QWidget* dialogParent)
-    : QObject(dialogParent), context_(context), dialogParent_(dialogParent) {}
+    : QObject(dialogParent), context_(context), dialogParent_(dialogParent) {
+  drainTimer_ = new QTimer(this);
+  // Finished views land in batches: often enough to watch them arrive, seldom enough that the
+  // view and the scores are not rebuilt for every one of a fast run.
+  drainTimer_->setInterval(150);
+  connect(drainTimer_, &QTimer::timeout, this, &DetectionController::drainInbox);
+  connect(&context_.jobManager(), &JobManager::cancelRequested, this,
+          &DetectionController::endCancelledRun);
+}
+
+DetectionController::~DetectionController() = default;
 
 void DetectionController::addActions(QMenu* menu) {
-  QAction* import = menu->addAction("&Import results (BOP CSV)…");
-  import->setObjectName("actionImportResults");
-  import->setShortcut(Qt::CTRL | Qt::Key_I);
-  import->setShortcutContext(Qt::ApplicationShortcut);
-  connect(import, &QAction::triggered, this, [this] {
+  auto add = [&](const char* name, const QString& text, auto slot) {
+    QAction* a = menu->addAction(text);
+    a->setObjectName(name);
+    connect(a, &QAction::triggered, this, slot);
+    actions_[name] = a;
+    return a;
+  };
+  add("actionTrainModels", "&Train models…", [this] {
+    const QString folder = QFileDialog::getExistingDirectory(
+        dialogParent_, "Train models into (the dataset's cache folder by default)", modelsFolder());
+    if (!folder.isEmpty()) trainModels(folder);
+  });
+  menu->addSeparator();
+  add("actionDetectView", "Run on this &view", [this] {
+    runDetection(Scope::View);
+  })->setShortcut(Qt::CTRL | Qt::Key_D);
+  add("actionDetectScene", "Run on this &scene", [this] {
+    runDetection(Scope::Scene);
+  })->setShortcut(Qt::CTRL | Qt::SHIFT | Qt::Key_D);
+  add("actionDetectDataset", "Run on the &whole dataset", [this] { runDetection(Scope::Dataset); });
+  add("actionCancelDetection", "&Cancel detection", [this] { cancelDetection(); });
+  QAction* rejected = add("actionShowRejected", "Show &rejected candidates",
+                          [this](bool on) { setShowRejected(on); });
+  rejected->setCheckable(true);
+  rejected->setChecked(showRejected_);
+  menu->addSeparator();
+  QAction* import = add("actionImportResults", "&Import results (BOP CSV)…", [this] {
     const QString file = QFileDialog::getOpenFileName(dialogParent_, "Import detection results", {},
                                                       "BOP results (*.csv);;All files (*)");
     if (!file.isEmpty()) importResults(file);
   });
-  QAction* threshold = menu->addAction("Score &threshold…");
-  threshold->setObjectName("actionScoreThreshold");
-  connect(threshold, &QAction::triggered, this, [this] {
+  import->setShortcut(Qt::CTRL | Qt::Key_I);
+  import->setShortcutContext(Qt::ApplicationShortcut);
+  add("actionSaveResults", "Save results &as…", [this] {
+    const QString file = QFileDialog::getSaveFileName(
+        dialogParent_, "Save detection results (a .json breakdown is written beside)", {},
+        "BOP results (*.csv)");
+    if (!file.isEmpty()) saveResults(file.endsWith(".csv") ? file : file + ".csv");
+  });
+  add("actionScoreThreshold", "Score &threshold…", [this] {
     bool ok = false;
     const double t = QInputDialog::getDouble(
         dialogParent_, "Score threshold", "Hypotheses scoring below are dimmed and not counted:",
         scoreThreshold_ < -1e299 ? 0.0 : scoreThreshold_, -1e9, 1e9, 4, &ok);
     if (ok) setScoreThreshold(t);
   });
-  QAction* clearAll = menu->addAction("&Clear hypotheses");
-  clearAll->setObjectName("actionClearHypotheses");
-  connect(clearAll, &QAction::triggered, this, [this] {
+  add("actionClearHypotheses", "&Clear hypotheses", [this] {
     clear();
     Q_EMIT resultsChanged();
   });
+  connect(&context_.jobManager(), &JobManager::changed, this, &DetectionController::updateActions);
+  updateActions();
 }
+
+void DetectionController::updateActions() {
+  const bool detecting = isDetecting();
+  if (auto it = actions_.find("actionCancelDetection"); it != actions_.end())
+    it->second->setEnabled(detecting);
+  if (auto it = actions_.find("actionSaveResults"); it != actions_.end())
+    it->second->setEnabled(hypotheses_ != nullptr);
+}
+
+namespace {
+struct Imported {
+  std::shared_ptr<const HypothesisSet> set;
+  std::map<std::pair<int, int>, std::shared_ptr<const detect::ViewDetections>> breakdowns;
+  std::shared_ptr<const detect::DetectionRun> info;
+  QString note;
+};
+}  // namespace
 
 void DetectionController::importResults(const QString& file) {
   // A newer import supersedes this one (JobManager): only the newest file's results land.
   const JobPtr job = context_.jobManager().start(JobKind::Import, "Importing " + file, false);
-  runJob<HypothesisSet>(
+  runJob<Imported>(
       this, &context_.jobManager(), job,
       [file](Job&) {
-        return std::make_shared<HypothesisSet>(readBopResults(file.toStdString()).hypotheses);
+        auto out = std::make_shared<Imported>();
+        const std::filesystem::path csv = file.toStdString();
+        HypothesisSet set = readBopResults(csv).hypotheses;
+        const std::filesystem::path json = detect::breakdownFileOf(csv);
+        if (std::filesystem::exists(json)) {
+          try {
+            auto run = std::make_shared<detect::DetectionRun>(detect::readDetectionBreakdown(json));
+            set = run->hypotheses();  // the declared ones and the rejected best candidates
+            out->breakdowns = std::move(run->views);
+            run->views.clear();
+            out->info = std::move(run);
+          } catch (const std::exception& e) {
+            out->note =
+                QString(" (its breakdown is not used: %1)").arg(QString::fromUtf8(e.what()));
+          }
+        }
+        out->set = std::make_shared<const HypothesisSet>(std::move(set));
+        return out;
       },
-      [this, file](const Outcome<HypothesisSet>& result) {
+      [this, file](const Outcome<Imported>& result) {
         if (!result.value) {
           context_.reportError("Cannot import results: " + result.error);
           Q_EMIT importFailed(result.error);
           return;
         }
-        hypotheses_ = result.value;
-        resultFiles_ = QStringList{file};
-        context_.showStatus(
-            QString("Imported %1 hypotheses from %2").arg(hypotheses_->size()).arg(file), 8000);
+        runInfo_ = result.value->info;
+        setResults(result.value->set, result.value->breakdowns, QStringList{file});
+        context_.showStatus(QString("Imported %1 hypotheses from %2%3")
+                                .arg(hypotheses_->size())
+                                .arg(file, result.value->note),
+                            8000);
         Q_EMIT resultsChanged();
         Q_EMIT hypothesesImported(int(hypotheses_->size()));
       });
+}
+
+void DetectionController::setResults(std::shared_ptr<const HypothesisSet> set,
+                                     Breakdowns breakdowns, const QStringList& files) {
+  hypotheses_ = std::move(set);
+  breakdowns_ = std::move(breakdowns);
+  resultFiles_ = files;
+  unsavedRun_ = false;
+  viewVersions_.clear();
+  baseVersion_ = ++nextVersion_;
+  updateActions();
+}
+
+bool DetectionController::saveResults(const QString& csv) {
+  if (!hypotheses_) {
+    context_.reportError("No results to save: run the detector or import results first");
+    return false;
+  }
+  try {
+    if (breakdowns_.empty()) {
+      writeBopResults(csv.toStdString(), *hypotheses_);  // imported: the CSV is all there is
+    } else {
+      detect::DetectionRun run = runInfo_ ? *runInfo_ : detect::DetectionRun{};
+      run.views = breakdowns_;
+      detect::writeDetectionRun(csv.toStdString(), run);
+    }
+  } catch (const std::exception& e) {
+    context_.reportError("Cannot save the results: " + QString::fromUtf8(e.what()));
+    return false;
+  }
+  resultFiles_ = QStringList{QFileInfo(csv).absoluteFilePath()};
+  unsavedRun_ = false;
+  context_.showStatus("Saved the results as " + csv, 5000);
+  return true;
+}
+
+bool DetectionController::storeWithProject(const QString& projectFile) {
+  if (!unsavedRun_) return true;
+  const QFileInfo p(projectFile);
+  return saveResults(p.absolutePath() + "/" + p.completeBaseName() + ".detections.csv");
+}
+
+std::shared_ptr<const detect::ViewDetections> DetectionController::breakdown(int sceneId,
+                                                                             int viewId) const {
+  const auto it = breakdowns_.find({sceneId, viewId});
+  return it == breakdowns_.end() ? nullptr : it->second;
+}
+
+long DetectionController::version(int sceneId, int viewId) const {
+  const auto it = viewVersions_.find({sceneId, viewId});
+  return it == viewVersions_.end() ? baseVersion_ : it->second;
+}
+
+void DetectionController::setShowRejected(bool show) {
+  if (show == showRejected_) return;
+  showRejected_ = show;
+  if (auto it = actions_.find("actionShowRejected"); it != actions_.end())
+    it->second->setChecked(show);
+  Q_EMIT resultsChanged();
 }
 
 void DetectionController::setScoreThreshold(double minScore) {
@@ -72,8 +211,9 @@ void DetectionController::setScoreThreshold(double minScore) {
 }
 
 void DetectionController::clear() {
-  hypotheses_.reset();
-  resultFiles_.clear();
+  cancelDetection();
+  setResults(nullptr, {}, {});
+  runInfo_.reset();
 }
 
 }  // namespace gts::ui

@@ -3,6 +3,7 @@
 #include <QHeaderView>
 #include <cmath>
 
+#include "gts/detect/detector.h"
 #include "gts/ui/object_palette.h"
 #include "number_text.h"
 
@@ -37,8 +38,8 @@ QString statusText(HypothesisStatus s) {
 }  // namespace
 
 HypothesisTable::HypothesisTable(QWidget* parent) : QTableWidget(parent) {
-  setColumnCount(5);
-  setHorizontalHeaderLabels({"#", "Object", "Score", "Status", "Error (mm)"});
+  setColumnCount(6);
+  setHorizontalHeaderLabels({"#", "Object", "Score", "Status", "Error (mm)", "Detector's rule"});
   setSelectionBehavior(QAbstractItemView::SelectRows);
   setSelectionMode(QAbstractItemView::SingleSelection);
   setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -71,8 +72,16 @@ void HypothesisTable::setBundle(std::shared_ptr<const ViewBundle> bundle) {
     const bool finite = std::isfinite(h.translationError);
     auto* err = new NumberItem(finite ? decimalText(h.translationError * 1000, 1) : "—",
                                finite ? h.translationError : 1e9);
-    QTableWidgetItem* items[] = {idx, obj, score, status, err};
-    for (int c2 = 0; c2 < 5; ++c2)
+    // The built-in detector's decision for the cluster (imported results have none).
+    QString rule;
+    if (bundle->detections && h.cluster >= 0 &&
+        h.cluster < int(bundle->detections->clusters.size())) {
+      const detect::RuleDecision& d = bundle->detections->clusters[std::size_t(h.cluster)].decision;
+      rule = d.declared ? QString("declared") : QString("rejected: ") + detect::toString(d.rule);
+    }
+    auto* decision = new QTableWidgetItem(rule);
+    QTableWidgetItem* items[] = {idx, obj, score, status, err, decision};
+    for (int c2 = 0; c2 < 6; ++c2)
       setItem(i, c2, items[c2]);
   }
   setSortingEnabled(true);

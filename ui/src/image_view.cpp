@@ -25,6 +25,7 @@ ImageView::ImageView(QWidget* parent)
     : QWidget(parent), overlays_(std::make_unique<detail::ImageOverlays>()) {
   layers_.fill(true);
   layers_[layerIndex(ImageLayer::Residual)] = false;
+  layers_[layerIndex(ImageLayer::Clusters)] = false;  // on demand: it covers the objects
   setMouseTracking(true);
   setFocusPolicy(Qt::StrongFocus);
   // paintView() fills every pixel, so Qt need not clear the background first.
@@ -62,6 +63,8 @@ void ImageView::setBundle(std::shared_ptr<const ViewBundle> bundle,
         detail::makeHypothesisDrawings(*bundle_, size, o->hypothesisMasks, objectNames_);
   }
   overlays_ = std::move(o);
+  rebuildClusters();
+  setCandidate(nullptr);
   selectedInstance_ = selectedHypothesis_ = -1;
   lastClickPixel_ = QPoint(-1, -1);
   lastClickedInstance_ = lastClickedHypothesis_ = -1;

@@ -173,9 +173,11 @@ void ImageView::paintView(QPainter& p, const QRect& target) {
   p.setRenderHint(QPainter::Antialiasing, true);
   p.setTransform(QTransform(zoom_, 0, 0, zoom_, offset_.x(), offset_.y()));
   p.setBrush(Qt::NoBrush);
+  if (layerVisible(ImageLayer::Clusters)) paintClusters(p);
   // Hypotheses first, wider, so a true positive shows as a double line around its object.
   if (layerVisible(ImageLayer::Hypotheses)) paintHypotheses(p);
   paintInstances(p);
+  paintCandidate(p);
   p.restore();
 
   p.setRenderHint(QPainter::Antialiasing, true);

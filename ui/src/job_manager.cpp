@@ -40,6 +40,10 @@ JobManager::Meeting JobManager::meet(JobKind incoming, JobKind running) {
                                                                          : Meeting::Alongside;
     case JobKind::Snap:
       return running == JobKind::Snap ? Meeting::RefusedBy : Meeting::Alongside;
+    case JobKind::Train:
+    case JobKind::Detect:
+      return running == JobKind::Train || running == JobKind::Detect ? Meeting::RefusedBy
+                                                                     : Meeting::Alongside;
   }
   return Meeting::Alongside;
 }
@@ -53,6 +57,10 @@ QString refusalText(const Job& running) {
       return "the automatic labels are being computed";
     case JobKind::Snap:
       return "a snap is running";
+    case JobKind::Train:
+      return "the models are being trained";
+    case JobKind::Detect:
+      return "a detection is running (" + running.name() + ")";
     default:
       return running.name() + " is running";
   }
@@ -101,7 +109,9 @@ JobPtr JobManager::running(JobKind kind) const {
 }
 
 void JobManager::cancel(const JobPtr& job) {
-  if (job && job->cancellable()) job->cancel();
+  if (!job || !job->cancellable() || job->cancelled()) return;
+  job->cancel();
+  Q_EMIT cancelRequested(job);
 }
 
 void JobManager::cancelAllAndWait() {

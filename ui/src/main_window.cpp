@@ -22,6 +22,7 @@
 #include "gts/ui/align_controller.h"
 #include "gts/ui/auto_label_controller.h"
 #include "gts/ui/cloud_view.h"
+#include "gts/ui/detection_breakdown.h"
 #include "gts/ui/detection_controller.h"
 #include "gts/ui/export_controller.h"
 #include "gts/ui/hypothesis_table.h"
@@ -73,6 +74,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(align_, &AlignController::snapped, this, &MainWindow::snapped);
   detection_ = new DetectionController(*this, this);
   connect(detection_, &DetectionController::resultsChanged, this, &MainWindow::rebuildCurrentView);
+  connect(detection_, &DetectionController::scoresStale, this, &MainWindow::scheduleRescore);
   connect(detection_, &DetectionController::hypothesesImported, this,
           &MainWindow::hypothesesImported);
   connect(detection_, &DetectionController::importFailed, this, &MainWindow::importFailed);
@@ -110,6 +112,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
   connect(hypothesisTable_, &HypothesisTable::hypothesisSelected, this,
           &MainWindow::selectHypothesis);
+  connect(breakdown_, &DetectionBreakdown::candidateSelected, this, [this](int cluster, int k) {
+    const auto candidate =
+        bundle_ && dataset_ ? candidateOverlay(*bundle_, *dataset_, cluster, k) : nullptr;
+    cloudView_->setCandidate(candidate);
+    imageView_->setCandidate(candidate);
+  });
 
   resize(1500, 900);
   // Equal halves, whatever the views' size hints; sizes only stick once the window is laid out.
@@ -190,7 +198,12 @@ void MainWindow::buildDocks() {
 
   hypothesisTable_ = new HypothesisTable(this);
   hypothesisTable_->setObjectName("HypothesisTable");
-  makeDock("Hypotheses", "HypothesesDock", hypothesisTable_, Qt::RightDockWidgetArea);
+  breakdown_ = new DetectionBreakdown(this);
+  breakdown_->setObjectName("DetectionBreakdown");
+  auto* hypothesesSplit = new QSplitter(Qt::Vertical, this);
+  hypothesesSplit->addWidget(hypothesisTable_);
+  hypothesesSplit->addWidget(breakdown_);
+  makeDock("Hypotheses", "HypothesesDock", hypothesesSplit, Qt::RightDockWidgetArea);
   scores_ = new ScorePanel(this);
   makeDock("Scores", "ScoresDock", scores_, Qt::RightDockWidgetArea);
 }
@@ -306,6 +319,9 @@ std::shared_ptr<const View> MainWindow::currentView() const {
 }
 
 void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
+  // The very bundle shown (the cache had it: say a running detection landed other views) changes
+  // nothing, and showing it again would drop the selection the user is working with.
+  if (bundle == bundle_) return;
   const bool otherView = !bundle_ || bundle_->sceneIndex != bundle->sceneIndex ||
                          bundle_->viewIndex != bundle->viewIndex;
   if (otherView) {
@@ -319,6 +335,7 @@ void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
   imageView_->setBundle(bundle_, bundle_->hypothesisMasks);
   instances_->setBundle(bundle_, dataset_);
   hypothesisTable_->setBundle(bundle_);
+  breakdown_->show(bundle_, -1);
   selectInstance(selectedInstance_);
 }
 
@@ -351,6 +368,7 @@ void MainWindow::showEmptyView(const QString& error) {
   imageView_->setPlaceholderText("This view cannot be loaded:\n\n" + error);
   instances_->setBundle(nullptr, dataset_);
   hypothesisTable_->setBundle(nullptr);
+  breakdown_->show(nullptr, -1);
   selectInstance(-1);
   markBrowserItem(error);
   statusLabel_->setText(QString("%1 — scene %2, view %3: cannot be loaded")
@@ -378,6 +396,9 @@ void MainWindow::selectHypothesis(int index) {
   cloudView_->setSelectedHypothesis(index);
   imageView_->setSelectedHypothesis(index);
   hypothesisTable_->selectHypothesis(index);
+  breakdown_->show(bundle_, index);
+  cloudView_->setCandidate(nullptr);
+  imageView_->setCandidate(nullptr);
   if (index >= 0 && bundle_->hypotheses[index].matchedInstance >= 0)
     selectInstance(bundle_->hypotheses[index].matchedInstance);
 }

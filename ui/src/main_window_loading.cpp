@@ -148,6 +148,14 @@ BundleBuilder::HypothesisInput MainWindow::inputFor(int sceneIndex, int viewInde
   BundleBuilder::HypothesisInput input;
   input.hypotheses = detection_->hypotheses();
   input.match.minScore = detection_->scoreThreshold();
+  input.showRejected = detection_->showRejected();
+  if (dataset_ && sceneIndex >= 0 && sceneIndex < int(dataset_->scenes().size()) &&
+      viewIndex >= 0 && viewIndex < int(dataset_->scenes()[sceneIndex].views.size())) {
+    const int sceneId = dataset_->scenes()[sceneIndex].id;
+    const int viewId = dataset_->scenes()[sceneIndex].views[viewIndex].id;
+    input.hypothesesVersion = detection_->version(sceneId, viewId);
+    input.detections = detection_->breakdown(sceneId, viewId);
+  }
   if (document_) {
     // The document lives on the GUI thread: its view of the ground truth is taken here and
     // handed to the worker by value.

@@ -180,6 +180,8 @@ void MainWindow::buildMenus() {
        false},
       {"actionLayerHypotheses2d", "2D: h&ypotheses", ImageLayer::Hypotheses, Qt::SHIFT | Qt::Key_Y,
        true},
+      {"actionLayerClusters", "2D: detector's cl&usters", ImageLayer::Clusters,
+       Qt::SHIFT | Qt::Key_U, false},
   };
   for (const auto& l : layers2) {
     QAction* a = makeAction(layers, l.name, l.text, l.key);

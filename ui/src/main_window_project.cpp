@@ -133,6 +133,8 @@ bool MainWindow::saveProject(const QString& file) {
     reportError("Nothing to save: open a dataset first");
     return false;
   }
+  // A detection run not yet in a file is written beside the project, which then names it.
+  if (!detection_->storeWithProject(file)) return false;
   try {
     writeProject(file.toStdString(), currentProject());
   } catch (const std::exception& e) {

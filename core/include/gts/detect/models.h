@@ -74,4 +74,9 @@ ModelSet readModelSet(const std::filesystem::path& folder);
 void requireCurrent(const ModelSet& set, const Dataset& dataset,
                     const std::filesystem::path& folder);
 
+// Throws gts::Error naming `folder` when it lies inside `datasetRoot`: models are never written
+// into a dataset.
+void requireOutsideDataset(const std::filesystem::path& folder,
+                           const std::filesystem::path& datasetRoot);
+
 }  // namespace gts::detect

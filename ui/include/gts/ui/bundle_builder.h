@@ -15,6 +15,10 @@
 #include "gts/render/renderer.h"
 #include "gts/ui/view_bundle.h"
 
+namespace gts::detect {
+struct ViewDetections;
+}
+
 namespace gts::ui {
 
 class BundleBuilder {
@@ -25,6 +29,12 @@ class BundleBuilder {
   // What the hypotheses are matched with; a null set means no hypotheses are loaded.
   struct HypothesisInput {
     std::shared_ptr<const HypothesisSet> hypotheses;
+    // Names the view's hypotheses: bundles of equal versions are interchangeable (the cache key).
+    long hypothesesVersion = 0;
+    // The built-in detector's explanation of the view (null: imported results or none): its
+    // clusters, candidates and table plane travel with the bundle.
+    std::shared_ptr<const detect::ViewDetections> detections;
+    bool showRejected = true;  // false: hypotheses the detector did not declare are left out
     MatchOptions match;
     LabelSet labels = LabelSet::Original;
     // The corrected ground truth of the view (from the annotation document), replacing the
@@ -55,7 +65,7 @@ class BundleBuilder {
   std::mutex mutex_;  // guards renderer_.addMesh and handles_
   std::map<int, std::pair<int, std::shared_ptr<const Mesh>>> handles_;
 
-  using CacheKey = std::tuple<int, int, const HypothesisSet*, double, int, long>;
+  using CacheKey = std::tuple<int, int, long, bool, double, int, long>;
   std::mutex cacheMutex_;
   std::map<CacheKey, std::shared_future<std::shared_ptr<const ViewBundle>>> cache_;
   std::deque<CacheKey> cacheOrder_;  // oldest first

@@ -26,6 +26,7 @@ namespace gts {
 struct View;
 namespace ui {
 
+struct CandidateOverlay;
 struct ViewBundle;
 class CloudScene;
 class PoseGizmo;
@@ -58,6 +59,9 @@ class CloudView : public QVTKOpenGLNativeWidget {
   int selectedInstance() const;
   void setSelectedHypothesis(int index);
   int selectedHypothesis() const;
+  // The detector's candidate selected in the Hypotheses dock: its mesh and inlier lines.
+  void setCandidate(std::shared_ptr<const CandidateOverlay> candidate);
+  int candidateLineCount() const;  // 0 while none is shown
 
   // Back to the sensor: at the optical centre, looking along +z with image-up up, and the
   // projection of the intrinsics with the whole image fitted into the widget, centred (so a

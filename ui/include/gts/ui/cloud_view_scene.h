@@ -19,6 +19,7 @@ class vtkRenderer;
 
 namespace gts::ui {
 
+struct CandidateOverlay;
 struct ViewBundle;
 
 class CloudScene {
@@ -60,6 +61,13 @@ class CloudScene {
   void setDisplayPose(int index, const Eigen::Isometry3d& pose);
   void clearDisplayPose();
 
+  // The detector's candidate selected in the Hypotheses dock (null: none; a new view clears
+  // it): its mesh at its pose in magenta, and a line from each RANSAC inlier's test point to
+  // the model point it matched (cloud_view_candidate.cpp).
+  void setCandidate(std::shared_ptr<const CandidateOverlay> candidate);
+  bool hasCandidate() const { return candidateOverlay_ != nullptr; }
+  int candidateLineCount() const;
+
   // What is under display position (x, y) (VTK display pixels, origin bottom-left): the
   // nearest visible instance or hypothesis mesh, else the nearest visible cloud point within
   // `tolerancePixels`.
@@ -91,6 +99,8 @@ class CloudScene {
   MeshCache meshCache_;
   std::vector<MeshItem> instances_, hypotheses_;
   vtkSmartPointer<vtkActor> frustum_, table_;
+  std::shared_ptr<const CandidateOverlay> candidateOverlay_;
+  vtkSmartPointer<vtkActor> candidate_, candidateLines_;  // null while none is shown
   vtkSmartPointer<vtkActor> cameraAxes_, selectionAxes_;
   vtkSmartPointer<vtkCellPicker> picker_;
   unsigned long axesObserver_ = 0;

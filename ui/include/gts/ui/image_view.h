@@ -9,8 +9,11 @@
 // once in setBundle(), a layer toggle or a residual-range change; paintEvent() only scales one
 // image and strokes ready-made paths, so it stays cheap while panning and hovering.
 #include <QImage>
+#include <QLineF>
+#include <QPainterPath>
 #include <QPoint>
 #include <QPointF>
+#include <QPolygonF>
 #include <QString>
 #include <QWidget>
 #include <array>
@@ -37,8 +40,9 @@ enum class ImageLayer {
   Residual,      // rendered minus observed depth, blue - white - red (with a key)
   Hypotheses,    // hypothesis outlines by match status, missed ground truth, the selected
                  // hypothesis' tag
+  Clusters,      // the detector's segmentation: each cluster's mask, tinted, numbered
 };
-inline constexpr int kImageLayerCount = 6;
+inline constexpr int kImageLayerCount = 7;
 
 class ImageView : public QWidget {
   Q_OBJECT
@@ -118,6 +122,13 @@ class ImageView : public QWidget {
     QString text;
   };
   void setMarkers(std::vector<Marker> markers);
+  // The detector's candidate selected in the Hypotheses dock (null: none; a new bundle clears
+  // it): the outline of its projected model and a line from each RANSAC inlier's feature pixel
+  // to where its matched model point projects (image_view_candidate.cpp).
+  void setCandidate(std::shared_ptr<const CandidateOverlay> candidate);
+  int candidateLineCount() const { return int(candidateLines_.size()); }
+  // The detector's clusters drawn by the Clusters layer (one path per cluster).
+  int clusterCount() const { return int(clusterPaths_.size()); }
   const std::vector<Marker>& markers() const { return markers_; }
 
   // The view as painted, at `size` (the zoom and pan are fitted to it for the call only).
@@ -157,6 +168,9 @@ class ImageView : public QWidget {
 
  private:
   void paintMarkers(QPainter& p) const;
+  void paintClusters(QPainter& p) const;   // image coordinates
+  void paintCandidate(QPainter& p) const;  // image coordinates
+  void rebuildClusters();
   void rebuildComposite();
   void rebuildResidual();
   void updateHover(QPointF widgetPoint);
@@ -181,6 +195,10 @@ class ImageView : public QWidget {
   std::array<bool, kImageLayerCount> layers_{};
   double residualRange_ = 0.03;
   std::vector<Marker> markers_;
+  std::vector<QPainterPath> clusterPaths_;
+  std::shared_ptr<const CandidateOverlay> candidate_;
+  QPolygonF candidateOutline_;          // image coordinates
+  std::vector<QLineF> candidateLines_;  // feature pixel -> projected model point
   QString placeholder_;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;
 

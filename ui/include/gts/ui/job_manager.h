@@ -1,10 +1,10 @@
 #pragma once
 // Every background job of the window (opening a dataset, loading a view, importing results,
-// exporting, whole-dataset labels, scoring, snapping) is a Job with its own name, progress,
-// cancel and state, started through one JobManager. The manager holds the rules of which jobs
-// run together: a new job may supersede older ones (cancelled at once; whatever they deliver
-// later is dropped) or be refused while a conflicting one runs. The status bar shows one row per
-// active job (JobsBar).
+// exporting, whole-dataset labels, scoring, snapping, training, detecting) is a Job with its own
+// name, progress, cancel and state, started through one JobManager. The manager holds the rules of
+// which jobs run together: a new job may supersede older ones (cancelled at once; whatever they
+// deliver later is dropped) or be refused while a conflicting one runs. The status bar shows one
+// row per active job (JobsBar).
 //
 // Rules (JobManager::meet):
 // - opening a dataset supersedes everything that works on the open one (view loads, prefetch,
@@ -13,7 +13,10 @@
 // - a view load, an import, a prefetch or a scoring run supersedes an older one of its kind;
 // - an export is refused while another export or the whole-dataset labels run (it would write
 //   the labels as they were before those land), and the labels are refused during an export;
-// - a snap is refused while another snap runs.
+// - a snap is refused while another snap runs;
+// - training and detection are refused while either runs (a detection needs the models that a
+//   training is replacing; two detections would both replace the same views' results); a
+//   dataset open supersedes both.
 #include <QObject>
 #include <QString>
 #include <atomic>
@@ -26,7 +29,18 @@
 
 namespace gts::ui {
 
-enum class JobKind { Open, ViewLoad, Prefetch, Import, Export, AutoLabel, Score, Snap };
+enum class JobKind {
+  Open,
+  ViewLoad,
+  Prefetch,
+  Import,
+  Export,
+  AutoLabel,
+  Score,
+  Snap,
+  Train,
+  Detect
+};
 enum class JobState { Running, Finished, Failed, Cancelled, Superseded };
 
 // A job as the worker sees it (a ProgressSink: report() and cancelled() from any thread) and as
@@ -91,6 +105,9 @@ class JobManager : public QObject {
 
  Q_SIGNALS:
   void changed();  // a job started or ended
+  // Cancel was asked for `job` (from its status bar row or its owner), on the GUI thread: an
+  // owner that can end the job at once, without waiting for its worker, does so here.
+  void cancelRequested(const gts::ui::JobPtr& job);
 
  private:
   std::vector<JobPtr> active_;

@@ -40,6 +40,8 @@ struct Project;
 namespace ui {
 
 class CloudView;
+class DetectionBreakdown;
+class DetectionController;
 class JobManager;
 class JobsBar;
 class Job;
@@ -159,6 +161,9 @@ class MainWindow : public QMainWindow, private WindowContext {
   JobManager* jobs() const { return jobs_; }
   JobsBar* jobsBar() const { return jobsBar_; }
   HypothesisTable* hypothesisTable() const { return hypothesisTable_; }
+  // The lower half of the Hypotheses dock: the detector's reasons for the selected hypothesis.
+  DetectionBreakdown* detectionBreakdown() const { return breakdown_; }
+  DetectionController* detection() const { return detection_; }
   PropertiesPanel* propertiesPanel() const { return properties_; }
   QUndoStack* undoStack() const { return undoStack_; }
   QAction* action(const QString& objectName) const;
@@ -263,6 +268,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   ScorePanel* scores_ = nullptr;
   class ScoreController* scoring_ = nullptr;
   HypothesisTable* hypothesisTable_ = nullptr;
+  DetectionBreakdown* breakdown_ = nullptr;
   CloudView* cloudView_ = nullptr;
   ImageView* imageView_ = nullptr;
   QSplitter* splitter_ = nullptr;
@@ -277,7 +283,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   class ExportController* exports_ = nullptr;
   class AutoLabelController* autoLabels_ = nullptr;
   class AlignController* align_ = nullptr;
-  class DetectionController* detection_ = nullptr;  // the results loaded and their threshold
+  DetectionController* detection_ = nullptr;  // the results loaded and their threshold
   JobsBar* jobsBar_ = nullptr;
 
   QString projectFile_;

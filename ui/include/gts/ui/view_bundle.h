@@ -13,9 +13,15 @@
 #include "gts/eval/matching.h"  // HypothesisStatus: how a hypothesis compares with the labels
 #include "gts/visibility/visibility.h"
 
+namespace gts::detect {
+struct ViewDetections;
+}
+
 namespace gts::ui {
 
 struct HypothesisOverlay {
+  int setIndex = 0;  // index into the view's hypotheses in the loaded set
+  int cluster = -1;  // the detector's cluster it is the best candidate of (-1: imported)
   int objectId = 0;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> camera
   double score = 0;
@@ -24,6 +30,17 @@ struct HypothesisOverlay {
   double translationError = 0;       // metres, to the matched or nearest instance (inf: none)
   int matchedInstance = -1;          // index into view->instances when a true positive
   std::shared_ptr<const Mesh> mesh;  // null when the object has no mesh
+};
+
+// One candidate of the detector's explanation, selected in the Hypotheses dock: its posed model
+// and its RANSAC inliers (test feature <-> model point), drawn in both views.
+struct CandidateOverlay {
+  int objectId = 0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> camera
+  std::shared_ptr<const Mesh> mesh;                        // null when the object has none
+  std::vector<Eigen::Vector2i> pixels;                     // the test features' pixels
+  std::vector<Eigen::Vector3d> testPoints;                 // their points, camera frame
+  std::vector<Eigen::Vector3d> modelPoints;  // the matched model points at the RANSAC pose
 };
 
 struct ViewBundle {
@@ -44,8 +61,13 @@ struct ViewBundle {
   std::vector<double> autoFraction;
   std::vector<bool> needsReview;
   std::vector<std::string> reviewReason;
-  // The supporting plane in the camera frame (n.x + d = 0, n towards the camera), when known.
+  // The supporting plane in the camera frame (n.x + d = 0, n towards the camera), when known:
+  // the one the detector found (tablePlaneDetected), else the scene frame's.
   std::optional<Eigen::Vector4d> tablePlane;
+  bool tablePlaneDetected = false;
+  // The built-in detector's explanation of the view (clusters, candidates, decisions); null for
+  // imported results or a view it did not run on.
+  std::shared_ptr<const detect::ViewDetections> detections;
 };
 
 }  // namespace gts::ui

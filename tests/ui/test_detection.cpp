@@ -1,0 +1,296 @@
+// Detection in the window, on real widgets: training and running the built-in detector as
+// background jobs (progress, Cancel), results landing view by view while the user browses and
+// edits, the Hypotheses dock's breakdown matching the core's output for the same view, a
+// candidate's inliers drawn in both views, an export and a detection each with its own Cancel,
+// and a run surviving a project's save and reopen.
+#include <QVTKOpenGLNativeWidget.h>
+#include <QAction>
+#include <QElapsedTimer>
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QStatusBar>
+#include <QSurfaceFormat>
+#include <QTreeWidget>
+#include <QtTest>
+#include <filesystem>
+
+#include "gts/annotate/document.h"
+#include "gts/dataset/dataset.h"
+#include "gts/dataset/hypothesis.h"
+#include "gts/detect/models.h"
+#include "gts/detect/run.h"
+#include "gts/io/open_dataset.h"
+#include "gts/ui/cloud_view.h"
+#include "gts/ui/detection_breakdown.h"
+#include "gts/ui/detection_controller.h"
+#include "gts/ui/hypothesis_table.h"
+#include "gts/ui/image_view.h"
+#include "gts/ui/job_manager.h"
+#include "gts/ui/jobs_bar.h"
+#include "gts/ui/main_window.h"
+#include "gts/ui/view_bundle.h"
+#include "ui_test_support.h"
+
+namespace fs = std::filesystem;
+using gts::ui::DetectionController;
+using gts::ui::JobKind;
+using gts::ui::MainWindow;
+using Scope = gts::ui::DetectionController::Scope;
+
+namespace {
+QWidget* rowNamed(const gts::ui::JobsBar& bar, const QString& prefix) {
+  for (int i = 0; i < bar.rowCount(); ++i) {
+    auto* label = bar.row(i)->findChild<QLabel*>("JobName");
+    if (label && label->accessibleName().startsWith(prefix)) return bar.row(i);
+  }
+  return nullptr;
+}
+}  // namespace
+
+class DetectionTest : public QObject {
+  Q_OBJECT
+ private:
+  QString dataset_, models_;
+
+  // Trains once into models_ (the first test checks how).
+  bool train(MainWindow& w) {
+    QSignalSpy trained(w.detection(), &DetectionController::modelsTrained);
+    w.detection()->trainModels(models_);
+    return trained.wait(240000);
+  }
+
+ private Q_SLOTS:
+  void initTestCase() {
+    gts::SynthOptions o = gts::SynthOptions::small();
+    o.objects = 3;
+    o.imposters = 1;
+    o.scenes = 2;
+    o.viewsPerScene = 4;
+    o.trainingViews = 16;
+    dataset_ = gts::uitest::syntheticDataset("detect-ui", o);
+    const fs::path models = fs::path(GTS_TEST_TMP) / "detect-ui-models";
+    fs::remove_all(models);
+    models_ = QString::fromStdString(models.string());
+  }
+
+  void trainingIsAJobIntoAFolderOutsideTheDataset() {
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    // Never into the dataset, never over a folder of the user's that holds no models.
+    QSignalSpy failed(w.detection(), &DetectionController::trainFailed);
+    w.detection()->trainModels(dataset_ + "/models");
+    QCOMPARE(failed.count(), 1);
+    QVERIFY2(w.lastError().contains("inside the dataset"), qPrintable(w.lastError()));
+    w.detection()->trainModels(dataset_);
+    QVERIFY(w.lastError().contains("inside the dataset") || w.lastError().contains("not empty"));
+    // The default folder is in the user's cache, named after the dataset.
+    QVERIFY(w.detection()->defaultModelsFolder().contains("/models/detect-ui-"));
+    QVERIFY(!w.detection()->defaultModelsFolder().startsWith(dataset_));
+
+    QSignalSpy trained(w.detection(), &DetectionController::modelsTrained);
+    w.detection()->trainModels(models_);
+    QVERIFY(rowNamed(*w.jobsBar(), "Training models"));
+    // While it trains, a detection is refused (it would need the models being replaced).
+    w.detection()->runDetection(Scope::View);
+    QVERIFY2(w.lastError().contains("being trained"), qPrintable(w.lastError()));
+    QVERIFY(trained.wait(240000));
+    QVERIFY(fs::exists(fs::path(models_.toStdString()) / "models.json"));
+    QCOMPARE(w.detection()->modelsFolder(), models_);
+    QVERIFY(!rowNamed(*w.jobsBar(), "Training models"));
+  }
+
+  void aViewsBreakdownMatchesTheCoreAndACandidateDrawsItsInliers() {
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    w.detection()->setModelsFolder(models_);
+    QSignalSpy finished(w.detection(), &DetectionController::detectionFinished);
+    w.detection()->runDetection(Scope::View);
+    QVERIFY(finished.wait(120000));
+    QCOMPARE(finished.first().at(0).toInt(), 1);
+    QVERIFY(!finished.first().at(2).toBool());
+    QVERIFY(w.detection()->hasUnsavedRun());
+    QTRY_VERIFY_WITH_TIMEOUT(w.currentBundle() && w.currentBundle()->detections, 10000);
+    const auto bundle = w.currentBundle();
+
+    // The core's detector on the same view, with the same models: the same explanation.
+    const auto dataset = gts::openDataset(dataset_.toStdString());
+    const gts::detect::ModelSet models = gts::detect::readModelSet(models_.toStdString());
+    const gts::detect::Detector detector(models);
+    const auto view =
+        dataset->view(std::size_t(bundle->sceneIndex), std::size_t(bundle->viewIndex));
+    const gts::detect::ViewDetections core =
+        detector.detect(gts::detect::detectionInput(*dataset, *view));
+    const gts::detect::ViewDetections& shown = *bundle->detections;
+    QCOMPARE(shown.clusters.size(), core.clusters.size());
+    QVERIFY(!core.clusters.empty());
+    int withCandidates = 0;
+    for (std::size_t c = 0; c < core.clusters.size(); ++c) {
+      QCOMPARE(shown.clusters[c].candidates.size(), core.clusters[c].candidates.size());
+      QVERIFY(shown.clusters[c].decision.rule == core.clusters[c].decision.rule);
+      for (std::size_t k = 0; k < core.clusters[c].candidates.size(); ++k) {
+        QCOMPARE(shown.clusters[c].candidates[k].objectId, core.clusters[c].candidates[k].objectId);
+        QCOMPARE(shown.clusters[c].candidates[k].ransac, core.clusters[c].candidates[k].ransac);
+        QVERIFY(shown.clusters[c].candidates[k].verification ==
+                core.clusters[c].candidates[k].verification);
+      }
+      withCandidates += core.clusters[c].decision.object >= 0;
+    }
+    QCOMPARE(int(bundle->hypotheses.size()), withCandidates);
+
+    // The dock: selecting a hypothesis lists its cluster's candidates as the core ranks them.
+    QVERIFY(!bundle->hypotheses.empty());
+    w.selectHypothesis(0);
+    gts::ui::DetectionBreakdown* dock = w.detectionBreakdown();
+    const int cluster = bundle->hypotheses[0].cluster;
+    QVERIFY(cluster >= 0);
+    QCOMPARE(dock->cluster(), cluster);
+    const auto& candidates = core.clusters[std::size_t(cluster)].candidates;
+    QCOMPARE(dock->tree()->topLevelItemCount(), int(candidates.size()));
+    for (int k = 0; k < int(candidates.size()); ++k) {
+      QTreeWidgetItem* row = dock->tree()->topLevelItem(k);
+      QCOMPARE(row->text(1).toInt(), candidates[std::size_t(k)].objectId);
+      QCOMPARE(row->text(2).toInt(), candidates[std::size_t(k)].ransac);
+      QCOMPARE(row->text(3).toInt(), candidates[std::size_t(k)].verification[0]);
+      QCOMPARE(row->childCount(), gts::detect::kMetafeatures);
+    }
+    const auto& decision = core.clusters[std::size_t(cluster)].decision;
+    QVERIFY2(dock->summary()->text().contains(QString::fromStdString(decision.reason)),
+             qPrintable(dock->summary()->text()));
+    // Its rule shows in the hypotheses table too.
+    QVERIFY(w.hypothesisTable()->item(0, 5)->text().startsWith(decision.declared ? "declared"
+                                                                                 : "rejected"));
+    // Selecting a candidate draws its pose and one line per RANSAC inlier in both views.
+    dock->selectCandidate(decision.object);
+    const int inliers = int(candidates[std::size_t(decision.object)].inliers.size());
+    QVERIFY(inliers > 0);
+    QCOMPARE(w.cloudView()->candidateLineCount(), inliers);
+    QVERIFY(w.imageView()->candidateLineCount() > 0);
+    QVERIFY(w.imageView()->candidateLineCount() <= inliers);
+    // The clusters as tinted masks in 2D, the detector's table plane in 3D.
+    QCOMPARE(w.imageView()->clusterCount(), int(core.clusters.size()));
+    QVERIFY(bundle->tablePlaneDetected);
+    // Rejected best candidates can be hidden (and shown again).
+    const int all = int(bundle->hypotheses.size());
+    int rejected = 0;
+    for (const auto& h : bundle->hypotheses)
+      rejected += !h.declared;
+    w.detection()->setShowRejected(false);
+    QTRY_COMPARE_WITH_TIMEOUT(int(w.currentBundle()->hypotheses.size()), all - rejected, 10000);
+    w.detection()->setShowRejected(true);
+    QTRY_COMPARE_WITH_TIMEOUT(int(w.currentBundle()->hypotheses.size()), all, 10000);
+  }
+
+  void aDatasetRunLandsViewByViewWhileTheUserBrowsesAndCancelsWithin200ms() {
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    w.detection()->setModelsFolder(models_);
+    const int total = int(w.dataset()->viewCount());
+    QSignalSpy landed(w.detection(), &DetectionController::viewsDetected);
+    QSignalSpy finished(w.detection(), &DetectionController::detectionFinished);
+    w.detection()->runDetection(Scope::Dataset);
+    QWidget* row = rowNamed(*w.jobsBar(), "Detecting in the whole dataset");
+    QVERIFY(row);
+    QVERIFY(w.action("actionCancelDetection")->isEnabled());
+    QVERIFY(landed.wait(120000));
+    QVERIFY(finished.isEmpty());
+    // Browsing and editing go on while it runs.
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.showView(1, 1);
+    QVERIFY(shown.wait(5000));
+    QVERIFY(!w.currentBundle()->view->instances.empty());
+    w.selectInstance(0);
+    w.setSelectedLabel(gts::VisibilityLabel::Partial);
+    QVERIFY(w.document()->instances(1, 1)[0].label == gts::VisibilityLabel::Partial);
+    // Cancel on the job's own row: the job ends within 200 ms, and the views done stay.
+    QVERIFY(finished.isEmpty());
+    QElapsedTimer clock;
+    clock.start();
+    row->findChild<QPushButton*>("JobCancel")->click();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 5000);
+    const qint64 ms = clock.elapsed();
+    qInfo("cancel took %lld ms", ms);
+    QVERIFY2(ms <= 200, qPrintable(QString("cancel took %1 ms").arg(ms)));
+    const int done = finished.first().at(0).toInt();
+    QCOMPARE(finished.first().at(1).toInt(), total);
+    if (done < total) {
+      QVERIFY(finished.first().at(2).toBool());
+      QVERIFY(w.statusBar()->currentMessage().contains("cancelled"));
+    }
+    QVERIFY(done >= 1);
+    QCOMPARE(int(w.detection()->hypotheses()->viewCount()), done);
+    QVERIFY(!w.detection()->isDetecting());
+    QVERIFY(!w.action("actionCancelDetection")->isEnabled());
+
+    // A scene run replaces just that scene's views.
+    finished.clear();
+    w.showView(0, 0);
+    QVERIFY(shown.wait(5000));
+    w.detection()->runDetection(Scope::Scene);
+    QVERIFY(finished.wait(240000));
+    QCOMPARE(finished.first().at(0).toInt(), int(w.dataset()->scenes()[0].views.size()));
+    for (const auto& v : w.dataset()->scenes()[0].views)
+      QVERIFY(w.detection()->breakdown(w.dataset()->scenes()[0].id, v.id));
+  }
+
+  void anExportAndADetectionRunAtOnceEachWithItsOwnCancel() {
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    w.detection()->setModelsFolder(models_);
+    QSignalSpy finished(w.detection(), &DetectionController::detectionFinished);
+    QSignalSpy exported(&w, &MainWindow::exported);
+    w.detection()->runDetection(Scope::Dataset);
+    const fs::path out = fs::path(GTS_TEST_TMP) / "detect-ui-export";
+    fs::remove_all(out);
+    w.exportCorrected(QString::fromStdString(out.string()), true, false, false);
+    QWidget* detecting = rowNamed(*w.jobsBar(), "Detecting");
+    QVERIFY(detecting);
+    QVERIFY(w.jobs()->running(JobKind::Export));
+    detecting->findChild<QPushButton*>("JobCancel")->click();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 5000);
+    QVERIFY(finished.first().at(2).toBool());
+    // The export was not touched by that Cancel.
+    QVERIFY(exported.wait(120000));
+    QVERIFY(fs::exists(out / "willow"));
+  }
+
+  void aRunSurvivesSavingAndReopeningTheProject() {
+    const QString project = QString(GTS_TEST_TMP) + "/detect-ui.gtsproj";
+    int sceneId = 0, viewId = 0;
+    std::size_t clusters = 0;
+    {
+      MainWindow w;
+      QVERIFY(gts::uitest::openInWindow(w, dataset_));
+      w.detection()->setModelsFolder(models_);
+      QSignalSpy finished(w.detection(), &DetectionController::detectionFinished);
+      w.detection()->runDetection(Scope::View);
+      QVERIFY(finished.wait(120000));
+      sceneId = w.currentBundle()->view->sceneId;
+      viewId = w.currentBundle()->view->viewId;
+      clusters = w.detection()->breakdown(sceneId, viewId)->clusters.size();
+      QVERIFY(w.saveProject(project));
+      QVERIFY(!w.detection()->hasUnsavedRun());
+      QVERIFY(fs::exists(fs::path(GTS_TEST_TMP) / "detect-ui.detections.csv"));
+      QVERIFY(fs::exists(fs::path(GTS_TEST_TMP) / "detect-ui.detections.json"));
+    }
+    MainWindow w;
+    w.setErrorDialogsEnabled(false);
+    w.show();
+    QSignalSpy imported(&w, &MainWindow::hypothesesImported);
+    w.openProject(project);
+    QVERIFY(imported.wait(60000));
+    const auto back = w.detection()->breakdown(sceneId, viewId);
+    QVERIFY(back);
+    QCOMPARE(back->clusters.size(), clusters);
+    QTRY_VERIFY_WITH_TIMEOUT(w.currentBundle() && w.currentBundle()->detections, 10000);
+  }
+};
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  DetectionTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_detection.moc"
