@@ -11,6 +11,7 @@
 #include <QTimer>
 
 #include "gts/ui/application.h"
+#include "gts/ui/detection_controller.h"
 #include "gts/ui/main_window.h"
 
 int main(int argc, char** argv) {
@@ -29,6 +30,9 @@ int main(int argc, char** argv) {
       "path", "Dataset folder or project (*.gtsproj) to open (default: the demo dataset)");
   QCommandLineOption quitAfter("quit-after-ms", "Quit after N milliseconds (for smoke tests)", "N");
   parser.addOption(quitAfter);
+  QCommandLineOption models(
+      "models", "Detector models folder to use (default: the dataset's cache folder)", "FOLDER");
+  parser.addOption(models);
   parser.process(app);
 
   QString path;
@@ -39,6 +43,7 @@ int main(int argc, char** argv) {
   }
 
   gts::ui::MainWindow window;
+  if (parser.isSet(models)) window.detection()->setModelsFolder(parser.value(models));
   QObject::connect(&app, &gts::ui::Application::unexpectedError, &window,
                    [&window](const QString& message) { window.showUnexpectedError(message); });
   window.show();

@@ -1,6 +1,8 @@
 // Benchmark (CTest label bench, under Xvfb): switching to the next 640x480 view in the main
 // window — load from disk, visibility render, upload to VTK, 2D overlays — until the window says
-// the view is shown. Target: <= 150 ms. Prints every figure; fails only if a view fails to show.
+// the view is shown; walked three times: straight on, dwelling on each view, and straight on
+// while the built-in detector runs on the whole dataset in the background. Target: <= 150 ms.
+// Prints every figure; fails if a view fails to show or the detection does not run meanwhile.
 #include <QVTKOpenGLNativeWidget.h>
 #include <QAction>
 #include <QApplication>
@@ -18,6 +20,7 @@
 #include "gts/dataset/dataset.h"
 #include "gts/synth/synthesize.h"
 #include "gts/ui/cloud_view.h"
+#include "gts/ui/detection_controller.h"
 #include "gts/ui/main_window.h"
 #include "ui_test_support.h"
 
@@ -31,12 +34,25 @@ int main(int argc, char** argv) {
   QSignalSpy shown(&w, &gts::ui::MainWindow::viewShown);
   const int views = int(w.dataset()->viewCount());
   int position = 0;  // the flat index of the view shown
-  // Two ways of walking: straight on (no time for the prefetch of the next view to finish) and
-  // dwelling 400 ms on each view, as a person looking at it does.
-  for (int dwell : {0, 400}) {
+  // The detector's models, for the walk during a detection.
+  const QString models = QString(GTS_TEST_TMP) + "/bench_demo_models";
+  {
+    QSignalSpy trained(w.detection(), &gts::ui::DetectionController::modelsTrained);
+    w.detection()->trainModels(models);
+    if (!trained.wait(600000)) {
+      std::fprintf(stderr, "training failed: %s\n", qPrintable(w.lastError()));
+      return 1;
+    }
+  }
+  // Three ways of walking: straight on (no time for the prefetch of the next view to finish),
+  // dwelling 400 ms on each view, as a person looking at it does, and straight on while a
+  // whole-dataset detection runs (-1).
+  for (int dwell : {0, 400, -1}) {
     std::vector<double> shownMs, frameMs;
+    QSignalSpy finished(w.detection(), &gts::ui::DetectionController::detectionFinished);
+    if (dwell < 0) w.detection()->runDetection(gts::ui::DetectionController::Scope::Dataset);
     for (int i = 1; i < views; ++i) {
-      if (dwell) QTest::qWait(dwell);
+      if (dwell > 0) QTest::qWait(dwell);
       shown.clear();
       QElapsedTimer timer;
       timer.start();
@@ -59,16 +75,33 @@ int main(int argc, char** argv) {
       w.cloudView()->renderNow();  // the first frame with the new cloud (software GL here)
       frameMs.push_back(timer.nsecsElapsed() / 1e6);
     }
+    if (dwell < 0) {
+      // Every switch above must have happened while the detection ran.
+      if (!finished.isEmpty()) {
+        std::fprintf(stderr, "CHECK FAILED: the detection ended before the walk did\n");
+        return 1;
+      }
+      QElapsedTimer detecting;
+      detecting.start();
+      if (!finished.wait(600000) || finished.front().at(0).toInt() != views) {
+        std::fprintf(stderr, "CHECK FAILED: the detection did not finish on every view: %s\n",
+                     qPrintable(w.lastError()));
+        return 1;
+      }
+      std::printf("whole-dataset detection went on %.1f s after the walk (%d views)\n",
+                  detecting.nsecsElapsed() / 1e9, views);
+    }
     for (auto* figures : {&shownMs, &frameMs}) {
       std::vector<double> sorted = *figures;
       std::sort(sorted.begin(), sorted.end());
       const double mean = std::accumulate(sorted.begin(), sorted.end(), 0.0) / sorted.size();
-      std::printf(
-          "view switch, dwell %3d ms, %-44s mean %6.1f  median %6.1f  p90 %6.1f  max %6.1f ms\n",
-          dwell,
-          figures == &shownMs ? "load+visibility+VTK upload+overlays:"
-                              : "... + first VTK frame (software GL):",
-          mean, sorted[sorted.size() / 2], sorted[sorted.size() * 9 / 10], sorted.back());
+      std::printf("view switch, %-18s %-44s mean %6.1f  median %6.1f  p90 %6.1f  max %6.1f ms\n",
+                  dwell < 0    ? "while detecting,"
+                  : dwell == 0 ? "dwell 0 ms,"
+                               : "dwell 400 ms,",
+                  figures == &shownMs ? "load+visibility+VTK upload+overlays:"
+                                      : "... + first VTK frame (software GL):",
+                  mean, sorted[sorted.size() / 2], sorted[sorted.size() * 9 / 10], sorted.back());
     }
   }
   std::printf("target: <= 150 ms per switch (640x480, %d views)\n", views - 1);

@@ -153,6 +153,11 @@ class DetectionTest : public QObject {
       QCOMPARE(row->text(2).toInt(), candidates[std::size_t(k)].ransac);
       QCOMPARE(row->text(3).toInt(), candidates[std::size_t(k)].verification[0]);
       QCOMPARE(row->childCount(), gts::detect::kMetafeatures);
+      for (int m = 0; m < gts::detect::kMetafeatures; ++m) {
+        QVERIFY(row->child(m)->text(0).startsWith(gts::detect::metafeatureName(m)));
+        QCOMPARE(row->child(m)->data(0, Qt::UserRole + 1).toDouble(),
+                 candidates[std::size_t(k)].metafeatures[std::size_t(m)]);
+      }
     }
     const auto& decision = core.clusters[std::size_t(cluster)].decision;
     QVERIFY2(dock->summary()->text().contains(QString::fromStdString(decision.reason)),

@@ -16,6 +16,7 @@
 #include <QtTest>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <opencv2/imgproc.hpp>
 #include <set>
 
@@ -349,6 +350,20 @@ class MainWindowTest : public QObject {
     QVERIFY(dialog.visibleRows() >= 1 && dialog.visibleRows() < withKeys);
     for (int r = 0; r < table->rowCount(); ++r)
       if (!table->isRowHidden(r)) QVERIFY(table->item(r, 1)->text().contains("Snap"));
+  }
+
+  void noTwoActionsShareAShortcut() {
+    // Run on this view once took Ctrl+D, which is also the fine nudge of a pose turn: Qt then
+    // reports the key as ambiguous and neither action runs.
+    MainWindow w;
+    std::map<QString, QString> owner;
+    for (const QAction* a : w.findChildren<QAction*>())
+      for (const QKeySequence& k : a->shortcuts()) {
+        const QString key = k.toString();
+        const auto [it, fresh] = owner.emplace(key, a->objectName());
+        QVERIFY2(fresh, qPrintable(key + " is taken by " + it->second + " and " + a->objectName()));
+      }
+    QVERIFY(owner.count("F5"));
   }
 
   void exportsAndReloadsIdentically() {

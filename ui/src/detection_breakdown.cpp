@@ -18,7 +18,9 @@ namespace {
 enum Column { Rank, Object, Ransac, Sift, Color, Shape, OnSurface, Inliers, Decision, Columns };
 
 QString ratioText(double r) {
-  return std::isfinite(r) ? decimalText(r, 2) : QString("∞ (no runner-up)");
+  // The rules compare with the best other candidate that passes the colour check.
+  return std::isfinite(r) ? decimalText(r, 2)
+                          : QString("∞ (no other candidate passes the colour check)");
 }
 }  // namespace
 
@@ -69,7 +71,9 @@ void DetectionBreakdown::show(std::shared_ptr<const ViewBundle> bundle, int hypo
   const detect::RuleDecision& d = r.decision;
   summary_->setText(
       QString("Cluster %1: %2 px, %3 cm high; features SIFT %4, colour %5, shape %6.\n"
-              "%7 — %8\nRatio to the runner-up %9; colour ratio %10; first in %11 of 4 scores.")
+              "%7 — %8\nRatio to the best other plausible candidate %9; colour ratio %10; first in "
+              "%11 of "
+              "4 scores.")
           .arg(c + 1)
           .arg(seg.pixels.size())
           .arg(decimalText(seg.height * 100.0, 1))
@@ -107,13 +111,18 @@ void DetectionBreakdown::show(std::shared_ptr<const ViewBundle> bundle, int hypo
         item->setFont(col, bold);
     }
     for (int m = 0; m < detect::kMetafeatures; ++m) {
+      // One line across the row: the names are longer than any column.
       auto* meta = new QTreeWidgetItem(item);
-      meta->setFirstColumnSpanned(false);
-      meta->setText(Object, QString::fromLatin1(detect::metafeatureName(m)));
-      meta->setText(Ransac, generalText(cand.metafeatures[std::size_t(m)], 4));
+      meta->setText(Rank, QString("%1 = %2")
+                              .arg(QString::fromLatin1(detect::metafeatureName(m)))
+                              .arg(generalText(cand.metafeatures[std::size_t(m)], 4)));
       meta->setData(Rank, Qt::UserRole, int(k));
+      meta->setData(Rank, Qt::UserRole + 1, cand.metafeatures[std::size_t(m)]);
     }
   }
+  for (int i = 0; i < tree_->topLevelItemCount(); ++i)
+    for (int m = 0; m < tree_->topLevelItem(i)->childCount(); ++m)
+      tree_->topLevelItem(i)->child(m)->setFirstColumnSpanned(true);
   for (int col = 0; col < Columns - 1; ++col)
     tree_->resizeColumnToContents(col);
 }

@@ -48,10 +48,10 @@ void DetectionController::addActions(QMenu* menu) {
   menu->addSeparator();
   add("actionDetectView", "Run on this &view", [this] {
     runDetection(Scope::View);
-  })->setShortcut(Qt::CTRL | Qt::Key_D);
+  })->setShortcut(Qt::Key_F5);  // Ctrl+D is a fine pose nudge
   add("actionDetectScene", "Run on this &scene", [this] {
     runDetection(Scope::Scene);
-  })->setShortcut(Qt::CTRL | Qt::SHIFT | Qt::Key_D);
+  })->setShortcut(Qt::SHIFT | Qt::Key_F5);
   add("actionDetectDataset", "Run on the &whole dataset", [this] { runDetection(Scope::Dataset); });
   add("actionCancelDetection", "&Cancel detection", [this] { cancelDetection(); });
   QAction* rejected = add("actionShowRejected", "Show &rejected candidates",

@@ -283,6 +283,10 @@ double MainWindow::scoreThreshold() const {
 const HypothesisSet* MainWindow::hypotheses() const {
   return detection_->hypotheses().get();
 }
+bool MainWindow::resultsAreARun() const {
+  return detection_->isARun();
+}
+
 std::shared_ptr<const HypothesisSet> MainWindow::loadedHypotheses() const {
   return detection_->hypotheses();
 }

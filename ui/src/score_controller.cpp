@@ -41,9 +41,9 @@ void ScoreController::rescore() {
   const AnnotationDocument* document = context_.openDocument();
   auto hypotheses = context_.loadedHypotheses();
   if (!hypotheses || !document || !dataset) {
-    panel_->clearScores(dataset ? "Import detection results (Detection → Import results) to "
+    panel_->clearScores(dataset ? "Run the detector or import results (Detection menu) to "
                                   "score them against the corrected labels."
-                                : "Open a dataset and import detection results.");
+                                : "Open a dataset, then run the detector or import results.");
     return;
   }
   // The document belongs to the GUI thread: the corrected ground truth of every view is taken
@@ -59,10 +59,14 @@ void ScoreController::rescore() {
   options.minScore = context_.scoreThreshold();
   const int edits = int(document->changeLog().size());
   const int hypothesisCount = int(hypotheses->size());
+  // The built-in detector's results count only where it ran; an imported file lists only the
+  // images with estimates, so there every view counts.
+  const ViewScope scope =
+      context_.resultsAreARun() ? ViewScope::ViewsWithHypotheses : ViewScope::AllViews;
   const JobPtr job = context_.jobManager().start(JobKind::Score, "Scoring the detections", false);
   runJob<Scores>(
       this, &context_.jobManager(), job,
-      [dataset, hypotheses, truth, options](Job&) {
+      [dataset, hypotheses, truth, options, scope](Job&) {
         auto out = std::make_shared<Scores>();
         const InstancesOf instancesOf = [&](std::size_t s, std::size_t v) {
           return (*truth)[s][v];
@@ -70,7 +74,8 @@ void ScoreController::rescore() {
         NullProgress quiet;
         int row = 0;
         for (LabelSet set : {LabelSet::Original, LabelSet::Vis, LabelSet::Twenty}) {
-          const Evaluation e = evaluate(*dataset, instancesOf, *hypotheses, options, set, quiet);
+          const Evaluation e =
+              evaluate(*dataset, instancesOf, *hypotheses, options, set, quiet, scope);
           out->totals[row++] = e.total;
           out->views = int(e.views.size());
           out->unknownViews = e.unknownViews.size();

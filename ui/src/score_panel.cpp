@@ -45,7 +45,7 @@ ScorePanel::ScorePanel(QWidget* parent) : QWidget(parent) {
       item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
       table_->setItem(c, r, item);
     }
-  summary_ = new QLabel("Import detection results to score them.", this);
+  summary_ = new QLabel("Run the detector or import results to score them.", this);
   summary_->setWordWrap(true);
   rescore_ = new QPushButton("Re-score", this);
   rescore_->setObjectName("rescoreButton");
