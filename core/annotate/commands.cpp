@@ -135,10 +135,11 @@ std::string SetPoseCommand::description() const {
 // --- AddInstanceCommand ---------------------------------------------------------------------
 
 AddInstanceCommand::AddInstanceCommand(int sceneId, int viewId, GtInstance instance,
-                                       std::string reason)
+                                       std::string reason, std::optional<int> instanceIndex)
     : EditCommand(std::move(reason)),
       instance_(std::move(instance)),
-      key_{sceneId, viewId, instance_.objectId, 0} {
+      key_{sceneId, viewId, instance_.objectId, instanceIndex.value_or(0)},
+      keyChosen_(instanceIndex.has_value()) {
   if (instance_.provenance == Provenance::Source) instance_.provenance = Provenance::Manual;
   instance_.stats.reset();  // nothing has measured the new instance yet
 }
@@ -186,11 +187,13 @@ std::string RemoveInstanceCommand::description() const {
 // --- PromoteHypothesisCommand ---------------------------------------------------------------
 
 PromoteHypothesisCommand::PromoteHypothesisCommand(const Hypothesis& h, int index,
-                                                   std::string reason)
+                                                   std::string reason,
+                                                   std::optional<int> instanceIndex)
     : EditCommand(std::move(reason)),
       hypothesis_(hypothesisKey(h, index)),
       pose_(h.pose),
-      key_{h.sceneId, h.viewId, h.objectId, 0} {}
+      key_{h.sceneId, h.viewId, h.objectId, instanceIndex.value_or(0)},
+      keyChosen_(instanceIndex.has_value()) {}
 
 void PromoteHypothesisCommand::apply(AnnotationDocument& doc) {
   requireView(doc, key_.sceneId, key_.viewId);

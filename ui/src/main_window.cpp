@@ -15,6 +15,7 @@
 #include <QTimer>
 #include <QTreeWidget>
 #include <QUndoStack>
+#include <algorithm>
 
 #include "gts/annotate/document.h"
 #include "gts/annotate/history.h"
@@ -27,6 +28,7 @@
 #include "gts/ui/export_controller.h"
 #include "gts/ui/hypothesis_table.h"
 #include "gts/ui/image_view.h"
+#include "gts/ui/instance_edit_controller.h"
 #include "gts/ui/instance_table.h"
 #include "gts/ui/job_manager.h"
 #include "gts/ui/jobs_bar.h"
@@ -78,6 +80,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(detection_, &DetectionController::hypothesesImported, this,
           &MainWindow::hypothesesImported);
   connect(detection_, &DetectionController::importFailed, this, &MainWindow::importFailed);
+  instanceEdits_ = new InstanceEditController(*this, imageView_, this);
+  connect(instanceEdits_, &InstanceEditController::added, this,
+          [this](int objectId, int instanceIndex, bool snap) {
+            if (!bundle_) return;
+            const InstanceKey key{bundle_->view->sceneId, bundle_->view->viewId, objectId,
+                                  instanceIndex};
+            selectWhenShown_ = std::make_pair(key, snap);
+          });
   buildStatusBar();
   buildMenus();
 
@@ -91,7 +101,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(cloudView_, &CloudView::instancePicked, this, &MainWindow::selectInstance);
   // While point pairs are picked, clicks in the image are picks, not selections.
   connect(imageView_, &ImageView::instanceClicked, this, [this](int i) {
-    if (!isPlacing()) selectInstance(i);
+    if (!isPlacing() && !instanceEdits_->isAdding()) selectInstance(i);
   });
   connect(imageView_, &ImageView::hypothesisClicked, this, [this](int i) {
     if (!isPlacing()) selectHypothesis(i);
@@ -340,6 +350,18 @@ void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
   instances_->setBundle(bundle_, dataset_);
   hypothesisTable_->setBundle(bundle_);
   breakdown_->show(bundle_, -1);
+  // An instance just added: select it (and snap it) now that the view shows it.
+  if (selectWhenShown_ && document_) {
+    const auto keys = document_->keys(bundle_->sceneIndex, bundle_->viewIndex);
+    const auto it = std::find(keys.begin(), keys.end(), selectWhenShown_->first);
+    if (it != keys.end()) {
+      const bool snap = selectWhenShown_->second;
+      selectWhenShown_.reset();
+      selectInstance(int(it - keys.begin()));
+      if (snap) align_->snapSelected();
+      return;
+    }
+  }
   selectInstance(selectedInstance_);
 }
 

@@ -15,6 +15,7 @@
 #include "gts/ui/detection_controller.h"
 #include "gts/ui/export_controller.h"
 #include "gts/ui/image_view.h"
+#include "gts/ui/instance_edit_controller.h"
 #include "gts/ui/main_window.h"
 #include "gts/ui/shortcuts_dialog.h"
 
@@ -99,6 +100,8 @@ void MainWindow::buildMenus() {
     connect(makeAction(edit, names[i], labels[i].first, Qt::Key_1 + i), &QAction::triggered, this,
             [this, label] { setSelectedLabel(label); });
   }
+  edit->addSeparator();
+  instanceEdits_->addActions(edit);
   edit->addSeparator();
   connect(makeAction(edit, "actionApplyAutoLabels", "Apply &automatic labels to this view",
                      Qt::CTRL | Qt::Key_L),

@@ -103,12 +103,14 @@ class SetPoseCommand : public EditCommand {
   std::vector<InstanceKey> affected_;
 };
 
-// Adds an instance the source lacks to one view. Its instanceIndex is chosen by the document
-// (nextInstanceIndex) on the first apply and kept for redo; a Source provenance becomes Manual,
-// since the user, not the dataset, says it is there.
+// Adds an instance the source lacks to one view. Its instanceIndex is `instanceIndex` when given
+// (the same scene instance in several views), else chosen by the document (nextInstanceIndex) on
+// the first apply and kept for redo; a Source provenance becomes Manual, since the user, not the
+// dataset, says it is there.
 class AddInstanceCommand : public EditCommand {
  public:
-  AddInstanceCommand(int sceneId, int viewId, GtInstance instance, std::string reason = {});
+  AddInstanceCommand(int sceneId, int viewId, GtInstance instance, std::string reason = {},
+                     std::optional<int> instanceIndex = std::nullopt);
   void apply(AnnotationDocument& doc) override;
   std::string description() const override;
   // The new instance's key; valid after the first apply.
@@ -138,8 +140,10 @@ class RemoveInstanceCommand : public EditCommand {
 // it alone; the user may still relabel it). A rejection of the hypothesis is lifted.
 class PromoteHypothesisCommand : public EditCommand {
  public:
-  // `index` is the hypothesis's position in HypothesisSet::forView(h.sceneId, h.viewId).
-  PromoteHypothesisCommand(const Hypothesis& h, int index, std::string reason = {});
+  // `index` is the hypothesis's position in HypothesisSet::forView(h.sceneId, h.viewId); the new
+  // instance's index is `instanceIndex` when given, as for AddInstanceCommand.
+  PromoteHypothesisCommand(const Hypothesis& h, int index, std::string reason = {},
+                           std::optional<int> instanceIndex = std::nullopt);
   void apply(AnnotationDocument& doc) override;
   std::string description() const override;
   const HypothesisKey& hypothesis() const { return hypothesis_; }

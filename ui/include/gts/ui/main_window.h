@@ -150,7 +150,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   std::shared_ptr<const ViewBundle> currentBundle() const override { return bundle_; }
   std::shared_ptr<const View> currentView() const;
   int selectedInstance() const override { return selectedInstance_; }
-  int selectedHypothesis() const { return selectedHypothesis_; }
+  int selectedHypothesis() const override { return selectedHypothesis_; }
   const HypothesisSet* hypotheses() const;
 
   QTreeWidget* browser() const { return browser_; }
@@ -164,6 +164,9 @@ class MainWindow : public QMainWindow, private WindowContext {
   // The lower half of the Hypotheses dock: the detector's reasons for the selected hypothesis.
   DetectionBreakdown* detectionBreakdown() const { return breakdown_; }
   DetectionController* detection() const { return detection_; }
+  class InstanceEditController* instanceEdits() const {
+    return instanceEdits_;
+  }
   PropertiesPanel* propertiesPanel() const { return properties_; }
   QUndoStack* undoStack() const { return undoStack_; }
   QAction* action(const QString& objectName) const;
@@ -284,7 +287,11 @@ class MainWindow : public QMainWindow, private WindowContext {
   class ExportController* exports_ = nullptr;
   class AutoLabelController* autoLabels_ = nullptr;
   class AlignController* align_ = nullptr;
-  DetectionController* detection_ = nullptr;  // the results loaded and their threshold
+  DetectionController* detection_ = nullptr;
+  class InstanceEditController* instanceEdits_ = nullptr;  // add, delete, promote
+  // An instance just added or promoted: selected (and snapped) once the view shows it.
+  std::optional<std::pair<InstanceKey, bool>>
+      selectWhenShown_;  // the results loaded and their threshold
   JobsBar* jobsBar_ = nullptr;
 
   QString projectFile_;

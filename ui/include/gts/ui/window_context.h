@@ -46,6 +46,7 @@ class WindowContext {
   // The view shown (null while none is) and the instance selected in it (-1: none).
   virtual std::shared_ptr<const ViewBundle> currentBundle() const = 0;
   virtual int selectedInstance() const = 0;
+  virtual int selectedHypothesis() const = 0;  // index into currentBundle()->hypotheses, or -1
   virtual std::optional<InstanceKey> selectedKey() const = 0;
   virtual Eigen::Isometry3d selectedPose() const = 0;  // its pose in the document
   // Sets its pose as one undoable edit (every view of the scene); false when nothing changed.
