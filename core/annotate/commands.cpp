@@ -300,4 +300,13 @@ std::unique_ptr<BatchCommand> makeAutoLabelCommand(const AnnotationDocument& doc
   return batch;
 }
 
+std::size_t countLabelChanges(const AnnotationDocument& doc, const std::vector<AutoLabel>& labels) {
+  std::size_t n = 0;
+  for (const AutoLabel& a : labels) {
+    const std::optional<GtInstance> g = doc.instance(a.key);
+    n += g && g->provenance != Provenance::Manual && g->label != a.label;
+  }
+  return n;
+}
+
 }  // namespace gts

@@ -44,6 +44,8 @@ Project readProject(const fs::path& file) {
       p.resultFiles.push_back(resolvedPath(r.get<std::string>(), base));
     if (j.contains("score_threshold") && !j.at("score_threshold").is_null())
       p.scoreThreshold = j.at("score_threshold").get<double>();
+    if (j.contains("models") && !j.at("models").is_null())
+      p.modelsFolder = resolvedPath(j.at("models").get<std::string>(), base);
     if (j.contains("view")) {
       p.sceneIndex = j.at("view").at("scene_index").get<int>();
       p.viewIndex = j.at("view").at("view_index").get<int>();
@@ -68,6 +70,7 @@ void writeProject(const fs::path& file, const Project& project) {
     results.push_back(storedPath(r, base));
   j["results"] = results;
   j["score_threshold"] = project.scoreThreshold ? json(*project.scoreThreshold) : json(nullptr);
+  if (!project.modelsFolder.empty()) j["models"] = storedPath(project.modelsFolder, base);
   if (project.sceneIndex >= 0)
     j["view"] = {{"scene_index", project.sceneIndex}, {"view_index", project.viewIndex}};
   j["corrections"] = detail::correctionsToJson(project.corrections);

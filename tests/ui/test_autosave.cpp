@@ -6,6 +6,7 @@
 #include <QProcess>
 #include <QSettings>
 #include <QSignalSpy>
+#include <QStandardPaths>
 #include <QSurfaceFormat>
 #include <QtTest>
 #include <cstdio>
@@ -213,6 +214,12 @@ class AutosaveTest : public QObject {
     QVERIFY(shown.wait(30000));
     QVERIFY(!w.autosaveNow());  // nothing changed: nothing written
     QVERIFY(!QFileInfo::exists(w.autosaveFile()));
+    // Untitled work autosaves where the README says: ~/.local/share/gtstudio/autosave/ (it was
+    // the application data folder, .../gtstudio/<application>/autosave).
+    QVERIFY2(w.autosaveFile().startsWith(
+                 QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) +
+                 "/gtstudio/autosave/"),
+             qPrintable(w.autosaveFile()));
     w.selectInstance(0);
     shown.clear();
     QTest::keyClick(&w, Qt::Key_3);

@@ -287,6 +287,7 @@ class DetectionTest : public QObject {
     const auto back = w.detection()->breakdown(sceneId, viewId);
     QVERIFY(back);
     QCOMPARE(back->clusters.size(), clusters);
+    QCOMPARE(w.detection()->modelsFolder(), models_);  // the project keeps the models chosen
     QTRY_VERIFY_WITH_TIMEOUT(w.currentBundle() && w.currentBundle()->detections, 10000);
   }
 };

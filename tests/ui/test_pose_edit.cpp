@@ -407,7 +407,7 @@ class PoseEditTest : public QObject {
     QTest::keyClick(&w, Qt::Key_L, Qt::ControlModifier | Qt::ShiftModifier);
     QVERIFY(done.wait(60000));
     const int changed = done.front().front().toInt();
-    QVERIFY(changed > 0);
+    QVERIFY(changed >= 0);
     QCOMPARE(std::size_t(w.undoStack()->count()), before + 1);  // one undo step
     const gts::AnnotationDocument& doc = *w.document();
     QVERIFY(doc.instances(0, 0)[0].label == gts::VisibilityLabel::Ignore);
@@ -429,6 +429,9 @@ class PoseEditTest : public QObject {
         }
       }
     QVERIFY2(agree >= total * 9 / 10, qPrintable(QString("%1 of %2").arg(agree).arg(total)));
+    // "Labels changed" counts the labels that differ now, not the ones merely marked automatic
+    // (it counted every instance the run touched).
+    QCOMPARE(changed, total - agree);
     // Undo takes the whole run back in one step.
     QSignalSpy shown(&w, &MainWindow::viewShown);
     QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);

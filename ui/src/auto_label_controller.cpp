@@ -99,11 +99,13 @@ void AutoLabelController::labelDataset() {
           Q_EMIT datasetLabelled(-1);
           return;
         }
-        std::size_t changed = 0;
+        std::size_t changed = 0, confirmed = 0;
         try {
           auto command = makeAutoLabelCommand(*context_.openDocument(), result.value->labels,
                                               "automatic visibility, whole dataset");
-          changed = command->size();
+          // Counted apart: a source label the computation merely confirms is no change of label.
+          changed = countLabelChanges(*context_.openDocument(), result.value->labels);
+          confirmed = command->size() - changed;
           context_.history()->execute(std::move(command));
         } catch (const std::exception& e) {
           context_.reportError("Cannot apply the automatic labels: " + QString::fromUtf8(e.what()));
@@ -111,10 +113,11 @@ void AutoLabelController::labelDataset() {
           return;
         }
         context_.showStatus(
-            QString("Automatic labels: %1 instances computed, %2 labels changed (manual ones "
-                    "kept), %3 need review")
+            QString("Automatic labels: %1 instances computed, %2 labels changed, %3 confirmed "
+                    "(manual ones kept), %4 need review")
                 .arg(result.value->computed)
                 .arg(changed)
+                .arg(confirmed)
                 .arg(result.value->needsReview),
             15000);
         Q_EMIT datasetLabelled(int(changed));

@@ -8,6 +8,7 @@
 #include <QLabel>
 #include <QLockFile>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
@@ -150,10 +151,15 @@ MainWindow::~MainWindow() {
 
 bool MainWindow::confirmDiscard() {
   if (!hasUnsavedChanges() || !errorDialogs_) return true;
-  const auto answer = QMessageBox::question(
-      this, "Unsaved corrections",
-      "The corrections have unsaved changes. Save them to the project first?",
-      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  QMessageBox box(QMessageBox::Question, "Unsaved corrections",
+                  "The corrections have unsaved changes. Save them to the project first?",
+                  QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, this);
+  box.setDefaultButton(QMessageBox::Save);
+  // Every answer by key: Alt+S, Alt+D, Esc (Qt's own Discard button has no mnemonic).
+  box.button(QMessageBox::Save)->setText("&Save");
+  box.button(QMessageBox::Discard)->setText("&Discard");
+  box.button(QMessageBox::Cancel)->setText("Cancel");
+  const auto answer = QMessageBox::StandardButton(box.exec());
   if (answer == QMessageBox::Cancel) return false;
   if (answer == QMessageBox::Discard) {
     discardAutosave();  // discarded work is not to be offered as a crash's

@@ -35,8 +35,11 @@ namespace {
 constexpr const char* kSessionKey = "session/autosaves";
 constexpr const char* kSuffix = ".autosave";
 
+// ~/.local/share/gtstudio/autosave, beside the demo dataset (~/.local/share/gtstudio/demo) and
+// where the README says (the per-application data folder would nest gtstudio/gtstudio/).
 QString untitledFolder() {
-  return QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/autosave";
+  return QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) +
+         "/gtstudio/autosave";
 }
 
 // Whether a live process (this one included) holds `sidecar`'s lock. A lock left by a process

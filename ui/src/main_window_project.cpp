@@ -103,6 +103,8 @@ bool MainWindow::restorePendingProject() {
                  (restoredUnsaved_ ? " (restored, not saved)" : "") + "[*]");
   setWindowModified(hasUnsavedChanges());
   if (p.scoreThreshold) detection_->setScoreThreshold(*p.scoreThreshold);
+  if (!p.modelsFolder.empty())
+    detection_->setModelsFolder(QString::fromStdString(p.modelsFolder.string()));
   for (const auto& f : p.resultFiles)
     detection_->importResults(QString::fromStdString(f.string()));
   const bool viewValid = p.sceneIndex >= 0 && p.sceneIndex < int(dataset_->scenes().size()) &&
@@ -123,6 +125,8 @@ Project MainWindow::currentProject() const {
   for (const QString& r : detection_->resultFiles())
     p.resultFiles.push_back(r.toStdString());
   if (detection_->scoreThreshold() > -1e299) p.scoreThreshold = detection_->scoreThreshold();
+  if (detection_->hasChosenModelsFolder())
+    p.modelsFolder = detection_->modelsFolder().toStdString();
   p.sceneIndex = currentScene_;
   p.viewIndex = currentViewIndex_;
   return p;

@@ -131,6 +131,23 @@ TEST(Commands, RemoveInstanceAppliesAndReverts) {
   EXPECT_NE(again.key(), add.key());
 }
 
+TEST(Commands, CountLabelChangesLeavesOutConfirmedAndManualLabels) {
+  AnnotationDocument doc(test::makeMemoryDataset());
+  const InstanceKey a{1, 10, 1, 0}, b{1, 10, 2, 0};
+  const VisibilityLabel la = doc.instance(a)->label;
+  const VisibilityLabel other =
+      la == VisibilityLabel::Partial ? VisibilityLabel::Visible : VisibilityLabel::Partial;
+  // a: the computation confirms its label (a provenance change only); b: a new label.
+  std::vector<AutoLabel> labels{{a, la, 0.5}, {b, other, 0.4}};
+  if (doc.instance(b)->label == other) labels[1].label = VisibilityLabel::FullyOccluded;
+  EXPECT_EQ(countLabelChanges(doc, labels), 1u);
+  EXPECT_EQ(makeAutoLabelCommand(doc, labels)->size(), 2u);
+  // A manual label is never changed, so never counted.
+  SetLabelCommand manual(b, VisibilityLabel::Ignore);
+  manual.apply(doc);
+  EXPECT_EQ(countLabelChanges(doc, labels), 0u);
+}
+
 TEST(Commands, PromoteHypothesisAddsAVisibleManualInstance) {
   AnnotationDocument doc(test::makeMemoryDataset());
   Hypothesis h;

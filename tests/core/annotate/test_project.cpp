@@ -19,6 +19,7 @@ TEST(Project, RoundTripsAndStoresPathsRelativeToTheProject) {
   p.dataset = dir / "data" / "willow";
   p.resultFiles = {dir / "results" / "det.csv"};
   p.scoreThreshold = 0.25;
+  p.modelsFolder = dir / "models";
   p.sceneIndex = 3;
   p.viewIndex = 7;
   writeProject(dir / "work.gtsproj", p);
@@ -35,6 +36,7 @@ TEST(Project, RoundTripsAndStoresPathsRelativeToTheProject) {
   ASSERT_EQ(q.resultFiles.size(), 1u);
   EXPECT_EQ(q.resultFiles[0], moved / "results" / "det.csv");
   EXPECT_EQ(q.scoreThreshold, 0.25);
+  EXPECT_EQ(q.modelsFolder, moved / "models");
   EXPECT_EQ(q.sceneIndex, 3);
   EXPECT_EQ(q.viewIndex, 7);
 }

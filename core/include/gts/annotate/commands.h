@@ -200,6 +200,10 @@ std::unique_ptr<BatchCommand> makeAutoLabelCommand(const AnnotationDocument& doc
                                                    const std::vector<AutoLabel>& labels,
                                                    std::string reason = {});
 
+// How many of `labels` makeAutoLabelCommand would really change: a different label, not merely
+// the provenance (a source label the computation confirms becomes Auto) or the fraction.
+std::size_t countLabelChanges(const AnnotationDocument& doc, const std::vector<AutoLabel>& labels);
+
 // Values as the change log writes them.
 std::string labelText(const GtInstance& g);           // "partial (auto, 0.42)"
 std::string poseText(const Eigen::Isometry3d& pose);  // 16 numbers, row-major, metres

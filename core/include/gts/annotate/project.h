@@ -6,7 +6,7 @@
 //
 // Version 2 adds "corrections": the user's edits of the ground truth and their change log (see
 // corrections.h; AnnotationDocument::fromProject / storeIn). Version 1 files read as projects
-// without corrections.
+// without corrections. "models" (optional, any version) names the detector's models folder.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -21,6 +21,7 @@ struct Project {
   std::filesystem::path dataset;                   // absolute once read
   std::vector<std::filesystem::path> resultFiles;  // BOP results CSV files, absolute once read
   std::optional<double> scoreThreshold;
+  std::filesystem::path modelsFolder;   // the detector's models chosen; empty: the default cache
   int sceneIndex = -1, viewIndex = -1;  // the view last shown
   Corrections corrections;              // the edited ground truth, over the dataset's
 };

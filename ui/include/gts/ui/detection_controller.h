@@ -47,6 +47,8 @@ class DetectionController : public QObject {
   // cache folder (defaultModelsFolder).
   QString modelsFolder() const;
   void setModelsFolder(const QString& folder);
+  // Whether one was chosen or trained into (the project keeps it), not the default.
+  bool hasChosenModelsFolder() const { return !modelsFolder_.isEmpty(); }
   // Where models of the open dataset go unless the user picks a folder: under the user's cache
   // folder, named after the dataset — never inside it.
   QString defaultModelsFolder() const;
