@@ -20,6 +20,29 @@ bool History::execute(std::unique_ptr<Command> command) {
   return true;
 }
 
+bool History::executeMerged(std::unique_ptr<Command> command) {
+  if (!command || command->empty()) return false;
+  if (index_ == 0 || index_ != commands_.size()) return execute(std::move(command));
+  Command& last = *commands_[index_ - 1];
+  last.revert(doc_);
+  try {
+    command->apply(doc_);
+  } catch (...) {
+    last.apply(doc_);  // as it was: the state `last` was applied in is the one it reverted to
+    throw;
+  }
+  const bool wasClean = isClean();
+  // The saved state was the one after `last`, which no longer exists.
+  if (clean_ == static_cast<long>(index_)) clean_ = -1;
+  // The log ends with `last`'s entries (its do, or its redo): they give way to the new ones.
+  doc_.changeLog().dropLast(last.changes().size());
+  commands_[index_ - 1] = std::move(command);
+  log(*commands_[index_ - 1], "do", false);
+  notify(Event::Merged, commands_[index_ - 1].get());
+  notifyCleanChange(wasClean);
+  return true;
+}
+
 void History::undo() {
   if (!canUndo()) return;
   const bool wasClean = isClean();

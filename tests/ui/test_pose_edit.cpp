@@ -97,6 +97,8 @@ class PoseEditTest : public QObject {
     open(w);
     w.selectInstance(0);
     const Eigen::Isometry3d start = pose(w, 0);
+    const int steps = w.undoStack()->count();
+    const std::size_t logged = w.document()->changeLog().size();
 
     QVERIFY(press(w, Qt::Key_Right));  // +1 mm along the camera's x
     QVERIFY((pose(w, 0).translation() - start.translation() - Eigen::Vector3d(0.001, 0, 0)).norm() <
@@ -119,11 +121,24 @@ class PoseEditTest : public QObject {
         Eigen::AngleAxisd(pose(w, 0).rotation() * beforeTurn.rotation().transpose()).axis();
     QVERIFY(std::abs(std::abs(axis.y()) - 1.0) < 1e-6);
 
-    // Undo takes back exactly one nudge; redo reapplies it.
+    // The run of nudges is one undo step and one change per view in the log (each press was its
+    // own step); undo takes the whole run back, redo reapplies it.
+    QCOMPARE(w.undoStack()->count(), steps + 1);
+    const std::size_t perRun = w.document()->changeLog().size() - logged;
+    QVERIFY(perRun >= 1 && perRun <= w.dataset()->scenes()[0].views.size());
+    const Eigen::Isometry3d afterRun = pose(w, 0);
     QVERIFY(press(w, Qt::Key_Z, Qt::ControlModifier));
-    QVERIFY(pose(w, 0).isApprox(beforeTurn, 1e-12));
+    QVERIFY(pose(w, 0).isApprox(start, 1e-12));
     QVERIFY(press(w, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier));
-    QVERIFY(std::abs(angleDeg(pose(w, 0), beforeTurn) - 1.0) < 1e-6);
+    QVERIFY(pose(w, 0).isApprox(afterRun, 1e-12));
+    // After a pause a nudge starts a new step.
+    QTest::qWait(2100);
+    QVERIFY(press(w, Qt::Key_D));
+    QCOMPARE(w.undoStack()->count(), steps + 2);
+    QVERIFY(press(w, Qt::Key_Z, Qt::ControlModifier));
+    QVERIFY(pose(w, 0).isApprox(afterRun, 1e-12));
+    QVERIFY(press(w, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier));
+    QVERIFY(std::abs(angleDeg(pose(w, 0), beforeTurn) - 2.0) < 1e-6);
 
     // The generator knows every view's camera pose: the same object moved in the scene's other
     // views, to where the scene-frame pose puts it.

@@ -55,16 +55,24 @@ Eigen::Isometry3d MainWindow::selectedPose() const {
 }
 
 bool MainWindow::setSelectedPose(const Eigen::Isometry3d& pose, const QString& why) {
+  return applySelectedPose(pose, why, false);
+}
+
+bool MainWindow::applySelectedPose(const Eigen::Isometry3d& pose, const QString& why,
+                                   bool mergeWithLast) {
   const auto key = selectedKey();
   if (!key) return false;
   auto command = std::make_unique<SetPoseCommand>(*key, pose, why.toStdString());
   SetPoseCommand* raw = command.get();
   try {
-    if (!history_->execute(std::move(command))) return false;
+    const bool done = mergeWithLast ? history_->executeMerged(std::move(command))
+                                    : history_->execute(std::move(command));
+    if (!done) return false;
   } catch (const std::exception& e) {
     reportError("Cannot change the pose: " + QString::fromUtf8(e.what()));
     return false;
   }
+  lastPoseCommand_ = raw;
   const int views = int(raw->affected().size());
   statusBar()->showMessage(views > 1 ? QString("Pose changed in %1 views of the scene").arg(views)
                                      : QString("Pose changed"),
@@ -84,7 +92,17 @@ void MainWindow::nudgeSelected(const Eigen::Vector3d& translation,
     delta = Eigen::Translation3d(c) * Eigen::AngleAxisd(rotation.norm(), rotation.normalized()) *
             Eigen::Translation3d(-c);
   delta.pretranslate(translation);
-  setSelectedPose(delta * pose, "nudge");
+  // A run of nudges of one instance, each within 2 s of the one before, is one undo step (and
+  // one change in the log): the user is walking one pose into place.
+  const std::size_t top = history_->index();
+  const bool run = top > 0 && top == history_->count() &&
+                   history_->command(top - 1) == lastNudge_ && lastNudgeKey_ == selectedKey() &&
+                   lastNudgeTime_.isValid() && lastNudgeTime_.elapsed() < 2000;
+  if (applySelectedPose(delta * pose, "nudge", run)) {
+    lastNudge_ = lastPoseCommand_;
+    lastNudgeKey_ = selectedKey();
+    lastNudgeTime_.restart();
+  }
 }
 
 void MainWindow::updatePoseGizmo() {

@@ -42,6 +42,17 @@ UndoAdapter::UndoAdapter(History& history, QUndoStack* stack, std::function<void
     if (event == History::Event::Executed && command) {
       stack_->push(new ForwardingCommand(*this, QString::fromStdString(command->description())));
       if (changed_) changed_();
+    } else if (event == History::Event::Merged && command) {
+      // The top entry now stands for the merged command: same step, its newest text.
+      if (stack_->count() > 0) {
+        auto* top = const_cast<QUndoCommand*>(stack_->command(stack_->count() - 1));
+        top->setText(QString::fromStdString(command->description()));
+        // QUndoStack shows the undo text from its own signal: tell it the text moved.
+        Q_EMIT stack_->undoTextChanged(stack_->undoText());
+      }
+      // Saved right after the step that was merged into: that state is gone.
+      if (!history_.isClean() && stack_->isClean()) stack_->resetClean();
+      if (changed_) changed_();
     } else if (event == History::Event::Cleared) {
       stack_->clear();
     }

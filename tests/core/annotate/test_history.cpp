@@ -178,3 +178,34 @@ TEST(ChangeLog, IsoUtcFormatsWholeSeconds) {
 
 }  // namespace
 }  // namespace gts
+
+namespace gts {
+namespace {
+
+TEST(History, AMergedCommandIsOneStepWithOneLogEntryPerChange) {
+  AnnotationDocument doc(test::makeMemoryDataset());
+  History h(doc);
+  const InstanceKey key{2, 0, 1, 0};  // scene 2 has no camera poses: one view per edit
+  const Eigen::Isometry3d start = doc.instance(key)->pose;
+  Eigen::Isometry3d p = start;
+  h.execute(std::make_unique<SetPoseCommand>(key, p, "nudge"));
+  h.setClean();
+  for (int i = 0; i < 5; ++i) {
+    p.translation().x() += 0.001;
+    EXPECT_TRUE(h.executeMerged(std::make_unique<SetPoseCommand>(key, p, "nudge")));
+  }
+  EXPECT_EQ(h.count(), 1u);
+  EXPECT_EQ(doc.instance(key)->pose.translation().x(), p.translation().x());
+  EXPECT_EQ(doc.changeLog().size(), 1u) << "the run is one change in the log";
+  EXPECT_FALSE(h.isClean()) << "the state saved after the first step is gone";
+  EXPECT_EQ(h.cleanIndex(), -1);
+  h.undo();
+  EXPECT_TRUE(doc.instance(key)->pose.isApprox(start, 0)) << "one undo: back before the run";
+  // With something to redo there is nothing to join: a plain execute.
+  EXPECT_TRUE(h.executeMerged(std::make_unique<SetPoseCommand>(key, p, "nudge")));
+  EXPECT_EQ(h.count(), 1u);
+  EXPECT_EQ(h.index(), 1u);
+}
+
+}  // namespace
+}  // namespace gts

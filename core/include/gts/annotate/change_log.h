@@ -35,6 +35,8 @@ class ChangeLog {
   std::size_t size() const { return entries_.size(); }
   bool empty() const { return entries_.empty(); }
   void clear() { entries_.clear(); }
+  // Drops the last n entries (all when there are fewer).
+  void dropLast(std::size_t n) { entries_.resize(n < entries_.size() ? entries_.size() - n : 0); }
 
   // One header line, then one line per entry:
   // time,action,scene,view,object,index,field,old,new,reason,command (RFC 4180 quoting).

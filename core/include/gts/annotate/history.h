@@ -24,6 +24,7 @@ class History {
     Redone,        // the command at index() - 1 was applied again
     Cleared,       // the history was emptied (the document keeps its state)
     CleanChanged,  // isClean() changed
+    Merged,        // a command replaced the last one, as one step (executeMerged)
   };
   // `command` is the command concerned (nullptr for Cleared and CleanChanged).
   using Observer = std::function<void(Event event, const Command* command)>;
@@ -36,6 +37,12 @@ class History {
   // not applied or recorded and false is returned. Throws the command's gts::Error, leaving
   // document and history as they were.
   bool execute(std::unique_ptr<Command> command);
+  // Like execute, but `command` joins the last command into one step when that one is on top
+  // (nothing to redo): the last is reverted, `command` applied in its place, and the change log
+  // holds `command`'s entries instead of the last's. `command` must cover what the last changed
+  // (a run of nudges of one instance: each pose replaces the one before). The caller decides
+  // which commands belong together. Falls back to execute when there is nothing to join.
+  bool executeMerged(std::unique_ptr<Command> command);
   // No-ops when there is nothing to undo / redo.
   void undo();
   void redo();

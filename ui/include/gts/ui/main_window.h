@@ -3,6 +3,7 @@
 // 3D view and a 2D image view with synchronised selection. Datasets, views, result files,
 // exports, labels and scores are background jobs of one JobManager (its rules say which
 // supersede or refuse which); the result of a superseded job is dropped.
+#include <QElapsedTimer>
 #include <QMainWindow>
 #include <QString>
 #include <memory>
@@ -31,6 +32,7 @@ class QUndoStack;
 
 namespace gts {
 class AnnotationDocument;
+class Command;
 class History;
 class Dataset;
 class HypothesisSet;
@@ -229,6 +231,8 @@ class MainWindow : public QMainWindow, private WindowContext {
   void resetDocument();
   Project currentProject() const;
   void buildPoseMenu();
+  // The pose edit; with mergeWithLast it joins the last edit into one undo step.
+  bool applySelectedPose(const Eigen::Isometry3d& pose, const QString& why, bool mergeWithLast);
   void updatePoseGizmo();
   void scopeToViews(
       QAction* action) override;  // a pose key: active while a view has the focus  // shows
@@ -303,6 +307,11 @@ class MainWindow : public QMainWindow, private WindowContext {
   bool previewScheduled_ = false;
   std::tuple<int, int, int> previewFor_{-1, -1, -1};  // scene, view, instance of previewPose_
   int previewCount_ = 0;
+  // The last pose edit, and the last nudge with its instance and time (a run of nudges merges).
+  const Command* lastPoseCommand_ = nullptr;
+  const Command* lastNudge_ = nullptr;
+  std::optional<InstanceKey> lastNudgeKey_;
+  QElapsedTimer lastNudgeTime_;
   double previewSeconds_ = 0;
   QTimer* autosaveTimer_ = nullptr;
   QString lastAutosave_;                     // the sidecar this session writes (or restored from)
