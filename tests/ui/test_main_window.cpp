@@ -33,6 +33,7 @@
 #include "gts/ui/instance_table.h"
 #include "gts/ui/main_window.h"
 #include "gts/ui/shortcuts_dialog.h"
+#include "gts/ui/split_layout.h"
 #include "gts/ui/view_bundle.h"
 #include "ui_test_support.h"
 
@@ -350,6 +351,26 @@ class MainWindowTest : public QObject {
     QVERIFY(dialog.visibleRows() >= 1 && dialog.visibleRows() < withKeys);
     for (int r = 0; r < table->rowCount(); ++r)
       if (!table->isRowHidden(r)) QVERIFY(table->item(r, 1)->text().contains("Snap"));
+  }
+
+  void theViewsShareTheAreaSoTheImageIsLargest() {
+    // Side by side at 1600 x 1000 left each view ~470 px wide, the image a third of its view.
+    QCOMPARE(gts::ui::bestSplit({940, 900}, {640, 480}), Qt::Vertical);
+    QCOMPARE(gts::ui::bestSplit({1740, 600}, {640, 480}), Qt::Horizontal);
+    QCOMPARE(gts::ui::bestSplit({}, {640, 480}), Qt::Horizontal);
+    MainWindow w;
+    w.setErrorDialogsEnabled(false);
+    w.resize(1600, 1000);
+    w.show();
+    open(w);
+    QTRY_COMPARE(w.splitOrientation(), Qt::Vertical);
+    // The image then fills most of its view's width or height.
+    const QSize image = w.imageView()->imageSize();
+    const double fill = std::max(w.imageView()->zoom() * image.width() / w.imageView()->width(),
+                                 w.imageView()->zoom() * image.height() / w.imageView()->height());
+    QVERIFY2(fill > 0.95, qPrintable(QString::number(fill)));
+    w.resize(2400, 700);
+    QTRY_COMPARE(w.splitOrientation(), Qt::Horizontal);
   }
 
   void noTwoActionsShareAShortcut() {

@@ -36,6 +36,7 @@
 #include "gts/ui/properties_panel.h"
 #include "gts/ui/score_controller.h"
 #include "gts/ui/score_panel.h"
+#include "gts/ui/split_layout.h"
 #include "gts/ui/undo_adapter.h"
 #include "gts/ui/view_bundle.h"
 #include "number_text.h"
@@ -69,6 +70,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tabs_ = new QTabWidget(this);
   tabs_->setVisible(false);
   setCentralWidget(splitter_);
+  // Side by side or stacked, whichever shows the image larger (split_layout.h).
+  splitter_->installEventFilter(this);
 
   buildDocks();
   scoring_ = new ScoreController(*this, scores_, this);
@@ -133,7 +136,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   resize(1500, 900);
   // Equal halves, whatever the views' size hints; sizes only stick once the window is laid out.
   QTimer::singleShot(0, this, [this] {
-    const int half = splitter_->width() / 2;
+    const int half =
+        (splitter_->orientation() == Qt::Horizontal ? splitter_->width() : splitter_->height()) / 2;
     splitter_->setSizes({half, half});
   });
   QSettings settings;
@@ -147,6 +151,26 @@ MainWindow::~MainWindow() {
   jobs_->cancelAllAndWait();
   delete undoAdapter_;  // before the history it observes is destroyed with the members
   undoAdapter_ = nullptr;
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == splitter_ && event->type() == QEvent::Resize) adaptSplit();
+  return QMainWindow::eventFilter(watched, event);
+}
+
+Qt::Orientation MainWindow::splitOrientation() const {
+  return splitter_->orientation();
+}
+
+void MainWindow::adaptSplit() {
+  const QSize image = bundle_ && bundle_->view && !bundle_->view->color.empty()
+                          ? QSize(bundle_->view->color.cols, bundle_->view->color.rows)
+                          : QSize(640, 480);
+  const Qt::Orientation best = bestSplit(splitter_->size(), image);
+  if (best == splitter_->orientation()) return;
+  splitter_->setOrientation(best);
+  const int half = (best == Qt::Horizontal ? splitter_->width() : splitter_->height()) / 2;
+  splitter_->setSizes({half, half});
 }
 
 bool MainWindow::confirmDiscard() {

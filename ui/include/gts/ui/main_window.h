@@ -188,6 +188,8 @@ class MainWindow : public QMainWindow, private WindowContext {
   ScorePanel* scorePanel() const { return scores_; }
   // Side by side (splitter) or as tabs.
   void setTabbedViews(bool tabs);
+  // How the views share the central area while not tabbed: Qt::Horizontal = side by side.
+  Qt::Orientation splitOrientation() const;
 
  Q_SIGNALS:
   void datasetOpened(const QString& path);
@@ -208,11 +210,13 @@ class MainWindow : public QMainWindow, private WindowContext {
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
   void buildDocks();
   void buildMenus();
   void buildStatusBar();
+  void adaptSplit();  // the views side by side or stacked, whichever shows the image larger
   void populateBrowser(const DatasetSummary& summary);
   void onBrowserSelection();
   // WindowContext: what the controllers see of the window.
