@@ -183,6 +183,25 @@ class JobsTest : public QObject {
     QVERIFY(!rowOf(*w.jobsBar(), name));
   }
 
+  void aPassingMessageIsNeverDrawnOverTheViewsLine() {
+    MainWindow w;
+    w.setErrorDialogsEnabled(false);
+    w.resize(1600, 1000);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    auto* line = w.findChild<QLabel*>("StatusLabel");
+    QVERIFY(line && line->isVisible());
+    w.statusBar()->showMessage("a passing message", 200);
+    // A job's row appearing and going re-lays the status bar out: the line stays hidden.
+    const JobPtr job = w.jobs()->start(JobKind::Export, "Exporting to /tmp/z", true);
+    QTest::qWait(50);
+    QVERIFY(!line->isVisible());
+    w.jobs()->finish(job, JobState::Finished);
+    QTest::qWait(50);
+    QVERIFY(!line->isVisible());
+    QTRY_VERIFY_WITH_TIMEOUT(line->isVisible(), 2000);  // back once the message times out
+  }
+
   void theStatusLineDoesNotGoBackToAFinishedJob() {
     MainWindow w;
     QVERIFY(gts::uitest::openInWindow(w, dataset_));

@@ -146,12 +146,13 @@ void DetectionController::runDetection(Scope scope) {
         }
         detector_ = outcome.value->detector;
         const detect::DetectViewsResult& r = outcome.value->result;
-        QString message = r.cancelled ? QString(
-                                            "Detection cancelled: %1 of %2 views done, their "
-                                            "results kept")
-                                            .arg(r.done)
-                                            .arg(requested)
-                                      : QString("Detected in %1 views").arg(r.done);
+        QString message =
+            r.cancelled ? QString(
+                              "Detection cancelled: %1 of %2 views done, their "
+                              "results kept")
+                              .arg(r.done)
+                              .arg(requested)
+                        : QString("Detected in %1 view%2").arg(r.done).arg(r.done == 1 ? "" : "s");
         if (!r.failures.empty())
           message += QString("; %1 failed: %2")
                          .arg(r.failures.size())

@@ -252,6 +252,11 @@ void MainWindow::buildStatusBar() {
   statusLabel_ = new QLabel("No dataset", this);
   statusLabel_->setObjectName("StatusLabel");
   statusBar()->addWidget(statusLabel_, 1);
+  // A passing message replaces the view's line while it shows. QStatusBar hides its normal
+  // widgets for a message only if they are visible at that moment, and the jobs bar appearing
+  // can show the label again under the message: the two were drawn over each other.
+  connect(statusBar(), &QStatusBar::messageChanged, statusLabel_,
+          [this](const QString& message) { statusLabel_->setVisible(message.isEmpty()); });
   cursorLabel_ = new QLabel(this);
   cursorLabel_->setObjectName("CursorLabel");
   cursorLabel_->setMinimumWidth(260);

@@ -88,12 +88,16 @@ void ScoreController::rescore() {
           panel_->clearScores("Scoring failed: " + result.error);
           return;
         }
-        QString summary = QString(
-                              "%1 hypotheses over %2 views; corrected labels (%3 logged "
-                              "changes)")
-                              .arg(hypothesisCount)
-                              .arg(result.value->views)
-                              .arg(edits);
+        auto plural = [](int n) { return n == 1 ? QString() : QString("s"); };
+        const int views = result.value->views;
+        QString summary =
+            QString("%1 hypothes%2 over %3 view%4; corrected labels (%5 logged change%6)")
+                .arg(hypothesisCount)
+                .arg(hypothesisCount == 1 ? "is" : "es")
+                .arg(views)
+                .arg(plural(views))
+                .arg(edits)
+                .arg(plural(edits));
         if (options.minScore > -1e299)
           summary += QString("; score threshold %1").arg(generalText(options.minScore, 6));
         if (result.value->unknownViews > 0)
