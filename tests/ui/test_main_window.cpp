@@ -273,6 +273,17 @@ class MainWindowTest : public QObject {
     w.selectNextNeedingReview();
     QTRY_VERIFY_WITH_TIMEOUT(w.selectedInstance() >= 0, 60000);
     QVERIFY(w.currentBundle()->needsReview[w.selectedInstance()]);
+    // The Dataset dock's Review column counts that view's flagged instances now that it was
+    // shown (it counted only the labels still unknown, none on a generated dataset).
+    const auto shownBundle = w.currentBundle();
+    int flagged = 0;
+    for (std::size_t i = 0; i < shownBundle->needsReview.size(); ++i)
+      flagged += shownBundle->needsReview[i] ||
+                 shownBundle->view->instances[i].label == gts::VisibilityLabel::Unknown;
+    QVERIFY(flagged >= 1);
+    QTreeWidgetItem* item =
+        w.browser()->topLevelItem(shownBundle->sceneIndex)->child(shownBundle->viewIndex);
+    QCOMPARE(item->text(3), QString::number(flagged));
   }
 
   void badFolderKeepsDataset() {

@@ -105,6 +105,10 @@ void MainWindow::populateBrowser(const DatasetSummary& summary) {
       viewItem->setData(0, Qt::UserRole, QPoint(int(s), int(v)));
       viewItem->setText(2, QString::number(vs.instances));
       viewItem->setText(3, review ? QString::number(review) : QString());
+      viewItem->setData(3, Qt::UserRole, review);
+      viewItem->setToolTip(3,
+                           "Labels still unknown (the instances the measurement flags are "
+                           "counted once the view has been shown)");
       sceneInstances += vs.instances;
       sceneReview += review;
     }
@@ -112,6 +116,26 @@ void MainWindow::populateBrowser(const DatasetSummary& summary) {
     sceneItem->setText(3, sceneReview ? QString::number(sceneReview) : QString());
   }
   browser_->expandToDepth(0);
+}
+
+void MainWindow::updateReviewCount() {
+  // Once a view is built its measurement says which instances need review: those, and the
+  // labels still unknown, replace the count of unknown labels alone.
+  QTreeWidgetItem* item = currentBrowserItem();
+  if (!item || !bundle_) return;
+  int review = 0;
+  for (std::size_t i = 0; i < bundle_->view->instances.size(); ++i)
+    review += (i < bundle_->needsReview.size() && bundle_->needsReview[i]) ||
+              bundle_->view->instances[i].label == VisibilityLabel::Unknown;
+  item->setText(3, review ? QString::number(review) : QString());
+  item->setData(3, Qt::UserRole, review);
+  item->setToolTip(3, "Instances that need review: flagged by the measurement or still unknown");
+  QTreeWidgetItem* scene = item->parent();
+  if (!scene) return;
+  int sum = 0;
+  for (int c = 0; c < scene->childCount(); ++c)
+    sum += scene->child(c)->data(3, Qt::UserRole).toInt();
+  scene->setText(3, sum ? QString::number(sum) : QString());
 }
 
 void MainWindow::onBrowserSelection() {
@@ -232,6 +256,7 @@ void MainWindow::showView(int sceneIndex, int viewIndex) {
         }
         markBrowserItem(QString());
         applyBundle(result.value);
+        updateReviewCount();
         const View& v = *bundle_->view;
         statusLabel_->setText(QString("%1 — scene %2, view %3: %4 instances, %5 hypotheses (%6 ms)")
                                   .arg(QString::fromStdString(dataset_->root().string()))

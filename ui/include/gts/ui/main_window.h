@@ -257,6 +257,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   // the error, and marked in the browser.
   void showEmptyView(const QString& error);
   void markBrowserItem(const QString& error);  // empty: the item looks normal again
+  void updateReviewCount();  // the shown view's Review column, from its measurement
   QTreeWidgetItem* currentBrowserItem() const;
   void addRecent(const QString& path);
   void refreshRecentMenu();
