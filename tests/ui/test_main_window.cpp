@@ -268,10 +268,24 @@ class MainWindowTest : public QObject {
     for (std::size_t i = 0; i < b->view->instances.size(); ++i)
       QVERIFY(w.currentBundle()->view->instances[i].label == b->view->instances[i].label);
 
-    // The review walk lands on an instance flagged for review, in this view or a later one.
-    w.selectInstance(-1);
+    // The review walk lands on an instance flagged for review, in this view or a later one,
+    // showing no view on the way (it stepped through them all, flashing each).
+    // From the last instance of the view: the next flagged one is in another view.
+    const int last = int(w.currentBundle()->view->instances.size()) - 1;
+    w.selectInstance(last);
+    shown.clear();
+    const int fromScene = w.currentBundle()->sceneIndex, fromView = w.currentBundle()->viewIndex;
     w.selectNextNeedingReview();
-    QTRY_VERIFY_WITH_TIMEOUT(w.selectedInstance() >= 0, 60000);
+    auto moved = [&] {
+      const auto b = w.currentBundle();
+      return w.selectedInstance() >= 0 && (b->sceneIndex != fromScene || b->viewIndex != fromView ||
+                                           w.selectedInstance() != last);
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(moved(), 60000);
+    if (w.currentBundle()->sceneIndex != fromScene || w.currentBundle()->viewIndex != fromView)
+      QCOMPARE(shown.count(), 1);
+    else
+      QCOMPARE(shown.count(), 0);
     QVERIFY(w.currentBundle()->needsReview[w.selectedInstance()]);
     // The Dataset dock's Review column counts that view's flagged instances now that it was
     // shown (it counted only the labels still unknown, none on a generated dataset).

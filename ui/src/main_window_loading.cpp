@@ -265,17 +265,6 @@ void MainWindow::showView(int sceneIndex, int viewIndex) {
                                   .arg(v.instances.size())
                                   .arg(bundle_->hypotheses.size())
                                   .arg(timer->elapsed()));
-        if (reviewSearchLeft_ > 0) {
-          --reviewSearchLeft_;
-          const auto& review = bundle_->needsReview;
-          const auto it = std::find(review.begin(), review.end(), true);
-          if (it != review.end()) {
-            reviewSearchLeft_ = 0;
-            selectInstance(int(it - review.begin()));
-          } else if (reviewSearchLeft_ > 0) {
-            stepView(+1);
-          }
-        }
         Q_EMIT viewShown(bundle_->sceneIndex, bundle_->viewIndex);
         prefetchNext();
       });

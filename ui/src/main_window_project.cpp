@@ -3,6 +3,8 @@
 #include <QStatusBar>
 
 #include <QUndoStack>
+#include <algorithm>
+#include <tuple>
 
 #include "gts/annotate/commands.h"
 #include "gts/annotate/document.h"
@@ -11,9 +13,16 @@
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
 #include "gts/ui/detection_controller.h"
+#include "gts/ui/job_manager.h"
 #include "gts/ui/main_window.h"
+#include "gts/ui/view_bundle.h"
+#include "run_in_background.h"
+
+#include <algorithm>
+#include <tuple>
 #include "gts/ui/undo_adapter.h"
 #include "pending_project.h"
+#include "run_in_background.h"
 
 namespace gts::ui {
 
@@ -69,12 +78,65 @@ void MainWindow::selectNextNeedingReview() {
   for (int i = selectedInstance_ + 1; i < int(bundle_->needsReview.size()); ++i)
     if (bundle_->needsReview[i]) {
       selectInstance(i);
-      reviewSearchLeft_ = 0;
       return;
     }
-  // None left here: look through the following views as they are shown (see viewShown).
-  reviewSearchLeft_ = dataset_ ? int(dataset_->viewCount()) : 0;
-  if (reviewSearchLeft_ > 0) stepView(+1);
+  // None left here: the following views are measured in the background, without showing each
+  // (stepping through them flashed every view on the way), and only the one found is shown. A
+  // view load the user starts meanwhile supersedes the search.
+  struct Target {
+    int scene = -1, view = -1, instance = -1;
+  };
+  std::vector<std::tuple<int, int, BundleBuilder::HypothesisInput>> order;
+  const int total = int(dataset_->viewCount());
+  int s = bundle_->sceneIndex, v = bundle_->viewIndex;
+  for (int n = 0; n < total; ++n) {
+    if (++v >= int(dataset_->scenes()[std::size_t(s)].views.size())) {
+      v = 0;
+      s = (s + 1) % int(dataset_->scenes().size());
+      if (dataset_->scenes()[std::size_t(s)].views.empty()) continue;
+    }
+    order.emplace_back(s, v, inputFor(s, v));  // the document is read here, on this thread
+  }
+  const JobPtr job =
+      jobs_->start(JobKind::ViewLoad, "Looking for the next instance needing review", true);
+  auto builder = builder_;
+  runJob<Target>(
+      this, jobs_, job,
+      [builder, order](Job& progress) {
+        auto found = std::make_shared<Target>();
+        for (std::size_t k = 0; k < order.size(); ++k) {
+          progress.throwIfCancelled();
+          progress.report(double(k) / double(order.size()), "measuring the following views");
+          const auto& [scene, view, input] = order[k];
+          std::shared_ptr<const ViewBundle> b;
+          try {
+            b = builder->cached(scene, view, input);
+          } catch (const std::exception&) {
+            continue;  // a view that cannot be loaded has nothing to review here
+          }
+          const auto it = std::find(b->needsReview.begin(), b->needsReview.end(), true);
+          if (it != b->needsReview.end()) {
+            *found = {scene, view, int(it - b->needsReview.begin())};
+            break;
+          }
+        }
+        return found;
+      },
+      [this](const Outcome<Target>& result) {
+        if (!result.value || result.value->scene < 0) {
+          if (result.value) showStatus("No instance needs review", 5000);
+          return;
+        }
+        const Target t = *result.value;
+        if (bundle_ && t.scene == bundle_->sceneIndex && t.view == bundle_->viewIndex) {
+          selectInstance(t.instance);  // round the dataset and back: an earlier one here
+          return;
+        }
+        const auto keys = document_->keys(std::size_t(t.scene), std::size_t(t.view));
+        if (t.instance < int(keys.size()))
+          selectWhenShown_ = std::make_pair(keys[std::size_t(t.instance)], false);
+        showView(t.scene, t.view);
+      });
 }
 
 void MainWindow::openProject(const QString& file) {

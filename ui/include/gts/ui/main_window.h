@@ -270,7 +270,6 @@ class MainWindow : public QMainWindow, private WindowContext {
   std::unique_ptr<History> history_;
   class UndoAdapter* undoAdapter_ = nullptr;
   long revision_ = 0;         // bumped on every edit, undo and redo
-  int reviewSearchLeft_ = 0;  // views still to look through for "next needing review"
   std::shared_ptr<const ViewBundle> bundle_;
   int currentScene_ = -1, currentViewIndex_ = -1;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;
