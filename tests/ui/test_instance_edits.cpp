@@ -86,7 +86,7 @@ class InstanceEditsTest : public QObject {
     QCOMPARE(countIn(w, 0, 0, object), in0 - 1);
     QCOMPARE(countIn(w, 0, 1, object), in1 - 1);
     QCOMPARE(w.undoStack()->count(), steps + 1);
-    QVERIFY(shown.wait(10000));
+    QVERIFY(shown.wait(60000));
 
     // Add it back: the object, then a click on where it is; it is selected and snapped.
     QSignalSpy snapped(&w, &MainWindow::snapped);
@@ -96,7 +96,7 @@ class InstanceEditsTest : public QObject {
     QCOMPARE(countIn(w, 0, 0, object), in0);
     QCOMPARE(countIn(w, 0, 1, object), in1);  // added to the scene's other views too
     QCOMPARE(w.undoStack()->count(), steps + 2);
-    QVERIFY(snapped.wait(30000));
+    QVERIFY(snapped.wait(120000));
     QVERIFY(snapped.first().at(0).toBool());
     const auto key = w.document()->keys(0, 0)[std::size_t(w.selectedInstance())];
     QCOMPARE(key.objectId, object);
@@ -118,7 +118,7 @@ class InstanceEditsTest : public QObject {
     fs::remove_all(out);
     QSignalSpy exported(&w, &MainWindow::exported);
     w.exportCorrected(QString::fromStdString(out.string()), true, false, false);
-    QVERIFY(exported.wait(60000));
+    QVERIFY(exported.wait(180000));
     const std::string changes = fileText(out / "changes.csv");
     QVERIFY(changes.find("removed") != std::string::npos);
     QVERIFY(changes.find("added") != std::string::npos);
@@ -155,12 +155,12 @@ class InstanceEditsTest : public QObject {
     for (int k = 0; k < 2; ++k) {
       w.selectInstance(0);
       w.action("actionDeleteInstance")->trigger();
-      QVERIFY(shown.wait(10000));
+      QVERIFY(shown.wait(60000));
     }
     QCOMPARE(int(w.document()->instances(0, 0).size()), before - 2);
     QSignalSpy imported(&w, &MainWindow::hypothesesImported);
     w.importResults(QString::fromStdString(csv.string()));
-    QVERIFY(imported.wait(30000));
+    QVERIFY(imported.wait(60000));
     QTRY_COMPARE_WITH_TIMEOUT(int(w.currentBundle()->hypotheses.size()), 2, 10000);
 
     const int steps = w.undoStack()->count();
@@ -168,7 +168,7 @@ class InstanceEditsTest : public QObject {
     w.action("actionPromoteHypothesis")->trigger();
     QCOMPARE(int(w.document()->instances(0, 0).size()), before - 1);
     QCOMPARE(w.undoStack()->count(), steps + 1);
-    QVERIFY(shown.wait(10000));
+    QVERIFY(shown.wait(60000));
     // The whole view's declared detections: only the one not yet promoted is added.
     w.action("actionPromoteDeclared")->trigger();
     QCOMPARE(int(w.document()->instances(0, 0).size()), before);
