@@ -191,7 +191,7 @@ class JobsTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     auto* line = w.findChild<QLabel*>("StatusLabel");
     QVERIFY(line && line->isVisible());
-    w.statusBar()->showMessage("a passing message", 200);
+    w.statusBar()->showMessage("a passing message", 3000);  // outlasts a slow (sanitizer) run
     // A job's row appearing and going re-lays the status bar out: the line stays hidden.
     const JobPtr job = w.jobs()->start(JobKind::Export, "Exporting to /tmp/z", true);
     QTest::qWait(50);
@@ -199,7 +199,8 @@ class JobsTest : public QObject {
     w.jobs()->finish(job, JobState::Finished);
     QTest::qWait(50);
     QVERIFY(!line->isVisible());
-    QTRY_VERIFY_WITH_TIMEOUT(line->isVisible(), 2000);  // back once the message times out
+    w.statusBar()->clearMessage();
+    QVERIFY(line->isVisible());  // back once the message goes
   }
 
   void theStatusLineDoesNotGoBackToAFinishedJob() {

@@ -99,6 +99,8 @@ class PoseEditTest : public QObject {
     const Eigen::Isometry3d start = pose(w, 0);
     const int steps = w.undoStack()->count();
     const std::size_t logged = w.document()->changeLog().size();
+    // Presses a person makes within 2 s may be seconds apart under a sanitizer: a wide window.
+    w.setNudgeRunInterval(600000);
 
     QVERIFY(press(w, Qt::Key_Right));  // +1 mm along the camera's x
     QVERIFY((pose(w, 0).translation() - start.translation() - Eigen::Vector3d(0.001, 0, 0)).norm() <
@@ -131,8 +133,9 @@ class PoseEditTest : public QObject {
     QVERIFY(pose(w, 0).isApprox(start, 1e-12));
     QVERIFY(press(w, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier));
     QVERIFY(pose(w, 0).isApprox(afterRun, 1e-12));
-    // After a pause a nudge starts a new step.
-    QTest::qWait(2100);
+    // After a pause (longer than the interval) a nudge starts a new step.
+    w.setNudgeRunInterval(50);
+    QTest::qWait(100);
     QVERIFY(press(w, Qt::Key_D));
     QCOMPARE(w.undoStack()->count(), steps + 2);
     QVERIFY(press(w, Qt::Key_Z, Qt::ControlModifier));

@@ -97,7 +97,7 @@ void MainWindow::nudgeSelected(const Eigen::Vector3d& translation,
   const std::size_t top = history_->index();
   const bool run = top > 0 && top == history_->count() &&
                    history_->command(top - 1) == lastNudge_ && lastNudgeKey_ == selectedKey() &&
-                   lastNudgeTime_.isValid() && lastNudgeTime_.elapsed() < 2000;
+                   lastNudgeTime_.isValid() && lastNudgeTime_.elapsed() < nudgeRunMs_;
   if (applySelectedPose(delta * pose, "nudge", run)) {
     lastNudge_ = lastPoseCommand_;
     lastNudgeKey_ = selectedKey();

@@ -120,6 +120,8 @@ class MainWindow : public QMainWindow, private WindowContext {
   // Moves it by `translation` (metres) and turns it by `rotation` (axis * angle, radians) about
   // its centre, both in the camera frame (the keyboard nudges).
   void nudgeSelected(const Eigen::Vector3d& translation, const Eigen::Vector3d& rotation);
+  // Nudges of one instance within this many ms of each other are one undo step (2000 ms).
+  void setNudgeRunInterval(int ms) { nudgeRunMs_ = ms; }
   // Shows the 2D view, visibility and Properties for the selected instance at `pose` without
   // an edit (a gizmo drag calls it on every move; builds are coalesced to the newest pose).
   void previewPose(const Eigen::Isometry3d& pose);
@@ -269,7 +271,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   std::shared_ptr<AnnotationDocument> document_;  // the corrections; GUI thread only
   std::unique_ptr<History> history_;
   class UndoAdapter* undoAdapter_ = nullptr;
-  long revision_ = 0;         // bumped on every edit, undo and redo
+  long revision_ = 0;  // bumped on every edit, undo and redo
   std::shared_ptr<const ViewBundle> bundle_;
   int currentScene_ = -1, currentViewIndex_ = -1;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;
@@ -316,6 +318,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   const Command* lastNudge_ = nullptr;
   std::optional<InstanceKey> lastNudgeKey_;
   QElapsedTimer lastNudgeTime_;
+  int nudgeRunMs_ = 2000;
   double previewSeconds_ = 0;
   QTimer* autosaveTimer_ = nullptr;
   QString lastAutosave_;                     // the sidecar this session writes (or restored from)
