@@ -189,16 +189,8 @@ void InstanceEditController::promoteSelected() {
   const int index = bundle->hypotheses[std::size_t(selected)].setIndex;
   const auto& hyps = set->forView(bundle->view->sceneId, bundle->view->viewId);
   if (index < 0 || index >= int(hyps.size())) return;
-  try {
-    auto cmd = makePromoteToSceneCommand(*doc, {{hyps[std::size_t(index)], index}}, "promoted");
-    if (cmd->empty()) {
-      context_.showStatus("That hypothesis is ground truth already", 4000);
-      return;
-    }
-    context_.history()->execute(std::move(cmd));
-  } catch (const std::exception& e) {
-    context_.reportError("Cannot promote the hypothesis: " + QString::fromUtf8(e.what()));
-  }
+  promote({{hyps[std::size_t(index)], index}}, "promoted",
+          "That hypothesis is ground truth already", QString());
 }
 
 void InstanceEditController::promoteDeclared() {
@@ -211,18 +203,28 @@ void InstanceEditController::promoteDeclared() {
   for (const HypothesisOverlay& o : bundle->hypotheses)
     if (o.declared && o.setIndex >= 0 && o.setIndex < int(hyps.size()))
       declared.emplace_back(hyps[std::size_t(o.setIndex)], o.setIndex);
+  promote(declared, "promoted with the view's detections",
+          "No declared detection here that is not ground truth already",
+          QString("Promoted %1 detections to ground truth").arg(declared.size()));
+}
+
+bool InstanceEditController::promote(const std::vector<std::pair<Hypothesis, int>>& hypotheses,
+                                     const char* reason, const QString& nothingToDo,
+                                     const QString& done) {
+  AnnotationDocument* doc = context_.openDocument();
   try {
-    auto cmd = makePromoteToSceneCommand(*doc, declared, "promoted with the view's detections");
+    auto cmd = makePromoteToSceneCommand(*doc, hypotheses, reason);
     if (cmd->empty()) {
-      context_.showStatus("No declared detection here that is not ground truth already", 4000);
-      return;
+      context_.showStatus(nothingToDo, 4000);
+      return false;
     }
-    const int n = int(declared.size());
     context_.history()->execute(std::move(cmd));
-    context_.showStatus(QString("Promoted %1 detections to ground truth").arg(n), 5000);
   } catch (const std::exception& e) {
-    context_.reportError("Cannot promote the detections: " + QString::fromUtf8(e.what()));
+    context_.reportError("Cannot promote: " + QString::fromUtf8(e.what()));
+    return false;
   }
+  if (!done.isEmpty()) context_.showStatus(done, 5000);
+  return true;
 }
 
 }  // namespace gts::ui

@@ -8,7 +8,12 @@
 // placed standing on the table (upright against gravity, when the dataset knows it) with its
 // centre behind the clicked surface point, selected, and snapped to the observed points.
 #include <QObject>
+#include <QString>
 #include <optional>
+#include <utility>
+#include <vector>
+
+#include "gts/dataset/hypothesis.h"
 
 class QAction;
 class QMenu;
@@ -48,6 +53,10 @@ class InstanceEditController : public QObject {
   bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
+  // One undo step making `hypotheses` ground truth; `nothingToDo` when all are already.
+  bool promote(const std::vector<std::pair<Hypothesis, int>>& hypotheses, const char* reason,
+               const QString& nothingToDo, const QString& done);
+
   WindowContext& context_;
   ImageView* image_;
   QWidget* dialogParent_;
