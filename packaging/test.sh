@@ -11,6 +11,9 @@
 #  4. builds the libFuzzer harnesses of every parser (clang, ASan + UBSan) and runs each for
 #     GTS_FUZZ_SECONDS (30) on its committed seed corpus.
 # GTS_TEST_STAGES (default "release asan tsan fuzz") picks stages for a local run.
+# Disk: the three builds take about 7 GB together. The sanitizer presets keep only line tables
+# (-g1), which is what a sanitizer's report needs, not full debug info (each GUI test binary was
+# 170 MB under TSan); passing tests remove their temporary folders.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash packaging/install-deps.sh
@@ -19,7 +22,7 @@ export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE="${CCACHE_MAXSIZE
 stages="${GTS_TEST_STAGES:-release asan tsan fuzz}"
 xvfb() { xvfb-run -a -s "-screen 0 1600x1000x24" "$@"; }
 stage() {  # stage NAME: prints what runs and how long the stage took
-  echo "=== test.sh: $1 ($(date -u +%H:%M:%S))" >&2
+  echo "=== test.sh: $1 ($(date -u +%H:%M:%S), $(df -h --output=avail . | tail -1 | tr -d ' ') free)" >&2
 }
 for s in $stages; do
   case "$s" in

@@ -52,3 +52,9 @@ endif()
 if(TARGET gts_export_tests)
   target_link_libraries(gts_export_tests PRIVATE gts_synth)
 endif()
+
+# Test processes clean up after themselves (tests/core/tmp_cleanup.sh says why).
+add_test(NAME core_tmp_cleanup
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core/tmp_cleanup.sh $<TARGET_FILE:gts_io_tests>
+          ${CMAKE_CURRENT_BINARY_DIR}/tmp_cleanup)
+set_tests_properties(core_tmp_cleanup PROPERTIES LABELS core TIMEOUT 120)

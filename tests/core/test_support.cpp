@@ -7,16 +7,39 @@
 #include <cstdio>
 #include <cstdlib>
 #include <locale>
+#include <mutex>
 #include <stdexcept>
+#include <vector>
 
 namespace gts::test {
 
+namespace {
+
+// The folders this process made. CTest runs every test in its own process, and each folder's
+// name holds the pid, so without removal a suite run leaves gigabytes behind, and they pile up
+// run after run (a CI machine ran out of disk on them).
+struct MadeFolders {
+  std::mutex mutex;
+  std::vector<std::filesystem::path> paths;
+};
+MadeFolders& madeFolders() {
+  static MadeFolders folders;
+  return folders;
+}
+
+}  // namespace
+
 std::filesystem::path freshDir(const std::string& name) {
   static std::atomic<int> counter{0};
-  const auto dir = std::filesystem::path(GTS_TEST_TMP) /
+  // GTS_TEST_TMP in the environment overrides the build tree's folder (tests/tmp_cleanup.sh).
+  const char* root = std::getenv("GTS_TEST_TMP");
+  const auto dir = std::filesystem::path(root && *root ? root : GTS_TEST_TMP) /
                    (name + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  auto& made = madeFolders();
+  const std::lock_guard<std::mutex> lock(made.mutex);
+  made.paths.push_back(dir);
   return dir;
 }
 
@@ -48,8 +71,25 @@ class LocaleEnvironment : public ::testing::Environment {
   }
 };
 
+// Removes the folders freshDir made once every test of the process has passed; a failed run
+// keeps them, to be looked at.
+class FolderCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (!::testing::UnitTest::GetInstance()->Passed()) return;
+    auto& made = madeFolders();
+    const std::lock_guard<std::mutex> lock(made.mutex);
+    for (const auto& dir : made.paths) {
+      std::error_code ignored;  // a folder a test removed itself is fine
+      std::filesystem::remove_all(dir, ignored);
+    }
+    made.paths.clear();
+  }
+};
+
 [[maybe_unused]] const auto* const registered =
     ::testing::AddGlobalTestEnvironment(new LocaleEnvironment);
+[[maybe_unused]] const auto* const cleanup = ::testing::AddGlobalTestEnvironment(new FolderCleanup);
 
 }  // namespace
 
