@@ -1,15 +1,15 @@
-// Main window: menus, shortcuts and the recent-datasets list.
+// Main window: the menu bar, composed of the controllers' actions, and the View menu's own
+// entries (layers, cloud colour, docks, tabs) and Help.
 #include <QAction>
 #include <QActionGroup>
 #include <QApplication>
 #include <QDockWidget>
-#include <QFileDialog>
 #include <QKeySequence>
 #include <QMenuBar>
 #include <QMessageBox>
-#include <QSettings>
-#include <QUndoStack>
 
+#include "gts/ui/align_controller.h"
+#include "gts/ui/annotation_controller.h"
 #include "gts/ui/auto_label_controller.h"
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/detection_controller.h"
@@ -17,6 +17,9 @@
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_edit_controller.h"
 #include "gts/ui/main_window.h"
+#include "gts/ui/navigation_controller.h"
+#include "gts/ui/pose_edit_controller.h"
+#include "gts/ui/project_controller.h"
 #include "gts/ui/shortcuts_dialog.h"
 
 namespace gts::ui {
@@ -38,39 +41,7 @@ QAction* MainWindow::action(const QString& objectName) const {
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu("&File");
-  connect(makeAction(file, "actionOpenDataset", "&Open dataset…", QKeySequence::Open),
-          &QAction::triggered, this, [this] {
-            if (!confirmDiscard()) return;
-            const QString dir = QFileDialog::getExistingDirectory(
-                this, "Open dataset (Willow/Challenge, BOP or a folder of PCD files)");
-            if (!dir.isEmpty()) openDataset(dir);
-          });
-  recentMenu_ = file->addMenu("Open &recent");
-  file->addSeparator();
-  connect(makeAction(file, "actionOpenProject", "Open &project…", Qt::CTRL | Qt::SHIFT | Qt::Key_O),
-          &QAction::triggered, this, [this] {
-            if (!confirmDiscard()) return;
-            const QString f = QFileDialog::getOpenFileName(this, "Open project", {},
-                                                           "GT Studio projects (*.gtsproj)");
-            if (!f.isEmpty()) openProject(f);
-          });
-  auto saveAs = [this] {
-    QString f = QFileDialog::getSaveFileName(this, "Save project as", projectFile_,
-                                             "GT Studio projects (*.gtsproj)");
-    if (f.isEmpty()) return;
-    if (!f.endsWith(".gtsproj")) f += ".gtsproj";
-    saveProject(f);
-  };
-  connect(makeAction(file, "actionSaveProject", "&Save project", QKeySequence::Save),
-          &QAction::triggered, this, [this, saveAs] {
-            if (projectFile_.isEmpty())
-              saveAs();
-            else
-              saveProject(projectFile_);
-          });
-  connect(makeAction(file, "actionSaveProjectAs", "Save project &as…", QKeySequence::SaveAs),
-          &QAction::triggered, this, saveAs);
-  refreshRecentMenu();
+  projects_->addActions(file);
   file->addSeparator();
   file->addAction(exports_->exportAction());
   file->addSeparator();
@@ -78,71 +49,38 @@ void MainWindow::buildMenus() {
           &MainWindow::close);
 
   QMenu* edit = menuBar()->addMenu("&Edit");
-  QAction* undo = undoStack_->createUndoAction(this, "&Undo");
-  undo->setObjectName("actionUndo");
-  undo->setShortcut(QKeySequence::Undo);
-  QAction* redo = undoStack_->createRedoAction(this, "&Redo");
-  redo->setObjectName("actionRedo");
-  redo->setShortcut(QKeySequence::Redo);
-  edit->addAction(undo);
-  edit->addAction(redo);
-  edit->addSeparator();
-  // Keys 1-4 set the selected instance's visibility label (a manual, undoable edit).
-  const std::pair<const char*, VisibilityLabel> labels[] = {
-      {"Label &visible", VisibilityLabel::Visible},
-      {"Label &partly visible", VisibilityLabel::Partial},
-      {"Label &fully occluded", VisibilityLabel::FullyOccluded},
-      {"Label &ignore", VisibilityLabel::Ignore}};
-  const char* names[] = {"actionLabelVisible", "actionLabelPartial", "actionLabelOccluded",
-                         "actionLabelIgnore"};
-  for (int i = 0; i < 4; ++i) {
-    const VisibilityLabel label = labels[i].second;
-    connect(makeAction(edit, names[i], labels[i].first, Qt::Key_1 + i), &QAction::triggered, this,
-            [this, label] { setSelectedLabel(label); });
-  }
+  annotation_->addActions(edit);
   edit->addSeparator();
   instanceEdits_->addActions(edit);
   edit->addSeparator();
-  connect(makeAction(edit, "actionApplyAutoLabels", "Apply &automatic labels to this view",
-                     Qt::CTRL | Qt::Key_L),
-          &QAction::triggered, this, &MainWindow::applyAutoLabels);
+  edit->addAction(annotation_->autoLabelAction());
   edit->addAction(autoLabels_->datasetAction());
-  connect(
-      makeAction(edit, "actionNextReview", "Next instance needing &review", Qt::CTRL | Qt::Key_R),
-      &QAction::triggered, this, &MainWindow::selectNextNeedingReview);
+  edit->addAction(navigation_->nextReviewAction());
 
-  viewMenu_ = menuBar()->addMenu("&View");
-  connect(makeAction(viewMenu_, "actionNextView", "&Next view", Qt::Key_PageDown),
-          &QAction::triggered, this, [this] { stepView(+1); });
-  connect(makeAction(viewMenu_, "actionPreviousView", "&Previous view", Qt::Key_PageUp),
-          &QAction::triggered, this, [this] { stepView(-1); });
-  connect(makeAction(viewMenu_, "actionNextScene", "Next &scene", Qt::CTRL | Qt::Key_PageDown),
-          &QAction::triggered, this, [this] { stepScene(+1); });
-  connect(
-      makeAction(viewMenu_, "actionPreviousScene", "Previous s&cene", Qt::CTRL | Qt::Key_PageUp),
-      &QAction::triggered, this, [this] { stepScene(-1); });
-  viewMenu_->addSeparator();
-  connect(makeAction(viewMenu_, "actionNextInstance", "Select next &instance", Qt::Key_N),
+  QMenu* view = menuBar()->addMenu("&View");
+  navigation_->addActions(view);
+  view->addSeparator();
+  connect(makeAction(view, "actionNextInstance", "Select next &instance", Qt::Key_N),
           &QAction::triggered, this, [this] {
             if (!bundle_ || bundle_->view->instances.empty()) return;
             selectInstance((selectedInstance_ + 1) % int(bundle_->view->instances.size()));
           });
-  connect(makeAction(viewMenu_, "actionFocusSelected", "&Focus selected instance", Qt::Key_F),
+  connect(makeAction(view, "actionFocusSelected", "&Focus selected instance", Qt::Key_F),
           &QAction::triggered, this, [this] {
             if (selectedInstance_ >= 0) cloudView_->focusInstance(selectedInstance_);
           });
-  connect(makeAction(viewMenu_, "actionResetCamera", "&Reset camera and zoom", Qt::Key_Home),
+  connect(makeAction(view, "actionResetCamera", "&Reset camera and zoom", Qt::Key_Home),
           &QAction::triggered, this, [this] {
             cloudView_->resetCamera();
             imageView_->fitToWindow();
           });
-  QAction* tabbed = makeAction(viewMenu_, "actionTabbedViews", "Views as &tabs", Qt::Key_F6);
+  QAction* tabbed = makeAction(view, "actionTabbedViews", "Views as &tabs", Qt::Key_F6);
   tabbed->setCheckable(true);
   connect(tabbed, &QAction::toggled, this, &MainWindow::setTabbedViews);
 
   // Layers of both views, one toggle each, with number-free shortcuts (1-4 are kept for
   // labelling).
-  QMenu* layers = viewMenu_->addMenu("&Layers");
+  QMenu* layers = view->addMenu("&Layers");
   struct Layer3 {
     const char* name;
     const char* text;
@@ -195,7 +133,7 @@ void MainWindow::buildMenus() {
     connect(a, &QAction::toggled, this,
             [this, layer](bool on) { imageView_->setLayerVisible(layer, on); });
   }
-  QMenu* colour = viewMenu_->addMenu("Cloud &colour");
+  QMenu* colour = view->addMenu("Cloud &colour");
   auto* group = new QActionGroup(this);
   const std::pair<const char*, CloudColorMode> modes[] = {
       {"By &RGB", CloudColorMode::Rgb},
@@ -209,11 +147,13 @@ void MainWindow::buildMenus() {
     const CloudColorMode m = mode;
     connect(a, &QAction::triggered, this, [this, m] { cloudView_->setColorMode(m); });
   }
-  viewMenu_->addSeparator();
+  view->addSeparator();
   for (QDockWidget* dock : findChildren<QDockWidget*>())
-    viewMenu_->addAction(dock->toggleViewAction());
+    view->addAction(dock->toggleViewAction());
 
-  buildPoseMenu();
+  QMenu* pose = menuBar()->addMenu("&Pose");
+  pose->setObjectName("menuPose");
+  poseEdits_->addActions(pose, *align_);
 
   QMenu* detection = menuBar()->addMenu("&Detection");
   detection_->addActions(detection);
@@ -234,27 +174,6 @@ void MainWindow::buildMenus() {
 void MainWindow::showShortcuts() {
   ShortcutsDialog dialog(findChildren<QAction*>(), this);
   dialog.exec();
-}
-
-void MainWindow::addRecent(const QString& path) {
-  QSettings settings;
-  QStringList recent = settings.value("recentDatasets").toStringList();
-  recent.removeAll(path);
-  recent.prepend(path);
-  while (recent.size() > 10)
-    recent.removeLast();
-  settings.setValue("recentDatasets", recent);
-  refreshRecentMenu();
-}
-
-void MainWindow::refreshRecentMenu() {
-  recentMenu_->clear();
-  const QStringList recent = QSettings().value("recentDatasets").toStringList();
-  for (const QString& path : recent)
-    connect(recentMenu_->addAction(path), &QAction::triggered, this, [this, path] {
-      if (confirmDiscard()) openDataset(path);
-    });
-  recentMenu_->setEnabled(!recent.isEmpty());
 }
 
 }  // namespace gts::ui

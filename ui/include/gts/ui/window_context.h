@@ -42,11 +42,17 @@ class WindowContext {
   virtual void reportError(const QString& message) = 0;
   // A passing message on the status line (0 ms: until the next one; an empty one clears it).
   virtual void showStatus(const QString& message, int milliseconds = 0) = 0;
+  // Whether questions and errors may open dialogs (tests turn them off).
+  virtual bool dialogsEnabled() const = 0;
 
   // The view shown (null while none is) and the instance selected in it (-1: none).
   virtual std::shared_ptr<const ViewBundle> currentBundle() const = 0;
   virtual int selectedInstance() const = 0;
   virtual int selectedHypothesis() const = 0;  // index into currentBundle()->hypotheses, or -1
+  // Selects an instance of the view shown in every view and dock (-1: none).
+  virtual void selectInstance(int index) = 0;
+  // Selects `key` (and snaps it, with `snap`) once a view that holds it is shown.
+  virtual void selectWhenShown(const InstanceKey& key, bool snap) = 0;
   virtual std::optional<InstanceKey> selectedKey() const = 0;
   virtual Eigen::Isometry3d selectedPose() const = 0;  // its pose in the document
   // Sets its pose as one undoable edit (every view of the scene); false when nothing changed.

@@ -1,4 +1,4 @@
-// Main window: autosave and crash recovery.
+// Autosave and crash recovery (project_controller.h).
 //
 // While the corrections differ from what was last saved, the window writes them (a whole
 // project, atomically) to an autosave sidecar every autosaveInterval() and on every view change:
@@ -15,10 +15,10 @@
 #include <QDir>
 #include <QFileInfo>
 #include <QLockFile>
+#include <QMainWindow>
 #include <QMessageBox>
 #include <QSettings>
 #include <QStandardPaths>
-#include <QStatusBar>
 #include <QTimer>
 #include <QUndoStack>
 
@@ -26,7 +26,10 @@
 #include "gts/annotate/project.h"
 #include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
-#include "gts/ui/main_window.h"
+#include "gts/ui/annotation_controller.h"
+#include "gts/ui/navigation_controller.h"
+#include "gts/ui/project_controller.h"
+#include "gts/ui/window_context.h"
 #include "pending_project.h"
 
 namespace gts::ui {
@@ -68,25 +71,22 @@ void setListed(const QString& sidecar, bool listed) {
 }
 }  // namespace
 
-void MainWindow::setAutosaveInterval(int ms) {
+void ProjectController::setAutosaveInterval(int ms) {
   autosaveTimer_->setInterval(ms);
   autosaveTimer_->start();
 }
 
-int MainWindow::autosaveInterval() const {
+int ProjectController::autosaveInterval() const {
   return autosaveTimer_->interval();
 }
 
-bool MainWindow::hasUnsavedChanges() const {
-  return document_ && (!undoStack_->isClean() || restoredUnsaved_);
-}
-
-QString MainWindow::autosaveFile() const {
-  if (!dataset_) return {};
+QString ProjectController::autosaveFile() const {
+  const auto& dataset = navigation_.dataset();
+  if (!dataset) return {};
   QString file = projectFile_ + kSuffix;
   if (projectFile_.isEmpty()) {
     // One sidecar per dataset, so work on different datasets never shares one.
-    const QByteArray root = QByteArray::fromStdString(dataset_->root().string());
+    const QByteArray root = QByteArray::fromStdString(dataset->root().string());
     const QString hash = QCryptographicHash::hash(root, QCryptographicHash::Sha1).toHex().left(12);
     file = untitledFolder() + "/untitled-" + hash + ".gtsproj" + kSuffix;
   }
@@ -99,7 +99,7 @@ QString MainWindow::autosaveFile() const {
   return file;
 }
 
-bool MainWindow::autosaveNow() {
+bool ProjectController::autosaveNow() {
   if (!hasUnsavedChanges()) {
     // Back at the saved state (say, after undo): nothing to recover any more.
     discardAutosave();
@@ -112,7 +112,7 @@ bool MainWindow::autosaveNow() {
     auto lock = std::make_unique<QLockFile>(file + ".lock");
     lock->setStaleLockTime(0);
     if (!lock->tryLock(0)) {
-      statusBar()->showMessage("Autosave failed: " + file + " is locked", 10000);
+      context_.showStatus("Autosave failed: " + file + " is locked", 10000);
       return false;
     }
     autosaveLock_ = std::move(lock);
@@ -121,21 +121,21 @@ bool MainWindow::autosaveNow() {
     writeProject(file.toStdString(), currentProject());
   } catch (const std::exception& e) {
     // Autosave failing must not interrupt the user's work; say it once in the status bar.
-    statusBar()->showMessage("Autosave failed: " + QString::fromUtf8(e.what()), 10000);
+    context_.showStatus("Autosave failed: " + QString::fromUtf8(e.what()), 10000);
     return false;
   }
   lastAutosave_ = file;
-  autosavedRevision_ = revision_;
+  autosavedRevision_ = annotation_.revision();
   setListed(file, true);
   Q_EMIT autosaved(file);
   return true;
 }
 
-void MainWindow::autosaveIfChanged() {
-  if (revision_ != autosavedRevision_) autosaveNow();
+void ProjectController::autosaveIfChanged() {
+  if (annotation_.revision() != autosavedRevision_) autosaveNow();
 }
 
-void MainWindow::releaseAutosave() {
+void ProjectController::releaseAutosave() {
   // This session's sidecar (and its lock and list entry) goes: removed, not left for recovery.
   if (!lastAutosave_.isEmpty()) {
     QFile::remove(lastAutosave_);
@@ -145,12 +145,12 @@ void MainWindow::releaseAutosave() {
   lastAutosave_.clear();
 }
 
-void MainWindow::discardAutosave() {
+void ProjectController::discardAutosave() {
   releaseAutosave();
-  autosavedRevision_ = revision_;
+  autosavedRevision_ = annotation_.revision();
 }
 
-QString MainWindow::recoverableAutosave() {
+QString ProjectController::recoverableAutosave() {
   for (const QString& file : listedSidecars()) {
     if (!QFileInfo::exists(file)) {
       setListed(file, false);  // restored or removed by hand meanwhile
@@ -161,7 +161,7 @@ QString MainWindow::recoverableAutosave() {
   return {};
 }
 
-QString MainWindow::autosaveOf(const QString& projectFile) {
+QString ProjectController::autosaveOf(const QString& projectFile) {
   const QString sidecar = projectFile + kSuffix;
   const QFileInfo a(sidecar), p(projectFile);
   // A sidecar older than the project was overtaken by a later save; one another running GT
@@ -172,12 +172,12 @@ QString MainWindow::autosaveOf(const QString& projectFile) {
              : QString();
 }
 
-bool MainWindow::restoreAutosave(const QString& file) {
+bool ProjectController::restoreAutosave(const QString& file) {
   Project project;
   try {
     project = readProject(file.toStdString());
   } catch (const std::exception& e) {
-    reportError("Cannot restore the autosave: " + QString::fromUtf8(e.what()));
+    context_.reportError("Cannot restore the autosave: " + QString::fromUtf8(e.what()));
     return false;
   }
   // A sidecar beside a project restores into that project; an untitled one stays untitled.
@@ -192,21 +192,21 @@ bool MainWindow::restoreAutosave(const QString& file) {
   lock->setStaleLockTime(0);
   if (!lock->tryLock(0)) {
     pending_.reset();
-    reportError("Cannot restore " + file + ": another GT Studio that is running owns it");
+    context_.reportError("Cannot restore " + file + ": another GT Studio that is running owns it");
     return false;
   }
   autosaveLock_ = std::move(lock);
   lastAutosave_ = file;
   setListed(file, true);
-  openDataset(QString::fromStdString(project.dataset.string()));
+  navigation_.openDataset(QString::fromStdString(project.dataset.string()));
   return true;
 }
 
-bool MainWindow::offerRecovery(const QString& file) {
+bool ProjectController::offerRecovery(const QString& file) {
   if (file.isEmpty()) return false;
   const QFileInfo info(file);
   const auto answer = QMessageBox::question(
-      this, "Restore unsaved work?",
+      window_, "Restore unsaved work?",
       QString("GT Studio did not close normally. Corrections autosaved at %1 were not saved:\n%2"
               "\n\nRestore them?")
           .arg(info.lastModified().toString("yyyy-MM-dd hh:mm:ss"), file),

@@ -1,0 +1,91 @@
+#pragma once
+// The open dataset and the way through it: opening a dataset, the Dataset dock (the browser of
+// scenes and views, with each view's count of instances needing review), loading the view the
+// user goes to, stepping through views and scenes (View menu), building the next view ahead,
+// and looking for the next instance needing review (Ctrl+R). Opening and loading are jobs of
+// the job manager: a newer one supersedes the older, whose result is dropped, so a slow load
+// never overwrites what the user moved on to.
+#include <QObject>
+#include <QString>
+#include <memory>
+
+#include "gts/ui/bundle_builder.h"
+
+class QAction;
+class QLabel;
+class QMenu;
+class QTreeWidget;
+class QTreeWidgetItem;
+
+namespace gts {
+class Dataset;
+struct DatasetSummary;
+namespace ui {
+
+class DetectionController;
+class WindowContext;
+struct ViewBundle;
+
+class NavigationController : public QObject {
+  Q_OBJECT
+ public:
+  // The browser lists the dataset's views; the label is the status bar's line about the view.
+  NavigationController(WindowContext& context, const DetectionController& detection,
+                       QTreeWidget* browser, QLabel* statusLine, QObject* parent);
+
+  // Starts opening `path`; datasetOpened or openFailed follows (the open dataset stays open
+  // until the new one is).
+  void openDataset(const QString& path);
+  const std::shared_ptr<Dataset>& dataset() const { return dataset_; }
+  // The builder of the open dataset's views (null while none is open).
+  const std::shared_ptr<BundleBuilder>& builder() const { return builder_; }
+
+  // Goes to a view: selects it in the browser and loads it; bundleLoaded, then viewShown, or
+  // viewLoadFailed follows.
+  void showView(int sceneIndex, int viewIndex);
+  void showFirstView();
+  void reshowCurrentView();  // after an edit, an undo or new results
+  void stepView(int step);   // through all views in order, wrapping
+  void stepScene(int step);  // to the first view of the next scene with views
+  int currentScene() const { return currentScene_; }
+  int currentViewIndex() const { return currentViewIndex_; }
+
+  // What a view is built from now: the corrected instances, the results and their threshold.
+  BundleBuilder::HypothesisInput inputFor(int sceneIndex, int viewIndex) const;
+  // Selects the next instance needing review, moving on through the views (measured in the
+  // background, without showing each) when the one shown has none left.
+  void selectNextNeedingReview();
+
+  // Next / previous view and scene (View menu).
+  void addActions(QMenu* view);
+  // "Next instance needing review" (Ctrl+R; the Edit menu).
+  QAction* nextReviewAction();
+
+ Q_SIGNALS:
+  void datasetOpened(const QString& path);
+  void openFailed(const QString& error);
+  void bundleLoaded(std::shared_ptr<const ViewBundle> bundle);  // show it, then viewShown
+  void viewShown(int sceneIndex, int viewIndex);
+  // The view gone to cannot be loaded: show it empty, with `error`.
+  void viewLoadFailed(int sceneIndex, int viewIndex, const QString& error);
+
+ private:
+  void populateBrowser(const DatasetSummary& summary);
+  void onBrowserSelection();
+  void updateReviewCount();  // the shown view's Review column, from its measurement
+  void markBrowserItem(const QString& error);  // empty: the item looks normal again
+  QTreeWidgetItem* currentBrowserItem() const;
+  void prefetchNext();
+
+  WindowContext& context_;
+  const DetectionController& detection_;
+  QTreeWidget* browser_;
+  QLabel* statusLine_;
+  QAction* nextReview_ = nullptr;
+  std::shared_ptr<Dataset> dataset_;
+  std::shared_ptr<BundleBuilder> builder_;
+  int currentScene_ = -1, currentViewIndex_ = -1;
+};
+
+}  // namespace ui
+}  // namespace gts
