@@ -26,21 +26,26 @@ std::string hypothesisText(const HypothesisKey& h) {
 ChangeRecorder::ChangeRecorder(const AnnotationDocument& doc) : doc_(doc) {
   for (const SceneInfo& s : doc.dataset().scenes())
     summary_.scenes.push_back({s.id, s.name, {}});
-  // Later entries win: the note is that of the edit that last set the field. An undo reverts an
-  // edit, so it contributes no note.
+  // The note is that of the edit that set the field's value as it is now. The log is replayed
+  // as one stack of notes per field: an edit or a redo pushes its note, an undo pops the note of
+  // the edit it reverted (undo and redo go last-in first-out), so a typed pose whose later drag
+  // was undone says "typed", not "dragged".
   for (const ChangeEntry& e : doc.changeLog().entries()) {
-    if (e.action == "undo") continue;
     const Change& c = e.change;
-    const std::string note = e.reason.empty() ? e.command : e.reason;
-    if (!note.empty()) notes_[{c.sceneId, c.viewId, c.objectId, c.index, c.field}] = note;
+    auto& stack = notes_[{c.sceneId, c.viewId, c.objectId, c.index, c.field}];
+    if (e.action == "undo") {
+      if (!stack.empty()) stack.pop_back();
+      continue;
+    }
+    stack.push_back(e.reason.empty() ? e.command : e.reason);
   }
 }
 
 void ChangeRecorder::addChange(ChangeCounts& counts, InstanceChange change, const char* logField) {
   auto it =
       notes_.find({change.sceneId, change.viewId, change.objectId, change.instanceIndex, logField});
-  if (it != notes_.end())
-    change.note = it->second;
+  if (it != notes_.end() && !it->second.empty() && !it->second.back().empty())
+    change.note = it->second.back();
   else if (change.kind == ChangeKind::Label && change.provenance == Provenance::Auto)
     change.note = "auto label of the recomputed visibility";
   switch (change.kind) {

@@ -34,9 +34,9 @@ class ChangeRecorder {
 
   const AnnotationDocument& doc_;
   ChangeSummary summary_;
-  // (scene, view, object, index, field) -> the reason, or else the command, of the last edit
-  // that did (or redid) it.
-  std::map<std::tuple<int, int, int, int, std::string>, std::string> notes_;
+  // (scene, view, object, index, field) -> the reasons (else the commands) of the edits in
+  // force, the one that set the value last at the back.
+  std::map<std::tuple<int, int, int, int, std::string>, std::vector<std::string>> notes_;
 };
 
 }  // namespace gts::detail

@@ -163,6 +163,47 @@ TEST_F(ExportFolder, NoRecomputeKeepsTheDocumentsFractionsAndLabels) {
     }
 }
 
+// The note of a change is that of the edit in force: a pose typed in, then dragged, and the drag
+// undone, is the typed pose, and says so (the undone drag's note was kept before).
+TEST_F(ExportFolder, AChangesNoteIsThatOfTheEditInForceNotOfAnUndoneOne) {
+  AnnotationDocument doc(*source_);
+  History history(doc);
+  const InstanceKey key = doc.keys(0, 0).at(0);
+  Eigen::Isometry3d typed = doc.instance(key)->pose;
+  typed.translation().x() += 0.02;
+  Eigen::Isometry3d dragged = typed;
+  dragged.translation().y() += 0.01;
+  ASSERT_TRUE(
+      history.execute(std::make_unique<SetPoseCommand>(key, typed, "typed", PoseScope::View)));
+  ASSERT_TRUE(
+      history.execute(std::make_unique<SetPoseCommand>(key, dragged, "dragged", PoseScope::View)));
+  ASSERT_TRUE(history.canUndo());
+  history.undo();
+  ExportOptions o;
+  o.recomputeVisibility = false;
+  NullProgress quiet;
+  const ExportReport r =
+      exportCorrected(doc, test::freshDir("export_undone_note") / "out", o, quiet);
+  const auto pose = std::find_if(r.summary.changes.begin(), r.summary.changes.end(),
+                                 [&](const InstanceChange& c) {
+                                   return c.kind == ChangeKind::Pose && c.sceneId == key.sceneId &&
+                                          c.viewId == key.viewId && c.objectId == key.objectId;
+                                 });
+  ASSERT_NE(pose, r.summary.changes.end());
+  EXPECT_EQ(pose->note, "typed");
+  EXPECT_NE(pose->newValue.find("moved 20.0 mm"), std::string::npos) << pose->newValue;
+  // Redone, the drag is in force again.
+  ASSERT_TRUE(history.canRedo());
+  history.redo();
+  const ExportReport again =
+      exportCorrected(doc, test::freshDir("export_redone_note") / "out", o, quiet);
+  const auto redone =
+      std::find_if(again.summary.changes.begin(), again.summary.changes.end(),
+                   [](const InstanceChange& c) { return c.kind == ChangeKind::Pose; });
+  ASSERT_NE(redone, again.summary.changes.end());
+  EXPECT_EQ(redone->note, "dragged");
+}
+
 TEST_F(ExportFolder, ManualFractionGivenByTheUserIsKept) {
   AnnotationDocument doc(*source_);
   const InstanceKey key = doc.keys(0, 0).at(0);
