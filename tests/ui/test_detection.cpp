@@ -61,6 +61,15 @@ class DetectionTest : public QObject {
   }
 
  private Q_SLOTS:
+  // How many views' Detected column (Dataset dock) reads `text` ("" counts views with none).
+  static int countDetected(MainWindow& w, const QString& text) {
+    int n = 0;
+    for (int s = 0; s < w.browser()->topLevelItemCount(); ++s)
+      for (int v = 0; v < w.browser()->topLevelItem(s)->childCount(); ++v)
+        n += w.browser()->topLevelItem(s)->child(v)->text(4) == text;
+    return n;
+  }
+
   void initTestCase() {
     gts::SynthOptions o = gts::SynthOptions::small();
     o.objects = 3;
@@ -199,6 +208,9 @@ class DetectionTest : public QObject {
     QVERIFY(w.action("actionCancelDetection")->isEnabled());
     QVERIFY(landed.wait(120000));
     QVERIFY(finished.isEmpty());
+    // The Dataset dock says which views are still to do while it runs.
+    QCOMPARE(w.browser()->headerItem()->text(4), QString("Detected"));
+    QVERIFY(countDetected(w, "queued") >= 1);
     // Browsing and editing go on while it runs.
     QSignalSpy shown(&w, &MainWindow::viewShown);
     w.showView(1, 1);
@@ -224,6 +236,24 @@ class DetectionTest : public QObject {
     }
     QVERIFY(done >= 1);
     QCOMPARE(int(w.detection()->hypotheses()->viewCount()), done);
+    // The partial results are marked: the views done show their detections, the others that
+    // the run was cancelled before them.
+    QCOMPARE(countDetected(w, "queued"), 0);
+    QCOMPARE(countDetected(w, "cancelled"), total - done);
+    QCOMPARE(countDetected(w, QString()), 0);
+    const auto& firstScene = w.dataset()->scenes()[0];
+    for (int v = 0; v < int(firstScene.views.size()); ++v) {
+      const QString text = w.browser()->topLevelItem(0)->child(v)->text(4);
+      if (w.detection()->breakdown(firstScene.id, firstScene.views[std::size_t(v)].id)) {
+        int declared = 0;
+        for (const auto& h : w.detection()->hypotheses()->forView(
+                 firstScene.id, firstScene.views[std::size_t(v)].id))
+          declared += h.declared;
+        QCOMPARE(text, QString::number(declared));
+      } else {
+        QCOMPARE(text, QString("cancelled"));
+      }
+    }
     QVERIFY(!w.detection()->isDetecting());
     QVERIFY(!w.action("actionCancelDetection")->isEnabled());
 
@@ -236,6 +266,9 @@ class DetectionTest : public QObject {
     QCOMPARE(finished.first().at(0).toInt(), int(w.dataset()->scenes()[0].views.size()));
     for (const auto& v : w.dataset()->scenes()[0].views)
       QVERIFY(w.detection()->breakdown(w.dataset()->scenes()[0].id, v.id));
+    // The scene run reached every view of its scene: none of them is marked cancelled now.
+    for (int v = 0; v < w.browser()->topLevelItem(0)->childCount(); ++v)
+      QVERIFY(w.browser()->topLevelItem(0)->child(v)->text(4) != "cancelled");
   }
 
   void anExportAndADetectionRunAtOnceEachWithItsOwnCancel() {

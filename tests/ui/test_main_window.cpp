@@ -300,6 +300,43 @@ class MainWindowTest : public QObject {
     QCOMPARE(item->text(3), QString::number(flagged));
   }
 
+  void aManualLabelTheMeasurementContradictsIsFlaggedInTheTreeAndTheTable() {
+    MainWindow w;
+    w.setErrorDialogsEnabled(false);
+    w.show();
+    open(w);
+    // A clearly visible instance labelled "fully occluded" by hand: two answers for one object.
+    const auto bundle = w.currentBundle();
+    int visible = -1;
+    for (std::size_t i = 0; i < bundle->autoFraction.size(); ++i)
+      if (bundle->autoFraction[i] > 0.9 && !bundle->contradicted[i]) {
+        visible = int(i);
+        break;
+      }
+    QVERIFY(visible >= 0);
+    QTreeWidgetItem* item = w.browser()->topLevelItem(bundle->sceneIndex)->child(bundle->viewIndex);
+    QVERIFY(!item->text(3).contains(QString::fromUtf8("⚠")));
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.selectInstance(visible);
+    w.setSelectedLabel(gts::VisibilityLabel::FullyOccluded);
+    QVERIFY(shown.wait(20000));
+    QVERIFY(w.currentBundle()->contradicted[std::size_t(visible)]);
+    QVERIFY2(item->text(3).endsWith(QString::fromUtf8("⚠")), qPrintable(item->text(3)));
+    QVERIFY(item->toolTip(3).contains("1 manual label is contradicted"));
+    QVERIFY(item->parent()->text(3).endsWith(QString::fromUtf8("⚠")));
+    const QString cell = w.instanceTable()
+                             ->model()
+                             ->index(visible, gts::ui::InstanceTableModel::Label)
+                             .data()
+                             .toString();
+    QVERIFY2(cell.endsWith(QString::fromUtf8("⚠")), qPrintable(cell));
+    // Undone, the flag goes.
+    w.undoStack()->undo();
+    QVERIFY(shown.wait(20000));
+    QVERIFY(!w.currentBundle()->contradicted[std::size_t(visible)]);
+    QVERIFY(!item->text(3).contains(QString::fromUtf8("⚠")));
+  }
+
   void badFolderKeepsDataset() {
     MainWindow w;
     w.setErrorDialogsEnabled(false);

@@ -91,6 +91,7 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
   bundle->autoFraction.assign(view.instances.size(), -1.0);
   bundle->needsReview.assign(view.instances.size(), false);
   bundle->reviewReason.assign(view.instances.size(), std::string());
+  bundle->contradicted.assign(view.instances.size(), false);
   if (bundle->visibility) {
     for (std::size_t i = 0; i < view.instances.size(); ++i) {
       const InstanceVisibility& iv = bundle->visibility->instances[i];
@@ -105,6 +106,7 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
       const std::string contradiction = manualLabelContradiction(view.instances[i], f, policy);
       if (!contradiction.empty()) {
         bundle->needsReview[i] = true;
+        bundle->contradicted[i] = true;
         bundle->reviewReason[i] += (review.needsReview ? "; " : "") + contradiction;
       }
     }

@@ -154,7 +154,28 @@ void DetectionController::setResults(std::shared_ptr<const HypothesisSet> set,
   unsavedRun_ = false;
   viewVersions_.clear();
   baseVersion_ = ++nextVersion_;
+  queued_.clear();
+  cancelled_.clear();
+  failed_.clear();
   updateActions();
+  Q_EMIT standingsChanged();
+}
+
+DetectionController::Standing DetectionController::standing(int sceneId, int viewId) const {
+  Standing out;
+  const ViewKey key{sceneId, viewId};
+  if (queued_.count(key)) {
+    out.state = Standing::State::Queued;
+  } else if (hypotheses_ && hypotheses_->hasView(sceneId, viewId)) {
+    out.state = Standing::State::Results;
+    for (const Hypothesis& h : hypotheses_->forView(sceneId, viewId))
+      ++(h.declared ? out.declared : out.rejected);
+  } else if (cancelled_.count(key)) {
+    out.state = Standing::State::Cancelled;
+  } else if (failed_.count(key)) {
+    out.state = Standing::State::Failed;
+  }
+  return out;
 }
 
 bool DetectionController::saveResults(const QString& csv) {

@@ -60,6 +60,9 @@ void DetectionController::endCancelledRun(const JobPtr& job) {
   drainTimer_->stop();
   inbox_.reset();
   context_.jobManager().finish(job, JobState::Cancelled);
+  cancelled_.insert(queued_.begin(), queued_.end());  // marked in the Dataset dock
+  queued_.clear();
+  Q_EMIT standingsChanged();
   if (!inbox) return;
   {
     std::lock_guard<std::mutex> lock(inbox->mutex);
@@ -105,6 +108,15 @@ void DetectionController::runDetection(Scope scope) {
     Q_EMIT detectionFailed(refusal);
     return;
   }
+  queued_.clear();
+  for (const detect::ViewIndex& v : views) {
+    const SceneInfo& scene = dataset->scenes()[v.scene];
+    const ViewKey key{scene.id, scene.views[v.view].id};
+    queued_.insert(key);
+    cancelled_.erase(key);
+    failed_.erase(key);
+  }
+  Q_EMIT standingsChanged();
   auto inbox = std::make_shared<DetectionInbox>();
   inbox->replaceAll = hypotheses_ && breakdowns_.empty();
   inbox->requested = int(views.size());
@@ -139,6 +151,12 @@ void DetectionController::runDetection(Scope scope) {
         drainInbox();
         drainTimer_->stop();
         inbox_.reset();
+        // What is still queued now did not land: the run failed there, or stopped before it.
+        std::set<ViewKey>& missed =
+            outcome.value && outcome.value->result.cancelled ? cancelled_ : failed_;
+        missed.insert(queued_.begin(), queued_.end());
+        queued_.clear();
+        Q_EMIT standingsChanged();
         if (!outcome.value) {
           context_.reportError("Cannot detect: " + outcome.error);
           Q_EMIT detectionFailed(outcome.error);
@@ -188,6 +206,7 @@ void DetectionController::drainInbox() {
     set->setView(v.sceneId, v.viewId, detect::toHypotheses(*v.detections, v.sceneId, v.viewId));
     breakdowns_[{v.sceneId, v.viewId}] = std::move(v.detections);
     viewVersions_[{v.sceneId, v.viewId}] = ++nextVersion_;
+    queued_.erase({v.sceneId, v.viewId});
   }
   hypotheses_ = std::move(set);
   if (info) runInfo_ = info;
@@ -195,6 +214,7 @@ void DetectionController::drainInbox() {
   unsavedRun_ = true;
   updateActions();
   Q_EMIT viewsDetected(int(landed.size()));
+  Q_EMIT standingsChanged();
   // Only a view on show needs building again; the scores always move.
   const std::shared_ptr<const ViewBundle> shown = context_.currentBundle();
   const bool shownLanded =

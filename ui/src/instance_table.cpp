@@ -207,7 +207,13 @@ QVariant InstanceTableModel::data(const QModelIndex& index, int role) const {
                  ? QString("%1  %2").arg(g.objectId).arg(QString::fromStdString(m->name))
                  : QString::number(g.objectId);
     case Label:
-      return review ? labelText(g.label) + "  (review)" : labelText(g.label);
+      // A compact flag keeps the column narrow: ⚠ the label contradicts the measurement,
+      // ⚑ the measurement asks for a look (the tooltip says why).
+      if (!review) return labelText(g.label);
+      return labelText(g.label) + (std::size_t(index.row()) < bundle_->contradicted.size() &&
+                                           bundle_->contradicted[std::size_t(index.row())]
+                                       ? QString::fromUtf8("  ⚠")
+                                       : QString::fromUtf8("  ⚑"));
     case Fraction:
       return g.visibleFraction ? QString("%1 %").arg(decimalText(*g.visibleFraction * 100.0, 1))
                                : QString("—");

@@ -116,16 +116,20 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connectSelection();
 
   resize(1500, 900);
+  QSettings settings;
+  restoreGeometry(settings.value("window/geometry").toByteArray());
+  const bool restored = restoreState(settings.value("window/state").toByteArray());
+  setTabbedViews(settings.value("window/tabbedViews", false).toBool());
   // Equal halves, whatever the views' size hints; sizes only stick once the window is laid out.
-  QTimer::singleShot(0, this, [this] {
+  QTimer::singleShot(0, this, [this, restored] {
+    // The first time, the left docks get the width their columns need (the Dataset dock's
+    // Review and Detected, the Instances dock's Visible and Computed): the stacked views are
+    // bound by their height, so the image loses nothing by it.
+    if (!restored) resizeDocks({findChild<QDockWidget*>("DatasetDock")}, {400}, Qt::Horizontal);
     const int half =
         (splitter_->orientation() == Qt::Horizontal ? splitter_->width() : splitter_->height()) / 2;
     splitter_->setSizes({half, half});
   });
-  QSettings settings;
-  restoreGeometry(settings.value("window/geometry").toByteArray());
-  restoreState(settings.value("window/state").toByteArray());
-  setTabbedViews(settings.value("window/tabbedViews", false).toBool());
 }
 
 MainWindow::~MainWindow() {

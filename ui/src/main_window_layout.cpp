@@ -54,7 +54,7 @@ void MainWindow::buildDocks() {
   };
   browser_ = new QTreeWidget(this);
   browser_->setObjectName("DatasetBrowser");
-  browser_->setHeaderLabels({"Scene / view", "Views", "Instances", "Review"});
+  browser_->setHeaderLabels({"Scene / view", "Views", "Instances", "Review", "Detected"});
   browser_->header()->setStretchLastSection(false);
   browser_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
   browser_->header()->setSectionResizeMode(0, QHeaderView::Stretch);

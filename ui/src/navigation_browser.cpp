@@ -5,6 +5,7 @@
 
 #include "gts/dataset/dataset.h"
 #include "gts/dataset/summary.h"
+#include "gts/ui/detection_controller.h"
 #include "gts/ui/navigation_controller.h"
 #include "gts/ui/view_bundle.h"
 #include "gts/ui/window_context.h"
@@ -43,6 +44,62 @@ void NavigationController::populateBrowser(const DatasetSummary& summary) {
     sceneItem->setText(3, sceneReview ? QString::number(sceneReview) : QString());
   }
   browser_->expandToDepth(0);
+  updateDetectedColumn();
+}
+
+void NavigationController::updateDetectedColumn() {
+  // Where the detector's results stand, view by view: how many it declared, which views a
+  // running detection has still to do, and which a cancelled or failed run did not reach (its
+  // other views' results are kept).
+  if (!dataset_) return;
+  using State = DetectionController::Standing::State;
+  const QColor grey(120, 120, 120), amber(190, 110, 0), red(200, 40, 40);
+  for (int s = 0; s < browser_->topLevelItemCount() && s < int(dataset_->scenes().size()); ++s) {
+    QTreeWidgetItem* sceneItem = browser_->topLevelItem(s);
+    const SceneInfo& scene = dataset_->scenes()[std::size_t(s)];
+    int declared = 0, withResults = 0, open = 0;
+    for (int v = 0; v < sceneItem->childCount() && v < int(scene.views.size()); ++v) {
+      QTreeWidgetItem* item = sceneItem->child(v);
+      const auto st = detection_.standing(scene.id, scene.views[std::size_t(v)].id);
+      QString text, tip;
+      QColor colour = browser_->palette().color(QPalette::Text);
+      switch (st.state) {
+        case State::None:
+          break;
+        case State::Results:
+          text = QString::number(st.declared);
+          tip = QString("%1 declared, %2 rejected").arg(st.declared).arg(st.rejected);
+          declared += st.declared;
+          ++withResults;
+          break;
+        case State::Queued:
+          text = "queued";
+          tip = "The running detection has still to do this view";
+          colour = grey;
+          ++open;
+          break;
+        case State::Cancelled:
+          text = "cancelled";
+          tip = "The detection was cancelled before this view: run it again to detect here";
+          colour = amber;
+          ++open;
+          break;
+        case State::Failed:
+          text = "failed";
+          tip = "The detection failed on this view (the status line said why)";
+          colour = red;
+          ++open;
+          break;
+      }
+      if (item->text(4) == text && item->toolTip(4) == tip) continue;
+      item->setText(4, text);
+      item->setToolTip(4, tip);
+      item->setForeground(4, colour);
+    }
+    sceneItem->setText(4, withResults || open ? QString::number(declared) +
+                                                    (open ? QString(" (%1 to do)").arg(open) : "")
+                                              : QString());
+  }
 }
 
 void NavigationController::updateReviewCount() {
@@ -51,19 +108,40 @@ void NavigationController::updateReviewCount() {
   QTreeWidgetItem* item = currentBrowserItem();
   const auto bundle = context_.currentBundle();
   if (!item || !bundle) return;
-  int review = 0;
-  for (std::size_t i = 0; i < bundle->view->instances.size(); ++i)
+  int review = 0, contradicted = 0;
+  for (std::size_t i = 0; i < bundle->view->instances.size(); ++i) {
     review += (i < bundle->needsReview.size() && bundle->needsReview[i]) ||
               bundle->view->instances[i].label == VisibilityLabel::Unknown;
-  item->setText(3, review ? QString::number(review) : QString());
+    contradicted += i < bundle->contradicted.size() && bundle->contradicted[i];
+  }
+  // A manual label the measurement contradicts is flagged apart: it is a decision a person made
+  // that the data disputes, not just work still to do.
+  item->setText(3, !review        ? QString()
+                   : contradicted ? QString::fromUtf8("%1 ⚠").arg(review)
+                                  : QString::number(review));
   item->setData(3, Qt::UserRole, review);
-  item->setToolTip(3, "Instances that need review: flagged by the measurement or still unknown");
+  item->setData(3, Qt::UserRole + 1, contradicted);
+  item->setForeground(
+      3, contradicted ? QBrush(QColor(200, 90, 0)) : browser_->palette().brush(QPalette::Text));
+  item->setToolTip(
+      3, QString("Instances that need review: flagged by the measurement or still unknown") +
+             (contradicted ? QString("\n%1 manual label%2 contradicted by the computed visible "
+                                     "fraction")
+                                 .arg(contradicted)
+                                 .arg(contradicted == 1 ? " is" : "s are")
+                           : QString()));
   QTreeWidgetItem* scene = item->parent();
   if (!scene) return;
-  int sum = 0;
-  for (int c = 0; c < scene->childCount(); ++c)
+  int sum = 0, sumContradicted = 0;
+  for (int c = 0; c < scene->childCount(); ++c) {
     sum += scene->child(c)->data(3, Qt::UserRole).toInt();
-  scene->setText(3, sum ? QString::number(sum) : QString());
+    sumContradicted += scene->child(c)->data(3, Qt::UserRole + 1).toInt();
+  }
+  scene->setText(3, !sum              ? QString()
+                    : sumContradicted ? QString::fromUtf8("%1 ⚠").arg(sum)
+                                      : QString::number(sum));
+  scene->setForeground(
+      3, sumContradicted ? QBrush(QColor(200, 90, 0)) : browser_->palette().brush(QPalette::Text));
 }
 
 void NavigationController::onBrowserSelection() {

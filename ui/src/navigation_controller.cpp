@@ -47,6 +47,8 @@ NavigationController::NavigationController(WindowContext& context,
       statusLine_(statusLine) {
   connect(browser_, &QTreeWidget::itemSelectionChanged, this,
           &NavigationController::onBrowserSelection);
+  connect(&detection_, &DetectionController::standingsChanged, this,
+          &NavigationController::updateDetectedColumn);
 }
 
 void NavigationController::addActions(QMenu* view) {

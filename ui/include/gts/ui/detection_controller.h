@@ -11,6 +11,7 @@
 #include <QStringList>
 #include <map>
 #include <memory>
+#include <set>
 #include <utility>
 
 class QAction;
@@ -93,6 +94,13 @@ class DetectionController : public QObject {
   void clear();  // no results, threshold kept (a new dataset)
 
   std::shared_ptr<const HypothesisSet> hypotheses() const { return hypotheses_; }
+  // How one view stands in the results (the Dataset dock's Detected column).
+  struct Standing {
+    enum class State { None, Results, Queued, Cancelled, Failed };
+    State state = State::None;
+    int declared = 0, rejected = 0;  // with results: hypotheses declared and not
+  };
+  Standing standing(int sceneId, int viewId) const;
   const QStringList& resultFiles() const { return resultFiles_; }
   double scoreThreshold() const { return scoreThreshold_; }  // -1e300: none
 
@@ -109,6 +117,7 @@ class DetectionController : public QObject {
   // `views` detected in all (of `requested`); `cancelled` when stopped early.
   void detectionFinished(int views, int requested, bool cancelled);
   void detectionFailed(const QString& message);
+  void standingsChanged();  // some view's standing() changed
 
  private:
   using ViewKey = std::pair<int, int>;
@@ -125,6 +134,9 @@ class DetectionController : public QObject {
   QWidget* dialogParent_;
   std::shared_ptr<const HypothesisSet> hypotheses_;
   Breakdowns breakdowns_;
+  // Views the running detection has still to do; views a cancelled run did not reach, and views
+  // a run failed on (until results land there).
+  std::set<ViewKey> queued_, cancelled_, failed_;
   QStringList resultFiles_;  // the results files loaded, for the project
   double scoreThreshold_ = -1e300;
   bool unsavedRun_ = false;

@@ -72,7 +72,8 @@ class NavigationController : public QObject {
  private:
   void populateBrowser(const DatasetSummary& summary);
   void onBrowserSelection();
-  void updateReviewCount();  // the shown view's Review column, from its measurement
+  void updateReviewCount();     // the shown view's Review column, from its measurement
+  void updateDetectedColumn();  // every view's standing in the detector's results
   void markBrowserItem(const QString& error);  // empty: the item looks normal again
   QTreeWidgetItem* currentBrowserItem() const;
   void prefetchNext();

@@ -61,6 +61,9 @@ struct ViewBundle {
   std::vector<double> autoFraction;
   std::vector<bool> needsReview;
   std::vector<std::string> reviewReason;
+  // Per instance: a label set by hand that the computed visible fraction contradicts (two
+  // answers for one object; also counted in needsReview).
+  std::vector<bool> contradicted;
   // The supporting plane in the camera frame (n.x + d = 0, n towards the camera), when known:
   // the one the detector found (tablePlaneDetected), else the scene frame's.
   std::optional<Eigen::Vector4d> tablePlane;
