@@ -88,8 +88,9 @@ int changedPixels(const QImage& a, const QImage& b) {
   return n;
 }
 
-void sendMouse(QWidget* w, QEvent::Type type, QPoint pos, Qt::MouseButtons buttons) {
-  QMouseEvent e(type, pos, w->mapToGlobal(pos), Qt::LeftButton, buttons, Qt::NoModifier);
+void sendMouse(QWidget* w, QEvent::Type type, QPoint pos, Qt::MouseButtons buttons,
+               Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
+  QMouseEvent e(type, pos, w->mapToGlobal(pos), Qt::LeftButton, buttons, modifiers);
   QApplication::sendEvent(w, &e);
 }
 
@@ -841,6 +842,48 @@ class CloudViewTest : public QObject {
     // The pose origin, off the pivot, swung round it.
     QVERIFY((end.translation() - shiftedA_.translation()).norm() > 0.01);
     QVERIFY(cameraState(view_.get()) == camera);
+    view_->setBundle(bundle_);
+  }
+
+  void gizmoCtrlDragStepsInWholeMillimetresAndDegrees() {
+    // Held Ctrl snaps a drag to steps counted from where it began: 1 mm along an arrow, 1 degree
+    // about a ring.
+    showGizmoOnA();
+    QSignalSpy finished(view_.get(), &CloudView::poseDragFinished);
+    const QPointF c = view_->projectToWidget(pivotOf(shiftedA_));
+    const QPointF tip = view_->gizmoHandlePosition(GizmoHandle::TranslateX);
+    const QPointF dir = (tip - c) / std::hypot(tip.x() - c.x(), tip.y() - c.y());
+    sendMouse(view_.get(), QEvent::MouseButtonPress, tip.toPoint(), Qt::LeftButton);
+    for (int k = 1; k <= 7; ++k)
+      sendMouse(view_.get(), QEvent::MouseMove, (tip + 9.3 * k * dir).toPoint(), Qt::LeftButton,
+                Qt::ControlModifier);
+    sendMouse(view_.get(), QEvent::MouseButtonRelease, (tip + 65.1 * dir).toPoint(), Qt::NoButton);
+    QCOMPARE(finished.count(), 1);
+    const Eigen::Isometry3d moved = finished.first().at(1).value<Eigen::Isometry3d>();
+    const double mm = (shiftedA_.inverse() * moved).translation().x() * 1e3;
+    QVERIFY2(mm > 1 && std::abs(mm - std::round(mm)) < 1e-6, qPrintable(QString::number(mm)));
+    QVERIFY((shiftedA_.inverse() * moved).linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+
+    // A turn: about 33.4 degrees swept on screen lands on a whole number of degrees.
+    showGizmoOnA();
+    finished.clear();
+    const QPointF ring = view_->gizmoHandlePosition(GizmoHandle::RotateZ);
+    const QPointF v = ring - c;
+    const double radius = std::hypot(v.x(), v.y()), a0 = std::atan2(v.y(), v.x());
+    sendMouse(view_.get(), QEvent::MouseButtonPress, ring.toPoint(), Qt::LeftButton);
+    for (int k = 1; k <= 6; ++k) {
+      const double a = a0 + 33.4 * M_PI / 180 * k / 6;
+      sendMouse(view_.get(), QEvent::MouseMove,
+                (c + radius * QPointF(std::cos(a), std::sin(a))).toPoint(), Qt::LeftButton,
+                Qt::ControlModifier);
+    }
+    sendMouse(view_.get(), QEvent::MouseButtonRelease, ring.toPoint(), Qt::NoButton);
+    QCOMPARE(finished.count(), 1);
+    const Eigen::AngleAxisd turn(
+        (shiftedA_.inverse() * finished.first().at(1).value<Eigen::Isometry3d>()).linear());
+    const double degrees = turn.angle() * 180 / M_PI;
+    QVERIFY2(degrees > 25 && degrees < 40 && std::abs(degrees - std::round(degrees)) < 1e-6,
+             qPrintable(QString::number(degrees, 'f', 9)));
     view_->setBundle(bundle_);
   }
 

@@ -110,7 +110,9 @@ bool CloudView::gizmoMouseEvent(QMouseEvent* event) {
         gizmoDragging_ = true;
         Q_EMIT poseDragStarted(gizmo_->dragStart());
       }
-      const Eigen::Isometry3d pose = gizmo_->dragTo(x, y);
+      // Ctrl: step snapping, whole millimetres and degrees (as in most 3D editors).
+      const Eigen::Isometry3d pose =
+          gizmo_->dragTo(x, y, event->modifiers().testFlag(Qt::ControlModifier));
       if (gizmoInstance_ >= 0) scene_->setDisplayPose(gizmoInstance_, pose);
       requestRender();
       Q_EMIT poseDragged(pose);

@@ -72,7 +72,7 @@ void PoseGizmo::beginDrag(GizmoHandle h, double x, double y) {
   setHighlighted(h);
 }
 
-const Eigen::Isometry3d& PoseGizmo::dragTo(double x, double y) {
+const Eigen::Isometry3d& PoseGizmo::dragTo(double x, double y, bool steps) {
   if (!drag_) return pose_;
   Drag& d = *drag_;
   const int i = handleAxis(d.handle);
@@ -83,22 +83,25 @@ const Eigen::Isometry3d& PoseGizmo::dragTo(double x, double y) {
     if (!t) return pose_;  // towards the axis's vanishing point: keep the last pose
     // Near the vanishing point the parameter runs off to infinity.
     const double limit = 50.0 * d.frame.scale;
-    const double delta = std::clamp(*t - d.t0, -limit, limit);
+    double delta = std::clamp(*t - d.t0, -limit, limit);
+    if (steps) delta = kTranslateStep * std::round(delta / kTranslateStep);
     Eigen::Vector3d step = Eigen::Vector3d::Zero();
     step[i] = delta;
     pose_ = d.start * Eigen::Translation3d(step);
   } else {
     const Eigen::Vector2d v = m - d.centre;
     if (v.norm() < 2.0 * pixelRatio_) return pose_;  // the angle is undefined at the centre
-    const double angle = std::atan2(v.y(), v.x());
+    const double onScreen = std::atan2(v.y(), v.x());
     // Accumulated in wrapped steps, so a drag may go round more than half a turn.
-    d.sweptAngle += std::remainder(angle - d.previousAngle, 2.0 * M_PI);
-    d.previousAngle = angle;
+    d.sweptAngle += std::remainder(onScreen - d.previousAngle, 2.0 * M_PI);
+    d.previousAngle = onScreen;
     Eigen::Vector3d axis = Eigen::Vector3d::Zero();
     axis[i] = 1;
     // About the pivot, in the model frame: x -> c + R (x - c).
     Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-    turn.linear() = Eigen::AngleAxisd(d.sign * d.sweptAngle, axis).toRotationMatrix();
+    double angle = d.sign * d.sweptAngle;
+    if (steps) angle = kRotateStep * std::round(angle / kRotateStep);
+    turn.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
     turn.translation() = pivot_ - turn.linear() * pivot_;
     pose_ = d.start * turn;
   }

@@ -64,7 +64,11 @@ class PoseGizmo {
 
   // Dragging: begin at the press position, then each move returns the new pose (also shown).
   void beginDrag(GizmoHandle h, double x, double y);
-  const Eigen::Isometry3d& dragTo(double x, double y);
+  // With `steps` (Ctrl held) the move is whole millimetres, the turn whole degrees, counted
+  // from where the drag began.
+  const Eigen::Isometry3d& dragTo(double x, double y, bool steps = false);
+  static constexpr double kTranslateStep = 0.001;                        // 1 mm
+  static constexpr double kRotateStep = 3.14159265358979323846 / 180.0;  // 1 degree
   bool dragging() const { return drag_.has_value(); }
   const Eigen::Isometry3d& dragStart() const { return drag_ ? drag_->start : pose_; }
   void endDrag();     // keeps the pose reached
