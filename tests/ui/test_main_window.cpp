@@ -8,6 +8,7 @@
 #include <QLineEdit>
 #include <QScreen>
 #include <QSignalSpy>
+#include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QTableView>
 #include <QTableWidget>
@@ -32,6 +33,7 @@
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_table.h"
 #include "gts/ui/main_window.h"
+#include "gts/ui/measure_controller.h"
 #include "gts/ui/shortcuts_dialog.h"
 #include "gts/ui/split_layout.h"
 #include "gts/ui/view_bundle.h"
@@ -335,6 +337,62 @@ class MainWindowTest : public QObject {
     QVERIFY(shown.wait(20000));
     QVERIFY(!w.currentBundle()->contradicted[std::size_t(visible)]);
     QVERIFY(!item->text(3).contains(QString::fromUtf8("⚠")));
+  }
+
+  void measuringTwoObservedPointsGivesTheirDistance() {
+    MainWindow w;
+    w.setErrorDialogsEnabled(false);
+    w.show();
+    open(w);
+    const auto bundle = w.currentBundle();
+    const gts::View& view = *bundle->view;
+    // Two pixels of the middle row with depth, 200 px apart, and the points they observe.
+    const int row = view.depth.rows / 2;
+    auto observed = [&](int u) -> std::optional<Eigen::Vector3d> {
+      const float z = view.depth.at<float>(row, u);
+      if (!(z > 0)) return std::nullopt;
+      if (!view.cloud.empty()) {
+        const cv::Vec3f p = view.cloud.at<cv::Vec3f>(row, u);
+        if (std::isfinite(p[2]) && p[2] > 0) return Eigen::Vector3d(p[0], p[1], p[2]);
+      }
+      return view.intrinsics.backproject(u, row, z);
+    };
+    int u1 = -1;
+    for (int u = 50; u + 200 < view.depth.cols && u1 < 0; ++u)
+      if (observed(u) && observed(u + 200)) u1 = u;
+    QVERIFY(u1 >= 0);
+    const double want = (*observed(u1 + 200) - *observed(u1)).norm();
+
+    w.selectInstance(-1);
+    w.action("actionMeasure")->trigger();
+    QVERIFY(w.measure()->isMeasuring());
+    QVERIFY(!w.isPlacing());
+    gts::ui::ImageView* image = w.imageView();
+    QTest::mouseClick(image, Qt::LeftButton, {}, image->pixelCentre(u1, row).toPoint());
+    QCOMPARE(int(image->markers().size()), 1);
+    QVERIFY(!w.measure()->distance());
+    QTest::mouseClick(image, Qt::LeftButton, {}, image->pixelCentre(u1 + 200, row).toPoint());
+    QVERIFY(w.measure()->distance());
+    QVERIFY2(std::abs(*w.measure()->distance() - want) < 1e-6,
+             qPrintable(QString("%1 vs %2").arg(*w.measure()->distance()).arg(want)));
+    QCOMPARE(int(image->markers().size()), 2);
+    QVERIFY(image->markers()[1].text.endsWith(" mm"));
+    QVERIFY(w.statusBar()->currentMessage().startsWith("Distance "));
+    QCOMPARE(w.selectedInstance(), -1);  // the clicks measured, they did not select
+    // A third click starts over; M again ends the mode and takes the markers away.
+    QTest::mouseClick(image, Qt::LeftButton, {}, image->pixelCentre(u1, row).toPoint());
+    QCOMPARE(int(image->markers().size()), 1);
+    QVERIFY(!w.measure()->distance());
+    w.action("actionMeasure")->trigger();
+    QVERIFY(!w.measure()->isMeasuring());
+    QVERIFY(image->markers().empty());
+    // Placing by point pairs ends a measurement (both take the image's clicks).
+    w.action("actionMeasure")->trigger();
+    w.selectInstance(0);
+    w.startPlacement();
+    QVERIFY(w.isPlacing());
+    QVERIFY(!w.measure()->isMeasuring());
+    w.cancelPlacement();
   }
 
   void badFolderKeepsDataset() {

@@ -193,6 +193,7 @@ void AlignController::setPlacementActive(bool on) {
   // point pairs are being picked.
   apply_->setEnabled(on);
   cancel_->setEnabled(on);
+  Q_EMIT placementActive(on);
 }
 
 void AlignController::addActions(QMenu* menu) {

@@ -107,6 +107,15 @@ void ImageView::setMarkers(std::vector<Marker> markers) {
 void ImageView::paintMarkers(QPainter& p) const {
   p.save();
   p.setRenderHint(QPainter::Antialiasing);
+  for (std::size_t i = 1; i < markers_.size(); ++i) {
+    if (!markers_[i].linked) continue;
+    const QPointF a = imageToWidget(markers_[i - 1].image), b = imageToWidget(markers_[i].image);
+    for (const auto& [colour, width] :
+         {std::pair(QColor(0, 0, 0), 3.0), std::pair(QColor(255, 235, 60), 1.5)}) {
+      p.setPen(QPen(colour, width, Qt::DashLine));
+      p.drawLine(a, b);
+    }
+  }
   for (const Marker& m : markers_) {
     const QPointF c = imageToWidget(m.image);
     // Yellow over a black outline: visible on any image.
@@ -120,8 +129,12 @@ void ImageView::paintMarkers(QPainter& p) const {
         p.drawLine(c + QPointF(-7, 7), c + QPointF(7, -7));
       }
     }
+    // On a dark plate, so it reads over the overlays' own labels.
+    const QRectF box = QRectF(p.fontMetrics().boundingRect(m.text).adjusted(-3, -1, 3, 1))
+                           .translated(c + QPointF(10, -10));
+    p.fillRect(box, QColor(0, 0, 0, 190));
     p.setPen(QColor(255, 235, 60));
-    p.drawText(c + QPointF(9, -9), m.text);
+    p.drawText(c + QPointF(10, -10), m.text);
   }
   p.restore();
 }

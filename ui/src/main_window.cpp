@@ -31,6 +31,7 @@
 #include "gts/ui/instance_table.h"
 #include "gts/ui/job_manager.h"
 #include "gts/ui/jobs_bar.h"
+#include "gts/ui/measure_controller.h"
 #include "gts/ui/navigation_controller.h"
 #include "gts/ui/pose_edit_controller.h"
 #include "gts/ui/project_controller.h"
@@ -103,6 +104,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(detection_, &DetectionController::scoresStale, scoring_, &ScoreController::schedule);
   align_ = new AlignController(*this, imageView_, properties_, this);
   connect(align_, &AlignController::snapped, this, &MainWindow::snapped);
+  measure_ = new MeasureController(*this, cloudView_, imageView_, this);
+  // Measuring and placing by point pairs both take the image's clicks: one at a time.
+  connect(align_, &AlignController::placementActive, this, [this](bool on) {
+    if (on) measure_->setMeasuring(false);
+  });
+  connect(measure_, &MeasureController::measuringChanged, this, [this](bool on) {
+    if (on) align_->cancelPlacement();
+  });
   poseEdits_ =
       new PoseEditController(*this, *navigation_, cloudView_, imageView_, properties_, this);
   instanceEdits_ = new InstanceEditController(*this, imageView_, this);
@@ -141,10 +150,10 @@ void MainWindow::connectSelection() {
   connect(cloudView_, &CloudView::instancePicked, this, &MainWindow::selectInstance);
   // While point pairs are picked, clicks in the image are picks, not selections.
   connect(imageView_, &ImageView::instanceClicked, this, [this](int i) {
-    if (!isPlacing() && !instanceEdits_->isAdding()) selectInstance(i);
+    if (!isPlacing() && !instanceEdits_->isAdding() && !measure_->isMeasuring()) selectInstance(i);
   });
   connect(imageView_, &ImageView::hypothesisClicked, this, [this](int i) {
-    if (!isPlacing()) selectHypothesis(i);
+    if (!isPlacing() && !measure_->isMeasuring()) selectHypothesis(i);
   });
   connect(imageView_, &ImageView::hovered, this, &MainWindow::onHover);
   connect(imageView_, &ImageView::left, this, [this] { cursorLabel_->clear(); });
@@ -228,6 +237,7 @@ void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
   if (otherView) {
     align_->cancelPlacement();  // its points belong to the view it started on
     poseEdits_->dropPreview();
+    measure_->viewChanged();
   }
   bundle_ = std::move(bundle);
   if (selectedInstance_ >= int(bundle_->view->instances.size())) selectedInstance_ = -1;

@@ -17,6 +17,7 @@
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_edit_controller.h"
 #include "gts/ui/main_window.h"
+#include "gts/ui/measure_controller.h"
 #include "gts/ui/navigation_controller.h"
 #include "gts/ui/pose_edit_controller.h"
 #include "gts/ui/project_controller.h"
@@ -59,6 +60,8 @@ void MainWindow::buildMenus() {
 
   QMenu* view = menuBar()->addMenu("&View");
   navigation_->addActions(view);
+  view->addSeparator();
+  measure_->addActions(view);
   view->addSeparator();
   connect(makeAction(view, "actionNextInstance", "Select next &instance", Qt::Key_N),
           &QAction::triggered, this, [this] {

@@ -36,6 +36,7 @@ class AlignController : public QObject {
 
  Q_SIGNALS:
   void snapped(bool applied);
+  void placementActive(bool on);  // picking point pairs began or ended
 
  private:
   void setPlacementActive(bool on);

@@ -120,6 +120,7 @@ class ImageView : public QWidget {
     QPointF image;
     bool onModel = false;
     QString text;
+    bool linked = false;  // joined by a line to the marker before it (a measured distance)
   };
   void setMarkers(std::vector<Marker> markers);
   // The detector's candidate selected in the Hypotheses dock (null: none; a new bundle clears

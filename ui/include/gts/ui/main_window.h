@@ -46,6 +46,7 @@ class InstanceEditController;
 class InstanceTable;
 class JobManager;
 class JobsBar;
+class MeasureController;
 class NavigationController;
 class PoseEditController;
 class ProjectController;
@@ -68,6 +69,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   DetectionController* detection() const { return detection_; }
   InstanceEditController* instanceEdits() const { return instanceEdits_; }
   AlignController* alignment() const { return align_; }
+  MeasureController* measure() const { return measure_; }
 
   // --- Their operations (main_window_api.cpp forwards each to its controller) ---------------
   void openDataset(const QString& path);         // datasetOpened or openFailed follows
@@ -227,6 +229,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   ExportController* exports_ = nullptr;
   AutoLabelController* autoLabels_ = nullptr;
   AlignController* align_ = nullptr;
+  MeasureController* measure_ = nullptr;  // View -> Measure distance
   ScoreController* scoring_ = nullptr;
   DetectionController* detection_ = nullptr;
   InstanceEditController* instanceEdits_ = nullptr;  // add, delete, promote
