@@ -29,10 +29,49 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   const QString dir =
       gts::uitest::syntheticDataset("bench_demo", gts::SynthOptions::preset("demo"));
+  // First content: from a new window to its first view shown (the dataset opened and
+  // summarised, the first view read, measured and drawn). Target: <= 1.5 s.
+  QElapsedTimer startup;
+  startup.start();
   gts::ui::MainWindow w;
   if (!gts::uitest::openInWindow(w, dir)) return 1;
+  std::printf("first content: window to first view shown %.0f ms (target <= 1500 ms)\n",
+              startup.nsecsElapsed() / 1e6);
   QSignalSpy shown(&w, &gts::ui::MainWindow::viewShown);
   const int views = int(w.dataset()->viewCount());
+  // Cold switches: jumps across the tree to views never shown nor prepared (the next view is
+  // built ahead, so each jump skips it), as a user clicking around the Dataset dock does.
+  {
+    std::vector<std::pair<int, int>> flat;
+    for (int s = 0; s < int(w.dataset()->scenes().size()); ++s)
+      for (int v = 0; v < int(w.dataset()->scenes()[std::size_t(s)].views.size()); ++v)
+        flat.emplace_back(s, v);
+    std::vector<double> coldMs;
+    // Views 2, 5, 8, ...: never the first (shown) or the second (prepared while it was).
+    for (int k = 2; k < views; k += 3) {
+      shown.clear();
+      QElapsedTimer timer;
+      timer.start();
+      w.showView(flat[std::size_t(k)].first, flat[std::size_t(k)].second);
+      if (!shown.wait(60000) || shown.front().at(0).toInt() != flat[std::size_t(k)].first ||
+          shown.front().at(1).toInt() != flat[std::size_t(k)].second) {
+        std::fprintf(stderr, "CHECK FAILED: the jump to view %d did not show it\n", k);
+        return 1;
+      }
+      coldMs.push_back(timer.nsecsElapsed() / 1e6);
+    }
+    std::sort(coldMs.begin(), coldMs.end());
+    std::printf(
+        "view switch, cold jump,        %-44s mean %6.1f  median %6.1f  p90 %6.1f  max "
+        "%6.1f ms (%zu jumps)\n",
+        "load+visibility+VTK upload+overlays:",
+        std::accumulate(coldMs.begin(), coldMs.end(), 0.0) / double(coldMs.size()),
+        coldMs[coldMs.size() / 2], coldMs[coldMs.size() * 9 / 10], coldMs.back(), coldMs.size());
+    // Back to the first view, where the walks below start.
+    shown.clear();
+    w.showView(0, 0);
+    if (!shown.wait(60000)) return 1;
+  }
   int position = 0;  // the flat index of the view shown
   // The detector's models, for the walk during a detection.
   const QString models = QString(GTS_TEST_TMP) + "/bench_demo_models";
