@@ -58,3 +58,5 @@ add_test(NAME core_tmp_cleanup
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core/tmp_cleanup.sh $<TARGET_FILE:gts_io_tests>
           ${CMAKE_CURRENT_BINARY_DIR}/tmp_cleanup)
 set_tests_properties(core_tmp_cleanup PROPERTIES LABELS core TIMEOUT 120)
+# The fast PCD decoder is checked against PCL's own reader (test_pcd_fast_read.cpp).
+target_link_libraries(gts_io_tests PRIVATE gts_pcl)

@@ -103,13 +103,20 @@ CameraIntrinsics intrinsicsFromCloud(const cv::Mat& xyz, const std::filesystem::
   // pinhole camera differ by 1/fx in x/z (1/fy in y/z), so fx is the median of the inverse
   // steps, and cx the median of u - fx x/z. (A least-squares fit of all points would follow a
   // single point at x = 1e30.)
+  // On a full frame the medians are taken over every 4th sample (still tens of thousands): the
+  // same estimate to a fraction of a pixel, which is all the inlier test below needs, at a
+  // quarter of the cost - this runs on every view load. Small clouds use every sample.
+  const std::size_t kStride = samples.size() > 20000 ? 4 : 1;
   CameraIntrinsics k;
   {
     std::vector<double> inverseU, inverseV;
+    inverseU.reserve(samples.size() / kStride + 1);
+    inverseV.reserve(samples.size() / kStride + 1);
     std::vector<int> at(std::size_t(xyz.total()), -1);  // sample of each pixel
     for (std::size_t i = 0; i < samples.size(); ++i)
       at[std::size_t(samples[i].v) * std::size_t(xyz.cols) + std::size_t(samples[i].u)] = int(i);
-    for (const Sample& q : samples) {
+    for (std::size_t s = 0; s < samples.size(); s += kStride) {
+      const Sample& q = samples[s];
       const std::size_t p = std::size_t(q.v) * std::size_t(xyz.cols) + std::size_t(q.u);
       if (q.u + 1 < xyz.cols && at[p + 1] >= 0) {
         const double d = samples[std::size_t(at[p + 1])].a - q.a;
@@ -120,12 +127,15 @@ CameraIntrinsics intrinsicsFromCloud(const cv::Mat& xyz, const std::filesystem::
         if (d > 0) inverseV.push_back(1 / d);
       }
     }
-    if (inverseU.size() < 50 || inverseV.size() < 50)
+    if (inverseU.size() < 50 / kStride || inverseV.size() < 50 / kStride)
       throw fail("the valid points do not spread over the image; cannot recover the intrinsics");
     k.fx = median(inverseU);
     k.fy = median(inverseV);
     std::vector<double> cu, cv;
-    for (const Sample& q : samples) {
+    cu.reserve(samples.size() / kStride + 1);
+    cv.reserve(samples.size() / kStride + 1);
+    for (std::size_t s = 0; s < samples.size(); s += kStride) {
+      const Sample& q = samples[s];
       cu.push_back(q.u - k.fx * q.a);
       cv.push_back(q.v - k.fy * q.b);
     }

@@ -16,6 +16,7 @@
 #include "gts/dataset/plausible.h"
 #include "gts/io/atomic_file.h"
 #include "pcd_ascii.h"
+#include "pcd_compressed.h"
 #include "pcd_header.h"
 
 namespace fs = std::filesystem;
@@ -170,6 +171,15 @@ OrganizedCloud toMats(const pcl::PCLPointCloud2& cloud, int rows, int cols) {
 }  // namespace
 
 OrganizedCloud readOrganizedPcd(const fs::path& file) {
+  {
+    // A Kinect cloud (compressed float x y z + colour) is decoded directly, without PCL's
+    // intermediate copies (pcd_compressed.cpp says why).
+    const detail::PcdHeaderText header = detail::parsePcdHeader(file);
+    if (header.data == "binary_compressed") {
+      detail::checkPcdBody(file, header);
+      if (auto fast = detail::readCompressedXyzRgb(file, header)) return std::move(*fast);
+    }
+  }
   const pcl::PCLPointCloud2 cloud = loadCloud(file);
   requireXyz(cloud, file);
   if (cloud.height <= 1)
