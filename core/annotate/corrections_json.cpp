@@ -121,9 +121,9 @@ std::pair<InstanceKey, InstanceEdit> instanceFrom(const json& j) {
 
 json changeJson(const ChangeEntry& e) {
   const Change& c = e.change;
-  return {{"time", e.time},    {"action", e.action}, {"scene", c.sceneId},  {"view", c.viewId},
-          {"obj", c.objectId}, {"index", c.index},   {"field", c.field},    {"old", c.oldValue},
-          {"new", c.newValue}, {"reason", e.reason}, {"command", e.command}};
+  return {{"time", e.time},    {"action", e.action}, {"scene", c.sceneId},   {"view", c.viewId},
+          {"obj", c.objectId}, {"index", c.index},   {"field", c.field},     {"old", c.oldValue},
+          {"new", c.newValue}, {"reason", e.reason}, {"command", e.command}, {"step", e.step}};
 }
 
 ChangeEntry changeFrom(const json& j) {
@@ -136,6 +136,7 @@ ChangeEntry changeFrom(const json& j) {
                     j.at("new").get<std::string>()};
   e.reason = j.value("reason", std::string());
   e.command = j.value("command", std::string());
+  e.step = j.value("step", 0L);  // absent in projects written before steps were kept
   return e;
 }
 

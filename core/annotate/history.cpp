@@ -107,10 +107,11 @@ void History::removeObserver(int id) {
 
 void History::log(const Command& command, const char* action, bool swapped) {
   const std::string time = isoUtc(clock_());
+  const long step = doc_.changeLog().nextStep();  // one action, however many views it changed
   for (Change ch : command.changes()) {
     if (swapped) std::swap(ch.oldValue, ch.newValue);
     doc_.changeLog().append(
-        ChangeEntry{time, action, std::move(ch), command.reason(), command.description()});
+        ChangeEntry{time, action, std::move(ch), command.reason(), command.description(), step});
   }
 }
 

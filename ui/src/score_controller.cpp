@@ -57,7 +57,8 @@ void ScoreController::rescore() {
   panel_->setPending();
   MatchOptions options;
   options.minScore = context_.scoreThreshold();
-  const int edits = int(document->changeLog().size());
+  // Actions, not entries: one pose edit over a scene's views is one edit (of several entries).
+  const int edits = int(document->changeLog().actionCount());
   const int hypothesisCount = int(hypotheses->size());
   // The built-in detector's results count only where it ran; an imported file lists only the
   // images with estimates, so there every view counts.
@@ -91,7 +92,7 @@ void ScoreController::rescore() {
         auto plural = [](int n) { return n == 1 ? QString() : QString("s"); };
         const int views = result.value->views;
         QString summary =
-            QString("%1 hypothes%2 over %3 view%4; corrected labels (%5 logged change%6)")
+            QString("%1 hypothes%2 over %3 view%4; corrected labels (%5 logged edit%6)")
                 .arg(hypothesisCount)
                 .arg(hypothesisCount == 1 ? "is" : "es")
                 .arg(views)

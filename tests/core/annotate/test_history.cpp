@@ -144,8 +144,8 @@ TEST(History, ChangeLogRecordsDoUndoAndRedo) {
 
   const std::string csv = doc.changeLog().toCsv();
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "time,action,scene,view,object,index,field,old,new,reason,command");
-  EXPECT_NE(csv.find("2024-05-01T12:00:01Z,do,2,0,1,0,label,\"visible (source, 0.9)\","
+            "time,action,step,scene,view,object,index,field,old,new,reason,command");
+  EXPECT_NE(csv.find("2024-05-01T12:00:01Z,do,1,2,0,1,0,label,\"visible (source, 0.9)\","
                      "\"partial (manual, 0.9)\",\"half behind the box, \"\"really\"\"\","
                      "Set object 1 #0 to partial\n"),
             std::string::npos)
@@ -163,10 +163,38 @@ TEST(History, BatchIsOneUndoStepAndLogsEveryChange) {
   EXPECT_EQ(h.count(), 1u);
   EXPECT_EQ(doc.changeLog().size(), 2u);
   EXPECT_EQ(doc.changeLog().entries()[1].reason, "review pass");
+  // One action of two entries: the log says what changed where, and counts what the user did.
+  EXPECT_EQ(doc.changeLog().entries()[0].step, doc.changeLog().entries()[1].step);
+  EXPECT_EQ(doc.changeLog().actionCount(), 1u);
   h.undo();
   EXPECT_FALSE(doc.isEdited(kA));
   EXPECT_FALSE(doc.isEdited(kB));
   EXPECT_EQ(doc.changeLog().size(), 4u);
+  EXPECT_EQ(doc.changeLog().actionCount(), 2u);
+  EXPECT_GT(doc.changeLog().entries()[2].step, doc.changeLog().entries()[1].step);
+}
+
+TEST(ChangeLog, EntriesOfOlderLogsWithoutStepsCountByTheirAction) {
+  // A project written before steps were kept: the entries of one action share time, action and
+  // command.
+  ChangeLog log;
+  const auto entry = [](const char* time, const char* action, const char* command, int view) {
+    ChangeEntry e;
+    e.time = time;
+    e.action = action;
+    e.command = command;
+    e.change.viewId = view;
+    e.change.field = "pose";
+    return e;
+  };
+  for (int v = 0; v < 4; ++v)
+    log.append(entry("2024-05-01T12:00:01Z", "do", "Set pose", v));
+  for (int v = 0; v < 4; ++v)
+    log.append(entry("2024-05-01T12:00:01Z", "undo", "Set pose", v));
+  log.append(entry("2024-05-01T12:00:09Z", "do", "Set label", 0));
+  EXPECT_EQ(log.size(), 9u);
+  EXPECT_EQ(log.actionCount(), 3u);
+  EXPECT_EQ(log.nextStep(), 1);
 }
 
 TEST(ChangeLog, IsoUtcFormatsWholeSeconds) {

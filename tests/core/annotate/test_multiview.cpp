@@ -48,6 +48,7 @@ TEST(MultiView, APoseEditInOneViewMovesTheInstanceInTheOthers) {
       << "other instances of view 11 stay";
   EXPECT_EQ(doc.changeLog().size(), 2u) << "one pose change per view";
   EXPECT_EQ(doc.changeLog().entries()[1].change.viewId, 11);
+  EXPECT_EQ(doc.changeLog().actionCount(), 1u) << "one edit of the user's, in two views";
 
   h.undo();
   EXPECT_FALSE(doc.isEdited(kIn10));

@@ -23,6 +23,7 @@ void expectSameLog(const ChangeLog& a, const ChangeLog& b) {
     EXPECT_EQ(x.action, y.action);
     EXPECT_EQ(x.reason, y.reason);
     EXPECT_EQ(x.command, y.command);
+    EXPECT_EQ(x.step, y.step);  // which entries are one action travels with the project
     EXPECT_EQ(x.change.sceneId, y.change.sceneId);
     EXPECT_EQ(x.change.viewId, y.change.viewId);
     EXPECT_EQ(x.change.objectId, y.change.objectId);

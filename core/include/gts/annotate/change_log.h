@@ -26,6 +26,10 @@ struct ChangeEntry {
   Change change;        // for "undo", old and new are swapped: it says what the undo did
   std::string reason;   // the free text given with the command, often empty
   std::string command;  // the command's description, e.g. "Set label to visible"
+  // The user's action it belongs to: every entry of one do, undo or redo of one command shares
+  // it (a pose edit in every view of a scene is one action of several entries, one per view).
+  // Increasing through the log; 0 in logs written before steps were kept.
+  long step = 0;
 };
 
 class ChangeLog {
@@ -37,9 +41,15 @@ class ChangeLog {
   void clear() { entries_.clear(); }
   // Drops the last n entries (all when there are fewer).
   void dropLast(std::size_t n) { entries_.resize(n < entries_.size() ? entries_.size() - n : 0); }
+  // The step the next action's entries get.
+  long nextStep() const;
+  // How many user actions the log holds (do, undo and redo each count once, however many views
+  // they changed). Entries without a step (older logs) count by runs of the same time, action
+  // and command.
+  std::size_t actionCount() const;
 
   // One header line, then one line per entry:
-  // time,action,scene,view,object,index,field,old,new,reason,command (RFC 4180 quoting).
+  // time,action,step,scene,view,object,index,field,old,new,reason,command (RFC 4180 quoting).
   std::string toCsv() const;
 
  private:
