@@ -46,6 +46,8 @@ Project readProject(const fs::path& file) {
       p.scoreThreshold = j.at("score_threshold").get<double>();
     if (j.contains("models") && !j.at("models").is_null())
       p.modelsFolder = resolvedPath(j.at("models").get<std::string>(), base);
+    if (j.contains("attached_models") && !j.at("attached_models").is_null())
+      p.attachedModels = resolvedPath(j.at("attached_models").get<std::string>(), base);
     if (j.contains("view")) {
       p.sceneIndex = j.at("view").at("scene_index").get<int>();
       p.viewIndex = j.at("view").at("view_index").get<int>();
@@ -71,6 +73,8 @@ void writeProject(const fs::path& file, const Project& project) {
   j["results"] = results;
   j["score_threshold"] = project.scoreThreshold ? json(*project.scoreThreshold) : json(nullptr);
   if (!project.modelsFolder.empty()) j["models"] = storedPath(project.modelsFolder, base);
+  if (!project.attachedModels.empty())
+    j["attached_models"] = storedPath(project.attachedModels, base);
   if (project.sceneIndex >= 0)
     j["view"] = {{"scene_index", project.sceneIndex}, {"view_index", project.viewIndex}};
   j["corrections"] = detail::correctionsToJson(project.corrections);

@@ -15,9 +15,12 @@
 #include "gts/dataset/dataset.h"
 #include "gts/dataset/hypothesis.h"
 #include "gts/io/bop_results.h"
+#include "gts/io/mesh_io.h"
+#include "gts/io/open_dataset.h"
 #include "gts/ui/detection_controller.h"
 #include "gts/ui/instance_edit_controller.h"
 #include "gts/ui/main_window.h"
+#include "gts/ui/project_controller.h"
 #include "gts/ui/view_bundle.h"
 #include "ui_test_support.h"
 
@@ -178,6 +181,60 @@ class InstanceEditsTest : public QObject {
         QVERIFY(g.label == gts::VisibilityLabel::Visible);
     w.undoStack()->undo();
     QCOMPARE(int(w.document()->instances(0, 0).size()), before - 1);
+  }
+  void realCloudsAnnotatedFromScratchWithAttachedModels() {
+    // A folder of real Kinect clouds has no objects: File -> Attach models gives it a folder of
+    // meshes, an instance is added on the cloud, and the export holds it.
+    namespace fs = std::filesystem;
+    const fs::path models = fs::path(GTS_TEST_TMP) / "attach-models";
+    fs::remove_all(models);
+    fs::create_directories(models);
+    gts::Mesh box;
+    box.vertices = {{0, 0, 0}, {0.08f, 0, 0}, {0, 0.08f, 0}, {0, 0, 0.08f}};
+    box.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    gts::writePly(models / "carton.ply", box);
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, QString(GTS_SHARED_DIR) + "/data/pcl"));
+    QVERIFY(w.dataset()->models().empty());
+    QVERIFY(!w.instanceEdits()->startAdding(1));  // nothing to add yet
+    QSignalSpy opened(&w, &MainWindow::projectOpened);
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    QVERIFY(w.projects()->attachModels(QString::fromStdString(models.string())));
+    QVERIFY(opened.wait(60000));
+    QCOMPARE(int(w.dataset()->models().size()), 1);
+    QCOMPARE(QString::fromStdString(w.dataset()->models()[0].name), QString("carton"));
+    QVERIFY(w.hasUnsavedChanges());  // the attachment is a change of the project's
+    if (!w.currentBundle()) QVERIFY(shown.wait(60000));
+    // Added where the cloud has a point, in the middle of the Kinect frame.
+    const auto& depth = w.currentBundle()->view->depth;
+    int u = depth.cols / 2, v = depth.rows / 2;
+    while (u < depth.cols - 1 && !(depth.at<float>(v, u) > 0))
+      ++u;
+    QVERIFY(w.instanceEdits()->startAdding(1));
+    QVERIFY(w.instanceEdits()->placeAt(u, v));
+    QCOMPARE(int(w.document()->instances(0, 0).size()), 1);
+    // Saved and reopened, the project brings the models back with the instance.
+    const QString project = QString(GTS_TEST_TMP) + "/attach-models.gtsproj";
+    QVERIFY(w.saveProject(project));
+    MainWindow again;
+    again.setErrorDialogsEnabled(false);
+    QSignalSpy reopened(&again, &MainWindow::projectOpened);
+    again.openProject(project);
+    QVERIFY(reopened.wait(60000));
+    QCOMPARE(int(again.dataset()->models().size()), 1);
+    QCOMPARE(int(again.document()->instances(0, 0).size()), 1);
+    // The export: a Willow dataset with the object and its instance.
+    const fs::path out = fs::path(GTS_TEST_TMP) / "attach-models-export";
+    fs::remove_all(out);
+    QSignalSpy exported(&w, &MainWindow::exported);
+    QSignalSpy failed(&w, &MainWindow::exportFailed);
+    w.exportCorrected(QString::fromStdString(out.string()), true, false, false);
+    QTRY_VERIFY_WITH_TIMEOUT(!exported.isEmpty() || !failed.isEmpty(), 120000);
+    QVERIFY2(failed.isEmpty(), qPrintable(w.lastError()));
+    const auto back = gts::openDataset(out / "willow");
+    QCOMPARE(int(back->models().size()), 1);
+    QCOMPARE(int(back->instances(0, 0).size()), 1);
+    QCOMPARE(back->instances(0, 0)[0].objectId, 1);
   }
 };
 

@@ -62,20 +62,23 @@ void NavigationController::addActions(QMenu* view) {
           &QAction::triggered, this, [this] { stepScene(-1); });
 }
 
-void NavigationController::openDataset(const QString& path) {
+void NavigationController::openDataset(const QString& path, const QString& attachedModels) {
   // A new dataset supersedes the work on the open one, not a running export (JobManager).
   JobManager& jobs = context_.jobManager();
   const JobPtr job = jobs.start(JobKind::Open, "Opening " + path, true);
   statusLine_->setText("Opening " + path + " …");
   runJob<Opened>(
       this, &jobs, job,
-      [path](Job& progress) {
+      [path, attachedModels](Job& progress) {
         auto opened = std::make_shared<Opened>();
-        opened->dataset = gts::openDataset(path.toStdString());
+        opened->dataset =
+            attachedModels.isEmpty()
+                ? gts::openDataset(path.toStdString())
+                : openDatasetWithModels(path.toStdString(), attachedModels.toStdString());
         opened->summary = summarizeDataset(*opened->dataset, progress);
         return opened;
       },
-      [this, path](const Outcome<Opened>& result) {
+      [this, path, attachedModels](const Outcome<Opened>& result) {
         if (!result.value) {
           // The previous dataset stays open.
           statusLine_->setText(dataset_ ? QString::fromStdString(dataset_->root().string())
@@ -84,6 +87,7 @@ void NavigationController::openDataset(const QString& path) {
           return;
         }
         dataset_ = result.value->dataset;
+        attachedModels_ = attachedModels;
         builder_ = std::make_shared<BundleBuilder>(dataset_);
         currentScene_ = currentViewIndex_ = -1;
         populateBrowser(result.value->summary);

@@ -11,6 +11,8 @@ struct PendingProject {
   QString file;  // the project file the work belongs to (empty: untitled)
   Project project;
   bool restored = false;  // from an autosave: its corrections are unsaved changes
+  // The open work reopened with models attached: its corrections carried over, unsaved.
+  bool attaching = false;
 };
 
 }  // namespace gts::ui

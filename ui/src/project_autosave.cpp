@@ -198,7 +198,8 @@ bool ProjectController::restoreAutosave(const QString& file) {
   autosaveLock_ = std::move(lock);
   lastAutosave_ = file;
   setListed(file, true);
-  navigation_.openDataset(QString::fromStdString(project.dataset.string()));
+  navigation_.openDataset(QString::fromStdString(project.dataset.string()),
+                          QString::fromStdString(project.attachedModels.string()));
   return true;
 }
 

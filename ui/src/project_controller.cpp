@@ -89,6 +89,15 @@ void ProjectController::addActions(QMenu* file) {
           });
   connect(makeAction(file, "actionSaveProjectAs", "Save project &as…", QKeySequence::SaveAs),
           &QAction::triggered, this, saveAs);
+  file->addSeparator();
+  // A folder of PCD clouds has no objects: a folder of meshes gives it some, to annotate real
+  // clouds from scratch (Edit -> Add instance) and export them.
+  connect(makeAction(file, "actionAttachModels", "Attach &models…", {}), &QAction::triggered, this,
+          [this] {
+            const QString dir = QFileDialog::getExistingDirectory(
+                window_, "Attach models: a folder of meshes (.ply / .obj), one object each");
+            if (!dir.isEmpty()) attachModels(dir);
+          });
   refreshRecentMenu();
 }
 
@@ -157,7 +166,31 @@ void ProjectController::openProject(const QString& file) {
   const QString sidecar = autosaveOf(file);
   if (!sidecar.isEmpty() && context_.dialogsEnabled() && offerRecovery(sidecar)) return;
   pending_ = std::make_shared<PendingProject>(PendingProject{file, project});
-  navigation_.openDataset(QString::fromStdString(project.dataset.string()));
+  navigation_.openDataset(QString::fromStdString(project.dataset.string()),
+                          QString::fromStdString(project.attachedModels.string()));
+}
+
+bool ProjectController::attachModels(const QString& folder) {
+  const auto& dataset = navigation_.dataset();
+  if (!dataset) {
+    context_.reportError("Nothing to attach models to: open a folder of PCD clouds first");
+    return false;
+  }
+  if (dataset->format() != "pcd") {
+    context_.reportError(
+        "Cannot attach models: " + QString::fromStdString(dataset->root().string()) + " is a " +
+        QString::fromStdString(dataset->format()) + " dataset, which has models of its own");
+    return false;
+  }
+  // The work is reopened with the models, its corrections carried over (a project being
+  // opened, as for an autosave): nothing is lost, and the attachment is an unsaved change.
+  Project project = currentProject();
+  project.attachedModels = folder.toStdString();
+  auto pending = std::make_shared<PendingProject>(PendingProject{projectFile_, project, true});
+  pending->attaching = true;
+  pending_ = std::move(pending);
+  navigation_.openDataset(QString::fromStdString(dataset->root().string()), folder);
+  return true;
 }
 
 const Project* ProjectController::datasetReplaced(const QString& path) {
@@ -186,7 +219,7 @@ bool ProjectController::restorePending(const QString& path) {
   projectFile_ = pending->file;
   restoredUnsaved_ = pending->restored;
   updateTitle((projectFile_.isEmpty() ? QString("untitled") : projectFile_) +
-              (restoredUnsaved_ ? " (restored, not saved)" : ""));
+              (restoredUnsaved_ && !pending->attaching ? " (restored, not saved)" : ""));
   if (p.scoreThreshold) detection_.setScoreThreshold(*p.scoreThreshold);
   if (!p.modelsFolder.empty())
     detection_.setModelsFolder(QString::fromStdString(p.modelsFolder.string()));
@@ -213,6 +246,7 @@ Project ProjectController::currentProject() const {
     p.resultFiles.push_back(r.toStdString());
   if (detection_.scoreThreshold() > -1e299) p.scoreThreshold = detection_.scoreThreshold();
   if (detection_.hasChosenModelsFolder()) p.modelsFolder = detection_.modelsFolder().toStdString();
+  p.attachedModels = navigation_.attachedModels().toStdString();
   p.sceneIndex = navigation_.currentScene();
   p.viewIndex = navigation_.currentViewIndex();
   return p;

@@ -1,10 +1,12 @@
 // A folder of PCD files as one scene: the real PCL clouds of ../shared/data/pcl.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <opencv2/core.hpp>
 
 #include "gts/common/error.h"
+#include "gts/io/mesh_io.h"
 #include "gts/io/open_dataset.h"
 #include "gts/io/pcd_io.h"
 #include "test_support.h"
@@ -88,6 +90,62 @@ TEST(PcdFolder, GarbageFileIsSkippedWithNoteAndBadCloudFailsOnLoad) {
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("c.pcd"), std::string::npos) << e.what();
+  }
+}
+
+// A tetrahedron `size` metres across.
+Mesh tetrahedron(float size) {
+  Mesh m;
+  m.vertices = {{0, 0, 0}, {size, 0, 0}, {0, size, 0}, {0, 0, size}};
+  m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  return m;
+}
+
+TEST(PcdFolder, AttachedModelsAreItsObjectsInFileNameOrder) {
+  // The real Kinect clouds, annotated from scratch: a folder of meshes becomes the dataset's
+  // objects, so instances can be added and exported.
+  const fs::path models = test::freshDir("attached_models");
+  writePly(models / "b_mug.ply", tetrahedron(0.1f));
+  writePly(models / "a_box.ply", tetrahedron(0.2f));
+  std::ofstream(models / "readme.txt") << "not a mesh\n";
+  const auto d = openDatasetWithModels(test::sharedData("pcl"), models);
+  EXPECT_EQ(d->format(), "pcd");
+  ASSERT_EQ(d->models().size(), 2u);
+  EXPECT_EQ(d->models()[0].id, 1);
+  EXPECT_EQ(d->models()[0].name, "a_box");
+  EXPECT_EQ(d->models()[1].id, 2);
+  EXPECT_EQ(d->models()[1].name, "b_mug");
+  EXPECT_NEAR(d->models()[0].diameter, 0.2 * std::sqrt(2.0), 1e-6);
+  EXPECT_EQ(d->mesh(2)->triangles.size(), 4u);
+  ASSERT_EQ(d->scenes().size(), 1u);
+  EXPECT_EQ(d->scenes()[0].views.size(), 2u);
+  EXPECT_TRUE(anyNoteContains(*d, "Models attached from"));
+  // Opened without the folder, it has no objects again.
+  const auto plain = openPcdFolder(test::sharedData("pcl"));
+  EXPECT_TRUE(plain->models().empty());
+}
+
+TEST(PcdFolder, AttachingModelsRefusesWhatItCannotUseNamingIt) {
+  const fs::path empty = test::freshDir("attached_none");
+  try {
+    openDatasetWithModels(test::sharedData("pcl"), empty);
+    FAIL() << "an empty models folder was attached";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds no mesh"), std::string::npos) << e.what();
+  }
+  const fs::path bad = test::freshDir("attached_bad");
+  std::ofstream(bad / "broken.ply") << "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n";
+  try {
+    openDatasetWithModels(test::sharedData("pcl"), bad);
+    FAIL() << "a broken mesh was attached";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.ply"), std::string::npos) << e.what();
+  }
+  try {
+    openDatasetWithModels(test::sharedData("pcl"), bad / "missing");
+    FAIL() << "a missing folder was attached";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();
   }
 }
 

@@ -6,7 +6,9 @@
 //
 // Version 2 adds "corrections": the user's edits of the ground truth and their change log (see
 // corrections.h; AnnotationDocument::fromProject / storeIn). Version 1 files read as projects
-// without corrections. "models" (optional, any version) names the detector's models folder.
+// without corrections. "models" (optional, any version) names the detector's models folder;
+// "attached_models" (optional) the folder of meshes attached to a dataset without models of its
+// own (a folder of PCD clouds: File -> Attach models).
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -21,9 +23,10 @@ struct Project {
   std::filesystem::path dataset;                   // absolute once read
   std::vector<std::filesystem::path> resultFiles;  // BOP results CSV files, absolute once read
   std::optional<double> scoreThreshold;
-  std::filesystem::path modelsFolder;   // the detector's models chosen; empty: the default cache
-  int sceneIndex = -1, viewIndex = -1;  // the view last shown
-  Corrections corrections;              // the edited ground truth, over the dataset's
+  std::filesystem::path modelsFolder;    // the detector's models chosen; empty: the default cache
+  std::filesystem::path attachedModels;  // meshes attached to the dataset; empty: none
+  int sceneIndex = -1, viewIndex = -1;   // the view last shown
+  Corrections corrections;               // the edited ground truth, over the dataset's
 };
 
 // Throws gts::Error naming the file: missing, not JSON, wrong format or version, wrong types,

@@ -21,4 +21,12 @@ std::unique_ptr<Dataset> openWillowDataset(const std::filesystem::path& root);
 std::unique_ptr<Dataset> openBopDataset(const std::filesystem::path& root);
 std::unique_ptr<Dataset> openPcdFolder(const std::filesystem::path& root);
 
+// A dataset without models of its own (a folder of PCD clouds) with the meshes of
+// `modelsFolder` as its objects, so that instances can be added, posed and exported: every
+// .ply / .obj file there, in name order, is object 1, 2, ... named after the file. Throws
+// gts::Error naming the folder or the file when `root` has models of its own, the folder holds no
+// mesh, or a mesh cannot be read.
+std::unique_ptr<Dataset> openDatasetWithModels(const std::filesystem::path& root,
+                                               const std::filesystem::path& modelsFolder);
+
 }  // namespace gts

@@ -33,9 +33,12 @@ class NavigationController : public QObject {
   NavigationController(WindowContext& context, const DetectionController& detection,
                        QTreeWidget* browser, QLabel* statusLine, QObject* parent);
 
-  // Starts opening `path`; datasetOpened or openFailed follows (the open dataset stays open
-  // until the new one is).
-  void openDataset(const QString& path);
+  // Starts opening `path` - with the meshes of `attachedModels` as its objects when given (a
+  // folder of PCD clouds has none of its own); datasetOpened or openFailed follows (the open
+  // dataset stays open until the new one is).
+  void openDataset(const QString& path, const QString& attachedModels = QString());
+  // The models folder attached to the open dataset (empty: none).
+  QString attachedModels() const { return attachedModels_; }
   const std::shared_ptr<Dataset>& dataset() const { return dataset_; }
   // The builder of the open dataset's views (null while none is open).
   const std::shared_ptr<BundleBuilder>& builder() const { return builder_; }
@@ -84,6 +87,7 @@ class NavigationController : public QObject {
   QLabel* statusLine_;
   QAction* nextReview_ = nullptr;
   std::shared_ptr<Dataset> dataset_;
+  QString attachedModels_;
   std::shared_ptr<BundleBuilder> builder_;
   int currentScene_ = -1, currentViewIndex_ = -1;
 };

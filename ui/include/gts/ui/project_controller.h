@@ -32,7 +32,7 @@ class ProjectController : public QObject {
                     QMainWindow* window);
   ~ProjectController() override;
 
-  // Open dataset, Open recent, Open project, Save project, Save project as.
+  // Open dataset, Open recent, Open project, Save project, Save project as, Attach models.
   void addActions(QMenu* file);
 
   // Reads `file` and opens its dataset; projectOpened or openFailed follows.
@@ -41,6 +41,10 @@ class ProjectController : public QObject {
   bool saveProject(const QString& file);
   QString projectFile() const { return projectFile_; }
   bool hasUnsavedChanges() const;
+  // Reopens the open folder of PCD clouds with the meshes of `folder` as its objects (File ->
+  // Attach models), the corrections carried over; projectOpened or openFailed follows. False
+  // (error reported) when no such dataset is open.
+  bool attachModels(const QString& folder);
   // Asks to save unsaved changes before they would be lost; false when the user cancels.
   bool confirmDiscard();
 
