@@ -12,6 +12,7 @@
 #include "gts/ui/undo_adapter.h"
 #include "gts/ui/view_bundle.h"
 #include "gts/ui/window_context.h"
+#include "menu_action.h"
 
 namespace gts::ui {
 
@@ -71,10 +72,7 @@ void AnnotationController::addActions(QMenu* edit) {
       {"actionLabelOccluded", "Label &fully occluded", VisibilityLabel::FullyOccluded},
       {"actionLabelIgnore", "Label &ignore", VisibilityLabel::Ignore}};
   for (int i = 0; i < 4; ++i) {
-    QAction* a = edit->addAction(labels[i].text);
-    a->setObjectName(labels[i].name);
-    a->setShortcut(Qt::Key_1 + i);
-    a->setShortcutContext(Qt::ApplicationShortcut);
+    QAction* a = addMenuAction(edit, labels[i].name, labels[i].text, Qt::Key_1 + i);
     const VisibilityLabel label = labels[i].label;
     connect(a, &QAction::triggered, this, [this, label] { setSelectedLabel(label); });
   }

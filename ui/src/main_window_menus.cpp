@@ -22,19 +22,9 @@
 #include "gts/ui/pose_edit_controller.h"
 #include "gts/ui/project_controller.h"
 #include "gts/ui/shortcuts_dialog.h"
+#include "menu_action.h"
 
 namespace gts::ui {
-
-namespace {
-QAction* makeAction(QMenu* menu, const QString& name, const QString& text,
-                    const QKeySequence& shortcut) {
-  QAction* a = menu->addAction(text);
-  a->setObjectName(name);
-  a->setShortcut(shortcut);
-  a->setShortcutContext(Qt::ApplicationShortcut);
-  return a;
-}
-}  // namespace
 
 QAction* MainWindow::action(const QString& objectName) const {
   return findChild<QAction*>(objectName);
@@ -46,7 +36,7 @@ void MainWindow::buildMenus() {
   file->addSeparator();
   file->addAction(exports_->exportAction());
   file->addSeparator();
-  connect(makeAction(file, "actionQuit", "&Quit", QKeySequence::Quit), &QAction::triggered, this,
+  connect(addMenuAction(file, "actionQuit", "&Quit", QKeySequence::Quit), &QAction::triggered, this,
           &MainWindow::close);
 
   QMenu* edit = menuBar()->addMenu("&Edit");
@@ -63,21 +53,21 @@ void MainWindow::buildMenus() {
   view->addSeparator();
   measure_->addActions(view);
   view->addSeparator();
-  connect(makeAction(view, "actionNextInstance", "Select next &instance", Qt::Key_N),
+  connect(addMenuAction(view, "actionNextInstance", "Select next &instance", Qt::Key_N),
           &QAction::triggered, this, [this] {
             if (!bundle_ || bundle_->view->instances.empty()) return;
             selectInstance((selectedInstance_ + 1) % int(bundle_->view->instances.size()));
           });
-  connect(makeAction(view, "actionFocusSelected", "&Focus selected instance", Qt::Key_F),
+  connect(addMenuAction(view, "actionFocusSelected", "&Focus selected instance", Qt::Key_F),
           &QAction::triggered, this, [this] {
             if (selectedInstance_ >= 0) cloudView_->focusInstance(selectedInstance_);
           });
-  connect(makeAction(view, "actionResetCamera", "&Reset camera and zoom", Qt::Key_Home),
+  connect(addMenuAction(view, "actionResetCamera", "&Reset camera and zoom", Qt::Key_Home),
           &QAction::triggered, this, [this] {
             cloudView_->resetCamera();
             imageView_->fitToWindow();
           });
-  QAction* tabbed = makeAction(view, "actionTabbedViews", "Views as &tabs", Qt::Key_F6);
+  QAction* tabbed = addMenuAction(view, "actionTabbedViews", "Views as &tabs", Qt::Key_F6);
   tabbed->setCheckable(true);
   connect(tabbed, &QAction::toggled, this, &MainWindow::setTabbedViews);
 
@@ -99,7 +89,7 @@ void MainWindow::buildMenus() {
       {"actionLayerTable", "3D: &table plane", SceneLayer::TablePlane, {}},
   };
   for (const auto& l : layers3) {
-    QAction* a = makeAction(layers, l.name, l.text, l.key);
+    QAction* a = addMenuAction(layers, l.name, l.text, l.key);
     a->setCheckable(true);
     a->setChecked(true);
     const SceneLayer layer = l.layer;
@@ -128,7 +118,7 @@ void MainWindow::buildMenus() {
        Qt::SHIFT | Qt::Key_U, false},
   };
   for (const auto& l : layers2) {
-    QAction* a = makeAction(layers, l.name, l.text, l.key);
+    QAction* a = addMenuAction(layers, l.name, l.text, l.key);
     a->setCheckable(true);
     a->setChecked(l.on);
     imageView_->setLayerVisible(l.layer, l.on);
@@ -162,9 +152,9 @@ void MainWindow::buildMenus() {
   detection_->addActions(detection);
 
   QMenu* help = menuBar()->addMenu("&Help");
-  connect(makeAction(help, "actionShortcuts", "&Keyboard shortcuts", QKeySequence::HelpContents),
+  connect(addMenuAction(help, "actionShortcuts", "&Keyboard shortcuts", QKeySequence::HelpContents),
           &QAction::triggered, this, &MainWindow::showShortcuts);
-  connect(makeAction(help, "actionAbout", "&About GT Studio", {}), &QAction::triggered, this,
+  connect(addMenuAction(help, "actionAbout", "&About GT Studio", {}), &QAction::triggered, this,
           [this] {
             QMessageBox::about(this, "About GT Studio",
                                "<b>GT Studio 0.1</b><p>Inspect detections, relabel occluded "

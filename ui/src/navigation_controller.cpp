@@ -17,6 +17,7 @@
 #include "gts/ui/job_manager.h"
 #include "gts/ui/view_bundle.h"
 #include "gts/ui/window_context.h"
+#include "menu_action.h"
 #include "run_in_background.h"
 
 namespace gts::ui {
@@ -26,14 +27,6 @@ struct Opened {
   std::shared_ptr<Dataset> dataset;
   DatasetSummary summary;
 };
-
-QAction* makeAction(QMenu* menu, const char* name, const QString& text, const QKeySequence& key) {
-  QAction* a = menu->addAction(text);
-  a->setObjectName(name);
-  a->setShortcut(key);
-  a->setShortcutContext(Qt::ApplicationShortcut);
-  return a;
-}
 }  // namespace
 
 NavigationController::NavigationController(WindowContext& context,
@@ -52,13 +45,13 @@ NavigationController::NavigationController(WindowContext& context,
 }
 
 void NavigationController::addActions(QMenu* view) {
-  connect(makeAction(view, "actionNextView", "&Next view", Qt::Key_PageDown), &QAction::triggered,
-          this, [this] { stepView(+1); });
-  connect(makeAction(view, "actionPreviousView", "&Previous view", Qt::Key_PageUp),
+  connect(addMenuAction(view, "actionNextView", "&Next view", Qt::Key_PageDown),
+          &QAction::triggered, this, [this] { stepView(+1); });
+  connect(addMenuAction(view, "actionPreviousView", "&Previous view", Qt::Key_PageUp),
           &QAction::triggered, this, [this] { stepView(-1); });
-  connect(makeAction(view, "actionNextScene", "Next &scene", Qt::CTRL | Qt::Key_PageDown),
+  connect(addMenuAction(view, "actionNextScene", "Next &scene", Qt::CTRL | Qt::Key_PageDown),
           &QAction::triggered, this, [this] { stepScene(+1); });
-  connect(makeAction(view, "actionPreviousScene", "Previous s&cene", Qt::CTRL | Qt::Key_PageUp),
+  connect(addMenuAction(view, "actionPreviousScene", "Previous s&cene", Qt::CTRL | Qt::Key_PageUp),
           &QAction::triggered, this, [this] { stepScene(-1); });
 }
 

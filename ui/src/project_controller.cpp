@@ -20,18 +20,12 @@
 #include "gts/ui/detection_controller.h"
 #include "gts/ui/navigation_controller.h"
 #include "gts/ui/window_context.h"
+#include "menu_action.h"
 #include "pending_project.h"
 
 namespace gts::ui {
 
 namespace {
-QAction* makeAction(QMenu* menu, const char* name, const QString& text, const QKeySequence& key) {
-  QAction* a = menu->addAction(text);
-  a->setObjectName(name);
-  a->setShortcut(key);
-  a->setShortcutContext(Qt::ApplicationShortcut);
-  return a;
-}
 constexpr const char* kProjects = "GT Studio projects (*.gtsproj)";
 }  // namespace
 
@@ -59,7 +53,7 @@ ProjectController::ProjectController(WindowContext& context, NavigationControlle
 ProjectController::~ProjectController() = default;
 
 void ProjectController::addActions(QMenu* file) {
-  connect(makeAction(file, "actionOpenDataset", "&Open dataset…", QKeySequence::Open),
+  connect(addMenuAction(file, "actionOpenDataset", "&Open dataset…", QKeySequence::Open),
           &QAction::triggered, this, [this] {
             if (!confirmDiscard()) return;
             const QString dir = QFileDialog::getExistingDirectory(
@@ -68,32 +62,33 @@ void ProjectController::addActions(QMenu* file) {
           });
   recentMenu_ = file->addMenu("Open &recent");
   file->addSeparator();
-  connect(makeAction(file, "actionOpenProject", "Open &project…", Qt::CTRL | Qt::SHIFT | Qt::Key_O),
-          &QAction::triggered, this, [this] {
-            if (!confirmDiscard()) return;
-            const QString f = QFileDialog::getOpenFileName(window_, "Open project", {}, kProjects);
-            if (!f.isEmpty()) openProject(f);
-          });
+  connect(
+      addMenuAction(file, "actionOpenProject", "Open &project…", Qt::CTRL | Qt::SHIFT | Qt::Key_O),
+      &QAction::triggered, this, [this] {
+        if (!confirmDiscard()) return;
+        const QString f = QFileDialog::getOpenFileName(window_, "Open project", {}, kProjects);
+        if (!f.isEmpty()) openProject(f);
+      });
   auto saveAs = [this] {
     QString f = QFileDialog::getSaveFileName(window_, "Save project as", projectFile_, kProjects);
     if (f.isEmpty()) return;
     if (!f.endsWith(".gtsproj")) f += ".gtsproj";
     saveProject(f);
   };
-  connect(makeAction(file, "actionSaveProject", "&Save project", QKeySequence::Save),
+  connect(addMenuAction(file, "actionSaveProject", "&Save project", QKeySequence::Save),
           &QAction::triggered, this, [this, saveAs] {
             if (projectFile_.isEmpty())
               saveAs();
             else
               saveProject(projectFile_);
           });
-  connect(makeAction(file, "actionSaveProjectAs", "Save project &as…", QKeySequence::SaveAs),
+  connect(addMenuAction(file, "actionSaveProjectAs", "Save project &as…", QKeySequence::SaveAs),
           &QAction::triggered, this, saveAs);
   file->addSeparator();
   // A folder of PCD clouds has no objects: a folder of meshes gives it some, to annotate real
   // clouds from scratch (Edit -> Add instance) and export them.
-  connect(makeAction(file, "actionAttachModels", "Attach &models…", {}), &QAction::triggered, this,
-          [this] {
+  connect(addMenuAction(file, "actionAttachModels", "Attach &models…", {}), &QAction::triggered,
+          this, [this] {
             const QString dir = QFileDialog::getExistingDirectory(
                 window_, "Attach models: a folder of meshes (.ply / .obj), one object each");
             if (!dir.isEmpty()) attachModels(dir);
