@@ -59,10 +59,18 @@ void ImageView::setBundle(std::shared_ptr<const ViewBundle> bundle,
     o->fill = detail::makeFillImage(*bundle_, size);
     o->residual = detail::makeResidualImage(*bundle_, size, residualRange_, &o->residualPixels);
     o->instances = detail::makeInstanceOverlays(*bundle_, size, objectNames_);
+    o->labelCover = detail::makeLabelCover(*bundle_, size);
     o->hypotheses =
         detail::makeHypothesisDrawings(*bundle_, size, o->hypothesisMasks, objectNames_);
   }
   overlays_ = std::move(o);
+  // Tags keep their places while the same view is shown again (after an edit, say); another
+  // view starts afresh.
+  const std::pair<int, int> shown =
+      bundle_ ? std::pair(bundle_->sceneIndex, bundle_->viewIndex) : std::pair(-1, -1);
+  if (shown != tagsView_ || !bundle_) tagOffsets_.clear();
+  tagsView_ = shown;
+  labelTags_.clear();
   rebuildClusters();
   setCandidate(nullptr);
   selectedInstance_ = selectedHypothesis_ = -1;

@@ -257,9 +257,38 @@ std::vector<InstanceOverlay> makeInstanceOverlays(const ViewBundle& bundle, QSiz
       o.detail +=
           QStringLiteral(" · ≈%1 % visible (rendered)").arg(percent(iv->occluderAwareFraction));
     if (!iv && !hasMesh) o.detail += QStringLiteral(" · no mesh");
+    // The brief: the object's name alone (its id when it has none), the label, the fraction.
+    const auto named = names.find(gt.objectId);
+    o.brief =
+        QStringLiteral("#%1 %2 · %3")
+            .arg(i)
+            .arg(named != names.end() && !named->second.isEmpty()
+                     ? named->second
+                     : QStringLiteral("obj %1").arg(gt.objectId))
+            .arg(QString::fromUtf8(toString(gt.label)).replace(QLatin1Char('_'), QLatin1Char(' ')));
+    if (gt.visibleFraction)
+      o.brief += QStringLiteral(" %1 %").arg(percent(*gt.visibleFraction));
+    else if (iv)
+      o.brief += QStringLiteral(" ≈%1 %").arg(percent(iv->occluderAwareFraction));
+    if (iv) {
+      o.labelAnchor = maskFits(iv->maskVisib, size) ? innermostPoint(iv->maskVisib) : std::nullopt;
+      if (!o.labelAnchor) o.labelAnchor = innermostPoint(iv->mask);
+    } else if (o.hasAnchor) {
+      o.labelAnchor = o.anchor;
+    }
     out.push_back(std::move(o));
   }
   return out;
+}
+
+PixelCover makeLabelCover(const ViewBundle& bundle, QSize size) {
+  std::vector<cv::Mat> masks;
+  if (bundle.view)
+    for (std::size_t i = 0; i < bundle.view->instances.size(); ++i) {
+      const InstanceVisibility* iv = instanceVisibility(bundle, i, size);
+      masks.push_back(iv && maskFits(iv->maskVisib, size) ? iv->maskVisib : cv::Mat());
+    }
+  return PixelCover(masks, size);
 }
 
 QColor hypothesisColor(HypothesisStatus status) {

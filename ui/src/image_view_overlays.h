@@ -8,11 +8,13 @@
 #include <QRectF>
 #include <QString>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
 
 #include "gts/ui/view_bundle.h"
+#include "label_layout.h"
 
 namespace gts::ui::detail {
 
@@ -29,6 +31,10 @@ struct InstanceOverlay {
   QPointF anchor;
   QString title;   // "#2 obj 5 cereal_box"
   QString detail;  // "Partial · 42 % visible"
+  QString brief;   // one line for the unselected tag: "#2 cereal_box · partial 42 %"
+  // Where a tag's leader line ends: the point deepest inside the instance's visible pixels (its
+  // silhouette's when none is visible); else the anchor above, when there is one.
+  std::optional<QPointF> labelAnchor;
 };
 
 struct HypothesisDrawing {
@@ -49,6 +55,7 @@ struct ImageOverlays {
   std::vector<InstanceOverlay> instances;
   std::vector<HypothesisDrawing> hypotheses;
   std::vector<cv::Mat> hypothesisMasks;
+  PixelCover labelCover;  // the instances' visible pixels, which their tags keep clear of
 };
 
 // True when `m` is a non-empty CV_8U image of `size` (masks of another size are ignored rather
@@ -73,6 +80,8 @@ QImage makeFillImage(const ViewBundle& bundle, QSize size);
 QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range, int* pixels = nullptr);
 std::vector<InstanceOverlay> makeInstanceOverlays(const ViewBundle& bundle, QSize size,
                                                   const std::map<int, QString>& names);
+// One mask per instance of the pixels its tag must not cover: the visible ones (BOP mask_visib).
+PixelCover makeLabelCover(const ViewBundle& bundle, QSize size);
 std::vector<HypothesisDrawing> makeHypothesisDrawings(const ViewBundle& bundle, QSize size,
                                                       const std::vector<cv::Mat>& masks,
                                                       const std::map<int, QString>& names);

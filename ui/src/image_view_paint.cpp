@@ -268,6 +268,7 @@ void ImageView::paintLabels(QPainter& p) const {
   const QFontMetrics fm = p.fontMetrics();
   const auto& inst = overlays_->instances;
   std::vector<QRectF> placed;
+  labelTags_.clear();
 
   // The widget rectangle of an instance's box (or its marker), null when off screen: tags are
   // kept inside the view, so those of objects panned out of it are left out.
@@ -312,27 +313,52 @@ void ImageView::paintLabels(QPainter& p) const {
   }
   if (!labels) return;
 
-  // The selected instance first, so it gets the best place.
+  // The selected instance first, so it gets the best place; it alone gets the full two lines.
   std::vector<int> order;
   if (selectedInstance_ >= 0) order.push_back(selectedInstance_);
   for (int i = 0; i < static_cast<int>(inst.size()); ++i)
     if (i != selectedInstance_) order.push_back(i);
+  const QTransform toImage = QTransform(zoom_, 0, 0, zoom_, offset_.x(), offset_.y()).inverted();
+  std::vector<int> shown;
+  std::vector<QStringList> texts;
+  std::vector<detail::LabelRequest> requests;
   for (int i : order) {
     const QRectF box = onScreen(i);
-    if (box.isNull()) continue;
     const detail::InstanceOverlay& o = inst[i];
-    const QStringList lines{o.title, o.detail};
-    const QSizeF size = tagSize(fm, lines, true);
-    const double below = o.missed && hypotheses ? fm.height() + 8 : 3;
-    // Above the box (where it hides least of the object), below it, beside it, inside it.
-    const QRectF r = placeTag({QRectF(box.topLeft() - QPointF(0, size.height() + 3), size),
-                               QRectF(box.bottomLeft() + QPointF(0, below), size),
-                               QRectF(box.topRight() + QPointF(4, 0), size),
-                               QRectF(box.topLeft() - QPointF(size.width() + 4, 0), size),
-                               QRectF(box.topLeft() + QPointF(3, 3), size)},
-                              placed, bounds);
-    drawTagIn(p, r, lines, o.color, i == selectedInstance_);
-    placed.push_back(r);
+    if (box.isNull() || !o.labelAnchor) continue;
+    const QStringList lines =
+        i == selectedInstance_ ? QStringList{o.title, o.detail} : QStringList{o.brief};
+    detail::LabelRequest q;
+    q.anchor = imageToWidget(*o.labelAnchor);
+    q.size = tagSize(fm, lines, true);
+    q.reach = std::hypot(box.width(), box.height());
+    q.object = i;
+    const auto previous = tagOffsets_.find(i);
+    if (previous != tagOffsets_.end() && previous->second.objectId == o.objectId)
+      q.previousOffset = previous->second.offset;
+    shown.push_back(i);
+    texts.push_back(lines);
+    requests.push_back(q);
+  }
+  const std::vector<detail::LabelPlacement> tags =
+      detail::layoutLabels(requests, overlays_->labelCover, toImage, bounds, placed);
+  for (std::size_t k = 0; k < tags.size(); ++k) {
+    const int i = shown[k];
+    const detail::LabelPlacement& t = tags[k];
+    const QColor c = inst[i].color;
+    if (t.leader) {
+      // A thin line in the object's colour over a dark halo, and a dot where it meets the object.
+      p.setPen(cosmeticPen(QColor(0, 0, 0, 170), 3.0));
+      p.drawLine(t.leaderFrom, requests[k].anchor);
+      p.setPen(cosmeticPen(c, 1.3));
+      p.drawLine(t.leaderFrom, requests[k].anchor);
+      p.setPen(cosmeticPen(QColor(0, 0, 0, 200), 1.0));
+      p.setBrush(c);
+      p.drawEllipse(requests[k].anchor, 2.5, 2.5);
+    }
+    drawTagIn(p, t.tag, texts[k], c, i == selectedInstance_);
+    tagOffsets_[i] = {inst[i].objectId, t.tag.center() - requests[k].anchor};
+    labelTags_.push_back({i, t.tag, requests[k].anchor, t.leader, t.overOwnPixels});
   }
 }
 

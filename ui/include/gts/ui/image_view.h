@@ -14,11 +14,13 @@
 #include <QPoint>
 #include <QPointF>
 #include <QPolygonF>
+#include <QRectF>
 #include <QString>
 #include <QWidget>
 #include <array>
 #include <map>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -132,6 +134,18 @@ class ImageView : public QWidget {
   int clusterCount() const { return int(clusterPaths_.size()); }
   const std::vector<Marker>& markers() const { return markers_; }
 
+  // The instances' tags as last painted (widget coordinates): the tag, where its leader line
+  // ends on the object and whether one is drawn, and whether no place clear of the object's own
+  // visible pixels was found.
+  struct LabelTag {
+    int instance = -1;
+    QRectF tag;
+    QPointF anchor;
+    bool leader = false;
+    bool overOwnPixels = false;
+  };
+  const std::vector<LabelTag>& labelTags() const { return labelTags_; }
+
   // The view as painted, at `size` (the zoom and pan are fitted to it for the call only).
   QImage renderToImage(QSize size);
 
@@ -202,6 +216,15 @@ class ImageView : public QWidget {
   std::vector<QLineF> candidateLines_;  // feature pixel -> projected model point
   QString placeholder_;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;
+  // Label placement (image_view_paint.cpp): each tag's centre relative to its anchor, kept for
+  // the view in tagsView_ (scene, view) so tags stay put from one paint and one edit to the next.
+  struct TagOffset {
+    int objectId = 0;
+    QPointF offset;
+  };
+  mutable std::map<int, TagOffset> tagOffsets_;
+  mutable std::vector<LabelTag> labelTags_;
+  std::pair<int, int> tagsView_{-1, -1};
 
   // View transform: widget = offset_ + zoom_ * image.
   double zoom_ = 1.0;
