@@ -13,6 +13,7 @@
 #include <set>
 
 #include <vtkCamera.h>
+#include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 
 #include "gts/dataset/types.h"
@@ -355,7 +356,9 @@ class CloudViewTest : public QObject {
     for (int y = 0; y < img.height(); y += 5)
       for (int x = 0; x < img.width(); x += 5)
         colours.insert(img.pixel(x, y));
-    QVERIFY2(colours.size() > 300, qPrintable(QString("only %1 colours").arg(colours.size())));
+    // (About 210 without multisampling, as in software GL, over 300 with it: a flat-shaded cloud
+    // would give a handful.)
+    QVERIFY2(colours.size() > 150, qPrintable(QString("only %1 colours").arg(colours.size())));
     // A table pixel shows the table's colour (browns: red > blue), not the background.
     const QRgb table = patch(img, expectedWidgetPixel(tablePose_.translation()));
     QVERIFY2(qRed(table) > qBlue(table) + 40, qPrintable(QString::number(table, 16)));
@@ -948,6 +951,15 @@ class CloudViewTest : public QObject {
     view_->setBundle(other);
     QVERIFY(!view_->isPoseGizmoVisible());
     view_->setBundle(bundle_);
+  }
+
+  void multisamplingOnlyOnAGpu() {
+    // Xvfb's Mesa rasterises in software: there a multisampled frame costs twice a plain one.
+    const QString renderer = gts::ui::CloudView::openGLRenderer();
+    qInfo("OpenGL renderer: %s", qPrintable(renderer));
+    QVERIFY(!renderer.isEmpty());
+    if (renderer.contains("llvmpipe")) QVERIFY(gts::ui::CloudView::softwareOpenGL());
+    QCOMPARE(view_->renderWindow()->GetMultiSamples() == 0, gts::ui::CloudView::softwareOpenGL());
   }
 };
 

@@ -14,6 +14,7 @@
 
 #include "gts/annotate/document.h"
 #include "gts/dataset/dataset.h"
+#include "gts/io/open_dataset.h"
 #include "gts/synth/synthesize.h"
 #include "gts/ui/application.h"
 #include "gts/ui/image_view.h"
@@ -31,16 +32,19 @@ class ViewStateTest : public QObject {
   void brokenViewIsShownEmptyAndTakesNoEdits() {
     // A copy of the generated dataset whose second view has a truncated cloud.
     const fs::path source =
-        gts::uitest::syntheticDataset("small", gts::SynthOptions::small()).toStdString();
+        gts::uitest::syntheticDataset("small-view-state", gts::SynthOptions::small()).toStdString();
     const fs::path dir = fs::path(GTS_TEST_TMP) / "broken_view";
     fs::remove_all(dir);
     fs::copy(source, dir, fs::copy_options::recursive);
 
+    // Broken before the window opens: cutting it after raced with the window building that
+    // view ahead (a finished build kept the good cloud, one mid-read saw half a file).
+    const fs::path cloud = gts::openDataset(dir)->scenes()[0].views[1].cloud;
+    fs::resize_file(cloud, fs::file_size(cloud) / 3);
     MainWindow w;
     QVERIFY(gts::uitest::openInWindow(w, QString::fromStdString(dir.string())));
     QSignalSpy shown(&w, &MainWindow::viewShown);
-    const fs::path cloud = w.dataset()->scenes()[0].views[1].cloud;
-    fs::resize_file(cloud, fs::file_size(cloud) / 3);
+    QCOMPARE(w.dataset()->scenes()[0].views[1].cloud, cloud);
     w.selectInstance(0);
     QCOMPARE(w.selectedInstance(), 0);
 

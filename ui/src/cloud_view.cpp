@@ -9,6 +9,9 @@
 #include <vtkRenderer.h>
 
 #include <QMouseEvent>
+#include <QOffscreenSurface>
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <QTimer>
 #include <algorithm>
 #include <cmath>
@@ -55,6 +58,7 @@ CloudView::CloudView(QWidget* parent)
   setRenderWindow(window);
   window->AddRenderer(scene_->renderer());
   // The gizmo's handles on a layer of their own, over the scene (see pose_gizmo.h).
+  if (softwareOpenGL()) window->SetMultiSamples(0);
   window->SetNumberOfLayers(2);
   window->AddRenderer(gizmo_->renderer());
   setMouseTracking(true);  // hovering highlights the handle under the cursor
@@ -67,6 +71,29 @@ CloudView::CloudView(QWidget* parent)
 }
 
 CloudView::~CloudView() = default;
+
+QString CloudView::openGLRenderer() {
+  // Asked once, of a context of the default format on an offscreen surface: the views'
+  // contexts do not exist yet when the first view is made.
+  static const QString name = [] {
+    QOffscreenSurface surface;
+    surface.create();
+    QOpenGLContext context;
+    if (!context.create() || !context.makeCurrent(&surface)) return QString();
+    const auto* text =
+        reinterpret_cast<const char*>(context.functions()->glGetString(GL_RENDERER));
+    QString result = text ? QString::fromLatin1(text) : QString();
+    context.doneCurrent();
+    return result;
+  }();
+  return name;
+}
+
+bool CloudView::softwareOpenGL() {
+  const QString r = openGLRenderer().toLower();
+  return r.contains("llvmpipe") || r.contains("softpipe") || r.contains("swrast") ||
+         r.contains("software");
+}
 
 void CloudView::setBundle(std::shared_ptr<const ViewBundle> bundle) {
   // A refresh of the same view (labels edited, detector rerun) must not throw away the

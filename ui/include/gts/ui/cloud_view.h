@@ -80,6 +80,14 @@ class CloudView : public QVTKOpenGLNativeWidget {
 
   // Renders now instead of on the next event-loop turn (setters coalesce their renders).
   void renderNow();
+
+  // The OpenGL renderer of this machine ("llvmpipe (LLVM 15.0.6, 256 bits)", a GPU's name), and
+  // whether it rasterises in software (Mesa's llvmpipe / softpipe / swrast: a remote desktop,
+  // Xvfb, a machine without a GPU driver). There the 3D view renders without multisampling,
+  // which halves a software frame (about 110 -> 60 ms for a 640x480 cloud); on a GPU it keeps
+  // 4x multisampling, which costs nothing there and smooths the meshes' edges.
+  static QString openGLRenderer();
+  static bool softwareOpenGL();
   // Number of meshes whose VTK geometry is cached (for tests of the reuse across views).
   int cachedMeshCount() const;
   vtkRenderer* renderer() const;
