@@ -111,7 +111,9 @@ int main(int argc, char** argv) {
                      shown.front().at(0).toInt(), shown.front().at(1).toInt());
         return 1;
       }
-      w.cloudView()->renderNow();  // the first frame with the new cloud (software GL here)
+      // The first frame with the new cloud (software GL here), unless the event loop already
+      // drew it while the window was showing the view.
+      if (w.cloudView()->renderPending()) w.cloudView()->renderNow();
       frameMs.push_back(timer.nsecsElapsed() / 1e6);
     }
     if (dwell < 0) {

@@ -80,6 +80,8 @@ class CloudView : public QVTKOpenGLNativeWidget {
 
   // Renders now instead of on the next event-loop turn (setters coalesce their renders).
   void renderNow();
+  // A render was asked for and has not happened yet.
+  bool renderPending() const { return renderPending_; }
 
   // The OpenGL renderer of this machine ("llvmpipe (LLVM 15.0.6, 256 bits)", a GPU's name), and
   // whether it rasterises in software (Mesa's llvmpipe / softpipe / swrast: a remote desktop,
