@@ -19,7 +19,18 @@ Job::Progress Job::progress() const {
   return progress_;
 }
 
-JobManager::JobManager(QObject* parent) : QObject(parent) {}
+JobManager::JobManager(QObject* parent) : QObject(parent) {
+  // Qt's default is one thread per core, which a detection and an export alone would fill, and
+  // a view load would wait minutes for a free thread. The jobs share the cores instead.
+  QThreadPool* pool = QThreadPool::globalInstance();
+  pool->setMaxThreadCount(std::max(pool->maxThreadCount(), kPoolThreads));
+}
+
+void JobManager::countOthers() {
+  othersActive_->store(int(std::count_if(active_.begin(), active_.end(), [](const JobPtr& j) {
+    return j->kind() != JobKind::Survey;
+  })));
+}
 
 JobManager::~JobManager() {
   cancelAllAndWait();
@@ -33,6 +44,7 @@ JobManager::Meeting JobManager::meet(JobKind incoming, JobKind running) {
     case JobKind::Prefetch:
     case JobKind::Import:
     case JobKind::Score:
+    case JobKind::Survey:
       return running == incoming ? Meeting::Supersedes : Meeting::Alongside;
     case JobKind::Export:
     case JobKind::AutoLabel:
@@ -85,6 +97,7 @@ JobPtr JobManager::start(JobKind kind, const QString& name, bool cancellable, QS
   active_ = std::move(kept);
   auto job = std::make_shared<Job>(kind, name, cancellable);
   active_.push_back(job);
+  countOthers();
   Q_EMIT changed();
   return job;
 }
@@ -98,6 +111,7 @@ bool JobManager::finish(const JobPtr& job, JobState state) {
   if (it == active_.end()) return false;  // superseded: its result is no longer wanted
   job->state_ = state;
   active_.erase(it);
+  countOthers();
   Q_EMIT changed();
   return true;
 }
@@ -121,6 +135,7 @@ void JobManager::cancelAllAndWait() {
   }
   const bool had = !active_.empty();
   active_.clear();
+  countOthers();
   // The work of every job (superseded ones too) runs on Qt's global pool; once it has returned,
   // nothing of this window is touched by a worker any more. Deliveries still queued are dropped
   // by their owner guard.

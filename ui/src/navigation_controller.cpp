@@ -6,6 +6,7 @@
 #include <QLabel>
 #include <QMenu>
 #include <QSignalBlocker>
+#include <QTimer>
 #include <QTreeWidget>
 
 #include "gts/annotate/document.h"
@@ -83,6 +84,13 @@ void NavigationController::openDataset(const QString& path, const QString& attac
         attachedModels_ = attachedModels;
         builder_ = std::make_shared<BundleBuilder>(dataset_);
         currentScene_ = currentViewIndex_ = -1;
+        // Measured for the Review column once the first view is on screen (not before: it
+        // would only slow that view down).
+        surveyedWith_.clear();
+        surveyAfterFirstView_ = true;
+        surveyQueue_ = std::make_shared<std::vector<Surveyed>>();  // the old dataset's
+        surveyRemaining_ = 0;
+        if (surveyPoll_) surveyPoll_->stop();
         populateBrowser(result.value->summary);
         statusLine_->setText(QString("%1 — %2, %3 scenes, %4 views")
                                  .arg(path)
@@ -169,7 +177,10 @@ void NavigationController::prefetchNext() {
 }
 
 void NavigationController::reshowCurrentView() {
-  if (currentScene_ >= 0) showView(currentScene_, currentViewIndex_);
+  if (currentScene_ < 0) return;
+  showView(currentScene_, currentViewIndex_);
+  // An edit may have changed other views (a multi-view pose edit): their counts are redone.
+  if (!surveyAfterFirstView_) scheduleSurvey();
 }
 
 void NavigationController::showView(int sceneIndex, int viewIndex) {
@@ -230,6 +241,10 @@ void NavigationController::showView(int sceneIndex, int viewIndex) {
                                  .arg(timer->elapsed()));
         Q_EMIT viewShown(bundle->sceneIndex, bundle->viewIndex);
         prefetchNext();
+        if (surveyAfterFirstView_) {
+          surveyAfterFirstView_ = false;
+          scheduleSurvey();
+        }
       });
 }
 

@@ -16,7 +16,12 @@
 // - a snap is refused while another snap runs;
 // - training and detection are refused while either runs (a detection needs the models that a
 //   training is replacing; two detections would both replace the same views' results); a
-//   dataset open supersedes both.
+//   dataset open supersedes both;
+// - the review survey (measuring every view for the Dataset dock's Review column) supersedes an
+//   older survey and runs alongside everything else, but its worker waits while any other job
+//   is active (othersActive()), at idle CPU priority: it only uses time no one else wants.
+// Every job's work runs on Qt's global thread pool, which is made large enough that long jobs
+// (a detection, an export, the survey) never hold back a view load queued behind them.
 #include <QObject>
 #include <QString>
 #include <atomic>
@@ -39,7 +44,8 @@ enum class JobKind {
   Score,
   Snap,
   Train,
-  Detect
+  Detect,
+  Survey
 };
 enum class JobState { Running, Finished, Failed, Cancelled, Superseded };
 
@@ -53,7 +59,9 @@ class Job : public ProgressSink {
   const QString& name() const { return name_; }
   bool cancellable() const { return cancellable_; }
   // Shown in the status bar (a prefetch is not: the user did not ask for it).
-  bool shown() const { return kind_ != JobKind::Prefetch && kind_ != JobKind::Score; }
+  bool shown() const {
+    return kind_ != JobKind::Prefetch && kind_ != JobKind::Score && kind_ != JobKind::Survey;
+  }
 
   void report(double fraction, const std::string& stage) override;
   bool cancelled() const override { return cancel_.load(); }
@@ -102,6 +110,11 @@ class JobManager : public QObject {
   void cancel(const JobPtr& job);
   // Cancels every job and waits until no work of any is left on the thread pool (closing).
   void cancelAllAndWait();
+  // How many jobs other than surveys are active; readable from any thread (a survey's worker
+  // waits while it is not 0).
+  std::shared_ptr<const std::atomic<int>> othersActive() const { return othersActive_; }
+  // Jobs the global thread pool can run at once (each job holds one of its threads).
+  static constexpr int kPoolThreads = 16;
 
  Q_SIGNALS:
   void changed();  // a job started or ended
@@ -110,7 +123,9 @@ class JobManager : public QObject {
   void cancelRequested(const gts::ui::JobPtr& job);
 
  private:
+  void countOthers();
   std::vector<JobPtr> active_;
+  std::shared_ptr<std::atomic<int>> othersActive_ = std::make_shared<std::atomic<int>>(0);
 };
 
 }  // namespace gts::ui
