@@ -115,16 +115,27 @@ int main(int argc, char** argv) {
       // drew it while the window was showing the view.
       if (w.cloudView()->renderPending()) w.cloudView()->renderNow();
       frameMs.push_back(timer.nsecsElapsed() / 1e6);
+      // Only switches made while the detection ran count for that walk: on a quick machine it
+      // may end first.
+      if (dwell < 0 && !finished.isEmpty()) {
+        shownMs.pop_back();
+        frameMs.pop_back();
+        break;
+      }
     }
     if (dwell < 0) {
-      // Every switch above must have happened while the detection ran.
-      if (!finished.isEmpty()) {
-        std::fprintf(stderr, "CHECK FAILED: the detection ended before the walk did\n");
+      if (shownMs.size() < 8) {
+        std::fprintf(stderr,
+                     "CHECK FAILED: only %zu switches were made while the detection ran "
+                     "(it ended %s): too few to measure\n",
+                     shownMs.size(), finished.isEmpty() ? "later" : "first");
         return 1;
       }
+      std::printf("switches while detecting: %zu of %d\n", shownMs.size(), views - 1);
       QElapsedTimer detecting;
       detecting.start();
-      if (!finished.wait(600000) || finished.front().at(0).toInt() != views) {
+      if ((finished.isEmpty() && !finished.wait(600000)) ||
+          finished.front().at(0).toInt() != views) {
         std::fprintf(stderr, "CHECK FAILED: the detection did not finish on every view: %s\n",
                      qPrintable(w.lastError()));
         return 1;
