@@ -12,6 +12,7 @@
 #include "gts/render/renderer.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/object_palette.h"
+#include "label_text.h"
 #include "number_text.h"
 
 namespace gts::ui {
@@ -250,7 +251,7 @@ std::vector<InstanceOverlay> makeInstanceOverlays(const ViewBundle& bundle, QSiz
       }
     }
     o.title = QStringLiteral("#%1 %2").arg(i).arg(objectName(gt.objectId, names));
-    o.detail = QString::fromUtf8(toString(gt.label)).replace(QLatin1Char('_'), QLatin1Char(' '));
+    o.detail = labelText(gt.label);
     if (gt.visibleFraction)
       o.detail += QStringLiteral(" · %1 % visible").arg(percent(*gt.visibleFraction));
     else if (iv)
@@ -259,13 +260,12 @@ std::vector<InstanceOverlay> makeInstanceOverlays(const ViewBundle& bundle, QSiz
     if (!iv && !hasMesh) o.detail += QStringLiteral(" · no mesh");
     // The brief: the object's name alone (its id when it has none), the label, the fraction.
     const auto named = names.find(gt.objectId);
-    o.brief =
-        QStringLiteral("#%1 %2 · %3")
-            .arg(i)
-            .arg(named != names.end() && !named->second.isEmpty()
-                     ? named->second
-                     : QStringLiteral("obj %1").arg(gt.objectId))
-            .arg(QString::fromUtf8(toString(gt.label)).replace(QLatin1Char('_'), QLatin1Char(' ')));
+    o.brief = QStringLiteral("#%1 %2 · %3")
+                  .arg(i)
+                  .arg(named != names.end() && !named->second.isEmpty()
+                           ? named->second
+                           : QStringLiteral("obj %1").arg(gt.objectId))
+                  .arg(labelText(gt.label));
     if (gt.visibleFraction)
       o.brief += QStringLiteral(" %1 %").arg(percent(*gt.visibleFraction));
     else if (iv)

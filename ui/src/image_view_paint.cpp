@@ -9,6 +9,7 @@
 #include "gts/ui/image_view.h"
 #include "gts/ui/object_palette.h"
 #include "image_view_overlays.h"
+#include "label_text.h"
 #include "number_text.h"
 
 namespace gts::ui {
@@ -379,7 +380,7 @@ QString ImageView::hoverText() const {
   const int i = instanceAt(u, v);
   if (i >= 0)
     lines << overlays_->instances[i].title + QStringLiteral(" · ") +
-                 QString::fromUtf8(toString(view->instances[i].label));
+                 labelText(view->instances[i].label);
   if (const ViewVisibility* vis = bundle_ ? bundle_->visibility.get() : nullptr) {
     const cv::Mat& r = vis->renderedDepth;
     if (observed > 0 && !r.empty() && r.type() == CV_32F && v < r.rows && u < r.cols &&

@@ -9,27 +9,12 @@
 
 #include "gts/dataset/dataset.h"
 #include "gts/ui/object_palette.h"
+#include "label_text.h"
 #include "number_text.h"
 
 namespace gts::ui {
 
 namespace {
-QString labelText(VisibilityLabel l) {
-  switch (l) {
-    case VisibilityLabel::Visible:
-      return "visible";
-    case VisibilityLabel::Partial:
-      return "partly visible";
-    case VisibilityLabel::FullyOccluded:
-      return "fully occluded";
-    case VisibilityLabel::Ignore:
-      return "ignore";
-    case VisibilityLabel::Unknown:
-      break;
-  }
-  return "unknown";
-}
-
 constexpr VisibilityLabel kEditableLabels[] = {VisibilityLabel::Visible, VisibilityLabel::Partial,
                                                VisibilityLabel::FullyOccluded,
                                                VisibilityLabel::Ignore};
