@@ -4,6 +4,7 @@
 // another tag; unselected tags are one line; tags stay where they were after an edit of the view
 // and while zooming and panning, instead of jumping to another side.
 #include <QtTest>
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/core.hpp>
@@ -16,6 +17,16 @@
 using gts::ui::ImageView;
 
 namespace {
+
+// Whether segment `l` passes through rectangle `r`.
+bool crosses(const QLineF& l, const QRectF& r) {
+  if (r.contains(l.p1()) || r.contains(l.p2())) return true;
+  const QPointF c[4] = {r.topLeft(), r.topRight(), r.bottomRight(), r.bottomLeft()};
+  for (int k = 0; k < 4; ++k)
+    if (l.intersects(QLineF(c[k], c[(k + 1) % 4]), nullptr) == QLineF::BoundedIntersection)
+      return true;
+  return false;
+}
 
 double distanceBetween(QPointF a, QPointF b) {
   return std::hypot(a.x() - b.x(), a.y() - b.y());
@@ -73,11 +84,11 @@ class ImageLabelsTest : public QObject {
  private Q_SLOTS:
   void initTestCase() {
     gts::SynthOptions o = gts::SynthOptions::small();
-    o.scenes = 2;
+    o.scenes = 3;
     o.viewsPerScene = 2;
-    o.minObjectsPerScene = o.maxObjectsPerScene = 6;
+    o.minObjectsPerScene = o.maxObjectsPerScene = 9;
     o.seed = 5;
-    const QString path = gts::uitest::syntheticDataset("labels", o);
+    const QString path = gts::uitest::syntheticDataset("labels-crowded", o);
     dataset_ = gts::openDataset(path.toStdString());
     builder_ = std::make_unique<gts::ui::BundleBuilder>(dataset_);
   }
@@ -87,7 +98,7 @@ class ImageLabelsTest : public QObject {
     w.resize(800, 600);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
-    int tagsSeen = 0, leaders = 0;
+    int tagsSeen = 0, leaders = 0, crossings = 0;
     for (int s = 0; s < int(dataset_->scenes().size()); ++s)
       for (int v = 0; v < int(dataset_->scenes()[s].views.size()); ++v) {
         auto b = bundleOf(s, v);
@@ -107,6 +118,15 @@ class ImageLabelsTest : public QObject {
                    qPrintable(what + ": an unselected tag of two lines"));
           if (t.leader) ++leaders;
         }
+        // Leader lines do not run through other tags (in these views there is room for that).
+        for (const auto& t : w.labelTags()) {
+          if (!t.leader) continue;
+          const QPointF from(std::clamp(t.anchor.x(), t.tag.left(), t.tag.right()),
+                             std::clamp(t.anchor.y(), t.tag.top(), t.tag.bottom()));
+          for (const auto& other : w.labelTags())
+            if (other.instance != t.instance && crosses(QLineF(from, t.anchor), other.tag))
+              ++crossings;
+        }
         tagsSeen += int(w.labelTags().size());
         w.setSelectedInstance(0);
         w.grab();
@@ -114,7 +134,9 @@ class ImageLabelsTest : public QObject {
         QVERIFY(w.labelTags().front().instance == 0);
         QVERIFY(w.labelTags().front().tag.height() > 1.5 * line);
       }
-    qInfo("%d tags, %d with a leader line", tagsSeen, leaders);
+    qInfo("%d tags, %d with a leader line, %d leaders through another tag", tagsSeen, leaders,
+          crossings);
+    QCOMPARE(crossings, 0);
     QVERIFY(tagsSeen >= 20);
     QVERIFY(leaders > 0);
   }

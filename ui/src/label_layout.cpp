@@ -1,5 +1,6 @@
 #include "label_layout.h"
 
+#include <QLineF>
 #include <algorithm>
 #include <cmath>
 
@@ -15,6 +16,8 @@ namespace {
 // pixel moved, so it stays unless a place that much better opens up.
 constexpr double kOtherObjectCost = 300, kTagOverlapCost = 20000, kOwnPixelCost = 1e6;
 constexpr double kMoveCost = 0.8;
+// A leader line through another tag (or a tag over another's leader) reads as pointing there.
+constexpr double kLeaderCrossCost = 200;
 constexpr int kDirections = 16;
 // Offsets tried beyond the first distance along a ray where the tag is clear of its object.
 constexpr double kExtraGaps[] = {0, 8, 24};
@@ -45,11 +48,22 @@ QRectF tagOnRay(QPointF anchor, QPointF dir, double d, QSizeF size) {
   return QRectF(centre - QPointF(size.width() / 2, size.height() / 2), size);
 }
 
+// Whether segment `l` passes through rectangle `r`.
+bool crosses(const QLineF& l, const QRectF& r) {
+  if (r.contains(l.p1()) || r.contains(l.p2())) return true;
+  const QPointF c[4] = {r.topLeft(), r.topRight(), r.bottomRight(), r.bottomLeft()};
+  for (int k = 0; k < 4; ++k)
+    if (l.intersects(QLineF(c[k], c[(k + 1) % 4]), nullptr) == QLineF::BoundedIntersection)
+      return true;
+  return false;
+}
+
 struct Scorer {
   const PixelCover& cover;
   const QTransform& toImage;
   const QRect& bounds;
   const std::vector<QRectF>& placed;
+  const std::vector<QLineF>& leaders;  // of the tags placed so far
 
   double ownPixels(const LabelRequest& q, const QRectF& r) const {
     return q.object < 0 ? 0.0 : cover.own(q.object, toImage.mapRect(r));
@@ -66,7 +80,13 @@ struct Scorer {
       if (!i.isEmpty()) overlap += i.width() * i.height();
     }
     const double tagArea = std::max(1.0, r.width() * r.height());
-    return length(nearestPointOf(r, q.anchor) - q.anchor) + kOtherObjectCost * others / area +
+    const QLineF leader(nearestPointOf(r, q.anchor), q.anchor);
+    double crossings = 0;
+    for (const QRectF& p : placed)
+      crossings += leader.length() > 3 && crosses(leader, p);
+    for (const QLineF& l : leaders)
+      crossings += crosses(l, r);
+    return leader.length() + kOtherObjectCost * others / area + kLeaderCrossCost * crossings +
            (overlap > 0 ? kTagOverlapCost * (1 + overlap / tagArea) : 0) +
            (own > 0 ? kOwnPixelCost * (1 + own / area) : 0);
   }
@@ -149,8 +169,9 @@ std::vector<LabelPlacement> layoutLabels(const std::vector<LabelRequest>& reques
                                          const QRect& bounds, std::vector<QRectF> placed) {
   std::vector<LabelPlacement> out;
   out.reserve(requests.size());
+  std::vector<QLineF> leaders;
   for (const LabelRequest& q : requests) {
-    const Scorer s{cover, widgetToImage, bounds, placed};
+    const Scorer s{cover, widgetToImage, bounds, placed, leaders};
     std::vector<QRectF> candidates = candidatesFor(q, s);
     std::optional<QPointF> previousCentre;
     if (q.previousOffset) {
@@ -175,6 +196,7 @@ std::vector<LabelPlacement> layoutLabels(const std::vector<LabelRequest>& reques
     p.leaderFrom = nearestPointOf(best, q.anchor);
     p.leader = bounds.contains(q.anchor.toPoint()) && length(p.leaderFrom - q.anchor) > 3;
     placed.push_back(best);
+    if (p.leader) leaders.emplace_back(p.leaderFrom, q.anchor);
     out.push_back(p);
   }
   return out;
