@@ -46,9 +46,12 @@ int main(int argc, char** argv) {
     for (int s = 0; s < int(w.dataset()->scenes().size()); ++s)
       for (int v = 0; v < int(w.dataset()->scenes()[std::size_t(s)].views.size()); ++v)
         flat.emplace_back(s, v);
-    std::vector<double> coldMs;
+    std::vector<double> coldMs, coldFrameMs;
     // Views 2, 5, 8, ...: never the first (shown) or the second (prepared while it was).
     for (int k = 2; k < views; k += 3) {
+      // The user has seen the view before clicking the next one: its frame is drawn first.
+      if (w.cloudView()->renderPending()) w.cloudView()->renderNow();
+      QCoreApplication::processEvents();
       shown.clear();
       QElapsedTimer timer;
       timer.start();
@@ -59,14 +62,20 @@ int main(int argc, char** argv) {
         return 1;
       }
       coldMs.push_back(timer.nsecsElapsed() / 1e6);
+      if (w.cloudView()->renderPending()) w.cloudView()->renderNow();
+      coldFrameMs.push_back(timer.nsecsElapsed() / 1e6);
     }
-    std::sort(coldMs.begin(), coldMs.end());
-    std::printf(
-        "view switch, cold jump,        %-44s mean %6.1f  median %6.1f  p90 %6.1f  max "
-        "%6.1f ms (%zu jumps)\n",
-        "load+visibility+VTK upload+overlays:",
-        std::accumulate(coldMs.begin(), coldMs.end(), 0.0) / double(coldMs.size()),
-        coldMs[coldMs.size() / 2], coldMs[coldMs.size() * 9 / 10], coldMs.back(), coldMs.size());
+    for (auto* figures : {&coldMs, &coldFrameMs}) {
+      std::sort(figures->begin(), figures->end());
+      std::printf(
+          "view switch, cold jump,        %-44s mean %6.1f  median %6.1f  p90 %6.1f  max "
+          "%6.1f ms (%zu jumps)\n",
+          figures == &coldMs ? "load+visibility+VTK upload+overlays:"
+                             : "... + first VTK frame (software GL):",
+          std::accumulate(figures->begin(), figures->end(), 0.0) / double(figures->size()),
+          (*figures)[figures->size() / 2], (*figures)[figures->size() * 9 / 10], figures->back(),
+          figures->size());
+    }
     // Back to the first view, where the walks below start.
     shown.clear();
     w.showView(0, 0);

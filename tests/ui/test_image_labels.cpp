@@ -18,13 +18,11 @@ using gts::ui::ImageView;
 
 namespace {
 
-// Whether segment `l` passes through rectangle `r`.
-bool crosses(const QLineF& l, const QRectF& r) {
-  if (r.contains(l.p1()) || r.contains(l.p2())) return true;
-  const QPointF c[4] = {r.topLeft(), r.topRight(), r.bottomRight(), r.bottomLeft()};
-  for (int k = 0; k < 4; ++k)
-    if (l.intersects(QLineF(c[k], c[(k + 1) % 4]), nullptr) == QLineF::BoundedIntersection)
-      return true;
+// Whether the segment from `a` to `b` passes through `r`, sampled every pixel.
+bool passesThrough(QPointF a, QPointF b, const QRectF& r) {
+  const int steps = int(std::ceil(std::hypot(b.x() - a.x(), b.y() - a.y())));
+  for (int k = 0; k <= steps; ++k)
+    if (r.contains(a + (b - a) * (steps ? double(k) / steps : 0.0))) return true;
   return false;
 }
 
@@ -124,7 +122,7 @@ class ImageLabelsTest : public QObject {
           const QPointF from(std::clamp(t.anchor.x(), t.tag.left(), t.tag.right()),
                              std::clamp(t.anchor.y(), t.tag.top(), t.tag.bottom()));
           for (const auto& other : w.labelTags())
-            if (other.instance != t.instance && crosses(QLineF(from, t.anchor), other.tag))
+            if (other.instance != t.instance && passesThrough(from, t.anchor, other.tag))
               ++crossings;
         }
         tagsSeen += int(w.labelTags().size());

@@ -140,15 +140,14 @@ class JobsTest : public QObject {
   void aViewLoadIsNotHeldBackByLongJobs() {
     // Long jobs each hold a thread of the pool for as long as they run; with one thread per
     // core (two here) an export and a detection left a view load waiting until one ended.
+    std::atomic<bool> release{false};  // outlives the window, which waits for the pool
     MainWindow w;
     QVERIFY(gts::uitest::openInWindow(w, dataset_));
-    std::atomic<bool> release{false};
+    // Released when the test ends, before the window goes; the pool is not waited for here: a
+    // job's worker may be waiting for a delivery on this thread.
     struct Release {
       std::atomic<bool>& flag;
-      ~Release() {
-        flag = true;
-        QThreadPool::globalInstance()->waitForDone();
-      }
+      ~Release() { flag = true; }
     } releaseOnExit{release};
     for (int i = 0; i < 3; ++i)
       QThreadPool::globalInstance()->start([&release] {

@@ -15,23 +15,46 @@ BundleBuilder::BundleBuilder(std::shared_ptr<const Dataset> dataset)
 
 int BundleBuilder::meshHandle(int objectId, std::shared_ptr<const Mesh>* mesh,
                               std::vector<std::string>* warnings) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = handles_.find(objectId);
+    if (it != handles_.end()) {
+      *mesh = it->second.second;
+      return it->second.first;
+    }
+  }
+  // Read outside the lock: a view load must not wait for another thread's reading of another
+  // object's mesh (a background survey's, at idle priority, say). Two threads reading the same
+  // mesh at once both read it; the first to finish adds it.
+  std::pair<int, std::shared_ptr<const Mesh>> entry{-1, nullptr};
+  const ObjectModel* model = dataset_->model(objectId);
+  if (model && !model->meshFile.empty()) {
+    try {
+      entry.second = dataset_->mesh(objectId);
+    } catch (const std::exception& e) {
+      if (warnings) warnings->push_back(e.what());
+    }
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = handles_.find(objectId);
   if (it == handles_.end()) {
-    std::pair<int, std::shared_ptr<const Mesh>> entry{-1, nullptr};
-    const ObjectModel* model = dataset_->model(objectId);
-    if (model && !model->meshFile.empty()) {
-      try {
-        entry.second = dataset_->mesh(objectId);
-        if (!entry.second->empty()) entry.first = renderer_.addMesh(entry.second);
-      } catch (const std::exception& e) {
-        if (warnings) warnings->push_back(e.what());
-      }
+    try {
+      if (entry.second && !entry.second->empty()) entry.first = renderer_.addMesh(entry.second);
+    } catch (const std::exception& e) {
+      if (warnings) warnings->push_back(e.what());
     }
     it = handles_.emplace(objectId, entry).first;
   }
   *mesh = it->second.second;
   return it->second.first;
+}
+
+void BundleBuilder::loadMeshes(ProgressSink& progress) {
+  for (const ObjectModel& m : dataset_->models()) {
+    progress.throwIfCancelled();
+    std::shared_ptr<const Mesh> mesh;
+    meshHandle(m.id, &mesh, nullptr);  // a mesh that cannot be read says so where it is used
+  }
 }
 
 std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,

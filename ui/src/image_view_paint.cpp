@@ -35,15 +35,6 @@ QSizeF tagSize(const QFontMetrics& fm, const QStringList& lines, bool accent) {
   return QSizeF(w + 6 + (accent ? 5 : 0), lines.size() * fm.height() + 6);
 }
 
-// `r` moved (not shrunk) to lie inside `bounds` as far as it fits.
-QRectF keptInside(QRectF r, const QRect& bounds) {
-  r.moveLeft(std::clamp(r.left(), double(bounds.left()),
-                        std::max(double(bounds.left()), bounds.right() + 1 - r.width())));
-  r.moveTop(std::clamp(r.top(), double(bounds.top()),
-                       std::max(double(bounds.top()), bounds.bottom() + 1 - r.height())));
-  return r;
-}
-
 // A text block on a dark backing with a strip of `accent` (when valid) down its left side.
 void drawTagIn(QPainter& p, const QRectF& r, const QStringList& lines, const QColor& accent,
                bool emphasised) {
@@ -72,10 +63,10 @@ QRectF placeTag(const std::vector<QRectF>& candidates, const std::vector<QRectF>
     return true;
   };
   for (const QRectF& c : candidates) {
-    const QRectF r = keptInside(c, bounds);
+    const QRectF r = detail::keptInside(c, bounds);
     if (freeOf(r)) return r;
   }
-  QRectF r = keptInside(candidates.front(), bounds);
+  QRectF r = detail::keptInside(candidates.front(), bounds);
   for (int step = 0; step < 12; ++step) {
     double top = r.top();
     for (const QRectF& q : placed)
@@ -333,6 +324,7 @@ void ImageView::paintLabels(QPainter& p) const {
     q.anchor = imageToWidget(*o.labelAnchor);
     q.size = tagSize(fm, lines, true);
     q.reach = std::hypot(box.width(), box.height());
+    if (o.box.isNull()) q.minDistance = 12;  // clear of the marker of an instance without mesh
     q.object = i;
     const auto previous = tagOffsets_.find(i);
     if (previous != tagOffsets_.end() && previous->second.objectId == o.objectId)
@@ -409,7 +401,7 @@ void ImageView::paintHoverBox(QPainter& p) const {
   QPointF at = hoverWidget_ + QPointF(16, 18);
   if (at.x() + size.width() > width()) at.setX(hoverWidget_.x() - 12 - size.width());
   if (at.y() + size.height() > height()) at.setY(hoverWidget_.y() - 12 - size.height());
-  drawTagIn(p, keptInside(QRectF(at, size), rect()), lines, QColor(), false);
+  drawTagIn(p, detail::keptInside(QRectF(at, size), rect()), lines, QColor(), false);
 }
 
 }  // namespace gts::ui

@@ -22,14 +22,6 @@ constexpr int kDirections = 16;
 // Offsets tried beyond the first distance along a ray where the tag is clear of its object.
 constexpr double kExtraGaps[] = {0, 8, 24};
 
-QRectF keptInside(QRectF r, const QRect& bounds) {
-  r.moveLeft(std::clamp(r.left(), double(bounds.left()),
-                        std::max(double(bounds.left()), bounds.right() + 1 - r.width())));
-  r.moveTop(std::clamp(r.top(), double(bounds.top()),
-                       std::max(double(bounds.top()), bounds.bottom() + 1 - r.height())));
-  return r;
-}
-
 QPointF nearestPointOf(const QRectF& r, QPointF p) {
   return QPointF(std::clamp(p.x(), r.left(), r.right()), std::clamp(p.y(), r.top(), r.bottom()));
 }
@@ -100,7 +92,7 @@ std::vector<QRectF> candidatesFor(const LabelRequest& q, const Scorer& s) {
     const double a = 2 * M_PI * k / kDirections;
     const QPointF dir(std::cos(a), -std::sin(a));
     // March out until the tag is clear of its own object's pixels.
-    double d = 0;
+    double d = q.minDistance;
     while (d < maxDistance && s.ownPixels(q, tagOnRay(q.anchor, dir, d, q.size)) > 0)
       d += step;
     for (double gap : kExtraGaps)
@@ -115,6 +107,14 @@ std::vector<QRectF> candidatesFor(const LabelRequest& q, const Scorer& s) {
 }
 
 }  // namespace
+
+QRectF keptInside(QRectF r, const QRect& bounds) {
+  r.moveLeft(std::clamp(r.left(), double(bounds.left()),
+                        std::max(double(bounds.left()), bounds.right() + 1 - r.width())));
+  r.moveTop(std::clamp(r.top(), double(bounds.top()),
+                       std::max(double(bounds.top()), bounds.bottom() + 1 - r.height())));
+  return r;
+}
 
 PixelCover::PixelCover(const std::vector<cv::Mat>& masks, QSize imageSize) {
   cols_ = (imageSize.width() + kCell - 1) / kCell;

@@ -47,6 +47,7 @@ struct LabelRequest {
   QPointF anchor;    // where the leader ends: a point well inside the object's visible pixels
   QSizeF size;       // of the tag
   double reach = 0;  // how far from the anchor the object's pixels go (its box's diagonal)
+  double minDistance = 0;  // keep the tag this far from the anchor (e.g. clear of a marker)
   int object = -1;   // the object's index in the PixelCover; -1: it has no pixels there
   // Where the tag's centre was last time, relative to the anchor.
   std::optional<QPointF> previousOffset;
@@ -65,6 +66,9 @@ struct LabelPlacement {
 std::vector<LabelPlacement> layoutLabels(const std::vector<LabelRequest>& requests,
                                          const PixelCover& cover, const QTransform& widgetToImage,
                                          const QRect& bounds, std::vector<QRectF> placed = {});
+
+// `r` moved (not shrunk) to lie inside `bounds` as far as it fits.
+QRectF keptInside(QRectF r, const QRect& bounds);
 
 // The point of a CV_8U mask farthest from its border (the centre of its largest inscribed
 // circle), in image coordinates at the pixel's centre; nullopt for an empty mask.

@@ -243,7 +243,7 @@ void NavigationController::showView(int sceneIndex, int viewIndex) {
         prefetchNext();
         if (surveyAfterFirstView_) {
           surveyAfterFirstView_ = false;
-          scheduleSurvey();
+          scheduleSurvey(0);
         }
       });
 }

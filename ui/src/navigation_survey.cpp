@@ -1,7 +1,6 @@
 // The review survey: the Dataset dock's Review column for views not shown yet. The count of a
 // view the user has not opened would otherwise be its unknown labels alone, and a view whose
 // instances the measurement flags would look done (navigation_controller.h).
-#include <QThread>
 #include <QTimer>
 #include <QTreeWidget>
 #include <algorithm>
@@ -38,22 +37,15 @@ std::size_t fingerprintOf(const std::optional<std::vector<GtInstance>>& instance
   return h;
 }
 
-// Restores a pool thread's priority when the survey's work leaves it.
-struct IdlePriority {
-  IdlePriority() { QThread::currentThread()->setPriority(QThread::IdlePriority); }
-  ~IdlePriority() { QThread::currentThread()->setPriority(QThread::NormalPriority); }
-};
-
 }  // namespace
 
-void NavigationController::scheduleSurvey() {
+void NavigationController::scheduleSurvey(int delayMs) {
   if (!surveyDelay_) {
     surveyDelay_ = new QTimer(this);
     surveyDelay_->setSingleShot(true);
-    surveyDelay_->setInterval(1500);
     connect(surveyDelay_, &QTimer::timeout, this, &NavigationController::startSurvey);
   }
-  surveyDelay_->start();  // restarted by every call: a run of edits leads to one survey
+  surveyDelay_->start(delayMs);  // restarted by every call: a run of edits leads to one survey
 }
 
 void NavigationController::startSurvey() {
@@ -98,15 +90,20 @@ void NavigationController::startSurvey() {
   runJob<int>(
       this, &jobs, job,
       [builder, todo = std::move(todo), others, mutex, queue](Job& progress) {
-        const IdlePriority idle;
-        int measured = 0;
-        for (std::size_t k = 0; k < todo.size(); ++k) {
-          // Idle time only: a view load, a detection or an export goes first.
+        // Only while no other job runs: a view load, a detection or an export goes first.
+        auto waitForNoOtherJob = [&] {
           while (others->load() > 0) {
             progress.throwIfCancelled();
             std::this_thread::sleep_for(std::chrono::milliseconds(40));
           }
           progress.throwIfCancelled();
+        };
+        // Every mesh first: a view the user jumps to later need not read its objects' meshes.
+        waitForNoOtherJob();
+        builder->loadMeshes(progress);
+        int measured = 0;
+        for (std::size_t k = 0; k < todo.size(); ++k) {
+          waitForNoOtherJob();
           progress.report(double(k) / double(todo.size()), "measuring the views for review");
           const Item& item = todo[k];
           Surveyed done{item.scene, item.view, item.fingerprint, {}};

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <tuple>
 
+#include "gts/common/progress.h"
 #include "gts/dataset/dataset.h"
 #include "gts/dataset/hypothesis.h"
 #include "gts/eval/matching.h"
@@ -49,6 +50,10 @@ class BundleBuilder {
   // leaves that instance without a mesh (and notes it in `warnings`).
   std::shared_ptr<ViewBundle> build(int sceneIndex, int viewIndex, const HypothesisInput& input,
                                     std::vector<std::string>* warnings = nullptr);
+
+  // Reads every object's mesh and adds it to the renderer now, so that no later view load waits
+  // for a first use (thread-safe; cancellable between meshes).
+  void loadMeshes(ProgressSink& progress);
 
   // build() through a small cache of recent bundles; a request for a bundle that another thread
   // is building (a prefetch of the next view, say) waits for that build instead of repeating it.

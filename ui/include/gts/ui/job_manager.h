@@ -19,7 +19,9 @@
 //   dataset open supersedes both;
 // - the review survey (measuring every view for the Dataset dock's Review column) supersedes an
 //   older survey and runs alongside everything else, but its worker waits while any other job
-//   is active (othersActive()), at idle CPU priority: it only uses time no one else wants.
+//   is active (othersActive()): it only uses time no job wants. (Not by a lower thread
+//   priority: a pool thread put at idle priority cannot come back to normal unprivileged, and
+//   the view loads that run on it later would stay there.)
 // Every job's work runs on Qt's global thread pool, which is made large enough that long jobs
 // (a detection, an export, the survey) never hold back a view load queued behind them.
 #include <QObject>

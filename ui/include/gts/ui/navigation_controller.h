@@ -71,10 +71,11 @@ class NavigationController : public QObject {
   QAction* nextReviewAction();
 
   // Measures, in the background, every view whose ground truth changed since it was last
-  // measured (all of them after an open), for the Review column: at idle priority, waiting
-  // while any other job runs; a newer survey supersedes it. Starts after a short pause, so that
-  // a run of edits leads to one survey.
-  void scheduleSurvey();
+  // measured (all of them after an open), for the Review column, waiting while any other job
+  // runs; a newer survey supersedes it. Starts after `delayMs` (each call
+  // restarts the wait, so that a run of edits leads to one survey). The survey after an open
+  // first reads every object's mesh.
+  void scheduleSurvey(int delayMs = 1500);
   // Views the running survey has still to measure (0 when none runs).
   int surveyRemaining() const { return surveyRemaining_; }
 
