@@ -160,6 +160,31 @@ class JobsTest : public QObject {
     QCOMPARE(shown.front().at(1).toInt(), 2);
   }
 
+  void aViewBuiltAheadShowsWithoutALoad() {
+    // Stepping to the view built ahead went through a view-load job, which first drew
+    // "Loading ..." and the job's row: a repaint of the whole window before the view's own.
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    gts::ui::NavigationController* nav = w.navigation();
+    QTRY_VERIFY_WITH_TIMEOUT(nav->builder()->ready(0, 1, nav->inputFor(0, 1)) != nullptr, 30000);
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.showView(0, 1);
+    QVERIFY(!w.jobs()->running(JobKind::ViewLoad));
+    QVERIFY(!rowOf(*w.jobsBar(), "Loading T_01_synth, view 1"));
+    QCoreApplication::processEvents();  // one turn of the event loop
+    QCOMPARE(shown.count(), 1);
+    QCOMPARE(w.currentBundle()->viewIndex, 1);
+    // A view not built ahead still loads as a job, and a newer step drops an older one.
+    shown.clear();
+    w.showView(0, 3);
+    QVERIFY(w.jobs()->running(JobKind::ViewLoad));
+    w.showView(0, 1);  // built, shown at once: the load of view 3 must not land after it
+    QVERIFY(!w.jobs()->running(JobKind::ViewLoad));
+    QTest::qWait(2000);
+    QCOMPARE(shown.count(), 1);
+    QCOMPARE(w.currentBundle()->viewIndex, 1);
+  }
+
   void theSurveyCountsTheViewsNeverShown() {
     MainWindow w;
     QSignalSpy surveyed(w.navigation(), &gts::ui::NavigationController::surveyFinished);
@@ -242,13 +267,13 @@ class JobsTest : public QObject {
     QVERIFY(rowOf(*w.jobsBar(), name));
     // Going to another view shows that load's row beside the export's; the export keeps its
     // Cancel (a view switch used to hide both).
-    w.showView(0, 1);
+    w.showView(0, 3);  // not built ahead: a view built ahead shows at once, with no row
     QWidget* row = rowOf(*w.jobsBar(), name);
     QVERIFY(row);
-    QVERIFY(rowOf(*w.jobsBar(), "Loading T_01_synth, view 1"));
+    QVERIFY(rowOf(*w.jobsBar(), "Loading T_01_synth, view 3"));
     for (int i = 0; i < w.jobsBar()->rowCount(); ++i)  // only the newest view load has a row
       QVERIFY(rowName(*w.jobsBar(), i) == name ||
-              rowName(*w.jobsBar(), i) == "Loading T_01_synth, view 1");
+              rowName(*w.jobsBar(), i) == "Loading T_01_synth, view 3");
     QVERIFY(w.jobsBar()->isVisibleTo(&w));
     auto* cancel = row->findChild<QPushButton*>("JobCancel");
     QVERIFY(cancel && cancel->isVisibleTo(&w) && cancel->isEnabled());

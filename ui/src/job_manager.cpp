@@ -102,6 +102,21 @@ JobPtr JobManager::start(JobKind kind, const QString& name, bool cancellable, QS
   return job;
 }
 
+void JobManager::supersede(JobKind kind) {
+  const auto before = active_.size();
+  active_.erase(std::remove_if(active_.begin(), active_.end(),
+                               [kind](const JobPtr& j) {
+                                 if (j->kind() != kind) return false;
+                                 j->cancel();
+                                 j->state_ = JobState::Superseded;
+                                 return true;
+                               }),
+                active_.end());
+  if (active_.size() == before) return;
+  countOthers();
+  Q_EMIT changed();
+}
+
 bool JobManager::isCurrent(const JobPtr& job) const {
   return std::find(active_.begin(), active_.end(), job) != active_.end();
 }

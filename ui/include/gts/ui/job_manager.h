@@ -102,6 +102,9 @@ class JobManager : public QObject {
   // Starts a job under the rules: older jobs it supersedes are cancelled and dropped. Null when
   // a running job refuses it; `refusal` then says which.
   JobPtr start(JobKind kind, const QString& name, bool cancellable, QString* refusal = nullptr);
+  // Supersedes the running jobs of `kind` without starting one (what was asked of them is done
+  // another way: a view built ahead is shown at once).
+  void supersede(JobKind kind);
   // The job's work has delivered; false when it was superseded (drop the result).
   bool finish(const JobPtr& job, JobState state);
   bool isCurrent(const JobPtr& job) const;

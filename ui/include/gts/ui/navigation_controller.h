@@ -97,6 +97,9 @@ class NavigationController : public QObject {
   void markBrowserItem(const QString& error);  // empty: the item looks normal again
   QTreeWidgetItem* currentBrowserItem() const;
   void prefetchNext();
+  // Shows what a view load delivered: its bundle, or (null) its error.
+  void finishShow(const std::shared_ptr<const ViewBundle>& bundle, const QString& error,
+                  qint64 elapsedMs);
   // The survey (navigation_survey.cpp).
   struct ReviewCount {
     int review = 0, contradicted = 0;
@@ -121,6 +124,7 @@ class NavigationController : public QObject {
   QString attachedModels_;
   std::shared_ptr<BundleBuilder> builder_;
   int currentScene_ = -1, currentViewIndex_ = -1;
+  long showSerial_ = 0;  // of the newest showView(): an older one's delivery is dropped
   bool surveyAfterFirstView_ = false;
   QTimer* surveyDelay_ = nullptr;
   QTimer* surveyPoll_ = nullptr;
