@@ -10,18 +10,12 @@
 #include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QThreadPool>
-#include <QTreeWidget>
 #include <QtTest>
-#include <atomic>
-#include <chrono>
 #include <filesystem>
-#include <thread>
 
-#include "gts/dataset/dataset.h"
 #include "gts/ui/job_manager.h"
 #include "gts/ui/jobs_bar.h"
 #include "gts/ui/main_window.h"
-#include "gts/ui/navigation_controller.h"
 #include "ui_test_support.h"
 
 namespace fs = std::filesystem;
@@ -121,99 +115,6 @@ class JobsTest : public QObject {
     jobs.start(JobKind::Open, "open 3", true);
     QVERIFY(!jobs.isCurrent(detect));
     QVERIFY(jobs.isCurrent(exporting));
-    // The review survey runs beside anything, a newer one supersedes it, and its worker sees
-    // how many other jobs are active (it waits for 0); a dataset open supersedes it.
-    const auto others = jobs.othersActive();
-    QCOMPARE(others->load(), 2);  // the export and the open
-    const JobPtr survey = jobs.start(JobKind::Survey, "survey", true);
-    QVERIFY(survey && !survey->shown());
-    QCOMPARE(others->load(), 2);
-    const JobPtr survey2 = jobs.start(JobKind::Survey, "survey 2", true);
-    QVERIFY(survey->cancelled() && jobs.isCurrent(survey2));
-    QVERIFY(jobs.finish(exporting, JobState::Finished));
-    QCOMPARE(others->load(), 1);
-    jobs.start(JobKind::Open, "open 4", true);
-    QVERIFY(!jobs.isCurrent(survey2));
-    QCOMPARE(others->load(), 1);
-  }
-
-  void aViewLoadIsNotHeldBackByLongJobs() {
-    // Long jobs each hold a thread of the pool for as long as they run; with one thread per
-    // core (two here) an export and a detection left a view load waiting until one ended.
-    std::atomic<bool> release{false};  // outlives the window, which waits for the pool
-    MainWindow w;
-    QVERIFY(gts::uitest::openInWindow(w, dataset_));
-    // Released when the test ends, before the window goes; the pool is not waited for here: a
-    // job's worker may be waiting for a delivery on this thread.
-    struct Release {
-      std::atomic<bool>& flag;
-      ~Release() { flag = true; }
-    } releaseOnExit{release};
-    for (int i = 0; i < 3; ++i)
-      QThreadPool::globalInstance()->start([&release] {
-        while (!release)
-          std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      });
-    QSignalSpy shown(&w, &MainWindow::viewShown);
-    w.showView(0, 2);
-    QVERIFY(shown.wait(20000));
-    QCOMPARE(shown.front().at(1).toInt(), 2);
-  }
-
-  void aViewBuiltAheadShowsWithoutALoad() {
-    // Stepping to the view built ahead went through a view-load job, which first drew
-    // "Loading ..." and the job's row: a repaint of the whole window before the view's own.
-    MainWindow w;
-    QVERIFY(gts::uitest::openInWindow(w, dataset_));
-    gts::ui::NavigationController* nav = w.navigation();
-    QTRY_VERIFY_WITH_TIMEOUT(nav->builder()->ready(0, 1, nav->inputFor(0, 1)) != nullptr, 30000);
-    QSignalSpy shown(&w, &MainWindow::viewShown);
-    w.showView(0, 1);
-    QVERIFY(!w.jobs()->running(JobKind::ViewLoad));
-    QVERIFY(!rowOf(*w.jobsBar(), "Loading T_01_synth, view 1"));
-    QCoreApplication::processEvents();  // one turn of the event loop
-    QCOMPARE(shown.count(), 1);
-    QCOMPARE(w.currentBundle()->viewIndex, 1);
-    // A view not built ahead still loads as a job, and a newer step drops an older one.
-    shown.clear();
-    w.showView(0, 3);
-    QVERIFY(w.jobs()->running(JobKind::ViewLoad));
-    w.showView(0, 1);  // built, shown at once: the load of view 3 must not land after it
-    QVERIFY(!w.jobs()->running(JobKind::ViewLoad));
-    QTest::qWait(2000);
-    QCOMPARE(shown.count(), 1);
-    QCOMPARE(w.currentBundle()->viewIndex, 1);
-  }
-
-  void theSurveyCountsTheViewsNeverShown() {
-    MainWindow w;
-    QSignalSpy surveyed(w.navigation(), &gts::ui::NavigationController::surveyFinished);
-    QVERIFY(gts::uitest::openInWindow(w, dataset_));
-    QVERIFY(surveyed.wait(120000));
-    const int views = int(w.dataset()->viewCount());
-    QCOMPARE(surveyed.front().at(0).toInt(), views - 1);  // all but the one shown
-    // Each view's cell says what building it says: its flagged instances and unknown labels.
-    int counted = 0;
-    for (int s = 0; s < int(w.dataset()->scenes().size()); ++s)
-      for (int v = 0; v < int(w.dataset()->scenes()[std::size_t(s)].views.size()); ++v) {
-        const auto b = w.navigation()->builder()->build(s, v, w.navigation()->inputFor(s, v));
-        int review = 0;
-        for (std::size_t i = 0; i < b->needsReview.size(); ++i)
-          review +=
-              b->needsReview[i] || b->view->instances[i].label == gts::VisibilityLabel::Unknown;
-        QTreeWidgetItem* item = w.browser()->topLevelItem(s)->child(v);
-        QCOMPARE(item->text(3).section(' ', 0, 0), review ? QString::number(review) : QString());
-        if (!(s == 0 && v == 0)) counted += review;
-      }
-    // The generated labels are all set: without the survey these views would read 0.
-    QVERIFY(counted > 0);
-    // An edit is followed by a survey of what it changed only (here: nothing else).
-    surveyed.clear();
-    QSignalSpy shown(&w, &MainWindow::viewShown);
-    w.selectInstance(0);
-    w.setSelectedLabel(gts::VisibilityLabel::Ignore);
-    QVERIFY(shown.wait(20000));
-    QVERIFY(!surveyed.wait(3000));
   }
 
   void theFirstJobToFinishLeavesTheOthersRowAndCancel() {
@@ -267,13 +168,13 @@ class JobsTest : public QObject {
     QVERIFY(rowOf(*w.jobsBar(), name));
     // Going to another view shows that load's row beside the export's; the export keeps its
     // Cancel (a view switch used to hide both).
-    w.showView(0, 3);  // not built ahead: a view built ahead shows at once, with no row
+    w.showView(0, 1);
     QWidget* row = rowOf(*w.jobsBar(), name);
     QVERIFY(row);
-    QVERIFY(rowOf(*w.jobsBar(), "Loading T_01_synth, view 3"));
+    QVERIFY(rowOf(*w.jobsBar(), "Loading T_01_synth, view 1"));
     for (int i = 0; i < w.jobsBar()->rowCount(); ++i)  // only the newest view load has a row
       QVERIFY(rowName(*w.jobsBar(), i) == name ||
-              rowName(*w.jobsBar(), i) == "Loading T_01_synth, view 3");
+              rowName(*w.jobsBar(), i) == "Loading T_01_synth, view 1");
     QVERIFY(w.jobsBar()->isVisibleTo(&w));
     auto* cancel = row->findChild<QPushButton*>("JobCancel");
     QVERIFY(cancel && cancel->isVisibleTo(&w) && cancel->isEnabled());

@@ -1,7 +1,5 @@
 #include "gts/ui/bundle_builder.h"
 
-#include <chrono>
-
 #include <opencv2/core.hpp>
 
 #include "gts/common/error.h"
@@ -17,46 +15,23 @@ BundleBuilder::BundleBuilder(std::shared_ptr<const Dataset> dataset)
 
 int BundleBuilder::meshHandle(int objectId, std::shared_ptr<const Mesh>* mesh,
                               std::vector<std::string>* warnings) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = handles_.find(objectId);
-    if (it != handles_.end()) {
-      *mesh = it->second.second;
-      return it->second.first;
-    }
-  }
-  // Read outside the lock: a view load must not wait for another thread's reading of another
-  // object's mesh (a background survey's, at idle priority, say). Two threads reading the same
-  // mesh at once both read it; the first to finish adds it.
-  std::pair<int, std::shared_ptr<const Mesh>> entry{-1, nullptr};
-  const ObjectModel* model = dataset_->model(objectId);
-  if (model && !model->meshFile.empty()) {
-    try {
-      entry.second = dataset_->mesh(objectId);
-    } catch (const std::exception& e) {
-      if (warnings) warnings->push_back(e.what());
-    }
-  }
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = handles_.find(objectId);
   if (it == handles_.end()) {
-    try {
-      if (entry.second && !entry.second->empty()) entry.first = renderer_.addMesh(entry.second);
-    } catch (const std::exception& e) {
-      if (warnings) warnings->push_back(e.what());
+    std::pair<int, std::shared_ptr<const Mesh>> entry{-1, nullptr};
+    const ObjectModel* model = dataset_->model(objectId);
+    if (model && !model->meshFile.empty()) {
+      try {
+        entry.second = dataset_->mesh(objectId);
+        if (!entry.second->empty()) entry.first = renderer_.addMesh(entry.second);
+      } catch (const std::exception& e) {
+        if (warnings) warnings->push_back(e.what());
+      }
     }
     it = handles_.emplace(objectId, entry).first;
   }
   *mesh = it->second.second;
   return it->second.first;
-}
-
-void BundleBuilder::loadMeshes(ProgressSink& progress) {
-  for (const ObjectModel& m : dataset_->models()) {
-    progress.throwIfCancelled();
-    std::shared_ptr<const Mesh> mesh;
-    meshHandle(m.id, &mesh, nullptr);  // a mesh that cannot be read says so where it is used
-  }
 }
 
 std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
@@ -195,29 +170,11 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
   return bundle;
 }
 
-BundleBuilder::CacheKey BundleBuilder::keyOf(int sceneIndex, int viewIndex,
-                                             const HypothesisInput& input) {
-  return {sceneIndex,           viewIndex,         input.hypothesesVersion, input.showRejected,
-          input.match.minScore, int(input.labels), input.revision};
-}
-
-std::shared_ptr<const ViewBundle> BundleBuilder::ready(int sceneIndex, int viewIndex,
-                                                       const HypothesisInput& input) {
-  std::lock_guard<std::mutex> lock(cacheMutex_);
-  const auto it = cache_.find(keyOf(sceneIndex, viewIndex, input));
-  if (it == cache_.end() ||
-      it->second.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
-    return nullptr;
-  try {
-    return it->second.get();
-  } catch (...) {
-    return nullptr;  // a failed build: the load that asks again reports it
-  }
-}
-
 std::shared_ptr<const ViewBundle> BundleBuilder::cached(int sceneIndex, int viewIndex,
                                                         const HypothesisInput& input) {
-  const CacheKey key = keyOf(sceneIndex, viewIndex, input);
+  const CacheKey key{
+      sceneIndex,           viewIndex,         input.hypothesesVersion, input.showRejected,
+      input.match.minScore, int(input.labels), input.revision};
   std::promise<std::shared_ptr<const ViewBundle>> promise;
   std::shared_future<std::shared_ptr<const ViewBundle>> future;
   bool owner = false;

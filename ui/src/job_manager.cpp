@@ -19,18 +19,7 @@ Job::Progress Job::progress() const {
   return progress_;
 }
 
-JobManager::JobManager(QObject* parent) : QObject(parent) {
-  // Qt's default is one thread per core, which a detection and an export alone would fill, and
-  // a view load would wait minutes for a free thread. The jobs share the cores instead.
-  QThreadPool* pool = QThreadPool::globalInstance();
-  pool->setMaxThreadCount(std::max(pool->maxThreadCount(), kPoolThreads));
-}
-
-void JobManager::countOthers() {
-  othersActive_->store(int(std::count_if(active_.begin(), active_.end(), [](const JobPtr& j) {
-    return j->kind() != JobKind::Survey;
-  })));
-}
+JobManager::JobManager(QObject* parent) : QObject(parent) {}
 
 JobManager::~JobManager() {
   cancelAllAndWait();
@@ -44,7 +33,6 @@ JobManager::Meeting JobManager::meet(JobKind incoming, JobKind running) {
     case JobKind::Prefetch:
     case JobKind::Import:
     case JobKind::Score:
-    case JobKind::Survey:
       return running == incoming ? Meeting::Supersedes : Meeting::Alongside;
     case JobKind::Export:
     case JobKind::AutoLabel:
@@ -97,24 +85,8 @@ JobPtr JobManager::start(JobKind kind, const QString& name, bool cancellable, QS
   active_ = std::move(kept);
   auto job = std::make_shared<Job>(kind, name, cancellable);
   active_.push_back(job);
-  countOthers();
   Q_EMIT changed();
   return job;
-}
-
-void JobManager::supersede(JobKind kind) {
-  const auto before = active_.size();
-  active_.erase(std::remove_if(active_.begin(), active_.end(),
-                               [kind](const JobPtr& j) {
-                                 if (j->kind() != kind) return false;
-                                 j->cancel();
-                                 j->state_ = JobState::Superseded;
-                                 return true;
-                               }),
-                active_.end());
-  if (active_.size() == before) return;
-  countOthers();
-  Q_EMIT changed();
 }
 
 bool JobManager::isCurrent(const JobPtr& job) const {
@@ -126,7 +98,6 @@ bool JobManager::finish(const JobPtr& job, JobState state) {
   if (it == active_.end()) return false;  // superseded: its result is no longer wanted
   job->state_ = state;
   active_.erase(it);
-  countOthers();
   Q_EMIT changed();
   return true;
 }
@@ -150,7 +121,6 @@ void JobManager::cancelAllAndWait() {
   }
   const bool had = !active_.empty();
   active_.clear();
-  countOthers();
   // The work of every job (superseded ones too) runs on Qt's global pool; once it has returned,
   // nothing of this window is touched by a worker any more. Deliveries still queued are dropped
   // by their owner guard.

@@ -36,7 +36,7 @@ void NavigationController::populateBrowser(const DatasetSummary& summary) {
       viewItem->setData(3, Qt::UserRole, review);
       viewItem->setToolTip(3,
                            "Labels still unknown (the instances the measurement flags are "
-                           "counted once the view has been measured, in the background)");
+                           "counted once the view has been shown)");
       sceneInstances += vs.instances;
       sceneReview += review;
     }
@@ -108,21 +108,12 @@ void NavigationController::updateReviewCount() {
   QTreeWidgetItem* item = currentBrowserItem();
   const auto bundle = context_.currentBundle();
   if (!item || !bundle) return;
-  setReviewCell(item, countReview(*bundle));
-}
-
-NavigationController::ReviewCount NavigationController::countReview(const ViewBundle& bundle) {
-  ReviewCount c;
-  for (std::size_t i = 0; i < bundle.view->instances.size(); ++i) {
-    c.review += (i < bundle.needsReview.size() && bundle.needsReview[i]) ||
-                bundle.view->instances[i].label == VisibilityLabel::Unknown;
-    c.contradicted += i < bundle.contradicted.size() && bundle.contradicted[i];
+  int review = 0, contradicted = 0;
+  for (std::size_t i = 0; i < bundle->view->instances.size(); ++i) {
+    review += (i < bundle->needsReview.size() && bundle->needsReview[i]) ||
+              bundle->view->instances[i].label == VisibilityLabel::Unknown;
+    contradicted += i < bundle->contradicted.size() && bundle->contradicted[i];
   }
-  return c;
-}
-
-void NavigationController::setReviewCell(QTreeWidgetItem* item, ReviewCount count) {
-  const int review = count.review, contradicted = count.contradicted;
   // A manual label the measurement contradicts is flagged apart: it is a decision a person made
   // that the data disputes, not just work still to do.
   item->setText(3, !review        ? QString()

@@ -9,7 +9,6 @@
 #include <mutex>
 #include <tuple>
 
-#include "gts/common/progress.h"
 #include "gts/dataset/dataset.h"
 #include "gts/dataset/hypothesis.h"
 #include "gts/eval/matching.h"
@@ -51,14 +50,6 @@ class BundleBuilder {
   std::shared_ptr<ViewBundle> build(int sceneIndex, int viewIndex, const HypothesisInput& input,
                                     std::vector<std::string>* warnings = nullptr);
 
-  // The cached bundle when it is built already (a view built ahead), else null; never waits.
-  std::shared_ptr<const ViewBundle> ready(int sceneIndex, int viewIndex,
-                                          const HypothesisInput& input);
-
-  // Reads every object's mesh and adds it to the renderer now, so that no later view load waits
-  // for a first use (thread-safe; cancellable between meshes).
-  void loadMeshes(ProgressSink& progress);
-
   // build() through a small cache of recent bundles; a request for a bundle that another thread
   // is building (a prefetch of the next view, say) waits for that build instead of repeating it.
   std::shared_ptr<const ViewBundle> cached(int sceneIndex, int viewIndex,
@@ -75,7 +66,6 @@ class BundleBuilder {
   std::map<int, std::pair<int, std::shared_ptr<const Mesh>>> handles_;
 
   using CacheKey = std::tuple<int, int, long, bool, double, int, long>;
-  static CacheKey keyOf(int sceneIndex, int viewIndex, const HypothesisInput& input);
   std::mutex cacheMutex_;
   std::map<CacheKey, std::shared_future<std::shared_ptr<const ViewBundle>>> cache_;
   std::deque<CacheKey> cacheOrder_;  // oldest first

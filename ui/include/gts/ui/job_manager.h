@@ -16,14 +16,7 @@
 // - a snap is refused while another snap runs;
 // - training and detection are refused while either runs (a detection needs the models that a
 //   training is replacing; two detections would both replace the same views' results); a
-//   dataset open supersedes both;
-// - the review survey (measuring every view for the Dataset dock's Review column) supersedes an
-//   older survey and runs alongside everything else, but its worker waits while any other job
-//   is active (othersActive()): it only uses time no job wants. (Not by a lower thread
-//   priority: a pool thread put at idle priority cannot come back to normal unprivileged, and
-//   the view loads that run on it later would stay there.)
-// Every job's work runs on Qt's global thread pool, which is made large enough that long jobs
-// (a detection, an export, the survey) never hold back a view load queued behind them.
+//   dataset open supersedes both.
 #include <QObject>
 #include <QString>
 #include <atomic>
@@ -46,8 +39,7 @@ enum class JobKind {
   Score,
   Snap,
   Train,
-  Detect,
-  Survey
+  Detect
 };
 enum class JobState { Running, Finished, Failed, Cancelled, Superseded };
 
@@ -61,9 +53,7 @@ class Job : public ProgressSink {
   const QString& name() const { return name_; }
   bool cancellable() const { return cancellable_; }
   // Shown in the status bar (a prefetch is not: the user did not ask for it).
-  bool shown() const {
-    return kind_ != JobKind::Prefetch && kind_ != JobKind::Score && kind_ != JobKind::Survey;
-  }
+  bool shown() const { return kind_ != JobKind::Prefetch && kind_ != JobKind::Score; }
 
   void report(double fraction, const std::string& stage) override;
   bool cancelled() const override { return cancel_.load(); }
@@ -102,9 +92,6 @@ class JobManager : public QObject {
   // Starts a job under the rules: older jobs it supersedes are cancelled and dropped. Null when
   // a running job refuses it; `refusal` then says which.
   JobPtr start(JobKind kind, const QString& name, bool cancellable, QString* refusal = nullptr);
-  // Supersedes the running jobs of `kind` without starting one (what was asked of them is done
-  // another way: a view built ahead is shown at once).
-  void supersede(JobKind kind);
   // The job's work has delivered; false when it was superseded (drop the result).
   bool finish(const JobPtr& job, JobState state);
   bool isCurrent(const JobPtr& job) const;
@@ -115,11 +102,6 @@ class JobManager : public QObject {
   void cancel(const JobPtr& job);
   // Cancels every job and waits until no work of any is left on the thread pool (closing).
   void cancelAllAndWait();
-  // How many jobs other than surveys are active; readable from any thread (a survey's worker
-  // waits while it is not 0).
-  std::shared_ptr<const std::atomic<int>> othersActive() const { return othersActive_; }
-  // Jobs the global thread pool can run at once (each job holds one of its threads).
-  static constexpr int kPoolThreads = 16;
 
  Q_SIGNALS:
   void changed();  // a job started or ended
@@ -128,9 +110,7 @@ class JobManager : public QObject {
   void cancelRequested(const gts::ui::JobPtr& job);
 
  private:
-  void countOthers();
   std::vector<JobPtr> active_;
-  std::shared_ptr<std::atomic<int>> othersActive_ = std::make_shared<std::atomic<int>>(0);
 };
 
 }  // namespace gts::ui

@@ -4,21 +4,15 @@
 // user goes to, stepping through views and scenes (View menu), building the next view ahead,
 // and looking for the next instance needing review (Ctrl+R). Opening and loading are jobs of
 // the job manager: a newer one supersedes the older, whose result is dropped, so a slow load
-// never overwrites what the user moved on to. The Review column of views not shown yet comes
-// from a background survey of every view (navigation_survey.cpp).
+// never overwrites what the user moved on to.
 #include <QObject>
 #include <QString>
-#include <map>
 #include <memory>
-#include <mutex>
-#include <utility>
-#include <vector>
 
 #include "gts/ui/bundle_builder.h"
 
 class QAction;
 class QLabel;
-class QTimer;
 class QMenu;
 class QTreeWidget;
 class QTreeWidgetItem;
@@ -70,18 +64,7 @@ class NavigationController : public QObject {
   // "Next instance needing review" (Ctrl+R; the Edit menu).
   QAction* nextReviewAction();
 
-  // Measures, in the background, every view whose ground truth changed since it was last
-  // measured (all of them after an open), for the Review column, waiting while any other job
-  // runs; a newer survey supersedes it. Starts after `delayMs` (each call
-  // restarts the wait, so that a run of edits leads to one survey). The survey after an open
-  // first reads every object's mesh.
-  void scheduleSurvey(int delayMs = 1500);
-  // Views the running survey has still to measure (0 when none runs).
-  int surveyRemaining() const { return surveyRemaining_; }
-
  Q_SIGNALS:
-  // A survey measured every view it had to (`views` of them).
-  void surveyFinished(int views);
   void datasetOpened(const QString& path);
   void openFailed(const QString& error);
   void bundleLoaded(std::shared_ptr<const ViewBundle> bundle);  // show it, then viewShown
@@ -97,23 +80,6 @@ class NavigationController : public QObject {
   void markBrowserItem(const QString& error);  // empty: the item looks normal again
   QTreeWidgetItem* currentBrowserItem() const;
   void prefetchNext();
-  // Shows what a view load delivered: its bundle, or (null) its error.
-  void finishShow(const std::shared_ptr<const ViewBundle>& bundle, const QString& error,
-                  qint64 elapsedMs);
-  // The survey (navigation_survey.cpp).
-  struct ReviewCount {
-    int review = 0, contradicted = 0;
-  };
-  static ReviewCount countReview(const ViewBundle& bundle);
-  // Sets a view's Review cell and its scene's sum.
-  void setReviewCell(QTreeWidgetItem* item, ReviewCount count);
-  void startSurvey();
-  void applySurveyed();  // the results the survey's worker has queued so far
-  struct Surveyed {
-    int scene = -1, view = -1;
-    std::size_t fingerprint = 0;
-    ReviewCount count;
-  };
 
   WindowContext& context_;
   const DetectionController& detection_;
@@ -124,16 +90,6 @@ class NavigationController : public QObject {
   QString attachedModels_;
   std::shared_ptr<BundleBuilder> builder_;
   int currentScene_ = -1, currentViewIndex_ = -1;
-  long showSerial_ = 0;  // of the newest showView(): an older one's delivery is dropped
-  bool surveyAfterFirstView_ = false;
-  QTimer* surveyDelay_ = nullptr;
-  QTimer* surveyPoll_ = nullptr;
-  int surveyRemaining_ = 0;
-  // Per view, the fingerprint of the ground truth it was last measured with.
-  std::map<std::pair<int, int>, std::size_t> surveyedWith_;
-  // Filled by the survey's worker, emptied on this thread.
-  std::shared_ptr<std::mutex> surveyMutex_ = std::make_shared<std::mutex>();
-  std::shared_ptr<std::vector<Surveyed>> surveyQueue_ = std::make_shared<std::vector<Surveyed>>();
 };
 
 }  // namespace ui
