@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
   std::printf("first content: window to first view shown %.0f ms (target <= 1500 ms)\n",
               startup.nsecsElapsed() / 1e6);
   QSignalSpy shown(&w, &gts::ui::MainWindow::viewShown);
+  // Draws the 3D frame still pending, if the event loop has not drawn it already.
+  auto drawPendingFrame = [&w] {
+    if (w.cloudView()->renderPending()) w.cloudView()->renderNow();
+  };
   const int views = int(w.dataset()->viewCount());
   // Cold switches: jumps across the tree to views never shown nor prepared (the next view is
   // built ahead, so each jump skips it), as a user clicking around the Dataset dock does.
@@ -50,7 +54,7 @@ int main(int argc, char** argv) {
     // Views 2, 5, 8, ...: never the first (shown) or the second (prepared while it was).
     for (int k = 2; k < views; k += 3) {
       // The user has seen the view before clicking the next one: its frame is drawn first.
-      if (w.cloudView()->renderPending()) w.cloudView()->renderNow();
+      drawPendingFrame();
       QCoreApplication::processEvents();
       shown.clear();
       QElapsedTimer timer;
@@ -62,7 +66,7 @@ int main(int argc, char** argv) {
         return 1;
       }
       coldMs.push_back(timer.nsecsElapsed() / 1e6);
-      if (w.cloudView()->renderPending()) w.cloudView()->renderNow();
+      drawPendingFrame();
       coldFrameMs.push_back(timer.nsecsElapsed() / 1e6);
     }
     for (auto* figures : {&coldMs, &coldFrameMs}) {
@@ -120,9 +124,7 @@ int main(int argc, char** argv) {
                      shown.front().at(0).toInt(), shown.front().at(1).toInt());
         return 1;
       }
-      // The first frame with the new cloud (software GL here), unless the event loop already
-      // drew it while the window was showing the view.
-      if (w.cloudView()->renderPending()) w.cloudView()->renderNow();
+      drawPendingFrame();  // the first frame with the new cloud (software GL here)
       frameMs.push_back(timer.nsecsElapsed() / 1e6);
       // Only switches made while the detection ran count for that walk: on a quick machine it
       // may end first.

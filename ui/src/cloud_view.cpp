@@ -57,8 +57,9 @@ CloudView::CloudView(QWidget* parent)
   auto window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
   setRenderWindow(window);
   window->AddRenderer(scene_->renderer());
-  // The gizmo's handles on a layer of their own, over the scene (see pose_gizmo.h).
+  // Multisampling doubles a frame in software GL (see softwareOpenGL()); a GPU keeps it.
   if (softwareOpenGL()) window->SetMultiSamples(0);
+  // The gizmo's handles on a layer of their own, over the scene (see pose_gizmo.h).
   window->SetNumberOfLayers(2);
   window->AddRenderer(gizmo_->renderer());
   setMouseTracking(true);  // hovering highlights the handle under the cursor
@@ -80,8 +81,7 @@ QString CloudView::openGLRenderer() {
     surface.create();
     QOpenGLContext context;
     if (!context.create() || !context.makeCurrent(&surface)) return QString();
-    const auto* text =
-        reinterpret_cast<const char*>(context.functions()->glGetString(GL_RENDERER));
+    const auto* text = reinterpret_cast<const char*>(context.functions()->glGetString(GL_RENDERER));
     QString result = text ? QString::fromLatin1(text) : QString();
     context.doneCurrent();
     return result;

@@ -44,11 +44,11 @@ class PixelCover {
 
 // One tag to place, in widget coordinates.
 struct LabelRequest {
-  QPointF anchor;    // where the leader ends: a point well inside the object's visible pixels
-  QSizeF size;       // of the tag
-  double reach = 0;  // how far from the anchor the object's pixels go (its box's diagonal)
+  QPointF anchor;          // where the leader ends: a point well inside the object's visible pixels
+  QSizeF size;             // of the tag
+  double reach = 0;        // how far from the anchor the object's pixels go (its box's diagonal)
   double minDistance = 0;  // keep the tag this far from the anchor (e.g. clear of a marker)
-  int object = -1;   // the object's index in the PixelCover; -1: it has no pixels there
+  int object = -1;         // the object's index in the PixelCover; -1: it has no pixels there
   // Where the tag's centre was last time, relative to the anchor.
   std::optional<QPointF> previousOffset;
 };
