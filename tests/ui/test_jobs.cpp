@@ -11,7 +11,10 @@
 #include <QSurfaceFormat>
 #include <QThreadPool>
 #include <QtTest>
+#include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include "gts/ui/job_manager.h"
 #include "gts/ui/jobs_bar.h"
@@ -231,17 +234,46 @@ class JobsTest : public QObject {
     QVERIFY(!fs::exists(out));
   }
 
+  void aViewLoadIsNotHeldBackByLongJobs() {
+    // Long jobs each hold a thread for as long as they run; with one pool of one thread per core
+    // an export and a detection left a view load waiting until one of them ended.
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    QThreadPool* longLane = w.jobs()->lane(JobKind::Export);
+    QCOMPARE(longLane, w.jobs()->lane(JobKind::Detect));
+    QVERIFY(longLane != w.jobs()->lane(JobKind::ViewLoad));
+    std::atomic<bool> release{false};
+    for (int i = 0; i < longLane->maxThreadCount() + 1; ++i)
+      longLane->start([&release] {
+        while (!release)
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      });
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.showView(0, 2);
+    const bool wasShown = shown.wait(20000);
+    release = true;
+    longLane->waitForDone();
+    QVERIFY(wasShown);
+    QCOMPARE(shown.front().at(1).toInt(), 2);
+  }
+
   void closingTheWindowCancelsAndWaitsForItsJobs() {
+    std::atomic<bool> slowWorkerReturned{false};
     const fs::path out = freshOutput("export_at_close");
     {
       MainWindow w;
       QVERIFY(gts::uitest::openInWindow(w, dataset_));
       w.exportCorrected(QString::fromStdString(out.string()), true, true, false);
       QVERIFY(w.jobs()->running(JobKind::Export));
+      // A worker that takes a while to return, on the lane of long jobs.
+      w.jobs()->lane(JobKind::Detect)->start([&slowWorkerReturned] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        slowWorkerReturned = true;
+      });
     }
     // Once the window is gone no worker of it runs, and the cancelled export left nothing
     // half-written where the user asked for it.
-    QCOMPARE(QThreadPool::globalInstance()->activeThreadCount(), 0);
+    QVERIFY(slowWorkerReturned.load());
     QVERIFY(!fs::exists(out) || fs::is_empty(out));
   }
 };

@@ -1,6 +1,6 @@
 #include "gts/ui/job_manager.h"
 
-#include <QThreadPool>
+#include <QThread>
 #include <algorithm>
 
 namespace gts::ui {
@@ -19,7 +19,29 @@ Job::Progress Job::progress() const {
   return progress_;
 }
 
-JobManager::JobManager(QObject* parent) : QObject(parent) {}
+JobManager::JobManager(QObject* parent) : QObject(parent) {
+  // One thread per core on each lane, at least two: a view load and a prefetch, or an export
+  // and a detection, run side by side.
+  const int threads = std::max(2, QThread::idealThreadCount());
+  interactiveLane_.setMaxThreadCount(threads);
+  longLane_.setMaxThreadCount(threads);
+}
+
+bool JobManager::isLong(JobKind kind) {
+  switch (kind) {
+    case JobKind::Export:
+    case JobKind::AutoLabel:
+    case JobKind::Train:
+    case JobKind::Detect:
+      return true;
+    default:
+      return false;
+  }
+}
+
+int JobManager::busyThreads() const {
+  return interactiveLane_.activeThreadCount() + longLane_.activeThreadCount();
+}
 
 JobManager::~JobManager() {
   cancelAllAndWait();
@@ -121,10 +143,11 @@ void JobManager::cancelAllAndWait() {
   }
   const bool had = !active_.empty();
   active_.clear();
-  // The work of every job (superseded ones too) runs on Qt's global pool; once it has returned,
+  // The work of every job (superseded ones too) runs on the two lanes; once it has returned,
   // nothing of this window is touched by a worker any more. Deliveries still queued are dropped
   // by their owner guard.
-  QThreadPool::globalInstance()->waitForDone();
+  interactiveLane_.waitForDone();
+  longLane_.waitForDone();
   if (had) Q_EMIT changed();
 }
 

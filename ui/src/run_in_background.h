@@ -1,6 +1,6 @@
 #pragma once
-// Private to the main window's .cpp files: background work on Qt's thread pool whose outcome (a
-// value or an error message) is delivered on the GUI thread.
+// Private to the main window's .cpp files: background work on a thread pool (a lane of the job
+// manager) whose outcome (a value or an error message) is delivered on the GUI thread.
 //
 // The work goes to the pool, and its outcome comes back through the event queue; both hand-overs
 // are ordered by locks inside libQt5Core, which ThreadSanitizer cannot see (Qt is not built with
@@ -64,10 +64,10 @@ class Task : public QRunnable {
 
 }  // namespace detail
 
-// Runs `work` (returning std::shared_ptr<T>) on the thread pool and calls `done` with its outcome
-// on the GUI thread, unless `owner` is gone by then.
+// Runs `work` (returning std::shared_ptr<T>) on `pool` and calls `done` with its outcome on the
+// GUI thread, unless `owner` is gone by then.
 template <typename T, typename Work, typename Done>
-void runInBackground(QObject* owner, Work work, Done done) {
+void runInBackground(QThreadPool* pool, QObject* owner, Work work, Done done) {
   auto outcome = std::make_shared<Outcome<T>>();
   QPointer<QObject> guard(owner);
   auto* delivery = new detail::Delivery([outcome, guard, done] {
@@ -89,17 +89,17 @@ void runInBackground(QObject* owner, Work work, Done done) {
     QMetaObject::invokeMethod(delivery, "deliver", Qt::QueuedConnection);
   });
   detail::handOver();
-  QThreadPool::globalInstance()->start(task);
+  pool->start(task);
 }
 
-// Runs `work(Job&)` for a job the manager started and calls `done` with its outcome on the GUI
+// Runs `work(Job&)` for a job the manager started, on the job's lane, and calls `done` with its outcome on the GUI
 // thread, unless the job was superseded meanwhile (its result is dropped) or the owner is gone.
 // The job ends Finished, Cancelled or Failed by its outcome, and its status bar row goes.
 template <typename T, typename Work, typename Done>
 void runJob(QObject* owner, JobManager* jobs, JobPtr job, Work work, Done done) {
   QPointer<JobManager> manager(jobs);
   runInBackground<T>(
-      owner, [job, work] { return work(*job); },
+      jobs->lane(job->kind()), owner, [job, work] { return work(*job); },
       [manager, job, done](const Outcome<T>& outcome) {
         if (!manager) return;
         const JobState state = outcome.value                           ? JobState::Finished

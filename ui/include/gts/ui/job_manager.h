@@ -17,8 +17,15 @@
 // - training and detection are refused while either runs (a detection needs the models that a
 //   training is replacing; two detections would both replace the same views' results); a
 //   dataset open supersedes both.
+//
+// Lanes: the work of a job runs on one of two thread pools of the manager. Long jobs (export,
+// whole-dataset labels, training, detection) hold a thread each for as long as they run; with one
+// pool of one thread per core, two of them left every view load waiting until one ended. The
+// jobs a user waits for at once (open, view load, prefetch, import, scoring, snap) therefore have
+// a lane of their own that long jobs never fill.
 #include <QObject>
 #include <QString>
+#include <QThreadPool>
 #include <atomic>
 #include <memory>
 #include <mutex>
@@ -100,8 +107,14 @@ class JobManager : public QObject {
   // The running job of `kind`, if any.
   JobPtr running(JobKind kind) const;
   void cancel(const JobPtr& job);
-  // Cancels every job and waits until no work of any is left on the thread pool (closing).
+  // Cancels every job and waits until no work of any is left on its lanes (closing).
   void cancelAllAndWait();
+
+  // The lane a job of `kind` runs on, and whether that is the lane of long jobs.
+  static bool isLong(JobKind kind);
+  QThreadPool* lane(JobKind kind) { return isLong(kind) ? &longLane_ : &interactiveLane_; }
+  // Threads busy on both lanes (0 once the window's jobs have all returned).
+  int busyThreads() const;
 
  Q_SIGNALS:
   void changed();  // a job started or ended
@@ -111,6 +124,8 @@ class JobManager : public QObject {
 
  private:
   std::vector<JobPtr> active_;
+  QThreadPool interactiveLane_;
+  QThreadPool longLane_;
 };
 
 }  // namespace gts::ui
