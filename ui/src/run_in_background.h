@@ -92,9 +92,10 @@ void runInBackground(QThreadPool* pool, QObject* owner, Work work, Done done) {
   pool->start(task);
 }
 
-// Runs `work(Job&)` for a job the manager started, on the job's lane, and calls `done` with its outcome on the GUI
-// thread, unless the job was superseded meanwhile (its result is dropped) or the owner is gone.
-// The job ends Finished, Cancelled or Failed by its outcome, and its status bar row goes.
+// Runs `work(Job&)` for a job the manager started, on the job's lane, and calls `done` with its
+// outcome on the GUI thread, unless the job was superseded meanwhile (its result is dropped) or
+// the owner is gone. The job ends Finished, Cancelled or Failed by its outcome, and its status
+// bar row goes.
 template <typename T, typename Work, typename Done>
 void runJob(QObject* owner, JobManager* jobs, JobPtr job, Work work, Done done) {
   QPointer<JobManager> manager(jobs);
