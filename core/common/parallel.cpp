@@ -80,14 +80,24 @@ void run(std::size_t begin, std::size_t end, const std::function<void(std::size_
 }
 #endif
 
+thread_local bool serialHere = false;
+
 }  // namespace
+
+SerialOnThisThread::SerialOnThisThread() : previous_(serialHere) {
+  serialHere = true;
+}
+
+SerialOnThisThread::~SerialOnThisThread() {
+  serialHere = previous_;
+}
 
 void parallelFor(std::size_t begin, std::size_t end, const std::function<void(std::size_t)>& body,
                  int threads) {
   if (begin >= end) return;
   // One item or one thread: the loop itself, without a task arena or threads to set up (the
   // renderer asks for one thread per frame when views already run in parallel).
-  if (end - begin == 1 || threads == 1) {
+  if (end - begin == 1 || threads == 1 || serialHere) {
     for (std::size_t i = begin; i < end; ++i)
       body(i);
     return;

@@ -68,12 +68,14 @@ const ViewInfo& Dataset::viewAt(std::size_t sceneIndex, std::size_t viewIndex) c
   return s.views[viewIndex];
 }
 
-std::shared_ptr<const View> Dataset::view(std::size_t sceneIndex, std::size_t viewIndex) const {
+std::shared_ptr<const View> Dataset::view(std::size_t sceneIndex, std::size_t viewIndex,
+                                          CacheUse use) const {
   const Key key{sceneIndex, viewIndex};
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto it = lru_.begin(); it != lru_.end(); ++it) {
       if (it->first == key) {
+        if (use == CacheUse::Peek) return it->second;
         lru_.splice(lru_.begin(), lru_, it);
         return lru_.front().second;
       }
@@ -83,6 +85,7 @@ std::shared_ptr<const View> Dataset::view(std::size_t sceneIndex, std::size_t vi
   const ViewInfo& info = viewAt(sceneIndex, viewIndex);
   auto loaded = std::make_shared<const View>(backend_->loadView(sceneAt(sceneIndex), info));
   checkView(*loaded, info);
+  if (use == CacheUse::Peek) return loaded;
   std::lock_guard<std::mutex> lock(mutex_);
   for (auto it = lru_.begin(); it != lru_.end(); ++it)
     if (it->first == key) return it->second;  // another thread was faster

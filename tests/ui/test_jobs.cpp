@@ -10,15 +10,19 @@
 #include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QThreadPool>
+#include <QTreeWidget>
 #include <QtTest>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <thread>
 
+#include "gts/dataset/dataset.h"
 #include "gts/ui/job_manager.h"
 #include "gts/ui/jobs_bar.h"
 #include "gts/ui/main_window.h"
+#include "gts/ui/navigation_controller.h"
+#include "gts/ui/review_survey.h"
 #include "ui_test_support.h"
 
 namespace fs = std::filesystem;
@@ -115,9 +119,23 @@ class JobsTest : public QObject {
     QCOMPARE(asked.count(), 1);
     QVERIFY(!exporting->cancelled());
     // A dataset open supersedes a detection.
-    jobs.start(JobKind::Open, "open 3", true);
+    const JobPtr open3 = jobs.start(JobKind::Open, "open 3", true);
     QVERIFY(!jobs.isCurrent(detect));
     QVERIFY(jobs.isCurrent(exporting));
+    // The review survey runs beside anything on a lane of its own, without a status bar row;
+    // a newer survey supersedes it, and so does a dataset open. It does not make the manager
+    // busy (it waits for a window free of every other job).
+    const JobPtr survey = jobs.start(JobKind::Survey, "survey", true);
+    QVERIFY(survey && !survey->shown());
+    QVERIFY(jobs.lane(JobKind::Survey) != jobs.lane(JobKind::Detect) &&
+            jobs.lane(JobKind::Survey) != jobs.lane(JobKind::ViewLoad));
+    QCOMPARE(jobs.lane(JobKind::Survey)->maxThreadCount(), 1);
+    const JobPtr survey2 = jobs.start(JobKind::Survey, "survey 2", true);
+    QVERIFY(survey->cancelled() && jobs.isCurrent(survey2));
+    QVERIFY(jobs.finish(exporting, JobState::Finished) && jobs.finish(open3, JobState::Finished));
+    QVERIFY(!jobs.busy());
+    jobs.start(JobKind::Open, "open 4", true);
+    QVERIFY(jobs.busy() && !jobs.isCurrent(survey2));
   }
 
   void theFirstJobToFinishLeavesTheOthersRowAndCancel() {
@@ -255,6 +273,65 @@ class JobsTest : public QObject {
     longLane->waitForDone();
     QVERIFY(wasShown);
     QCOMPARE(shown.front().at(1).toInt(), 2);
+  }
+
+  void theReviewColumnCountsViewsNeverShown() {
+    // Each view's cell said only how many labels are unknown (none on a generated dataset)
+    // until the view was shown; the survey measures the others while the window is idle.
+    MainWindow w;
+    QSignalSpy surveyed(w.navigation()->survey(), &gts::ui::ReviewSurvey::finished);
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    QVERIFY(surveyed.wait(120000));
+    const int views = int(w.dataset()->viewCount());
+    QCOMPARE(surveyed.front().at(0).toInt(), views - 1);  // all but the one shown
+    QCOMPARE(w.navigation()->survey()->remaining(), 0);
+    // It used the idle lane and left the dataset's cache of views as the user's walk made it.
+    QVERIFY(w.dataset()->cachedViewCount() <= 2);  // the view shown and the one built ahead
+    // Each view's cell says what building it says.
+    int counted = 0;
+    for (int s = 0; s < int(w.dataset()->scenes().size()); ++s)
+      for (int v = 0; v < int(w.dataset()->scenes()[std::size_t(s)].views.size()); ++v) {
+        const auto b = w.navigation()->builder()->build(s, v, w.navigation()->inputFor(s, v));
+        const gts::ui::ReviewCount count = gts::ui::reviewCountOf(*b);
+        QTreeWidgetItem* item = w.browser()->topLevelItem(s)->child(v);
+        QCOMPARE(item->data(3, Qt::UserRole).toInt(), count.review);
+        QCOMPARE(item->text(3).section(' ', 0, 0),
+                 count.review ? QString::number(count.review) : QString());
+        if (!(s == 0 && v == 0)) counted += count.review;
+      }
+    QVERIFY(counted > 0);  // without the survey these views would all read 0
+    // An edit of the view shown changes no other view: nothing is measured again.
+    surveyed.clear();
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.selectInstance(0);
+    w.setSelectedLabel(gts::VisibilityLabel::Ignore);
+    QVERIFY(shown.wait(20000));
+    QCOMPARE(w.navigation()->survey()->remaining(), 0);
+    QVERIFY(!surveyed.wait(2 * gts::ui::ReviewSurvey::kIdleMs + 500));
+    // A pose edit moves the instance in every view of the scene: those views are measured again.
+    const int sceneViews = int(w.dataset()->scenes()[0].views.size());
+    QVERIFY(sceneViews > 1);
+    shown.clear();
+    w.selectInstance(0);
+    w.nudgeSelected(Eigen::Vector3d(0.05, 0, 0), Eigen::Vector3d::Zero());
+    QVERIFY(shown.wait(20000));
+    QCOMPARE(w.navigation()->survey()->remaining(), sceneViews - 1);
+    QVERIFY(surveyed.wait(120000));
+    QCOMPARE(surveyed.front().at(0).toInt(), sceneViews - 1);
+  }
+
+  void theSurveyWaitsWhileAnotherJobRuns() {
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    // A long job from the start: the survey measures nothing until it ends.
+    const JobPtr exporting = w.jobs()->start(JobKind::Export, "an export", true);
+    QSignalSpy measured(w.navigation()->survey(), &gts::ui::ReviewSurvey::measured);
+    QTest::qWait(3 * gts::ui::ReviewSurvey::kIdleMs);
+    QCOMPARE(measured.count(), 0);
+    QVERIFY(w.navigation()->survey()->remaining() > 0);
+    QVERIFY(!w.jobs()->running(JobKind::Survey));
+    w.jobs()->finish(exporting, JobState::Finished);
+    QVERIFY(measured.wait(60000));
   }
 
   void closingTheWindowCancelsAndWaitsForItsJobs() {

@@ -36,11 +36,12 @@ int BundleBuilder::meshHandle(int objectId, std::shared_ptr<const Mesh>* mesh,
 
 std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
                                                  const HypothesisInput& input,
-                                                 std::vector<std::string>* warnings) {
+                                                 std::vector<std::string>* warnings,
+                                                 Dataset::CacheUse cacheUse) {
   auto bundle = std::make_shared<ViewBundle>();
   bundle->sceneIndex = sceneIndex;
   bundle->viewIndex = viewIndex;
-  bundle->view = dataset_->view(sceneIndex, viewIndex);
+  bundle->view = dataset_->view(sceneIndex, viewIndex, cacheUse);
   if (input.instances) {
     // A shallow copy (images are shared) carrying the corrected ground truth.
     auto corrected = std::make_shared<View>(*bundle->view);

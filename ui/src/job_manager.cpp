@@ -25,6 +25,12 @@ JobManager::JobManager(QObject* parent) : QObject(parent) {
   const int threads = std::max(2, QThread::idealThreadCount());
   interactiveLane_.setMaxThreadCount(threads);
   longLane_.setMaxThreadCount(threads);
+  idleLane_.setMaxThreadCount(1);
+}
+
+bool JobManager::busy() const {
+  return std::any_of(active_.begin(), active_.end(),
+                     [](const JobPtr& j) { return j->kind() != JobKind::Survey; });
 }
 
 bool JobManager::isLong(JobKind kind) {
@@ -40,7 +46,8 @@ bool JobManager::isLong(JobKind kind) {
 }
 
 int JobManager::busyThreads() const {
-  return interactiveLane_.activeThreadCount() + longLane_.activeThreadCount();
+  return interactiveLane_.activeThreadCount() + longLane_.activeThreadCount() +
+         idleLane_.activeThreadCount();
 }
 
 JobManager::~JobManager() {
@@ -55,6 +62,7 @@ JobManager::Meeting JobManager::meet(JobKind incoming, JobKind running) {
     case JobKind::Prefetch:
     case JobKind::Import:
     case JobKind::Score:
+    case JobKind::Survey:
       return running == incoming ? Meeting::Supersedes : Meeting::Alongside;
     case JobKind::Export:
     case JobKind::AutoLabel:
@@ -143,11 +151,12 @@ void JobManager::cancelAllAndWait() {
   }
   const bool had = !active_.empty();
   active_.clear();
-  // The work of every job (superseded ones too) runs on the two lanes; once it has returned,
+  // The work of every job (superseded ones too) runs on the lanes; once it has returned,
   // nothing of this window is touched by a worker any more. Deliveries still queued are dropped
   // by their owner guard.
   interactiveLane_.waitForDone();
   longLane_.waitForDone();
+  idleLane_.waitForDone();
   if (had) Q_EMIT changed();
 }
 

@@ -7,6 +7,7 @@
 #include "gts/dataset/summary.h"
 #include "gts/ui/detection_controller.h"
 #include "gts/ui/navigation_controller.h"
+#include "gts/ui/review_survey.h"
 #include "gts/ui/view_bundle.h"
 #include "gts/ui/window_context.h"
 
@@ -36,7 +37,7 @@ void NavigationController::populateBrowser(const DatasetSummary& summary) {
       viewItem->setData(3, Qt::UserRole, review);
       viewItem->setToolTip(3,
                            "Labels still unknown (the instances the measurement flags are "
-                           "counted once the view has been shown)");
+                           "counted once the view has been measured, in the background)");
       sceneInstances += vs.instances;
       sceneReview += review;
     }
@@ -108,12 +109,11 @@ void NavigationController::updateReviewCount() {
   QTreeWidgetItem* item = currentBrowserItem();
   const auto bundle = context_.currentBundle();
   if (!item || !bundle) return;
-  int review = 0, contradicted = 0;
-  for (std::size_t i = 0; i < bundle->view->instances.size(); ++i) {
-    review += (i < bundle->needsReview.size() && bundle->needsReview[i]) ||
-              bundle->view->instances[i].label == VisibilityLabel::Unknown;
-    contradicted += i < bundle->contradicted.size() && bundle->contradicted[i];
-  }
+  const ReviewCount count = reviewCountOf(*bundle);
+  setReviewCell(item, count.review, count.contradicted);
+}
+
+void NavigationController::setReviewCell(QTreeWidgetItem* item, int review, int contradicted) {
   // A manual label the measurement contradicts is flagged apart: it is a decision a person made
   // that the data disputes, not just work still to do.
   item->setText(3, !review        ? QString()

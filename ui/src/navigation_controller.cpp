@@ -15,6 +15,7 @@
 #include "gts/io/open_dataset.h"
 #include "gts/ui/detection_controller.h"
 #include "gts/ui/job_manager.h"
+#include "gts/ui/review_survey.h"
 #include "gts/ui/view_bundle.h"
 #include "gts/ui/window_context.h"
 #include "menu_action.h"
@@ -37,7 +38,14 @@ NavigationController::NavigationController(WindowContext& context,
       context_(context),
       detection_(detection),
       browser_(browser),
-      statusLine_(statusLine) {
+      statusLine_(statusLine),
+      survey_(new ReviewSurvey(
+          context.jobManager(), [this](int s, int v) { return inputFor(s, v); }, this)) {
+  connect(survey_, &ReviewSurvey::measured, this, [this](int s, int v, int review, int contra) {
+    QTreeWidgetItem* sceneItem = browser_->topLevelItem(s);
+    if (sceneItem && v < sceneItem->childCount())
+      setReviewCell(sceneItem->child(v), review, contra);
+  });
   connect(browser_, &QTreeWidget::itemSelectionChanged, this,
           &NavigationController::onBrowserSelection);
   connect(&detection_, &DetectionController::standingsChanged, this,
@@ -84,6 +92,7 @@ void NavigationController::openDataset(const QString& path, const QString& attac
         builder_ = std::make_shared<BundleBuilder>(dataset_);
         currentScene_ = currentViewIndex_ = -1;
         populateBrowser(result.value->summary);
+        survey_->reset(builder_);
         statusLine_->setText(QString("%1 — %2, %3 scenes, %4 views")
                                  .arg(path)
                                  .arg(QString::fromStdString(dataset_->format()))
@@ -169,6 +178,8 @@ void NavigationController::prefetchNext() {
 }
 
 void NavigationController::reshowCurrentView() {
+  // After an edit: views whose ground truth it changed are measured again.
+  survey_->refresh();
   if (currentScene_ >= 0) showView(currentScene_, currentViewIndex_);
 }
 
@@ -220,6 +231,7 @@ void NavigationController::showView(int sceneIndex, int viewIndex) {
         const auto bundle = context_.currentBundle();
         if (!bundle) return;
         updateReviewCount();
+        survey_->setShown(bundle->sceneIndex, bundle->viewIndex);
         const View& v = *bundle->view;
         statusLine_->setText(QString("%1 — scene %2, view %3: %4 instances, %5 hypotheses (%6 ms)")
                                  .arg(QString::fromStdString(dataset_->root().string()))

@@ -101,6 +101,28 @@ TEST(Dataset, CacheIsBoundedAndEvictsLeastRecentlyUsed) {
   EXPECT_EQ(d->cachedViewCount(), 1u);
 }
 
+TEST(Dataset, APeekLeavesTheCacheAsItWas) {
+  CountingBackend* b = nullptr;
+  auto d = makeDataset(b);
+  d->setCacheCapacity(2);
+  const auto first = d->view(1, 0);
+  d->view(1, 1);
+  // A walk over other views neither keeps them nor evicts the ones looked at last.
+  for (int v = 2; v < 5; ++v)
+    EXPECT_EQ(d->view(1, v, gts::Dataset::CacheUse::Peek)->viewId, v);
+  EXPECT_EQ(d->cachedViewCount(), 2u);
+  EXPECT_EQ(b->loads, 5);
+  // A cached view is taken as it is, without making it the most recent: (1, 0) is still the
+  // one the next load evicts.
+  EXPECT_EQ(d->view(1, 0, gts::Dataset::CacheUse::Peek).get(), first.get());
+  EXPECT_EQ(b->loads, 5);
+  d->view(1, 2);
+  d->view(1, 1);
+  EXPECT_EQ(b->loads, 6);
+  d->view(1, 0);
+  EXPECT_EQ(b->loads, 7);
+}
+
 TEST(Dataset, OutOfRangeAndBrokenViewsThrowNamingTheFile) {
   CountingBackend* b = nullptr;
   auto d = makeDataset(b);

@@ -13,4 +13,18 @@ namespace gts {
 void parallelFor(std::size_t begin, std::size_t end, const std::function<void(std::size_t)>& body,
                  int threads = 0);
 
+// While one lives, every parallelFor called on this thread runs its loop on this thread alone.
+// Work meant to use only spare time (a thread at idle priority) stays on that thread instead of
+// handing half of its loops to workers that run at normal priority.
+class SerialOnThisThread {
+ public:
+  SerialOnThisThread();
+  ~SerialOnThisThread();
+  SerialOnThisThread(const SerialOnThisThread&) = delete;
+  SerialOnThisThread& operator=(const SerialOnThisThread&) = delete;
+
+ private:
+  bool previous_;
+};
+
 }  // namespace gts

@@ -44,9 +44,15 @@ class Dataset {
   const ObjectModel* model(int objectId) const;
   std::size_t viewCount() const;
 
+  // How a load uses the cache: Keep loads into it (and makes a cached view the most recent);
+  // Peek takes a cached view without making it more recent and loads a missing one without
+  // keeping it, so that a walk over every view (a background survey) leaves the views the user
+  // looked at last in the cache.
+  enum class CacheUse { Keep, Peek };
   // The view, loaded on first use and kept in an LRU cache of cacheCapacity() views.
   // Thread-safe. Throws gts::Error when the view's files are bad.
-  std::shared_ptr<const View> view(std::size_t sceneIndex, std::size_t viewIndex) const;
+  std::shared_ptr<const View> view(std::size_t sceneIndex, std::size_t viewIndex,
+                                   CacheUse use = CacheUse::Keep) const;
   // The view's ground truth alone (not cached: annotation files are small).
   std::vector<GtInstance> instances(std::size_t sceneIndex, std::size_t viewIndex) const;
   // The object's mesh, loaded once and shared. Throws gts::Error.

@@ -47,8 +47,10 @@ class BundleBuilder {
 
   // Thread-safe. Throws gts::Error when the view cannot be loaded; a mesh that cannot be loaded
   // leaves that instance without a mesh (and notes it in `warnings`).
+  // `cacheUse` Peek leaves the dataset's cache of views as it was (a survey of every view).
   std::shared_ptr<ViewBundle> build(int sceneIndex, int viewIndex, const HypothesisInput& input,
-                                    std::vector<std::string>* warnings = nullptr);
+                                    std::vector<std::string>* warnings = nullptr,
+                                    Dataset::CacheUse cacheUse = Dataset::CacheUse::Keep);
 
   // build() through a small cache of recent bundles; a request for a bundle that another thread
   // is building (a prefetch of the next view, say) waits for that build instead of repeating it.

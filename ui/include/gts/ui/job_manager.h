@@ -16,13 +16,18 @@
 // - a snap is refused while another snap runs;
 // - training and detection are refused while either runs (a detection needs the models that a
 //   training is replacing; two detections would both replace the same views' results); a
-//   dataset open supersedes both.
+//   dataset open supersedes both;
+// - the review survey (measuring views never shown, for the Dataset dock's Review column)
+//   supersedes an older survey and runs alongside everything else; its owner starts it only
+//   while no other job is active (ReviewSurvey).
 //
 // Lanes: the work of a job runs on one of two thread pools of the manager. Long jobs (export,
 // whole-dataset labels, training, detection) hold a thread each for as long as they run; with one
 // pool of one thread per core, two of them left every view load waiting until one ended. The
 // jobs a user waits for at once (open, view load, prefetch, import, scoring, snap) therefore have
-// a lane of their own that long jobs never fill.
+// a lane of their own that long jobs never fill. The survey has a third lane, one thread at idle
+// CPU priority: it uses only time that nothing else wants, and no other job runs on that thread
+// (a thread lowered to idle priority cannot be raised again without privileges).
 #include <QObject>
 #include <QString>
 #include <QThreadPool>
@@ -46,7 +51,8 @@ enum class JobKind {
   Score,
   Snap,
   Train,
-  Detect
+  Detect,
+  Survey
 };
 enum class JobState { Running, Finished, Failed, Cancelled, Superseded };
 
@@ -60,7 +66,9 @@ class Job : public ProgressSink {
   const QString& name() const { return name_; }
   bool cancellable() const { return cancellable_; }
   // Shown in the status bar (a prefetch is not: the user did not ask for it).
-  bool shown() const { return kind_ != JobKind::Prefetch && kind_ != JobKind::Score; }
+  bool shown() const {
+    return kind_ != JobKind::Prefetch && kind_ != JobKind::Score && kind_ != JobKind::Survey;
+  }
 
   void report(double fraction, const std::string& stage) override;
   bool cancelled() const override { return cancel_.load(); }
@@ -112,7 +120,11 @@ class JobManager : public QObject {
 
   // The lane a job of `kind` runs on, and whether that is the lane of long jobs.
   static bool isLong(JobKind kind);
-  QThreadPool* lane(JobKind kind) { return isLong(kind) ? &longLane_ : &interactiveLane_; }
+  QThreadPool* lane(JobKind kind) {
+    return kind == JobKind::Survey ? &idleLane_ : isLong(kind) ? &longLane_ : &interactiveLane_;
+  }
+  // Whether a job other than a survey is active.
+  bool busy() const;
   // Threads busy on both lanes (0 once the window's jobs have all returned).
   int busyThreads() const;
 
@@ -126,6 +138,7 @@ class JobManager : public QObject {
   std::vector<JobPtr> active_;
   QThreadPool interactiveLane_;
   QThreadPool longLane_;
+  QThreadPool idleLane_;
 };
 
 }  // namespace gts::ui

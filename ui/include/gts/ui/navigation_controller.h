@@ -1,6 +1,7 @@
 #pragma once
 // The open dataset and the way through it: opening a dataset, the Dataset dock (the browser of
-// scenes and views, with each view's count of instances needing review), loading the view the
+// scenes and views, with each view's count of instances needing review, measured for views not
+// shown yet by a background survey - review_survey.h), loading the view the
 // user goes to, stepping through views and scenes (View menu), building the next view ahead,
 // and looking for the next instance needing review (Ctrl+R). Opening and loading are jobs of
 // the job manager: a newer one supersedes the older, whose result is dropped, so a slow load
@@ -23,6 +24,7 @@ struct DatasetSummary;
 namespace ui {
 
 class DetectionController;
+class ReviewSurvey;
 class WindowContext;
 struct ViewBundle;
 
@@ -63,6 +65,8 @@ class NavigationController : public QObject {
   void addActions(QMenu* view);
   // "Next instance needing review" (Ctrl+R; the Edit menu).
   QAction* nextReviewAction();
+  // Measures the views not shown yet for the Review column.
+  ReviewSurvey* survey() const { return survey_; }
 
  Q_SIGNALS:
   void datasetOpened(const QString& path);
@@ -75,7 +79,8 @@ class NavigationController : public QObject {
  private:
   void populateBrowser(const DatasetSummary& summary);
   void onBrowserSelection();
-  void updateReviewCount();     // the shown view's Review column, from its measurement
+  void updateReviewCount();  // the shown view's Review column, from its measurement
+  void setReviewCell(QTreeWidgetItem* item, int review, int contradicted);
   void updateDetectedColumn();  // every view's standing in the detector's results
   void markBrowserItem(const QString& error);  // empty: the item looks normal again
   QTreeWidgetItem* currentBrowserItem() const;
@@ -86,6 +91,7 @@ class NavigationController : public QObject {
   QTreeWidget* browser_;
   QLabel* statusLine_;
   QAction* nextReview_ = nullptr;
+  ReviewSurvey* survey_;
   std::shared_ptr<Dataset> dataset_;
   QString attachedModels_;
   std::shared_ptr<BundleBuilder> builder_;
