@@ -146,8 +146,7 @@ void ReviewSurvey::measureNext() {
         progress.throwIfCancelled();
         auto out = std::make_shared<Measured>();
         try {
-          const auto bundle =
-              builder->build(scene, view, input, nullptr, Dataset::CacheUse::Peek);
+          const auto bundle = builder->build(scene, view, input, nullptr, Dataset::CacheUse::Peek);
           out->count = reviewCountOf(*bundle);
           out->ok = true;
         } catch (const std::exception&) {

@@ -54,9 +54,7 @@ TEST(ParallelFor, ASerialScopeKeepsTheLoopOnItsThread) {
     const auto ids = threadsOfALoop(64);
     ASSERT_EQ(ids.size(), 1u);
     EXPECT_EQ(*ids.begin(), std::this_thread::get_id());
-    {
-      const gts::SerialOnThisThread nested;
-    }
+    { const gts::SerialOnThisThread nested; }
     // The inner scope's end did not end the outer one.
     EXPECT_EQ(threadsOfALoop(16).size(), 1u);
   }

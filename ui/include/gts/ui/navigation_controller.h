@@ -81,7 +81,7 @@ class NavigationController : public QObject {
   void onBrowserSelection();
   void updateReviewCount();  // the shown view's Review column, from its measurement
   void setReviewCell(QTreeWidgetItem* item, int review, int contradicted);
-  void updateDetectedColumn();  // every view's standing in the detector's results
+  void updateDetectedColumn();                 // every view's standing in the detector's results
   void markBrowserItem(const QString& error);  // empty: the item looks normal again
   QTreeWidgetItem* currentBrowserItem() const;
   void prefetchNext();
