@@ -187,18 +187,33 @@ class JobsTest : public QObject {
     const QString name =
         "Exporting the corrected ground truth to " + QString::fromStdString(out.string());
     QVERIFY(rowOf(*w.jobsBar(), name));
-    // Going to another view shows that load's row beside the export's; the export keeps its
-    // Cancel (a view switch used to hide both).
-    w.showView(0, 1);
+    // Going to another view leaves the export's row and Cancel (a view switch used to hide
+    // both). The view's load is held back here (its lane is kept busy), so that it runs long
+    // enough for a row of its own: a quick load gets none.
+    QThreadPool* lane = w.jobs()->lane(JobKind::ViewLoad);
+    std::atomic<bool> release{false};
+    for (int i = 0; i < lane->maxThreadCount(); ++i)
+      lane->start([&release] {
+        while (!release)
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      });
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.showView(0, 3);  // not built ahead (a view built ahead is shown at once, with no load)
+    const QString load = "Loading T_01_synth, view 3";
+    QVERIFY(!rowOf(*w.jobsBar(), load));  // not yet: most loads are over before it would help
+    QTRY_VERIFY_WITH_TIMEOUT(rowOf(*w.jobsBar(), load), 3000);
+    QVERIFY(w.statusBar()->findChild<QLabel*>("StatusLabel")->text().startsWith(load));
     QWidget* row = rowOf(*w.jobsBar(), name);
     QVERIFY(row);
-    QVERIFY(rowOf(*w.jobsBar(), "Loading T_01_synth, view 1"));
     for (int i = 0; i < w.jobsBar()->rowCount(); ++i)  // only the newest view load has a row
-      QVERIFY(rowName(*w.jobsBar(), i) == name ||
-              rowName(*w.jobsBar(), i) == "Loading T_01_synth, view 1");
+      QVERIFY(rowName(*w.jobsBar(), i) == name || rowName(*w.jobsBar(), i) == load);
     QVERIFY(w.jobsBar()->isVisibleTo(&w));
     auto* cancel = row->findChild<QPushButton*>("JobCancel");
     QVERIFY(cancel && cancel->isVisibleTo(&w) && cancel->isEnabled());
+    release = true;
+    QVERIFY(shown.wait(30000));
+    QVERIFY(!rowOf(*w.jobsBar(), load));
+    QVERIFY(rowOf(*w.jobsBar(), name) || !exported.isEmpty());
     w.grab().save(QString(GTS_TEST_TMP) + "/jobs_during_export.png");  // to look at
     QVERIFY(exported.wait(120000));
     QVERIFY(!rowOf(*w.jobsBar(), name));
@@ -273,6 +288,30 @@ class JobsTest : public QObject {
     longLane->waitForDone();
     QVERIFY(wasShown);
     QCOMPARE(shown.front().at(1).toInt(), 2);
+  }
+
+  void aViewBuiltAheadShowsWithoutALoad() {
+    // Stepping to the view built ahead went through a view-load job, which first drew
+    // "Loading ..." and the job's row: a repaint of the whole window before the view's own.
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    gts::ui::NavigationController* nav = w.navigation();
+    QTRY_VERIFY_WITH_TIMEOUT(nav->builder()->ready(0, 1, nav->inputFor(0, 1)) != nullptr, 30000);
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    w.showView(0, 1);
+    QVERIFY(!w.jobs()->running(JobKind::ViewLoad));
+    QCoreApplication::processEvents();  // one turn of the event loop
+    QCOMPARE(shown.count(), 1);
+    QCOMPARE(w.currentBundle()->viewIndex, 1);
+    // A view not built ahead still loads as a job, and a newer step drops an older one.
+    shown.clear();
+    w.showView(0, 3);
+    QVERIFY(w.jobs()->running(JobKind::ViewLoad));
+    w.showView(0, 1);  // built, shown at once: the load of view 3 must not land after it
+    QVERIFY(!w.jobs()->running(JobKind::ViewLoad));
+    QTest::qWait(2000);
+    QCOMPARE(shown.count(), 1);
+    QCOMPARE(w.currentBundle()->viewIndex, 1);
   }
 
   void theReviewColumnCountsViewsNeverShown() {

@@ -1,5 +1,7 @@
 #include "gts/ui/bundle_builder.h"
 
+#include <chrono>
+
 #include <opencv2/core.hpp>
 
 #include "gts/common/error.h"
@@ -171,11 +173,29 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
   return bundle;
 }
 
+BundleBuilder::CacheKey BundleBuilder::keyOf(int sceneIndex, int viewIndex,
+                                             const HypothesisInput& input) {
+  return {sceneIndex,           viewIndex,         input.hypothesesVersion, input.showRejected,
+          input.match.minScore, int(input.labels), input.revision};
+}
+
+std::shared_ptr<const ViewBundle> BundleBuilder::ready(int sceneIndex, int viewIndex,
+                                                       const HypothesisInput& input) {
+  std::lock_guard<std::mutex> lock(cacheMutex_);
+  const auto it = cache_.find(keyOf(sceneIndex, viewIndex, input));
+  if (it == cache_.end() ||
+      it->second.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+    return nullptr;
+  try {
+    return it->second.get();
+  } catch (...) {
+    return nullptr;  // a failed build: the load that asks again reports it
+  }
+}
+
 std::shared_ptr<const ViewBundle> BundleBuilder::cached(int sceneIndex, int viewIndex,
                                                         const HypothesisInput& input) {
-  const CacheKey key{
-      sceneIndex,           viewIndex,         input.hypothesesVersion, input.showRejected,
-      input.match.minScore, int(input.labels), input.revision};
+  const CacheKey key = keyOf(sceneIndex, viewIndex, input);
   std::promise<std::shared_ptr<const ViewBundle>> promise;
   std::shared_future<std::shared_ptr<const ViewBundle>> future;
   bool owner = false;

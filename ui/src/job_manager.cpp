@@ -6,7 +6,9 @@
 namespace gts::ui {
 
 Job::Job(JobKind kind, QString name, bool cancellable)
-    : kind_(kind), name_(std::move(name)), cancellable_(cancellable) {}
+    : kind_(kind), name_(std::move(name)), cancellable_(cancellable) {
+  age_.start();
+}
 
 void Job::report(double fraction, const std::string& stage) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -117,6 +119,19 @@ JobPtr JobManager::start(JobKind kind, const QString& name, bool cancellable, QS
   active_.push_back(job);
   Q_EMIT changed();
   return job;
+}
+
+void JobManager::supersede(JobKind kind) {
+  const auto before = active_.size();
+  active_.erase(std::remove_if(active_.begin(), active_.end(),
+                               [kind](const JobPtr& j) {
+                                 if (j->kind() != kind) return false;
+                                 j->cancel();
+                                 j->state_ = JobState::Superseded;
+                                 return true;
+                               }),
+                active_.end());
+  if (active_.size() != before) Q_EMIT changed();
 }
 
 bool JobManager::isCurrent(const JobPtr& job) const {

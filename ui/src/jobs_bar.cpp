@@ -15,7 +15,7 @@ JobsBar::JobsBar(JobManager* jobs, QWidget* parent)
   layout_->setContentsMargins(0, 0, 0, 0);
   layout_->setSpacing(12);
   connect(jobs_, &JobManager::changed, this, &JobsBar::rebuild);
-  connect(timer_, &QTimer::timeout, this, &JobsBar::refresh);
+  connect(timer_, &QTimer::timeout, this, &JobsBar::tick);
   timer_->setInterval(100);
   setVisible(false);
 }
@@ -37,8 +37,13 @@ void JobsBar::rebuild() {
     }
   }
   rows_ = std::move(kept);
+  bool waiting = false;  // a job whose row comes once it has run Job::kQuietMs
   for (const JobPtr& job : jobs_->active()) {
     if (!job->shown()) continue;
+    if (job->rowDelayed() && job->ageMs() < Job::kQuietMs) {
+      waiting = true;
+      continue;
+    }
     if (std::any_of(rows_.begin(), rows_.end(), [&](const Row& r) { return r.job == job; }))
       continue;
     auto* w = new QWidget(this);
@@ -75,12 +80,20 @@ void JobsBar::rebuild() {
     w->show();  // now, not when the layout gets to it on the next event loop turn
     rows_.push_back({job, w, bar});
   }
+  waiting_ = waiting;
   setVisible(!rows_.empty());
-  if (rows_.empty())
+  if (rows_.empty() && !waiting)
     timer_->stop();
   else if (!timer_->isActive())
     timer_->start();
   refresh();
+}
+
+void JobsBar::tick() {
+  if (waiting_)
+    rebuild();  // gives a row to a job that has now run long enough
+  else
+    refresh();
 }
 
 void JobsBar::refresh() {

@@ -6,6 +6,7 @@
 #include <QLabel>
 #include <QMenu>
 #include <QSignalBlocker>
+#include <QTimer>
 #include <QTreeWidget>
 
 #include "gts/annotate/document.h"
@@ -200,49 +201,73 @@ void NavigationController::showView(int sceneIndex, int viewIndex) {
   const QString what = QString("Loading %1, view %2")
                            .arg(QString::fromStdString(scene.name))
                            .arg(scene.views[std::size_t(viewIndex)].id);
-  statusLine_->setText(what + " …");
-  // A newer view load supersedes this one: the user moved on, its view is dropped.
   JobManager& jobs = context_.jobManager();
-  const JobPtr job = jobs.start(JobKind::ViewLoad, what, false);
   auto builder = builder_;
   const BundleBuilder::HypothesisInput input = inputFor(sceneIndex, viewIndex);
   auto timer = std::make_shared<QElapsedTimer>();
   timer->start();
+  const long serial = ++showSerial_;
+  // A view built ahead is shown on the next turn of the event loop, before the window repaints:
+  // going through a job would first draw "Loading ..." and the job's row, and in software
+  // OpenGL every repaint of the window costs tens of milliseconds.
+  if (auto ready = builder->ready(sceneIndex, viewIndex, input)) {
+    jobs.supersede(JobKind::ViewLoad);  // an older load would overwrite this view
+    QMetaObject::invokeMethod(
+        this,
+        [this, ready, timer, serial] {
+          if (serial == showSerial_) finishShow(ready, QString(), timer->elapsed());
+        },
+        Qt::QueuedConnection);
+    return;
+  }
+  // "Loading ..." only for a load that takes a while: most are over before it would be read,
+  // and the line drawn in between costs a repaint of the window.
+  QTimer::singleShot(Job::kQuietMs, this, [this, what, serial] {
+    if (serial == showSerial_ && context_.jobManager().running(JobKind::ViewLoad))
+      statusLine_->setText(what + " …");
+  });
+  // A newer view load supersedes this one: the user moved on, its view is dropped.
+  const JobPtr job = jobs.start(JobKind::ViewLoad, what, false);
   runJob<ViewBundle>(
       this, &jobs, job,
       [builder, input, sceneIndex, viewIndex](Job&) {
         return std::const_pointer_cast<ViewBundle>(builder->cached(sceneIndex, viewIndex, input));
       },
-      [this, timer](const Outcome<ViewBundle>& result) {
-        const SceneInfo& scene = dataset_->scenes()[std::size_t(currentScene_)];
-        if (!result.value) {
-          // The view the browser selects is the one shown, even when it cannot be loaded.
-          markBrowserItem(result.error);
-          statusLine_->setText(QString("%1 — scene %2, view %3: cannot be loaded")
-                                   .arg(QString::fromStdString(dataset_->root().string()))
-                                   .arg(scene.id)
-                                   .arg(scene.views[std::size_t(currentViewIndex_)].id));
-          Q_EMIT viewLoadFailed(currentScene_, currentViewIndex_, result.error);
-          context_.reportError("Cannot load view: " + result.error);
-          return;
-        }
-        markBrowserItem(QString());
-        Q_EMIT bundleLoaded(result.value);
-        const auto bundle = context_.currentBundle();
-        if (!bundle) return;
-        updateReviewCount();
-        survey_->setShown(bundle->sceneIndex, bundle->viewIndex);
-        const View& v = *bundle->view;
-        statusLine_->setText(QString("%1 — scene %2, view %3: %4 instances, %5 hypotheses (%6 ms)")
-                                 .arg(QString::fromStdString(dataset_->root().string()))
-                                 .arg(v.sceneId)
-                                 .arg(v.viewId)
-                                 .arg(v.instances.size())
-                                 .arg(bundle->hypotheses.size())
-                                 .arg(timer->elapsed()));
-        Q_EMIT viewShown(bundle->sceneIndex, bundle->viewIndex);
-        prefetchNext();
+      [this, timer, serial](const Outcome<ViewBundle>& result) {
+        if (serial == showSerial_) finishShow(result.value, result.error, timer->elapsed());
       });
+}
+
+void NavigationController::finishShow(const std::shared_ptr<const ViewBundle>& loaded,
+                                      const QString& error, qint64 elapsedMs) {
+  const SceneInfo& scene = dataset_->scenes()[std::size_t(currentScene_)];
+  if (!loaded) {
+    // The view the browser selects is the one shown, even when it cannot be loaded.
+    markBrowserItem(error);
+    statusLine_->setText(QString("%1 — scene %2, view %3: cannot be loaded")
+                             .arg(QString::fromStdString(dataset_->root().string()))
+                             .arg(scene.id)
+                             .arg(scene.views[std::size_t(currentViewIndex_)].id));
+    Q_EMIT viewLoadFailed(currentScene_, currentViewIndex_, error);
+    context_.reportError("Cannot load view: " + error);
+    return;
+  }
+  markBrowserItem(QString());
+  Q_EMIT bundleLoaded(loaded);
+  const auto bundle = context_.currentBundle();
+  if (!bundle) return;
+  updateReviewCount();
+  survey_->setShown(bundle->sceneIndex, bundle->viewIndex);
+  const View& v = *bundle->view;
+  statusLine_->setText(QString("%1 — scene %2, view %3: %4 instances, %5 hypotheses (%6 ms)")
+                           .arg(QString::fromStdString(dataset_->root().string()))
+                           .arg(v.sceneId)
+                           .arg(v.viewId)
+                           .arg(v.instances.size())
+                           .arg(bundle->hypotheses.size())
+                           .arg(elapsedMs));
+  Q_EMIT viewShown(bundle->sceneIndex, bundle->viewIndex);
+  prefetchNext();
 }
 
 }  // namespace gts::ui

@@ -52,6 +52,10 @@ class BundleBuilder {
                                     std::vector<std::string>* warnings = nullptr,
                                     Dataset::CacheUse cacheUse = Dataset::CacheUse::Keep);
 
+  // The cached bundle when it is built already (a view built ahead), else null; never waits.
+  std::shared_ptr<const ViewBundle> ready(int sceneIndex, int viewIndex,
+                                          const HypothesisInput& input);
+
   // build() through a small cache of recent bundles; a request for a bundle that another thread
   // is building (a prefetch of the next view, say) waits for that build instead of repeating it.
   std::shared_ptr<const ViewBundle> cached(int sceneIndex, int viewIndex,
@@ -68,6 +72,7 @@ class BundleBuilder {
   std::map<int, std::pair<int, std::shared_ptr<const Mesh>>> handles_;
 
   using CacheKey = std::tuple<int, int, long, bool, double, int, long>;
+  static CacheKey keyOf(int sceneIndex, int viewIndex, const HypothesisInput& input);
   std::mutex cacheMutex_;
   std::map<CacheKey, std::shared_future<std::shared_ptr<const ViewBundle>>> cache_;
   std::deque<CacheKey> cacheOrder_;  // oldest first

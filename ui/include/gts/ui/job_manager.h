@@ -28,6 +28,7 @@
 // a lane of their own that long jobs never fill. The survey has a third lane, one thread at idle
 // CPU priority: it uses only time that nothing else wants, and no other job runs on that thread
 // (a thread lowered to idle priority cannot be raised again without privileges).
+#include <QElapsedTimer>
 #include <QObject>
 #include <QString>
 #include <QThreadPool>
@@ -80,6 +81,12 @@ class Job : public ProgressSink {
   };
   Progress progress() const;
   JobState state() const { return state_; }  // GUI thread
+  // Milliseconds since it started.
+  qint64 ageMs() const { return age_.elapsed(); }
+  // A view load gets a status bar row only once it has run this long: most are over sooner, and
+  // a row that comes and goes repaints the whole window twice (tens of ms in software OpenGL).
+  static constexpr int kQuietMs = 250;
+  bool rowDelayed() const { return kind_ == JobKind::ViewLoad; }
 
  private:
   friend class JobManager;
@@ -90,6 +97,7 @@ class Job : public ProgressSink {
   mutable std::mutex mutex_;  // guards progress_
   Progress progress_;
   JobState state_ = JobState::Running;
+  QElapsedTimer age_;
 };
 
 using JobPtr = std::shared_ptr<Job>;
@@ -107,6 +115,9 @@ class JobManager : public QObject {
   // Starts a job under the rules: older jobs it supersedes are cancelled and dropped. Null when
   // a running job refuses it; `refusal` then says which.
   JobPtr start(JobKind kind, const QString& name, bool cancellable, QString* refusal = nullptr);
+  // Supersedes the running jobs of `kind` without starting one (what was asked of them is done
+  // another way: a view built ahead is shown at once).
+  void supersede(JobKind kind);
   // The job's work has delivered; false when it was superseded (drop the result).
   bool finish(const JobPtr& job, JobState state);
   bool isCurrent(const JobPtr& job) const;

@@ -2,7 +2,8 @@
 // The status bar's list of active jobs: one row per job the user can see (its name, its
 // progress, and Cancel when it can be cancelled), each row its own job's, so one job ending
 // never hides another's progress. Rows follow the manager; a timer on the GUI thread shows each
-// job's newest progress ten times a second (the workers never touch a widget).
+// job's newest progress ten times a second (the workers never touch a widget). A view load's
+// row comes only once it has run Job::kQuietMs.
 #include <QWidget>
 #include <map>
 
@@ -24,7 +25,8 @@ class JobsBar : public QWidget {
 
  private:
   void rebuild();
-  void refresh();
+  void refresh();  // each row's newest progress
+  void tick();     // the timer: rows due, or progress
 
   JobManager* jobs_;
   QHBoxLayout* layout_;
@@ -35,6 +37,7 @@ class JobsBar : public QWidget {
     QProgressBar* bar;
   };
   std::vector<Row> rows_;
+  bool waiting_ = false;
 };
 
 }  // namespace gts::ui

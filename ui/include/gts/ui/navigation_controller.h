@@ -85,6 +85,9 @@ class NavigationController : public QObject {
   void markBrowserItem(const QString& error);  // empty: the item looks normal again
   QTreeWidgetItem* currentBrowserItem() const;
   void prefetchNext();
+  // Shows what a view load delivered: its bundle, or (null) its error.
+  void finishShow(const std::shared_ptr<const ViewBundle>& loaded, const QString& error,
+                  qint64 elapsedMs);
 
   WindowContext& context_;
   const DetectionController& detection_;
@@ -96,6 +99,7 @@ class NavigationController : public QObject {
   QString attachedModels_;
   std::shared_ptr<BundleBuilder> builder_;
   int currentScene_ = -1, currentViewIndex_ = -1;
+  long showSerial_ = 0;  // of the newest showView(): an older one's delivery is dropped
 };
 
 }  // namespace ui
