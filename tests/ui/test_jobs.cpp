@@ -48,6 +48,28 @@ fs::path freshOutput(const char* name) {
   return out;
 }
 
+// Keeps every thread of a lane busy, with `more` tasks queued behind, until released (at the
+// latest when it goes, even when a check failed before).
+class Occupied {
+ public:
+  Occupied(QThreadPool* lane, int more) : lane_(lane) {
+    for (int i = 0; i < lane->maxThreadCount() + more; ++i)
+      lane->start([flag = release_] {
+        while (!*flag)
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      });
+  }
+  ~Occupied() {
+    release();
+    lane_->waitForDone();
+  }
+  void release() { *release_ = true; }
+
+ private:
+  QThreadPool* lane_;
+  std::shared_ptr<std::atomic<bool>> release_ = std::make_shared<std::atomic<bool>>(false);
+};
+
 // The status bar row of the job named `name`, or null.
 QWidget* rowOf(const JobsBar& bar, const QString& name) {
   for (int i = 0; i < bar.rowCount(); ++i)
@@ -190,13 +212,7 @@ class JobsTest : public QObject {
     // Going to another view leaves the export's row and Cancel (a view switch used to hide
     // both). The view's load is held back here (its lane is kept busy), so that it runs long
     // enough for a row of its own: a quick load gets none.
-    QThreadPool* lane = w.jobs()->lane(JobKind::ViewLoad);
-    std::atomic<bool> release{false};
-    for (int i = 0; i < lane->maxThreadCount(); ++i)
-      lane->start([&release] {
-        while (!release)
-          std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      });
+    Occupied busyLane(w.jobs()->lane(JobKind::ViewLoad), 0);
     QSignalSpy shown(&w, &MainWindow::viewShown);
     w.showView(0, 3);  // not built ahead (a view built ahead is shown at once, with no load)
     const QString load = "Loading T_01_synth, view 3";
@@ -210,7 +226,7 @@ class JobsTest : public QObject {
     QVERIFY(w.jobsBar()->isVisibleTo(&w));
     auto* cancel = row->findChild<QPushButton*>("JobCancel");
     QVERIFY(cancel && cancel->isVisibleTo(&w) && cancel->isEnabled());
-    release = true;
+    busyLane.release();
     QVERIFY(shown.wait(30000));
     QVERIFY(!rowOf(*w.jobsBar(), load));
     QVERIFY(rowOf(*w.jobsBar(), name) || !exported.isEmpty());
@@ -275,18 +291,10 @@ class JobsTest : public QObject {
     QThreadPool* longLane = w.jobs()->lane(JobKind::Export);
     QCOMPARE(longLane, w.jobs()->lane(JobKind::Detect));
     QVERIFY(longLane != w.jobs()->lane(JobKind::ViewLoad));
-    std::atomic<bool> release{false};
-    for (int i = 0; i < longLane->maxThreadCount() + 1; ++i)
-      longLane->start([&release] {
-        while (!release)
-          std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      });
+    Occupied busyLane(longLane, 1);
     QSignalSpy shown(&w, &MainWindow::viewShown);
     w.showView(0, 2);
-    const bool wasShown = shown.wait(20000);
-    release = true;
-    longLane->waitForDone();
-    QVERIFY(wasShown);
+    QVERIFY(shown.wait(20000));  // while the long lane is still full
     QCOMPARE(shown.front().at(1).toInt(), 2);
   }
 
