@@ -2,7 +2,9 @@
 // under the three label sets of the paper's Table IX, side by side: Original (every labelled
 // instance counts), Vis (fully occluded instances are not present) and Twenty (instances below
 // 20 % visible are don't-care: detecting them is neither a true nor a false positive). Given a
-// project file instead of a dataset, it scores the project's corrected ground truth.
+// project file instead of a dataset, it scores the project's corrected ground truth. Results of
+// the built-in detector (a breakdown RESULTS.json beside RESULTS.csv) are scored on the views the
+// detection ran on, as the GUI does: a run on some scenes does not miss every object of the rest.
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -13,6 +15,7 @@
 #include "gts/annotate/document.h"
 #include "gts/annotate/project.h"
 #include "gts/common/numbers.h"
+#include "gts/detect/breakdown.h"
 #include "gts/eval/evaluate.h"
 #include "gts/io/bop_results.h"
 #include "gts/io/open_dataset.h"
@@ -24,7 +27,7 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
   struct Args {
     std::string dataset, results;
     double translationTol = 0.03, minScore = -1e300, minVisible = 0.2;
-    bool perScene = false, quiet = false;
+    bool perScene = false, quiet = false, allViews = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -42,6 +45,9 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--min-visible", args->minVisible,
                   "Twenty: the visible fraction an instance needs to count (default 0.2)");
   cmd->add_flag("--scenes", args->perScene, "Also print the figures of every scene");
+  cmd->add_flag("--all-views", args->allViews,
+                "Score every view of the dataset, also when the results are a detection run "
+                "on some of its views (by default those views alone are scored)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
     // A project: its dataset, with the user's corrections applied to every view's labels.
@@ -60,9 +66,26 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
     const InstancesOf instancesOf = [&](std::size_t s, std::size_t v) {
       return document ? document->instances(s, v) : dataset->instances(s, v);
     };
-    const BopResults results = readBopResults(args->results);
+    BopResults results = readBopResults(args->results);
     for (const auto& note : results.notes)
       std::cerr << "note: " << note << "\n";
+    // A detection run lists the views it ran on in its breakdown, those where it found nothing
+    // too (the CSV has no row for them).
+    ViewScope scope = ViewScope::AllViews;
+    const std::filesystem::path breakdown = detect::breakdownFileOf(args->results);
+    if (!args->allViews && std::filesystem::exists(breakdown)) {
+      const detect::DetectionRun run = detect::readDetectionBreakdown(breakdown);
+      for (const auto& [key, view] : run.views) {
+        (void)view;
+        if (!results.hypotheses.hasView(key.first, key.second))
+          results.hypotheses.setView(key.first, key.second, {});
+      }
+      scope = ViewScope::ViewsWithHypotheses;
+      std::cerr << "scoring the " << run.views.size()
+                << (run.views.size() == 1 ? " view" : " views")
+                << " the detection ran on (listed in " << breakdown.string()
+                << "); --all-views scores every view\n";
+    }
     MatchOptions options;
     options.translationTolerance = args->translationTol;
     options.minScore = args->minScore;
@@ -73,8 +96,8 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
     std::vector<std::pair<LabelSet, Evaluation>> all;
     for (LabelSet set : {LabelSet::Original, LabelSet::Vis, LabelSet::Twenty}) {
       SubProgress part(progress, all.size() / 3.0, (all.size() + 1) / 3.0);
-      all.emplace_back(set,
-                       evaluate(*dataset, instancesOf, results.hypotheses, options, set, part));
+      all.emplace_back(
+          set, evaluate(*dataset, instancesOf, results.hypotheses, options, set, part, scope));
     }
     progress.done();
     for (const auto& [set, e] : all) {

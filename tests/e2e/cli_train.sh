@@ -5,7 +5,7 @@
 source "$(dirname "$0")/lib.sh"
 D="$WORK/small"
 M="$WORK/models"
-expect_exit 0 "$CLI" synth --preset small --objects 3 --scenes 1 --views 2 --out "$D" --quiet
+expect_exit 0 "$CLI" synth --preset small --objects 3 --scenes 2 --views 1 --out "$D" --quiet
 expect_exit 0 "$CLI" train "$D" --out "$M" --quiet
 grep -qE '^trained 3 objects from [0-9]+ views in [0-9.]+ s \([0-9.]+ s per object\)$' \
   "$WORK/out" || fail "summary line"
@@ -28,6 +28,18 @@ head -1 "$WORK/res.csv" | grep -q '^scene_id,im_id,obj_id,score,R,t,time$' || fa
 grep -q '"clusters"' "$WORK/res.json" || fail "breakdown"
 grep -q '"rule"' "$WORK/res.json" || fail "rule in breakdown"
 expect_exit 0 "$CLI" score "$D" --results "$WORK/res.csv"
+expect_in "$WORK/err" "scoring the 2 views the detection ran on"
+# A run on one scene is scored on that scene's views alone (its breakdown lists them): it used
+# to count every object of the other scene as missed, as --all-views still does.
+expect_exit 0 "$CLI" detect "$D" --models "$M" --out "$WORK/one.csv" --scenes 1 --quiet
+grep -qE '^detected [0-9]+ objects in 1 view' "$WORK/out" || fail "detect --scenes summary"
+expect_exit 0 "$CLI" score "$D" --results "$WORK/one.csv" --quiet
+expect_in "$WORK/err" "scoring the 1 view the detection ran on"
+fn_run=$(awk '$1 == "original" {print $4}' "$WORK/out")
+expect_exit 0 "$CLI" score "$D" --results "$WORK/one.csv" --all-views --quiet
+fn_all=$(awk '$1 == "original" {print $4}' "$WORK/out")
+[ -n "$fn_run" ] && [ "$fn_all" -gt "$fn_run" ] ||
+  fail "--all-views must count the unrun scene's objects as missed ($fn_all vs $fn_run)"
 expect_exit 1 "$CLI" detect "$D" --models "$M" --out "$WORK/res.csv" --quiet
 expect_in "$WORK/err" "pass --force"
 expect_exit 0 "$CLI" synth --preset small --objects 3 --scenes 1 --views 1 --seed 7 --out "$WORK/other" --quiet
