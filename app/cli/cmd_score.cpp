@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <locale>
+#include <set>
 #include <sstream>
 
 #include "commands.h"
@@ -27,6 +28,7 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
   struct Args {
     std::string dataset, results;
     double translationTol = 0.03, minScore = -1e300, minVisible = 0.2;
+    std::string targets;
     bool perScene = false, quiet = false, allViews = false;
   };
   auto args = std::make_shared<Args>();
@@ -45,9 +47,12 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--min-visible", args->minVisible,
                   "Twenty: the visible fraction an instance needs to count (default 0.2)");
   cmd->add_flag("--scenes", args->perScene, "Also print the figures of every scene");
-  cmd->add_flag("--all-views", args->allViews,
-                "Score every view of the dataset, also when the results are a detection run "
-                "on some of its views (by default those views alone are scored)");
+  auto* all = cmd->add_flag("--all-views", args->allViews,
+                            "Score every view of the dataset: a view without results misses all "
+                            "its objects (by default only the views the results cover count)");
+  cmd->add_option("--targets", args->targets,
+                  "BOP test targets file (test_targets_bop19.json): score the views it lists")
+      ->excludes(all);
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
     // A project: its dataset, with the user's corrections applied to every view's labels.
@@ -69,22 +74,35 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
     BopResults results = readBopResults(args->results);
     for (const auto& note : results.notes)
       std::cerr << "note: " << note << "\n";
-    // A detection run lists the views it ran on in its breakdown, those where it found nothing
-    // too (the CSV has no row for them).
-    ViewScope scope = ViewScope::AllViews;
+    // Which views count. A results file on part of a dataset (one scene, a shard, a quick trial)
+    // must not miss every object of the others: by default the views the results cover are
+    // scored - for a detection run, the views its breakdown lists (those where it found nothing
+    // too, which have no row); a BOP targets file names them instead; --all-views scores all.
+    ViewScope scope = ViewScope::ViewsWithHypotheses;
+    std::string which;
     const std::filesystem::path breakdown = detect::breakdownFileOf(args->results);
-    if (!args->allViews && std::filesystem::exists(breakdown)) {
-      const detect::DetectionRun run = detect::readDetectionBreakdown(breakdown);
-      for (const auto& [key, view] : run.views) {
-        (void)view;
+    if (args->allViews) {
+      scope = ViewScope::AllViews;
+      which = "every view of the dataset (a view without results misses all its objects)";
+    } else if (!args->targets.empty()) {
+      const auto targets = readBopTargetViews(args->targets);
+      const std::set<HypothesisSet::ViewKey> wanted(targets.begin(), targets.end());
+      for (const auto& key : results.hypotheses.viewKeys())
+        if (!wanted.count(key)) results.hypotheses.eraseView(key.first, key.second);
+      for (const auto& key : targets)
         if (!results.hypotheses.hasView(key.first, key.second))
           results.hypotheses.setView(key.first, key.second, {});
-      }
-      scope = ViewScope::ViewsWithHypotheses;
-      std::cerr << "scoring the " << run.views.size()
-                << (run.views.size() == 1 ? " view" : " views")
-                << " the detection ran on (listed in " << breakdown.string()
-                << "); --all-views scores every view\n";
+      which = "the views " + args->targets + " lists";
+    } else if (std::filesystem::exists(breakdown)) {
+      const detect::DetectionRun run = detect::readDetectionBreakdown(breakdown);
+      for (const auto& entry : run.views)
+        if (!results.hypotheses.hasView(entry.first.first, entry.first.second))
+          results.hypotheses.setView(entry.first.first, entry.first.second, {});
+      which = "the views the detection ran on (listed in " + breakdown.string() + ")";
+    } else {
+      which =
+          "the views the results cover (--targets FILE: the views a BOP targets file lists; "
+          "--all-views: every view)";
     }
     MatchOptions options;
     options.translationTolerance = args->translationTol;
@@ -125,6 +143,13 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
             << " declared detections stand on one of the " << dataset->imposters.size()
             << " recorded imposters ("
             << formatFixed(declared > 0 ? 100.0 * c.onImposters / declared : 0.0, 2) << " %)\n";
+      std::cout << row.str();
+    }
+    {
+      std::ostringstream row;
+      row.imbue(std::locale::classic());
+      row << "views evaluated: " << all.front().second.views.size() << " of "
+          << dataset->viewCount() << " - " << which << "\n";
       std::cout << row.str();
     }
     if (args->perScene) {

@@ -21,6 +21,31 @@ expect_row "$WORK/out" twenty '$5 != 0 && $3 == 0' \
 grep -Eq '^imposters: 0 of [0-9]+ declared detections stand on one of the [1-9][0-9]* recorded imposters \(0\.00 %\)$' \
   "$WORK/out" || fail "score must count the detections on the generator's imposters"
 
+grep -qE '^views evaluated: ([0-9]+) of \1 - the views the results cover' "$WORK/out" ||
+  fail "results on every view: every view evaluated"
+
+# Results of one view only score that view (they used to miss every object of all the others);
+# a BOP targets file names the views to score, and a target view without results misses its
+# objects.
+key=$(sed -n 2p "$R" | cut -d, -f1,2)
+{ head -1 "$R"; grep "^$key," "$R"; } > "$WORK/one_view.csv"
+expect_exit 0 "$CLI" score "$D" --results "$WORK/one_view.csv" --quiet
+expect_row "$WORK/out" original '$3 == 0 && $4 == 0 && $8 == "1.0000"' \
+  "one view's results: the views without results must not be scored"
+grep -qE '^views evaluated: 1 of [0-9]+ - the views the results cover' "$WORK/out" ||
+  fail "one view evaluated"
+other=$(sed -n '2,$p' "$R" | cut -d, -f1,2 | grep -v "^$key\$" | head -1)
+target() { echo "{\"scene_id\": ${1%,*}, \"im_id\": ${1#*,}, \"obj_id\": 1, \"inst_count\": 1}"; }
+echo "[$(target "$key"), $(target "$other")]" > "$WORK/targets.json"
+expect_exit 0 "$CLI" score "$D" --results "$WORK/one_view.csv" --targets "$WORK/targets.json" --quiet
+expect_row "$WORK/out" original '$3 == 0 && $4 > 0' \
+  "targets: the target view without results must miss its objects"
+expect_in "$WORK/out" "views evaluated: 2 of"
+echo '[{"scene_id": 1, "im_id": "x", "obj_id": 1}]' > "$WORK/bad_targets.json"
+expect_exit 1 "$CLI" score "$D" --results "$WORK/one_view.csv" --targets "$WORK/bad_targets.json"
+expect_in "$WORK/err" "bad_targets.json"
+expect_in "$WORK/err" "im_id"
+
 # A project that removes one labelled instance the results detect: scored on the project, that
 # detection is a false positive under the original labels; the dataset's own score is unchanged.
 first=$(ls "$D"/annotations/T_*/cloud_*_object_*_*.txt | grep -v occlusion | sed -n 1p)

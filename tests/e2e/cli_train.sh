@@ -28,15 +28,16 @@ head -1 "$WORK/res.csv" | grep -q '^scene_id,im_id,obj_id,score,R,t,time$' || fa
 grep -q '"clusters"' "$WORK/res.json" || fail "breakdown"
 grep -q '"rule"' "$WORK/res.json" || fail "rule in breakdown"
 expect_exit 0 "$CLI" score "$D" --results "$WORK/res.csv"
-expect_in "$WORK/err" "scoring the 2 views the detection ran on"
+expect_in "$WORK/out" "views evaluated: 2 of 2 - the views the detection ran on"
 # A run on one scene is scored on that scene's views alone (its breakdown lists them): it used
 # to count every object of the other scene as missed, as --all-views still does.
 expect_exit 0 "$CLI" detect "$D" --models "$M" --out "$WORK/one.csv" --scenes 1 --quiet
 grep -qE '^detected [0-9]+ objects in 1 view' "$WORK/out" || fail "detect --scenes summary"
 expect_exit 0 "$CLI" score "$D" --results "$WORK/one.csv" --quiet
-expect_in "$WORK/err" "scoring the 1 view the detection ran on"
+expect_in "$WORK/out" "views evaluated: 1 of 2 - the views the detection ran on"
 fn_run=$(awk '$1 == "original" {print $4}' "$WORK/out")
 expect_exit 0 "$CLI" score "$D" --results "$WORK/one.csv" --all-views --quiet
+expect_in "$WORK/out" "views evaluated: 2 of 2 - every view"
 fn_all=$(awk '$1 == "original" {print $4}' "$WORK/out")
 [ -n "$fn_run" ] && [ "$fn_all" -gt "$fn_run" ] ||
   fail "--all-views must count the unrun scene's objects as missed ($fn_all vs $fn_run)"

@@ -34,6 +34,7 @@
 #include "gts/ui/instance_table.h"
 #include "gts/ui/main_window.h"
 #include "gts/ui/measure_controller.h"
+#include "gts/ui/score_panel.h"
 #include "gts/ui/shortcuts_dialog.h"
 #include "gts/ui/split_layout.h"
 #include "gts/ui/view_bundle.h"
@@ -593,6 +594,12 @@ class MainWindowTest : public QObject {
       missed += m;
     QCOMPARE(missed, int(gt.size()) - 1);
     QVERIFY(!b->missed[0]);
+    // The file covers this one view: the Scores dock counts it alone (every other view's objects
+    // used to count as missed), and says so.
+    QTRY_VERIFY_WITH_TIMEOUT(
+        w.scorePanel()->summary().contains(QString("over 1 of %1 views").arg(d.viewCount())),
+        20000);
+    QCOMPARE(w.scorePanel()->totals()[0].falseNegatives, int(gt.size()) - 1);
     QCOMPARE(w.hypothesisTable()->rowCount(), 3);
     // Selecting the true positive selects its instance in every view.
     w.selectHypothesis(0);
@@ -646,6 +653,15 @@ class MainWindowTest : public QObject {
     QCOMPARE(failedProject.count(), 1);
     QVERIFY(again.lastError().contains("broken.gtsproj"));
     QCOMPARE(again.projectFile(), project);
+
+    // A view the results do not cover marks none of its objects missed.
+    const int other = view == 0 ? 1 : 0;
+    shownAgain.clear();
+    again.showView(scene, other);
+    QVERIFY(shownAgain.wait(20000));
+    QVERIFY(!again.currentBundle()->view->instances.empty());
+    for (bool m : again.currentBundle()->missed)
+      QVERIFY(!m);
   }
 };
 

@@ -153,8 +153,11 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
       bundle->hypothesisMasks.push_back(mask);
       bundle->hypotheses.push_back(std::move(o));
     }
-    for (std::size_t i = 0; i < view.instances.size(); ++i)
-      bundle->missed[i] = match.instances[i].status == GtStatus::Missed;
+    // Missed only where the results cover the view: a view a partial run did not reach (or an
+    // imported file has no row for) misses nothing, as the Scores dock counts it.
+    if (input.hypotheses->hasView(view.sceneId, view.viewId))
+      for (std::size_t i = 0; i < view.instances.size(); ++i)
+        bundle->missed[i] = match.instances[i].status == GtStatus::Missed;
   }
 
   bundle->detections = input.detections;

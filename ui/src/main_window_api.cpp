@@ -169,9 +169,6 @@ long MainWindow::revision() const {
 std::shared_ptr<const HypothesisSet> MainWindow::loadedHypotheses() const {
   return detection_->hypotheses();
 }
-bool MainWindow::resultsAreARun() const {
-  return detection_->isARun();
-}
 
 std::optional<InstanceKey> MainWindow::selectedKey() const {
   const AnnotationDocument* document = annotation_->document();

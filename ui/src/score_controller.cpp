@@ -60,10 +60,11 @@ void ScoreController::rescore() {
   // Actions, not entries: one pose edit over a scene's views is one edit (of several entries).
   const int edits = int(document->changeLog().actionCount());
   const int hypothesisCount = int(hypotheses->size());
-  // The built-in detector's results count only where it ran; an imported file lists only the
-  // images with estimates, so there every view counts.
-  const ViewScope scope =
-      context_.resultsAreARun() ? ViewScope::ViewsWithHypotheses : ViewScope::AllViews;
+  // Only the views the results cover count (the built-in detector's: where it ran, found
+  // something or not; an imported file's: the images it has rows for), as `gtstudio-cli score`
+  // does: results on one scene must not miss every object of the others.
+  const ViewScope scope = ViewScope::ViewsWithHypotheses;
+  const int datasetViews = int(dataset->viewCount());
   const JobPtr job = context_.jobManager().start(JobKind::Score, "Scoring the detections", false);
   runJob<Scores>(
       this, &context_.jobManager(), job,
@@ -83,7 +84,8 @@ void ScoreController::rescore() {
         }
         return out;
       },
-      [this, request, edits, hypothesisCount, options](const Outcome<Scores>& result) {
+      [this, request, edits, hypothesisCount, options,
+       datasetViews](const Outcome<Scores>& result) {
         if (request != request_) return;  // the labels changed again meanwhile
         if (!result.value) {
           panel_->clearScores("Scoring failed: " + result.error);
@@ -91,14 +93,16 @@ void ScoreController::rescore() {
         }
         auto plural = [](int n) { return n == 1 ? QString() : QString("s"); };
         const int views = result.value->views;
-        QString summary =
-            QString("%1 hypothes%2 over %3 view%4; corrected labels (%5 logged edit%6)")
-                .arg(hypothesisCount)
-                .arg(hypothesisCount == 1 ? "is" : "es")
-                .arg(views)
-                .arg(plural(views))
-                .arg(edits)
-                .arg(plural(edits));
+        QString summary = QString(
+                              "%1 hypothes%2 over %3 of %4 view%5 (the views the results cover); "
+                              "corrected labels (%6 logged edit%7)")
+                              .arg(hypothesisCount)
+                              .arg(hypothesisCount == 1 ? "is" : "es")
+                              .arg(views)
+                              .arg(datasetViews)
+                              .arg(plural(datasetViews))
+                              .arg(edits)
+                              .arg(plural(edits));
         if (options.minScore > -1e299)
           summary += QString("; score threshold %1").arg(generalText(options.minScore, 6));
         if (result.value->unknownViews > 0)

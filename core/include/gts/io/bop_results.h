@@ -38,6 +38,11 @@ struct BopResults {
 BopResults readBopResults(const std::filesystem::path& file,
                           const BopResultsReadOptions& options = {});
 
+// A BOP test targets file (test_targets_bop19.json: a list of {"scene_id", "im_id", "obj_id",
+// "inst_count"}): the images a results file is evaluated on, as (scene_id, im_id), ascending and
+// each once. Throws gts::Error naming the file and the entry that is wrong.
+std::vector<HypothesisSet::ViewKey> readBopTargetViews(const std::filesystem::path& file);
+
 struct BopResultsWriteOptions {
   // Only declared hypotheses by default: the file then says what the detector reports, and
   // reading it back gives the same declared set.

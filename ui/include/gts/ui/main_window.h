@@ -189,7 +189,6 @@ class MainWindow : public QMainWindow, private WindowContext {
   long revision() const override;
   JobManager& jobManager() const override { return *jobs_; }
   std::shared_ptr<const HypothesisSet> loadedHypotheses() const override;
-  bool resultsAreARun() const override;
   void reportError(const QString& message) override;
   void showStatus(const QString& message, int milliseconds = 0) override;
   bool dialogsEnabled() const override { return errorDialogs_; }

@@ -34,9 +34,6 @@ class WindowContext {
   // The detection results loaded (null: none) and the score below which they do not count.
   virtual std::shared_ptr<const HypothesisSet> loadedHypotheses() const = 0;
   virtual double scoreThreshold() const = 0;
-  // Whether they are the built-in detector's run (scored only on the views it ran on) rather
-  // than an imported file (scored on every view).
-  virtual bool resultsAreARun() const = 0;
   virtual JobManager& jobManager() const = 0;
   // An error for the user: the status line, and a dialog unless dialogs are off (tests).
   virtual void reportError(const QString& message) = 0;
