@@ -42,7 +42,7 @@ set_source_files_properties(detect/refine.cpp PROPERTIES COMPILE_OPTIONS -Wno-ar
 gts_core_module(annotate PUBLIC_DEPS gts_dataset gts_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # eval also measures sensors (sensor_stats): PCL's plane RANSAC stays private.
 gts_core_module(eval PUBLIC_DEPS gts_dataset
-  PRIVATE_DEPS gts_pcl opencv_imgproc)
+  PRIVATE_DEPS gts_pcl opencv_imgproc opencv_flann)
 # Pose alignment (ICP snap, point-pair placement): PCL stays private, as in io.
 # The project finds PCL's common/io/filters only; registration (ICP) is linked by library name,
 # which resolves to PCL's imported target if that component is ever found too.
