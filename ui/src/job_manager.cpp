@@ -47,11 +47,6 @@ bool JobManager::isLong(JobKind kind) {
   }
 }
 
-int JobManager::busyThreads() const {
-  return interactiveLane_.activeThreadCount() + longLane_.activeThreadCount() +
-         idleLane_.activeThreadCount();
-}
-
 JobManager::~JobManager() {
   cancelAllAndWait();
 }

@@ -69,9 +69,6 @@ class DetectionController : public QObject {
   // Writes the loaded run (built-in results) as `csv` and its breakdown beside it; false with
   // the error reported when it fails or there is no run.
   bool saveResults(const QString& csv);
-  // Whether the loaded results are the built-in detector's (run here, or read back with their
-  // breakdown), which cover only the views it ran on.
-  bool isARun() const { return !breakdowns_.empty(); }
   // Whether the loaded results are a run not yet written to a file.
   bool hasUnsavedRun() const { return unsavedRun_; }
   // For a project being saved as `projectFile`: writes an unsaved run beside it

@@ -21,13 +21,13 @@
 //   supersedes an older survey and runs alongside everything else; its owner starts it only
 //   while no other job is active (ReviewSurvey).
 //
-// Lanes: the work of a job runs on one of two thread pools of the manager. Long jobs (export,
+// Lanes: the work of a job runs on one of the manager's thread pools. Long jobs (export,
 // whole-dataset labels, training, detection) hold a thread each for as long as they run; with one
 // pool of one thread per core, two of them left every view load waiting until one ended. The
 // jobs a user waits for at once (open, view load, prefetch, import, scoring, snap) therefore have
-// a lane of their own that long jobs never fill. The survey has a third lane, one thread at idle
-// CPU priority: it uses only time that nothing else wants, and no other job runs on that thread
-// (a thread lowered to idle priority cannot be raised again without privileges).
+// a lane of their own that long jobs never fill. The survey has a third lane, one thread at a lower
+// CPU priority (nice 10): it uses time that nothing else wants, and no other job runs on that
+// thread (a thread's priority, once lowered, cannot be raised again without privileges).
 #include <QElapsedTimer>
 #include <QObject>
 #include <QString>
@@ -136,8 +136,6 @@ class JobManager : public QObject {
   }
   // Whether a job other than a survey is active.
   bool busy() const;
-  // Threads busy on both lanes (0 once the window's jobs have all returned).
-  int busyThreads() const;
 
  Q_SIGNALS:
   void changed();  // a job started or ended
