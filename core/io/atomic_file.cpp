@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "file_exists.h"
 #include "gts/common/error.h"
 #include "gts/io/staged_folder.h"
 
@@ -51,7 +52,7 @@ void writeAtomically(const fs::path& target, const std::function<void(const fs::
     fs::remove(tmp, ec);
     throw;
   }
-  if (!fs::exists(tmp)) throw Error(target, "the writer produced no file");
+  if (!detail::fileExists(tmp)) throw Error(target, "the writer produced no file");
   const bool durableLater = insideStagedFolder(target);
   if (!durableLater && !syncPath(tmp, false)) {
     const std::string why = std::strerror(errno);
@@ -78,7 +79,8 @@ void writeTextAtomically(const fs::path& target, const std::string& text) {
 std::string readTextFile(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) {
-    throw Error(file, fs::exists(file) ? "cannot be read (permission?)" : "file does not exist");
+    throw Error(file,
+                detail::fileExists(file) ? "cannot be read (permission?)" : "file does not exist");
   }
   std::ostringstream ss;
   ss << in.rdbuf();

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "bop_json.h"
+#include "file_exists.h"
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
 #include "gts/io/bop_format.h"
@@ -77,9 +78,9 @@ std::vector<ObjectModel> readModels(const fs::path& root, std::vector<std::strin
   std::map<int, ObjectModel> models;
   auto meshOf = [&](int id) {
     const fs::path ply = folder / ("obj_" + id6(id) + ".ply");
-    return fs::exists(ply) ? ply : fs::path();
+    return detail::fileExists(ply) ? ply : fs::path();
   };
-  if (fs::exists(infoFile)) {
+  if (detail::fileExists(infoFile)) {
     const json info = readJsonFile(infoFile);
     requireObject(info, infoFile, "");
     for (const auto& [key, entry] : info.items()) {

@@ -13,6 +13,7 @@
 #include "bop_index.h"
 #include "bop_json.h"
 #include "bop_training_views.h"
+#include "file_exists.h"
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
 #include "gts/dataset/plausible.h"
@@ -138,7 +139,7 @@ class BopBackend : public DatasetBackend {
     bool any = false;
     for (std::size_t i = 0; i < masks.size(); ++i) {
       const fs::path file = folder / (id6(imId) + "_" + id6(int(i)) + ".png");
-      if (!fs::exists(file)) continue;
+      if (!detail::fileExists(file)) continue;
       masks[i] = bop::readImage(file, cv::IMREAD_GRAYSCALE);
       if (masks[i].size() != v.color.size())
         throw Error(file, "is " + sizeText(masks[i]) + " but the image is " + sizeText(v.color));
@@ -156,7 +157,7 @@ SceneInfo readScene(int sceneId, const fs::path& folder, const LabelSidecar& sid
   scene.folder = folder;
 
   const fs::path camFile = folder / "scene_camera.json";
-  if (!fs::exists(camFile))
+  if (!detail::fileExists(camFile))
     throw Error(camFile, "file does not exist (every BOP scene folder needs one)");
   const json cams = bop::readJsonFile(camFile);
   bop::requireObject(cams, camFile, "");
@@ -193,11 +194,11 @@ SceneInfo readScene(int sceneId, const fs::path& folder, const LabelSidecar& sid
             [](const ViewInfo& a, const ViewInfo& b) { return a.id < b.id; });
 
   const fs::path gtFile = folder / "scene_gt.json";
-  if (!fs::exists(gtFile)) return scene;  // a split without ground truth
+  if (!detail::fileExists(gtFile)) return scene;  // a split without ground truth
   const json gts = bop::readJsonFile(gtFile);
   bop::requireObject(gts, gtFile, "");
   const fs::path infoFile = folder / "scene_gt_info.json";
-  const json infos = fs::exists(infoFile) ? bop::readJsonFile(infoFile) : json::object();
+  const json infos = detail::fileExists(infoFile) ? bop::readJsonFile(infoFile) : json::object();
   bop::requireObject(infos, infoFile, "");
   for (const auto& [key, list] : gts.items()) {
     const int imId = bop::idFromKey(key, gtFile);
@@ -227,7 +228,7 @@ SceneInfo readScene(int sceneId, const fs::path& folder, const LabelSidecar& sid
 
 std::optional<cv::Size> readCameraJsonSize(const fs::path& root) {
   const fs::path file = root / "camera.json";
-  if (!fs::exists(file)) return std::nullopt;
+  if (!detail::fileExists(file)) return std::nullopt;
   const json j = bop::readJsonFile(file);
   if (!j.contains("width") || !j.contains("height")) return std::nullopt;
   return cv::Size(bop::integer(j, "width", file, ""), bop::integer(j, "height", file, ""));

@@ -8,6 +8,7 @@
 #include "bop_images.h"
 #include "bop_index.h"
 #include "bop_json.h"
+#include "file_exists.h"
 #include "gts/common/error.h"
 #include "gts/dataset/plausible.h"
 #include "gts/io/bop_format.h"
@@ -27,7 +28,7 @@ std::string sizeText(const cv::Mat& m) {
 fs::path maskFile(const fs::path& scene, int im, std::size_t k) {
   const std::string name = id6(im) + "_" + id6(int(k)) + ".png";
   const fs::path visib = scene / "mask_visib" / name;
-  return fs::exists(visib) ? visib : scene / "mask" / name;
+  return detail::fileExists(visib) ? visib : scene / "mask" / name;
 }
 
 }  // namespace
@@ -57,7 +58,7 @@ void addTrainingViews(const fs::path& split, std::vector<ObjectModel>& models,
   int added = 0;
   for (const auto& [sceneId, folder] : sceneFolders(split)) {
     const fs::path camFile = folder / "scene_camera.json", gtFile = folder / "scene_gt.json";
-    if (!fs::exists(camFile) || !fs::exists(gtFile)) {
+    if (!detail::fileExists(camFile) || !detail::fileExists(gtFile)) {
       notes.push_back("BOP: " + folder.string() +
                       " lacks scene_camera.json or scene_gt.json: no training views read there");
       continue;

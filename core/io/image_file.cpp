@@ -2,6 +2,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "file_exists.h"
 #include "gts/common/error.h"
 
 namespace fs = std::filesystem;
@@ -9,7 +10,7 @@ namespace fs = std::filesystem;
 namespace gts::detail {
 
 cv::Mat readImage(const fs::path& file, int flags) {
-  if (!fs::exists(file)) throw Error(file, "file does not exist");
+  if (!detail::fileExists(file)) throw Error(file, "file does not exist");
   cv::Mat m;
   try {
     m = cv::imread(file.string(), flags);

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "file_exists.h"
 #include "gts/common/error.h"
 #include "gts/dataset/plausible.h"
 #include "gts/io/atomic_file.h"
@@ -74,7 +75,7 @@ void LabelSidecar::apply(int sceneId, int viewId, GtInstance& inst) const {
 LabelSidecar LabelSidecar::read(const fs::path& datasetRoot) {
   const fs::path file = datasetRoot / kFileName;
   LabelSidecar sidecar;
-  if (!fs::exists(file)) return sidecar;
+  if (!detail::fileExists(file)) return sidecar;
   try {
     const json j = json::parse(readTextFile(file));
     if (j.contains("generator")) sidecar.generator = j.at("generator").get<std::string>();

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
+#include "file_exists.h"
 #include "gts/common/error.h"
 #include "gts/dataset/plausible.h"
 #include "gts/io/atomic_file.h"
@@ -21,7 +22,7 @@ Mesh readMesh(const fs::path& file, double scale) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
-  if (!fs::exists(file)) throw Error(file, "file does not exist");
+  if (!detail::fileExists(file)) throw Error(file, "file does not exist");
   Mesh mesh;
   if (ext == ".ply")
     mesh = detail::readPly(file, scale);
@@ -45,7 +46,7 @@ namespace detail {
 
 cv::Mat readTexture(const fs::path& mesh, const std::string& name) {
   const fs::path texture = mesh.parent_path() / name;
-  if (!fs::exists(texture))
+  if (!detail::fileExists(texture))
     throw Error(mesh, "names texture '" + name + "' but " + texture.string() + " does not exist");
   try {
     return readImage(texture, cv::IMREAD_COLOR);

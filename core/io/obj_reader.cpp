@@ -12,6 +12,7 @@
 #include <tuple>
 #include <vector>
 
+#include "file_exists.h"
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
 #include "mesh_formats.h"
@@ -141,7 +142,8 @@ Mesh buildMesh(const std::vector<Eigen::Vector3f>& positions,
 Mesh readObj(const fs::path& file, double scale) {
   std::ifstream in(file);
   if (!in)
-    throw Error(file, fs::exists(file) ? "cannot be opened (permission?)" : "file does not exist");
+    throw Error(
+        file, detail::fileExists(file) ? "cannot be opened (permission?)" : "file does not exist");
   std::vector<Eigen::Vector3f> positions, normals, colors;
   std::vector<Eigen::Vector2f> texcoords;
   std::vector<std::vector<Corner>> faces;

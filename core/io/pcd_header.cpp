@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "file_exists.h"
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
 
@@ -50,7 +51,8 @@ std::size_t PcdHeaderText::pointSize() const {
 PcdHeaderText parsePcdHeader(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in)
-    throw Error(file, fs::exists(file) ? "cannot be opened (permission?)" : "file does not exist");
+    throw Error(
+        file, detail::fileExists(file) ? "cannot be opened (permission?)" : "file does not exist");
   PcdHeaderText h;
   bool sawWidth = false, sawPoints = false, sawCount = false;
   std::size_t offset = 0;

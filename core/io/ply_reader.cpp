@@ -14,6 +14,7 @@
 #include <tuple>
 #include <vector>
 
+#include "file_exists.h"
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
 #include "mesh_formats.h"
@@ -261,8 +262,8 @@ Mesh readPly(const fs::path& file, double scale) {
   {
     std::ifstream in(file, std::ios::binary);
     if (!in)
-      throw Error(file,
-                  fs::exists(file) ? "cannot be opened (permission?)" : "file does not exist");
+      throw Error(file, detail::fileExists(file) ? "cannot be opened (permission?)"
+                                                 : "file does not exist");
     bytes.assign(std::istreambuf_iterator<char>(in), {});
   }
   const Header h = parseHeader(file, bytes);

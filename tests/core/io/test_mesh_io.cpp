@@ -224,6 +224,16 @@ TEST(MeshIo, BadInputNamesTheFile) {
                                       "element vertex 0\nproperty float x\nproperty float y\n"
                                       "property float z\nend_header\n";
   expectErrorNaming([&] { readMesh(dir / "notex.ply"); }, "gone.png");
+  // A texture name the system refuses (longer than NAME_MAX) made the existence check throw
+  // std::filesystem::filesystem_error instead of the reader's error.
+  const std::string longName(300, 't');
+  std::ofstream(dir / "longtex.ply") << "ply\nformat ascii 1.0\ncomment TextureFile " << longName
+                                     << "\nelement vertex 0\nproperty float x\nproperty float y\n"
+                                        "property float z\nend_header\n";
+  expectErrorNaming([&] { readMesh(dir / "longtex.ply"); }, "longtex.ply");
+  std::ofstream(dir / "longtex.mtl") << "newmtl a\nmap_Kd " << longName << ".png\n";
+  std::ofstream(dir / "longtex.obj") << "mtllib longtex.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  expectErrorNaming([&] { readMesh(dir / "longtex.obj"); }, "longtex.mtl");
   std::ofstream(dir / "bad.obj") << "v 0 0 0\nv 1 0 0\nf 1 2 7\n";
   expectErrorNaming([&] { readMesh(dir / "bad.obj"); }, "bad.obj");
   std::ofstream(dir / "mesh.stl") << "solid\n";
