@@ -31,6 +31,12 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d flan
 find_package(embree 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# liblinear (Debian's liblinear-dev) solves the blending ranking SVM; it ships no CMake config.
+find_path(LIBLINEAR_INCLUDE_DIR linear.h REQUIRED)
+find_library(LIBLINEAR_LIBRARY linear REQUIRED)
+add_library(gts_liblinear INTERFACE)
+target_include_directories(gts_liblinear SYSTEM INTERFACE ${LIBLINEAR_INCLUDE_DIR})
+target_link_libraries(gts_liblinear INTERFACE ${LIBLINEAR_LIBRARY})
 # Only the PCL modules the core uses; io pulls in VTK libraries underneath, which is fine: the
 # project's own core code includes no VTK header.
 find_package(PCL 1.12 REQUIRED COMPONENTS common io filters sample_consensus search kdtree segmentation

@@ -15,6 +15,7 @@ packages=(
   libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev
+  liblinear-dev
   clang libclang-rt-14-dev llvm
   xvfb xauth imagemagick
   fonts-dejavu-core

@@ -1,12 +1,14 @@
 // gtstudio-cli detect: the built-in detector on a dataset's test views, with trained models.
 #include <chrono>
 #include <iostream>
+#include <optional>
 #include <set>
 
 #include "commands.h"
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
 #include "gts/dataset/dataset.h"
+#include "gts/detect/blend.h"
 #include "gts/detect/breakdown.h"
 #include "gts/detect/params.h"
 #include "gts/detect/run.h"
@@ -19,7 +21,8 @@ namespace gts::cli {
 
 void addDetectCommand(CLI::App& app, int& exitCode) {
   struct Args {
-    std::string dataset, models, out, params;
+    std::string dataset, models, out, params, blending;
+    std::optional<double> blendThreshold;
     std::vector<int> scenes;
     int threads = 0;
     bool force = false, quiet = false;
@@ -38,6 +41,10 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
                   "defaults; unknown keys are an error)");
   cmd->add_option("--threads", args->threads, "Views detected at once (0 = all cores)")
       ->check(CLI::Range(0, 256));
+  cmd->add_option("--blending", args->blending,
+                  "none (the hand-set rules), blending, or blending+mf (needs train --blender)");
+  cmd->add_option("--blend-threshold", args->blendThreshold,
+                  "Blended score a detection needs (default: the parameters')");
   cmd->add_flag("--force", args->force, "Replace existing results files");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
@@ -45,13 +52,18 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
     const fs::path json = detect::breakdownFileOf(csv);
     for (const fs::path& f : {csv, json})
       if (fs::exists(f) && !args->force) throw Error(f, "exists; pass --force to replace it");
-    const detect::DetectorParams params =
+    detect::DetectorParams params =
         args->params.empty() ? detect::DetectorParams{} : detect::readDetectorParams(args->params);
+    if (!args->blending.empty()) params.blending = detect::blendMethodFromString(args->blending);
+    if (args->blendThreshold) params.rules.blendThreshold = *args->blendThreshold;
     StderrProgress progress(args->quiet);
     const auto dataset = openDataset(args->dataset);
     const detect::ModelSet models = detect::readModelSet(args->models);
     detect::requireCurrent(models, *dataset, args->models);
-    const detect::Detector detector(models, params);
+    std::optional<detect::BlenderSet> blenders;
+    if (params.blending != detect::BlendMethod::None)
+      blenders = detect::readBlenderSet(detect::blenderFileOf(args->models));
+    const detect::Detector detector(models, params, blenders ? &*blenders : nullptr);
 
     std::vector<detect::ViewIndex> items;
     const std::set<int> wanted(args->scenes.begin(), args->scenes.end());

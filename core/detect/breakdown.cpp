@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -47,7 +48,7 @@ Eigen::Isometry3d poseFrom(const json& j) {
 
 Rule ruleFrom(const std::string& s) {
   for (Rule r : {Rule::Declared, Rule::NoCandidate, Rule::TooFewInliers, Rule::RatioTest,
-                 Rule::ColorCheck, Rule::HalfOfScores})
+                 Rule::ColorCheck, Rule::HalfOfScores, Rule::BlendThreshold})
     if (s == toString(r)) return r;
   throw std::runtime_error("unknown rule \"" + s + "\"");
 }
@@ -89,6 +90,7 @@ json candidateJson(const CandidateResult& k) {
           {"pose_model_to_camera_3x4_m", poseJson(k.pose)},
           {"ransac_pose_3x4_m", poseJson(k.ransacPose)},
           {"metafeatures", meta},
+          {"blended", number(k.blended)},
           {"inliers_px_camera_model_m", inliers}};
 }
 
@@ -118,6 +120,7 @@ json viewJson(int sceneId, int viewId, const ViewDetections& d) {
          {"reason", r.decision.reason},
          {"ratio", number(r.decision.ratio)},
          {"color_ratio", number(r.decision.colorRatio)},
+         {"blended", number(r.decision.blended)},
          {"first_in", r.decision.firstIn}});
   }
   const Segmentation& s = d.segmentation;
@@ -146,6 +149,7 @@ CandidateResult candidateFrom(const json& j) {
   k.colorOnSurface = j.at("color_on_surface").get<int>();
   k.pose = poseFrom(j.at("pose_model_to_camera_3x4_m"));
   k.ransacPose = poseFrom(j.at("ransac_pose_3x4_m"));
+  k.blended = numberOr(j.value("blended", json(nullptr)), std::numeric_limits<double>::quiet_NaN());
   const json& meta = j.at("metafeatures");
   for (int i = 0; i < kMetafeatures; ++i)
     k.metafeatures[std::size_t(i)] = meta.at(metafeatureName(i)).get<double>();
@@ -213,6 +217,8 @@ ViewDetections viewFrom(const json& v) {
     r.decision.reason = c.at("reason").get<std::string>();
     r.decision.ratio = numberOr(c.at("ratio"), INFINITY);
     r.decision.colorRatio = numberOr(c.at("color_ratio"), 0.0);
+    r.decision.blended =
+        numberOr(c.value("blended", json(nullptr)), std::numeric_limits<double>::quiet_NaN());
     r.decision.firstIn = c.at("first_in").get<int>();
     d.clusters.push_back(std::move(r));
   }

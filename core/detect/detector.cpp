@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "gts/common/error.h"
+
 namespace gts::detect {
 
 namespace {
@@ -16,11 +18,7 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-// Metafeatures 1 and 2 of Table II: properties of the whole test image.
-struct ImageMetafeatures {
-  double medianSaturation = 0;  // HSV saturation in [0, 1]
-  double gradientShare = 0;     // pixels with gradient magnitude > 10 (grey levels)
-};
+}  // namespace
 
 ImageMetafeatures imageMetafeatures(const cv::Mat& bgr) {
   ImageMetafeatures m;
@@ -47,8 +45,6 @@ ImageMetafeatures imageMetafeatures(const cv::Mat& bgr) {
   return m;
 }
 
-}  // namespace
-
 const char* metafeatureName(int i) {
   static const char* names[kMetafeatures] = {"median_saturation", "gradient_share", "visible_ratio",
                                              "first_ransac",      "first_color",    "first_shape",
@@ -56,8 +52,33 @@ const char* metafeatureName(int i) {
   return i >= 0 && i < kMetafeatures ? names[i] : "?";
 }
 
-Detector::Detector(const ModelSet& models, DetectorParams params)
+RuleDecision decideCluster(ClusterResult& r, const RuleParams& rules, const Blender* blender) {
+  std::vector<CandidateScores> scores;
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    CandidateResult& c = r.candidates[i];
+    c.blended = blender ? blender->score(blendFeatures(blender->method, c, r.features))
+                        : std::numeric_limits<double>::quiet_NaN();
+    scores.push_back({int(i),
+                      c.ransac,
+                      {c.verification[0], c.verification[1], c.verification[2]},
+                      c.colorOnSurface,
+                      c.blended});
+  }
+  return blender ? applyBlendedRules(scores, r.features[1], rules)
+                 : applyRules(scores, r.features[1], rules);
+}
+
+Detector::Detector(const ModelSet& models, DetectorParams params, const BlenderSet* blenders)
     : models_(models), params_(std::move(params)) {
+  if (params_.blending != BlendMethod::None) {
+    if (!blenders)
+      throw Error(std::string("the method '") + toString(params_.blending) +
+                  "' needs a trained blender (gtstudio-cli train --blender)");
+    if (blenders->modelsHash != models_.inputHash)
+      throw Error("the blender was trained with other models (train it again with "
+                  "gtstudio-cli train --blender)");
+    blender_ = *blenders->of(params_.blending);
+  }
   // Test features must be described as the models' were: only where they are sampled is the
   // detector's own choice.
   const FeatureParams sampling = params_.features;
@@ -88,87 +109,100 @@ ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* c
   const ImageMetafeatures image = imageMetafeatures(view.color);
   for (const Cluster& cluster : out.segmentation.clusters) {
     checkCancel();
-    ClusterResult r;
-    t = Clock::now();
-    const FeatureInput in{view.color, view.cloud, cluster.mask, view.camera};
-    std::array<Features, kModalities> f;
-    for (int m = 0; m < kModalities; ++m) {
-      f[std::size_t(m)] = computeFeatures(Modality(m), in, params_.features);
-      r.features[std::size_t(m)] = f[std::size_t(m)].size();
-    }
-    out.times.features += since(t);
-    checkCancel();
-
-    t = Clock::now();
-    std::vector<PoseCandidate> poses = estimatePoses(*sift_, f[0], params_.pose, cancel);
-    out.times.pose += since(t);
-    if (int(poses.size()) > params_.verifyTop) poses.resize(std::size_t(params_.verifyTop));
-
-    t = Clock::now();
-    const std::array<const Features*, kModalities> test{&f[0], &f[1], &f[2]};
-    std::vector<CandidateScores> scores;
-    for (const PoseCandidate& p : poses) {
-      checkCancel();
-      CandidateResult c;
-      c.objectId = models_.objects[std::size_t(p.object)].objectId;
-      c.ransac = p.score;
-      c.pose = c.ransacPose = p.pose;
-      std::array<int, kModalities> onSurface{};
-      c.verification =
-          verify_->verify(p.object, p.pose, test, params_.pose.eps3d, tolerances_, &onSurface);
-      c.colorOnSurface = onSurface[1];
-      const Features& model = models_.objects[std::size_t(p.object)].of(Modality::Sift);
-      c.inliers.reserve(p.inliers.size());
-      for (std::size_t k = 0; k < p.inliers.size(); ++k) {
-        const std::size_t t = std::size_t(p.inliers[k]);
-        const cv::Point px = f[0].pixels[t];
-        c.inliers.push_back({Eigen::Vector2i(px.x, px.y), f[0].points[t],
-                             model.points[std::size_t(p.modelInliers[k])]});
-      }
-      r.candidates.push_back(c);
-      scores.push_back({int(r.candidates.size()) - 1,
-                        c.ransac,
-                        {c.verification[0], c.verification[1], c.verification[2]},
-                        c.colorOnSurface});
-    }
-    out.times.verification += since(t);
-    r.decision = applyRules(scores, r.features[1], params_.rules);
-    if (r.decision.declared) {
-      checkCancel();
-      t = Clock::now();
-      std::vector<Eigen::Vector3f> points;
-      points.reserve(cluster.pixels.size());
-      for (int px : cluster.pixels) {
-        const cv::Vec3f& q = view.cloud.at<cv::Vec3f>(px / view.cloud.cols, px % view.cloud.cols);
-        if (std::isfinite(q[2])) points.emplace_back(q[0], q[1], q[2]);
-      }
-      CandidateResult& d = r.candidates[std::size_t(r.decision.object)];
-      d.pose = refine_->refine(poses[std::size_t(r.decision.object)].object, d.ransacPose, points,
-                               params_.refine, cancel);
-      out.times.pose += since(t);
-    }
-
-    // Metafeatures (Table II), per candidate.
-    auto first = [&](auto score, const CandidateResult& c) {
-      return std::none_of(r.candidates.begin(), r.candidates.end(),
-                          [&](const CandidateResult& o) { return score(o) > score(c); });
-    };
-    for (std::size_t i = 0; i < r.candidates.size(); ++i) {
-      CandidateResult& c = r.candidates[i];
-      const int modelSize = models_.objects[std::size_t(poses[i].object)].of(Modality::Sift).size();
-      c.metafeatures = {
-          image.medianSaturation,
-          image.gradientShare,
-          modelSize > 0 ? double(cluster.pixels.size()) / modelSize : 0.0,
-          double(first([](const CandidateResult& o) { return o.ransac; }, c)),
-          double(first([](const CandidateResult& o) { return o.verification[1]; }, c)),
-          double(first([](const CandidateResult& o) { return o.verification[2]; }, c)),
-          double(first([](const CandidateResult& o) { return o.verification[0]; }, c))};
-    }
-    out.clusters.push_back(std::move(r));
+    out.clusters.push_back(detectCluster(view, cluster, image, out.times, cancel));
   }
   out.times.total = since(start);
   return out;
+}
+
+void Detector::setMetafeatures(ClusterResult& r, const Cluster& cluster,
+                               const ImageMetafeatures& image,
+                               const std::vector<PoseCandidate>& poses) const {
+  // Table II, per candidate.
+  auto first = [&](auto score, const CandidateResult& c) {
+    return std::none_of(r.candidates.begin(), r.candidates.end(),
+                        [&](const CandidateResult& o) { return score(o) > score(c); });
+  };
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    CandidateResult& c = r.candidates[i];
+    const int modelSize = models_.objects[std::size_t(poses[i].object)].of(Modality::Sift).size();
+    c.metafeatures = {
+        image.medianSaturation,
+        image.gradientShare,
+        modelSize > 0 ? double(cluster.pixels.size()) / modelSize : 0.0,
+        double(first([](const CandidateResult& o) { return o.ransac; }, c)),
+        double(first([](const CandidateResult& o) { return o.verification[1]; }, c)),
+        double(first([](const CandidateResult& o) { return o.verification[2]; }, c)),
+        double(first([](const CandidateResult& o) { return o.verification[0]; }, c))};
+  }
+}
+
+ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& cluster,
+                                      const ImageMetafeatures& image, StageTimes& times,
+                                      const ProgressSink* cancel) const {
+  auto checkCancel = [cancel] {
+    if (cancel) cancel->throwIfCancelled();
+  };
+  ClusterResult r;
+  auto t = Clock::now();
+  const FeatureInput in{view.color, view.cloud, cluster.mask, view.camera};
+  std::array<Features, kModalities> f;
+  for (int m = 0; m < kModalities; ++m) {
+    f[std::size_t(m)] = computeFeatures(Modality(m), in, params_.features);
+    r.features[std::size_t(m)] = f[std::size_t(m)].size();
+  }
+  times.features += since(t);
+  checkCancel();
+
+  t = Clock::now();
+  std::vector<PoseCandidate> poses = estimatePoses(*sift_, f[0], params_.pose, cancel);
+  times.pose += since(t);
+  if (int(poses.size()) > params_.verifyTop) poses.resize(std::size_t(params_.verifyTop));
+
+  t = Clock::now();
+  const std::array<const Features*, kModalities> test{&f[0], &f[1], &f[2]};
+  for (const PoseCandidate& p : poses) {
+    checkCancel();
+    CandidateResult c;
+    c.objectId = models_.objects[std::size_t(p.object)].objectId;
+    c.ransac = p.score;
+    c.pose = c.ransacPose = p.pose;
+    std::array<int, kModalities> onSurface{};
+    c.verification =
+        verify_->verify(p.object, p.pose, test, params_.pose.eps3d, tolerances_, &onSurface);
+    c.colorOnSurface = onSurface[1];
+    const Features& model = models_.objects[std::size_t(p.object)].of(Modality::Sift);
+    c.inliers.reserve(p.inliers.size());
+    for (std::size_t k = 0; k < p.inliers.size(); ++k) {
+      const std::size_t t = std::size_t(p.inliers[k]);
+      const cv::Point px = f[0].pixels[t];
+      c.inliers.push_back({Eigen::Vector2i(px.x, px.y), f[0].points[t],
+                           model.points[std::size_t(p.modelInliers[k])]});
+    }
+    r.candidates.push_back(c);
+  }
+  times.verification += since(t);
+  // The metafeatures first: the blended score is made of them (rank metafeatures are over the
+  // verified candidates).
+  setMetafeatures(r, cluster, image, poses);
+  r.decision = decideCluster(r, params_.rules, blender());
+  // The best candidate's pose is refined even when it is not declared: a threshold changed on
+  // the stored run (decideCluster) may declare it, and the window shows its pose either way.
+  if (r.decision.object >= 0) {
+    checkCancel();
+    t = Clock::now();
+    std::vector<Eigen::Vector3f> points;
+    points.reserve(cluster.pixels.size());
+    for (int px : cluster.pixels) {
+      const cv::Vec3f& q = view.cloud.at<cv::Vec3f>(px / view.cloud.cols, px % view.cloud.cols);
+      if (std::isfinite(q[2])) points.emplace_back(q[0], q[1], q[2]);
+    }
+    CandidateResult& d = r.candidates[std::size_t(r.decision.object)];
+    d.pose = refine_->refine(poses[std::size_t(r.decision.object)].object, d.ransacPose, points,
+                             params_.refine, cancel);
+    times.pose += since(t);
+  }
+  return r;
 }
 
 std::vector<Hypothesis> toHypotheses(const ViewDetections& d, int sceneId, int viewId) {
@@ -181,7 +215,7 @@ std::vector<Hypothesis> toHypotheses(const ViewDetections& d, int sceneId, int v
     h.viewId = viewId;
     h.objectId = c.objectId;
     h.pose = c.pose;
-    h.score = double(c.ransac);
+    h.score = std::isfinite(c.blended) ? c.blended : double(c.ransac);
     h.declared = r.decision.declared;
     h.time = d.times.total;
     h.source = HypothesisSource::BuiltIn;
@@ -190,6 +224,7 @@ std::vector<Hypothesis> toHypotheses(const ViewDetections& d, int sceneId, int v
         {"ransac", double(c.ransac)},           {"sift", double(c.verification[0])},
         {"color", double(c.verification[1])},   {"shape", double(c.verification[2])},
         {"color_ratio", r.decision.colorRatio}, {"ratio", r.decision.ratio}};
+    if (std::isfinite(c.blended)) h.modalityScores["blended"] = c.blended;
     for (int i = 0; i < kMetafeatures; ++i)
       h.metafeatures[metafeatureName(i)] = c.metafeatures[std::size_t(i)];
     out.push_back(std::move(h));

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <variant>
 
@@ -61,7 +62,8 @@ std::vector<Section> sectionsOf(DetectorParams& p) {
       {"rules",
        {{"r_nn", &p.rules.rNN, 0},
         {"r_color", &p.rules.rColor, 0},
-        {"min_ransac", &p.rules.minRansac, 0}}},
+        {"min_ransac", &p.rules.minRansac, 0},
+        {"blend_threshold", &p.rules.blendThreshold, -std::numeric_limits<double>::infinity()}}},
   };
 }
 
@@ -106,11 +108,21 @@ DetectorParams parseDetectorParams(const std::string& text, const std::filesyste
       assign({"verify_top", &base.verifyTop, 1}, value, source, "verify_top");
       continue;
     }
+    if (key == "blending") {
+      if (!value.is_string())
+        throw Error(source, "blending must be \"none\", \"blending\" or \"blending+mf\"");
+      try {
+        base.blending = blendMethodFromString(value.get<std::string>());
+      } catch (const Error& e) {
+        throw Error(source, e.what());
+      }
+      continue;
+    }
     auto s = std::find_if(sections.begin(), sections.end(),
                           [&](const Section& x) { return key == x.key; });
     if (s == sections.end())
       throw Error(source, "unknown parameter group \"" + key +
-                              "\" (known: features, segment, pose, refine, rules, verify_top)");
+                              "\" (known: features, segment, pose, refine, rules, verify_top, blending)");
     if (!value.is_object()) throw Error(source, "\"" + key + "\" must be an object");
     for (const auto& [name, v] : value.items()) {
       auto f = std::find_if(s->fields.begin(), s->fields.end(),
@@ -148,6 +160,7 @@ std::string detectorParamsJson(const DetectorParams& params) {
     doc[s.key] = group;
   }
   doc["verify_top"] = p.verifyTop;
+  doc["blending"] = toString(p.blending);
   return doc.dump(1);
 }
 

@@ -22,9 +22,20 @@ const char* toString(Rule r) {
       return "color_check";
     case Rule::HalfOfScores:
       return "half_of_scores";
+    case Rule::BlendThreshold:
+      return "blend_threshold";
   }
   return "?";
 }
+
+namespace {
+
+double colorRatioOf(const CandidateScores& c, int colorFeatures) {
+  return colorShare(c.verification[1], c.colorOnSurface >= 0 ? c.colorOnSurface : colorFeatures,
+                    colorFeatures);
+}
+
+}  // namespace
 
 RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colorFeatures,
                         const RuleParams& p) {
@@ -33,10 +44,7 @@ RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colo
     d.reason = "no object has enough correspondences";
     return d;
   }
-  auto colorRatio = [&](const CandidateScores& c) {
-    return colorShare(c.verification[1], c.colorOnSurface >= 0 ? c.colorOnSurface : colorFeatures,
-                      colorFeatures);
-  };
+  auto colorRatio = [&](const CandidateScores& c) { return colorRatioOf(c, colorFeatures); };
   std::vector<const CandidateScores*> byRansac;
   for (const CandidateScores& c : candidates)
     byRansac.push_back(&c);
@@ -82,6 +90,60 @@ RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colo
     d.reason = "ratio " + formatFixed(d.ratio, 2) + ", colour " +
                formatFixed(100 * d.colorRatio, 1) + " %, first in " + std::to_string(d.firstIn) +
                " of 4 scores";
+  }
+  return d;
+}
+
+RuleDecision applyBlendedRules(const std::vector<CandidateScores>& candidates, int colorFeatures,
+                               const RuleParams& p) {
+  RuleDecision d;
+  if (candidates.empty()) {
+    d.reason = "no object has enough correspondences";
+    return d;
+  }
+  // Plausible candidates first, each group by blended score (ties: RANSAC score).
+  const CandidateScores* best = nullptr;
+  const CandidateScores* second = nullptr;
+  auto before = [&](const CandidateScores& a, const CandidateScores& b) {
+    const bool pa = colorRatioOf(a, colorFeatures) > p.rColor,
+               pb = colorRatioOf(b, colorFeatures) > p.rColor;
+    if (pa != pb) return pa;
+    return a.blended != b.blended ? a.blended > b.blended : a.ransac > b.ransac;
+  };
+  for (const CandidateScores& c : candidates) {
+    if (!best || before(c, *best)) {
+      second = best;
+      best = &c;
+    } else if (!second || before(c, *second)) {
+      second = &c;
+    }
+  }
+  d.object = best->object;
+  d.blended = best->blended;
+  d.colorRatio = colorRatioOf(*best, colorFeatures);
+  d.ratio = second && second->ransac > 0 ? double(best->ransac) / second->ransac
+                                         : std::numeric_limits<double>::infinity();
+  d.firstIn = int(std::none_of(candidates.begin(), candidates.end(), [&](const CandidateScores& c) {
+    return c.ransac > best->ransac;
+  }));
+  for (int m = 0; m < 3; ++m)
+    d.firstIn += int(std::none_of(candidates.begin(), candidates.end(), [&](const CandidateScores& c) {
+      return c.verification[std::size_t(m)] > best->verification[std::size_t(m)];
+    }));
+  if (!(d.colorRatio > p.rColor)) {
+    d.rule = Rule::ColorCheck;
+    d.reason = "colour confirms " + formatFixed(100 * d.colorRatio, 1) + " % of the cluster, " +
+               "not more than " + formatFixed(100 * p.rColor, 1) + " %";
+  } else if (!(d.blended >= p.blendThreshold)) {
+    d.rule = Rule::BlendThreshold;
+    d.reason = "blended score " + formatFixed(d.blended, 3) + " is below " +
+               formatFixed(p.blendThreshold, 3);
+  } else {
+    d.declared = true;
+    d.rule = Rule::Declared;
+    d.reason = "blended score " + formatFixed(d.blended, 3) + " (threshold " +
+               formatFixed(p.blendThreshold, 3) + "), colour " + formatFixed(100 * d.colorRatio, 1) +
+               " %";
   }
   return d;
 }

@@ -4,10 +4,12 @@
 // and pose, its three verification scores and the metafeatures of Table II, and the rule that
 // declared or rejected the best candidate. The stages are the files beside this one.
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
 #include "gts/dataset/hypothesis.h"
+#include "gts/detect/blend.h"
 #include "gts/detect/features.h"
 #include "gts/detect/models.h"
 #include "gts/detect/pose.h"
@@ -27,6 +29,9 @@ struct DetectorParams {
   // Candidates per cluster verified (best RANSAC scores first): a look-alike or two can push
   // the right object down the RANSAC ranking, and verification is cheap.
   int verifyTop = 10;
+  // The paper's three methods: the hand-set rules, or a trained blender (blend.h) with its
+  // threshold rules.blendThreshold.
+  BlendMethod blending = BlendMethod::None;
 };
 
 // Table II of the paper, for one candidate of one cluster.
@@ -49,6 +54,7 @@ struct CandidateResult {
   int colorOnSurface = 0;  // colour features the pose puts on the object (colorShare)
   std::array<double, kMetafeatures> metafeatures{};
   std::vector<Correspondence> inliers;  // the SIFT correspondences the RANSAC pose explains
+  double blended = std::numeric_limits<double>::quiet_NaN();  // w . phi; NaN without blending
 };
 
 struct ClusterResult {
@@ -62,6 +68,19 @@ struct StageTimes {
   double segmentation = 0, features = 0, pose = 0, verification = 0, total = 0;
 };
 
+// Metafeatures 1 and 2 of Table II: properties of the whole test image.
+struct ImageMetafeatures {
+  double medianSaturation = 0;  // HSV saturation in [0, 1]
+  double gradientShare = 0;     // pixels with gradient magnitude > 10 (grey levels)
+};
+ImageMetafeatures imageMetafeatures(const cv::Mat& bgr);
+
+// Sets every candidate's blended score (with a blender) and decides the cluster by the rules or
+// the blended rules, from its scores alone: a threshold can be changed on a stored run without
+// detecting again.
+RuleDecision decideCluster(ClusterResult& cluster, const RuleParams& rules,
+                           const Blender* blender);
+
 struct ViewDetections {
   Segmentation segmentation;
   std::vector<ClusterResult> clusters;  // one per segmentation cluster, same order
@@ -71,26 +90,40 @@ struct ViewDetections {
 class Detector {
  public:
   // Builds the indices (SIFT nearest neighbours, verification kd-trees) and learns the
-  // descriptor tolerances from the models. `models` must outlive the detector.
-  Detector(const ModelSet& models, DetectorParams params = {});
+  // descriptor tolerances from the models. `models` must outlive the detector. Blending
+  // (params.blending) takes its blender from `blenders`; without one it is a gts::Error.
+  Detector(const ModelSet& models, DetectorParams params = {},
+           const BlenderSet* blenders = nullptr);
   ~Detector();
   const Tolerances& tolerances() const { return tolerances_; }
   const DetectorParams& params() const { return params_; }
+  const ModelSet& models() const { return models_; }
   // Thread-safe: several views may be detected at once. Throws gts::Cancelled soon (between
   // stages, clusters and candidates: well within 200 ms) once `cancel` is cancelled.
   ViewDetections detect(const DetectionView& view, const ProgressSink* cancel = nullptr) const;
+  // The stages after segmentation for one cluster of `view` (features, RANSAC, verification,
+  // rules or blending, refinement of a declared pose, metafeatures), adding to `times`.
+  ClusterResult detectCluster(const DetectionView& view, const Cluster& cluster,
+                              const ImageMetafeatures& image, StageTimes& times,
+                              const ProgressSink* cancel = nullptr) const;
+  const Blender* blender() const { return blender_.method == BlendMethod::None ? nullptr : &blender_; }
 
  private:
+  void setMetafeatures(ClusterResult& r, const Cluster& cluster, const ImageMetafeatures& image,
+                       const std::vector<PoseCandidate>& poses) const;
+
   const ModelSet& models_;
   DetectorParams params_;
   Tolerances tolerances_{};
   std::unique_ptr<SiftIndex> sift_;
   std::unique_ptr<VerifyIndex> verify_;
   std::unique_ptr<RefineIndex> refine_;
+  Blender blender_;
 };
 
 // The hypotheses of one view: the best candidate of every cluster (declared or not, so the GUI
-// can show why), scored by its RANSAC score, with its verification scores and metafeatures.
+// can show why), scored by its blended score with blending and else its RANSAC score, with its
+// verification scores and metafeatures.
 std::vector<Hypothesis> toHypotheses(const ViewDetections& d, int sceneId, int viewId);
 
 }  // namespace gts::detect

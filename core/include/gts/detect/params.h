@@ -6,7 +6,8 @@
 //
 //   {"features": {"stride": 20, "min_features": 150, "min_stride": 4},
 //    "segment": {"plane_threshold": 0.012, ...}, "pose": {"eps3d": 0.01, ...},
-//    "rules": {"r_nn": 1.5, "r_color": 0.3, ...}, "verify_top": 5}
+//    "rules": {"r_nn": 1.5, "r_color": 0.3, "blend_threshold": 0.2, ...}, "verify_top": 5,
+//    "blending": "blending+mf"}
 #include <filesystem>
 #include <string>
 

@@ -14,6 +14,11 @@
 //   rival;
 // - it ranks first in at least half of the model scores (RANSAC, SIFT, colour, shape).
 // The decision says which rule declared or rejected it, for the GUI and the breakdown.
+//
+// With blending (blend.h) the ratio test and the half-of-scores rule give way to the blended
+// score: the plausible candidate with the highest blended score is the best, declared when that
+// score reaches blendThreshold (the paper's second threshold, which rejects imposters). The
+// colour check stays, as the paper keeps both thresholds.
 #include <array>
 #include <limits>
 #include <string>
@@ -28,6 +33,8 @@ struct CandidateScores {
   std::array<int, 3> verification{};  // s_sift, s_color, s_shape
   // Colour features the pose puts on the object's surface (see colorShare); -1: all of them.
   int colorOnSurface = -1;
+  // w . phi of the blender in use (blend.h); NaN without blending.
+  double blended = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct RuleParams {
@@ -36,9 +43,19 @@ struct RuleParams {
   // held-out training views (learnColorRatio), which the Detector does on construction.
   double rColor = std::numeric_limits<double>::quiet_NaN();
   int minRansac = 5;  // fewer consistent features are no pose at all
+  // With blending: the blended score a cluster's best candidate needs to be declared.
+  double blendThreshold = 0.0;
 };
 
-enum class Rule { Declared, NoCandidate, TooFewInliers, RatioTest, ColorCheck, HalfOfScores };
+enum class Rule {
+  Declared,
+  NoCandidate,
+  TooFewInliers,
+  RatioTest,
+  ColorCheck,
+  HalfOfScores,
+  BlendThreshold
+};
 const char* toString(Rule r);
 
 struct RuleDecision {
@@ -46,6 +63,7 @@ struct RuleDecision {
   bool declared = false;
   Rule rule = Rule::NoCandidate;  // Declared, or the first rule that rejected it
   double ratio = 0;               // best / runner-up RANSAC score (inf without a runner-up)
+  double blended = std::numeric_limits<double>::quiet_NaN();  // the best's, with blending
   double colorRatio = 0;          // s_color / colour features of the cluster
   int firstIn = 0;                // model scores in which the best ranks first (of 4)
   std::string reason;             // in words
@@ -53,5 +71,8 @@ struct RuleDecision {
 
 RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colorFeatures,
                         const RuleParams& params = {});
+// The decision with blending: every candidate's `blended` must be set.
+RuleDecision applyBlendedRules(const std::vector<CandidateScores>& candidates, int colorFeatures,
+                               const RuleParams& params = {});
 
 }  // namespace gts::detect
