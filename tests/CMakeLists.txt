@@ -45,9 +45,9 @@ target_link_libraries(gts_synth_tests PRIVATE gts_visibility gts_eval)
 if(TARGET gts_align_tests)
   target_link_libraries(gts_align_tests PRIVATE gts_synth gts_visibility)
 endif()
-# The detector's tests train on generated datasets.
+# The detector's tests train on generated datasets (and evaluate the methods of a run).
 if(TARGET gts_detect_tests)
-  target_link_libraries(gts_detect_tests PRIVATE gts_synth)
+  target_link_libraries(gts_detect_tests PRIVATE gts_synth gts_eval)
 endif()
 if(TARGET gts_export_tests)
   target_link_libraries(gts_export_tests PRIVATE gts_synth)

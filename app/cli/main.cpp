@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   addDiffCommand(app, exitCode);
   addVisibilityCommand(app, exitCode);
   addScoreCommand(app, exitCode);
+  addEvalCommand(app, exitCode);
   addExportCommand(app, exitCode);
   addSensorStatsCommand(app, exitCode);
   addTrainCommand(app, exitCode);

@@ -1,0 +1,106 @@
+// gtstudio-cli eval: the paper's evaluation of a built-in detection run - the three methods (the
+// hand-set rules, blending, blending with metafeatures) on the three label sets, each method's
+// thresholds chosen per scene by leave-one-out - from the run's breakdown, which keeps every
+// candidate's scores, so nothing is detected again. Prints the table; --report writes it as
+// Markdown, CSV and JSON; --json prints the JSON instead.
+#include <iostream>
+#include <optional>
+
+#include "commands.h"
+#include "gts/annotate/document.h"
+#include "gts/annotate/project.h"
+#include "gts/common/error.h"
+#include "gts/detect/blend.h"
+#include "gts/detect/breakdown.h"
+#include "gts/detect/params.h"
+#include "gts/eval/method_report.h"
+#include "gts/io/open_dataset.h"
+#include "stderr_progress.h"
+
+namespace fs = std::filesystem;
+
+namespace gts::cli {
+
+void addEvalCommand(CLI::App& app, int& exitCode) {
+  struct Args {
+    std::string source, results, report, models;
+    double translationTol = 0.03, minVisible = 0.2;
+    bool json = false, force = false, quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "eval",
+      "The three methods (no blending, blending, blending+mf) on Willow / Willow-Vis / "
+      "Willow-20 with leave-one-out thresholds, from a detection run");
+  cmd->add_option("SOURCE", args->source,
+                  "Dataset folder, or a project (*.gtsproj) to evaluate on its corrected labels")
+      ->required();
+  cmd->add_option("--results,-r", args->results,
+                  "Results of gtstudio-cli detect (RESULTS.csv with RESULTS.json beside it)")
+      ->required();
+  cmd->add_option("--models,-m", args->models,
+                  "Models folder whose blender.json to use (default: the run's models)");
+  cmd->add_option("--report", args->report,
+                  "Write report.md, methods.csv, scenes.csv and "
+                  "report.json into this folder");
+  cmd->add_flag("--json", args->json, "Print the report as JSON instead of the table");
+  cmd->add_flag("--force", args->force,
+                "Replace a non-empty report folder once the new one is complete");
+  cmd->add_option("--translation-tol", args->translationTol,
+                  "Largest distance of the model centres for a match, metres (default 0.03)");
+  cmd->add_option("--min-visible", args->minVisible,
+                  "Willow-20: the visible fraction an instance needs to count (default 0.2)");
+  cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
+  cmd->callback([args, &exitCode]() {
+    std::shared_ptr<const Dataset> dataset;
+    std::unique_ptr<AnnotationDocument> document;
+    if (fs::path(args->source).extension() == ".gtsproj") {
+      const Project project = readProject(args->source);
+      dataset = openDataset(project.dataset);
+      document =
+          std::make_unique<AnnotationDocument>(AnnotationDocument::fromProject(dataset, project));
+    } else {
+      dataset = openDataset(args->source);
+    }
+    const InstancesOf instancesOf = [&](std::size_t s, std::size_t v) {
+      return document ? document->instances(s, v) : dataset->instances(s, v);
+    };
+    const fs::path breakdown = detect::breakdownFileOf(args->results);
+    if (!fs::exists(breakdown))
+      throw Error(breakdown,
+                  "does not exist: eval needs the breakdown gtstudio-cli detect writes "
+                  "beside its results (imported results can only be scored)");
+    const detect::DetectionRun run = detect::readDetectionBreakdown(breakdown);
+    const fs::path models = args->models.empty() ? fs::path(run.models) : fs::path(args->models);
+    std::optional<detect::BlenderSet> blenders;
+    const fs::path blenderFile = detect::blenderFileOf(models);
+    if (fs::exists(blenderFile))
+      blenders = detect::readBlenderSet(blenderFile);
+    else
+      std::cerr << "note: " << blenderFile.string()
+                << " does not exist: only the method without blending is evaluated (train one "
+                   "with gtstudio-cli train --blender)\n";
+
+    MethodEvaluationOptions options;
+    options.match.translationTolerance = args->translationTol;
+    options.match.minVisibleFraction = args->minVisible;
+    options.match.modelCentres = modelCentresOf(*dataset);
+    if (!run.paramsJson.empty())
+      options.rules = detect::parseDetectorParams(run.paramsJson, breakdown).rules;
+    StderrProgress progress(args->quiet);
+    const auto results = evaluateMethods(*dataset, instancesOf, run,
+                                         blenders ? &*blenders : nullptr, options, progress);
+    progress.done();
+    if (!args->report.empty()) writeMethodReport(args->report, results, args->results, args->force);
+    if (args->json) {
+      std::cout << methodReportJson(results, args->results);
+    } else {
+      std::cout << methodTableText(results) << "views evaluated: " << run.views.size() << " of "
+                << dataset->viewCount() << " (the views the detection ran on)\n";
+      if (!args->report.empty()) std::cout << "wrote " << args->report << "\n";
+    }
+    exitCode = kOk;
+  });
+}
+
+}  // namespace gts::cli

@@ -1,0 +1,30 @@
+#pragma once
+// The methods' figures as the paper lays them out (Tables V and IX: one row per label set and
+// method, precision / recall / F), with the thresholds leave-one-out chose per scene, as text for
+// a terminal and as a report folder: report.md (the tables), methods.csv, scenes.csv and
+// report.json (everything, for machines).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gts/eval/method_evaluation.h"
+
+namespace gts {
+
+// "Willow", "Willow-Vis", "Willow-20".
+const char* paperName(LabelSet labels);
+// "no blending", "blending", "blending+mf".
+const char* paperName(detect::BlendMethod method);
+
+// Aligned rows "Willow-Vis [blending+mf]  0.9882  0.8982  0.9386  (TP FP FN)".
+std::string methodTableText(const std::vector<MethodLabelResult>& results);
+// The whole report as one JSON document.
+std::string methodReportJson(const std::vector<MethodLabelResult>& results,
+                             const std::string& source);
+// Writes the report folder, staged and renamed into place (an existing non-empty folder only
+// with `force`). Throws gts::Error naming the folder.
+void writeMethodReport(const std::filesystem::path& folder,
+                       const std::vector<MethodLabelResult>& results, const std::string& source,
+                       bool force);
+
+}  // namespace gts
