@@ -57,9 +57,18 @@ Eigen::Isometry3d aboutZ(double angle, const Eigen::Vector3d& through) {
 
 // One simulated occlusion of subject `s` from its view `v`; false when no placement leaves
 // enough of it in sight.
+struct Timing {
+  double render = 0, detect = 0;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 bool simulate(const Stage& stage, const Detector& detector, const Subject& s, int v,
-              const OcclusionParams& p, synth::Rng& rng, OcclusionSample& out,
+              const OcclusionParams& p, synth::Rng& rng, OcclusionSample& out, Timing& timing,
               const ProgressSink* cancel) {
+  const auto start = std::chrono::steady_clock::now();
   const Eigen::Vector3d target = s.bounds.center();
   const double base = s.bounds.min().z();
   // Around the training pose: a turn of the turntable, a tabletop distance.
@@ -94,12 +103,12 @@ bool simulate(const Stage& stage, const Detector& detector, const Subject& s, in
     const Eigen::Isometry3d occluderToObject =
         Eigen::Translation3d(at.x(), at.y(), base) *
         Eigen::AngleAxisd(rng.uniform(0, 2 * kPi), Eigen::Vector3d::UnitZ());
-    const RenderOutput clean = stage.renderer.render(
-        stage.camera,
-        {RenderInstance{s.mesh, objectToCamera},
-         RenderInstance{o.mesh, objectToCamera * occluderToObject},
-         RenderInstance{stage.table, objectToCamera * tableToObject}},
-        options);
+    const RenderOutput clean =
+        stage.renderer.render(stage.camera,
+                              {RenderInstance{s.mesh, objectToCamera},
+                               RenderInstance{o.mesh, objectToCamera * occluderToObject},
+                               RenderInstance{stage.table, objectToCamera * tableToObject}},
+                              options);
     const int visible = cv::countNonZero(clean.instanceId == 0);
     const double fraction = double(visible) / double(alone);
     if (fraction < p.minVisible) continue;
@@ -126,10 +135,14 @@ bool simulate(const Stage& stage, const Detector& detector, const Subject& s, in
     if (cluster.pixels.empty()) continue;
     StageTimes times;
     out.visibleFraction = std::min(1.0, fraction);
+    timing.render += secondsSince(start);
+    const auto detectStart = std::chrono::steady_clock::now();
     out.cluster =
         detector.detectCluster(view, cluster, imageMetafeatures(view.color), times, cancel);
+    timing.detect += secondsSince(detectStart);
     return true;
   }
+  timing.render += secondsSince(start);
   return false;
 }
 
@@ -144,6 +157,13 @@ int OcclusionSample::truth() const {
 OcclusionRun simulateOcclusions(const Dataset& dataset, const Detector& detector,
                                 const OcclusionParams& params, ProgressSink& progress,
                                 int threads) {
+  return simulateOcclusions([&](int id) { return dataset.mesh(id); }, detector, params, progress,
+                            threads);
+}
+
+OcclusionRun simulateOcclusions(const MeshOf& meshOf, const Detector& detector,
+                                const OcclusionParams& params, ProgressSink& progress,
+                                int threads) {
   const auto start = std::chrono::steady_clock::now();
   OcclusionRun run;
   auto stage = std::make_unique<Stage>();
@@ -153,7 +173,7 @@ OcclusionRun simulateOcclusions(const Dataset& dataset, const Detector& detector
     const std::string what = "object " + std::to_string(t.objectId) + " (" + t.name + ")";
     std::shared_ptr<const Mesh> mesh;
     try {
-      mesh = dataset.mesh(t.objectId);
+      mesh = meshOf(t.objectId);
     } catch (const Error&) {
     }
     if (!mesh || !hasColour(*mesh)) {
@@ -162,8 +182,8 @@ OcclusionRun simulateOcclusions(const Dataset& dataset, const Detector& detector
     }
     Subject s;
     s.trained = i;
-    s.bounds = Eigen::AlignedBox3d(mesh->minCorner().cast<double>(),
-                                   mesh->maxCorner().cast<double>());
+    s.bounds =
+        Eigen::AlignedBox3d(mesh->minCorner().cast<double>(), mesh->maxCorner().cast<double>());
     s.mesh = stage->renderer.addMesh(mesh);
     s.poses = synth::trainingViewPoses(params.viewsPerObject, s.bounds.center(), 1.0);
     stage->subjects.push_back(std::move(s));
@@ -192,6 +212,7 @@ OcclusionRun simulateOcclusions(const Dataset& dataset, const Detector& detector
   const std::size_t total = stage->subjects.size() * std::size_t(perObject);
   std::vector<OcclusionSample> samples(total);
   std::vector<char> made(total, 0);
+  std::vector<Timing> timings(total);
   std::atomic<int> done{0};
   std::mutex reportMutex;
   progress.report(0.0, "simulating occlusions");
@@ -205,21 +226,24 @@ OcclusionRun simulateOcclusions(const Dataset& dataset, const Detector& detector
         OcclusionSample& out = samples[k];
         out.objectId = models.objects[s.trained].objectId;
         made[k] = simulate(*stage, detector, s, inObject / params.occlusionsPerView, params, rng,
-                           out, &progress);
+                           out, timings[k], &progress);
         const int n = ++done;
         std::lock_guard<std::mutex> lock(reportMutex);
         progress.report(double(n) / double(total), "simulated occlusion " + std::to_string(n) +
                                                        " of " + std::to_string(total));
       },
       threads);
-  for (std::size_t k = 0; k < total; ++k)
+  for (std::size_t k = 0; k < total; ++k) {
     if (made[k]) run.samples.push_back(std::move(samples[k]));
-  run.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    run.renderSeconds += timings[k].render;
+    run.detectSeconds += timings[k].detect;
+  }
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return run;
 }
 
-std::vector<BlendExample> blendExamples(BlendMethod m, const std::vector<OcclusionSample>& samples) {
+std::vector<BlendExample> blendExamples(BlendMethod m,
+                                        const std::vector<OcclusionSample>& samples) {
   std::vector<BlendExample> out;
   out.reserve(samples.size());
   for (const OcclusionSample& s : samples) {

@@ -99,8 +99,12 @@ std::vector<ThresholdSetting> thresholdGrid(const detect::DetectionRun& run, Ble
     }
     if (blendThresholds.empty()) blendThresholds.push_back(0.0);
   }
+  std::vector<double> colorRatios = options.colorRatios;
+  if (std::isfinite(options.rules.rColor)) colorRatios.push_back(options.rules.rColor);
+  std::sort(colorRatios.begin(), colorRatios.end());
+  colorRatios.erase(std::unique(colorRatios.begin(), colorRatios.end()), colorRatios.end());
   std::vector<ThresholdSetting> grid;
-  for (double c : options.colorRatios)
+  for (double c : colorRatios)
     for (double b : blendThresholds)
       grid.push_back({c, b});
   return grid;

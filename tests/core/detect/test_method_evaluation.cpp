@@ -50,7 +50,7 @@ TEST(MethodEvaluation, StoredClustersDecidedAgainMatchTheDetectorAndAddUp) {
 
   MethodEvaluationOptions options;
   options.rules = detector.params().rules;
-  options.colorRatios = {detector.params().rules.rColor, 0.9};
+  options.colorRatios = {1.0};  // sorted after the learnt r_color, which comes first
   const InstancesOf instancesOf = [&](std::size_t s, std::size_t v) {
     return dataset->instances(s, v);
   };

@@ -11,6 +11,8 @@
 // views' close-ups, so that cluster sizes and the visible-ratio metafeature are those of a test
 // scene), so an object needs a coloured mesh; one without is left out with a note.
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -43,11 +45,20 @@ struct OcclusionSample {
 struct OcclusionRun {
   std::vector<OcclusionSample> samples;  // object by object, view by view
   std::vector<std::string> notes;        // objects left out, and why
-  double seconds = 0;
+  double seconds = 0;                    // wall clock
+  // Thread seconds spent making the views (render, sensor) and running the detector on them.
+  double renderSeconds = 0, detectSeconds = 0;
 };
 
-// Runs every object of `models` that has a coloured mesh in `dataset`. Reports per sample;
+// An object's mesh by id; null (or a gts::Error) when it has none.
+using MeshOf = std::function<std::shared_ptr<const Mesh>(int objectId)>;
+
+// Runs every object of the detector's models that has a coloured mesh. Reports per sample;
 // cancellable (gts::Cancelled).
+OcclusionRun simulateOcclusions(const MeshOf& meshOf, const Detector& detector,
+                                const OcclusionParams& params, ProgressSink& progress,
+                                int threads = 0);
+// With the meshes of `dataset`.
 OcclusionRun simulateOcclusions(const Dataset& dataset, const Detector& detector,
                                 const OcclusionParams& params, ProgressSink& progress,
                                 int threads = 0);

@@ -45,8 +45,9 @@ struct MethodEvaluationOptions {
                                               detect::BlendMethod::Scores,
                                               detect::BlendMethod::ScoresAndMetafeatures};
   // The rules the run was made with (r_nn, min_ransac); r_color and blend_threshold are swept.
+  // Its r_color (learnt from the training views) is tried besides colorRatios.
   detect::RuleParams rules;
-  std::vector<double> colorRatios = {0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5};
+  std::vector<double> colorRatios = {0.0, 0.2, 0.4, 0.5, 0.6, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95};
   int blendThresholds = 24;  // quantiles of the run's best blended scores
 };
 
