@@ -41,11 +41,12 @@ gts_core_module(detect PUBLIC_DEPS gts_dataset gts_io opencv_core
 # (-Warray-bounds, a known false positive for Eigen's unaligned packet loads); only there.
 set_source_files_properties(detect/refine.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
 gts_core_module(annotate PUBLIC_DEPS gts_dataset gts_io PRIVATE_DEPS nlohmann_json::nlohmann_json)
-# eval also measures sensors (sensor_stats): PCL's plane RANSAC stays private.
+# eval also measures sensors (sensor_stats): PCL's plane RANSAC stays private; it renders models
+# for the VSD pose error.
 # It also decides stored detection runs again under other thresholds and methods (detect's rules
 # and blenders), for leave-one-out threshold selection.
 gts_core_module(eval PUBLIC_DEPS gts_dataset gts_detect
-  PRIVATE_DEPS gts_pcl opencv_imgproc opencv_flann nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS gts_pcl gts_render opencv_imgproc opencv_flann nlohmann_json::nlohmann_json)
 # Pose alignment (ICP snap, point-pair placement): PCL stays private, as in io.
 # The project finds PCL's common/io/filters only; registration (ICP) is linked by library name,
 # which resolves to PCL's imported target if that component is ever found too.

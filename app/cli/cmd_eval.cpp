@@ -25,7 +25,7 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
   struct Args {
     std::string source, results, report, models;
     double translationTol = 0.03, minVisible = 0.2;
-    bool json = false, force = false, quiet = false;
+    bool json = false, force = false, quiet = false, noPoseErrors = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -50,6 +50,8 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
                   "Largest distance of the model centres for a match, metres (default 0.03)");
   cmd->add_option("--min-visible", args->minVisible,
                   "Willow-20: the visible fraction an instance needs to count (default 0.2)");
+  cmd->add_flag("--no-pose-errors", args->noPoseErrors,
+                "Skip the pose errors of the true positives (they render every model twice)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
     std::shared_ptr<const Dataset> dataset;
@@ -88,15 +90,36 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
     if (!run.paramsJson.empty())
       options.rules = detect::parseDetectorParams(run.paramsJson, breakdown).rules;
     StderrProgress progress(args->quiet);
+    const double share = args->noPoseErrors ? 1.0 : 0.3;
+    SubProgress methodsPart(progress, 0.0, share);
     const auto results = evaluateMethods(*dataset, instancesOf, run,
-                                         blenders ? &*blenders : nullptr, options, progress);
+                                         blenders ? &*blenders : nullptr, options, methodsPart);
+    // Pose errors per method, of its true positives under the Willow labels.
+    std::vector<MethodPoseAccuracy> poses;
+    if (!args->noPoseErrors) {
+      std::vector<const MethodLabelResult*> willow;
+      for (const MethodLabelResult& r : results)
+        if (r.labels == LabelSet::Original) willow.push_back(&r);
+      for (std::size_t i = 0; i < willow.size(); ++i) {
+        SubProgress part(progress, share + (1 - share) * double(i) / double(willow.size()),
+                         share + (1 - share) * double(i + 1) / double(willow.size()));
+        NullProgress quiet;
+        const Evaluation e = evaluate(*dataset, instancesOf, willow[i]->hypotheses, options.match,
+                                      LabelSet::Original, quiet, ViewScope::ViewsWithHypotheses);
+        poses.push_back({willow[i]->method,
+                         poseAccuracy(*dataset, instancesOf, willow[i]->hypotheses, e, part)});
+      }
+    }
     progress.done();
-    if (!args->report.empty()) writeMethodReport(args->report, results, args->results, args->force);
+    if (!args->report.empty())
+      writeMethodReport(args->report, results, poses, args->results, args->force);
     if (args->json) {
-      std::cout << methodReportJson(results, args->results);
+      std::cout << methodReportJson(results, poses, args->results);
     } else {
-      std::cout << methodTableText(results) << "views evaluated: " << run.views.size() << " of "
-                << dataset->viewCount() << " (the views the detection ran on)\n";
+      std::cout << methodTableText(results);
+      if (!poses.empty()) std::cout << poseTableText(poses);
+      std::cout << "views evaluated: " << run.views.size() << " of " << dataset->viewCount()
+                << " (the views the detection ran on)\n";
       if (!args->report.empty()) std::cout << "wrote " << args->report << "\n";
     }
     exitCode = kOk;

@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <locale>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -18,6 +19,7 @@
 #include "gts/common/numbers.h"
 #include "gts/detect/breakdown.h"
 #include "gts/eval/evaluate.h"
+#include "gts/eval/pose_accuracy.h"
 #include "gts/io/bop_results.h"
 #include "gts/io/open_dataset.h"
 #include "stderr_progress.h"
@@ -29,7 +31,7 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
     std::string dataset, results;
     double translationTol = 0.03, minScore = -1e300, minVisible = 0.2;
     std::string targets;
-    bool perScene = false, quiet = false, allViews = false;
+    bool perScene = false, quiet = false, allViews = false, noPoseErrors = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -53,6 +55,8 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--targets", args->targets,
                   "BOP test targets file (test_targets_bop19.json): score the views it lists")
       ->excludes(all);
+  cmd->add_flag("--no-pose-errors", args->noPoseErrors,
+                "Skip the pose errors of the true positives (they render every model twice)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
     // A project: its dataset, with the user's corrections applied to every view's labels.
@@ -112,10 +116,16 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
     std::printf("%-10s %7s %7s %7s %8s %10s %8s %8s\n", "labels", "TP", "FP", "FN", "ignored",
                 "precision", "recall", "F");
     std::vector<std::pair<LabelSet, Evaluation>> all;
+    const double share = args->noPoseErrors ? 1.0 / 3.0 : 0.1;
     for (LabelSet set : {LabelSet::Original, LabelSet::Vis, LabelSet::Twenty}) {
-      SubProgress part(progress, all.size() / 3.0, (all.size() + 1) / 3.0);
+      SubProgress part(progress, all.size() * share, (all.size() + 1) * share);
       all.emplace_back(
           set, evaluate(*dataset, instancesOf, results.hypotheses, options, set, part, scope));
+    }
+    std::optional<PoseAccuracy> poses;
+    if (!args->noPoseErrors) {
+      SubProgress part(progress, 3 * share, 1.0);
+      poses = poseAccuracy(*dataset, instancesOf, results.hypotheses, all.front().second, part);
     }
     progress.done();
     for (const auto& [set, e] : all) {
@@ -152,6 +162,7 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
           << dataset->viewCount() << " - " << which << "\n";
       std::cout << row.str();
     }
+    if (poses) std::cout << poseAccuracyText(*poses);
     if (args->perScene) {
       for (const auto& [set, e] : all)
         for (const auto& s : e.scenes) {

@@ -180,6 +180,24 @@ std::vector<MethodLabelResult> evaluateMethods(const Dataset& dataset,
         r.bestOverall = plan.grid[std::size_t(loo.bestOverall)];
         r.bestOverallTotal = loo.bestOverallTotal;
       }
+      // Decide each scene's views under its own setting (one pass per distinct setting).
+      std::map<int, HypothesisSet> bySetting;
+      for (int k : loo.chosen)
+        if (!bySetting.count(k)) {
+          detect::RuleParams rules = options.rules;
+          rules.rColor = plan.grid[std::size_t(k)].rColor;
+          rules.blendThreshold = plan.grid[std::size_t(k)].blendThreshold;
+          bySetting[k] = decideAll(views, rules, plan.method != BlendMethod::None);
+        }
+      std::map<int, int> settingOfScene;  // scene id -> setting
+      for (std::size_t s = 0; s < sceneIndices.size(); ++s)
+        settingOfScene[dataset.scenes()[sceneIndices[s]].id] = loo.chosen[s];
+      for (const StoredView& v : views) {
+        const auto it = settingOfScene.find(v.sceneId);
+        const int k = it != settingOfScene.end() ? it->second : 0;
+        if (bySetting.count(k))
+          r.hypotheses.setView(v.sceneId, v.viewId, bySetting[k].forView(v.sceneId, v.viewId));
+      }
       for (std::size_t s = 0; s < sceneIndices.size(); ++s) {
         SceneChoice c;
         c.sceneId = dataset.scenes()[sceneIndices[s]].id;

@@ -37,7 +37,25 @@ nlohmann::json settingJson(const ThresholdSetting& s) {
   return {{"r_color", s.rColor}, {"blend_threshold", s.blendThreshold}};
 }
 
-std::string markdown(const std::vector<MethodLabelResult>& results, const std::string& source) {
+struct PoseSummary {
+  double translation, rotation, add, adds, mssd, mspd, vsd20;
+};
+
+PoseSummary summaryOf(const PoseAccuracy& a) {
+  auto medianOf = [&](double PoseErrors::*field) {
+    std::vector<double> v;
+    for (const TruePositivePose& p : a.truePositives)
+      v.push_back(p.errors.*field);
+    return median(std::move(v));
+  };
+  return {medianOf(&PoseErrors::translation), medianOf(&PoseErrors::rotationDeg),
+          medianOf(&PoseErrors::add),         medianOf(&PoseErrors::adds),
+          medianOf(&PoseErrors::mssd),        medianOf(&PoseErrors::mspd),
+          medianOf(&PoseErrors::vsd20)};
+}
+
+std::string markdown(const std::vector<MethodLabelResult>& results,
+                     const std::vector<MethodPoseAccuracy>& poses, const std::string& source) {
   std::ostringstream md;
   md.imbue(std::locale::classic());
   md << "# Evaluation of " << source << "\n\n"
@@ -55,6 +73,24 @@ std::string markdown(const std::vector<MethodLabelResult>& results, const std::s
   for (const MethodLabelResult& r : results)
     md << "| " << rowName(r) << " | " << formatFixed(r.bestOverallTotal.f1(), 4) << " | "
        << settingText(r, r.bestOverall) << " |\n";
+  if (!poses.empty()) {
+    md << "\n## Pose accuracy of the true positives (Willow labels)\n\n"
+       << "Medians over the true positives; average recalls as BOP 2019 defines them, over every "
+          "counted instance.\n\n"
+       << "| Method | TP | translation mm | rotation deg | ADD mm | ADD-S mm | MSSD mm | MSPD px | "
+          "VSD (20 mm) | AR_VSD | AR_MSSD | AR_MSPD | AR |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const MethodPoseAccuracy& p : poses) {
+      const PoseSummary m = summaryOf(p.accuracy);
+      md << "| " << paperName(p.method) << " | " << p.accuracy.truePositives.size() << " | "
+         << formatFixed(1e3 * m.translation, 1) << " | " << formatFixed(m.rotation, 1) << " | "
+         << formatFixed(1e3 * m.add, 1) << " | " << formatFixed(1e3 * m.adds, 1) << " | "
+         << formatFixed(1e3 * m.mssd, 1) << " | " << formatFixed(m.mspd, 1) << " | "
+         << formatFixed(m.vsd20, 3) << " | " << formatFixed(p.accuracy.arVsd, 3) << " | "
+         << formatFixed(p.accuracy.arMssd, 3) << " | " << formatFixed(p.accuracy.arMspd, 3) << " | "
+         << formatFixed(p.accuracy.ar, 3) << " |\n";
+    }
+  }
   md << "\n## Per scene\n\n| Method | Scene | F-score | Chosen on the other scenes |\n"
      << "|---|---|---|---|\n";
   for (const MethodLabelResult& r : results)
@@ -97,7 +133,28 @@ std::string methodTableText(const std::vector<MethodLabelResult>& results) {
   return out.str();
 }
 
+std::string poseTableText(const std::vector<MethodPoseAccuracy>& poses) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << std::left << std::setw(14) << "poses" << std::right << std::setw(6) << "TP" << std::setw(8)
+      << "t mm" << std::setw(8) << "R deg" << std::setw(8) << "ADD" << std::setw(8) << "ADD-S"
+      << std::setw(8) << "MSSD" << std::setw(8) << "MSPD" << std::setw(8) << "VSD20" << std::setw(8)
+      << "AR"
+      << "\n";
+  for (const MethodPoseAccuracy& p : poses) {
+    const PoseSummary m = summaryOf(p.accuracy);
+    out << std::left << std::setw(14) << paperName(p.method) << std::right << std::setw(6)
+        << p.accuracy.truePositives.size() << std::setw(8) << formatFixed(1e3 * m.translation, 1)
+        << std::setw(8) << formatFixed(m.rotation, 1) << std::setw(8) << formatFixed(1e3 * m.add, 1)
+        << std::setw(8) << formatFixed(1e3 * m.adds, 1) << std::setw(8)
+        << formatFixed(1e3 * m.mssd, 1) << std::setw(8) << formatFixed(m.mspd, 1) << std::setw(8)
+        << formatFixed(m.vsd20, 3) << std::setw(8) << formatFixed(p.accuracy.ar, 3) << "\n";
+  }
+  return out.str();
+}
+
 std::string methodReportJson(const std::vector<MethodLabelResult>& results,
+                             const std::vector<MethodPoseAccuracy>& poses,
                              const std::string& source) {
   nlohmann::json rows = nlohmann::json::array();
   for (const MethodLabelResult& r : results) {
@@ -116,19 +173,58 @@ std::string methodReportJson(const std::vector<MethodLabelResult>& results,
           {{"setting", settingJson(r.bestOverall)}, {"counts", countsJson(r.bestOverallTotal)}}},
          {"scenes", scenes}});
   }
+  nlohmann::json poseRows = nlohmann::json::array();
+  for (const MethodPoseAccuracy& p : poses) {
+    const PoseSummary m = summaryOf(p.accuracy);
+    poseRows.push_back({{"method", detect::toString(p.method)},
+                        {"true_positives", p.accuracy.truePositives.size()},
+                        {"targets", p.accuracy.targets},
+                        {"median",
+                         {{"translation_m", m.translation},
+                          {"rotation_deg", m.rotation},
+                          {"add_m", m.add},
+                          {"adds_m", m.adds},
+                          {"mssd_m", m.mssd},
+                          {"mspd_px", m.mspd},
+                          {"vsd_20mm", m.vsd20}}},
+                        {"mssd_recall", p.accuracy.mssdRecall},
+                        {"mspd_recall", p.accuracy.mspdRecall},
+                        {"vsd_recall", p.accuracy.vsdRecall},
+                        {"ar_vsd", p.accuracy.arVsd},
+                        {"ar_mssd", p.accuracy.arMssd},
+                        {"ar_mspd", p.accuracy.arMspd},
+                        {"ar", p.accuracy.ar}});
+  }
   return nlohmann::json{{"format", "gtstudio-evaluation"},
                         {"version", 1},
                         {"source", source},
-                        {"methods", rows}}
+                        {"methods", rows},
+                        {"poses", poseRows}}
              .dump(1) +
          "\n";
 }
 
 void writeMethodReport(const std::filesystem::path& folder,
-                       const std::vector<MethodLabelResult>& results, const std::string& source,
+                       const std::vector<MethodLabelResult>& results,
+                       const std::vector<MethodPoseAccuracy>& poses, const std::string& source,
                        bool force) {
   StagedFolder staged(folder, force, "report");
-  writeTextAtomically(staged.path() / "report.md", markdown(results, source));
+  writeTextAtomically(staged.path() / "report.md", markdown(results, poses, source));
+  std::ostringstream poseRows;
+  poseRows.imbue(std::locale::classic());
+  poseRows << "method,scene_id,im_id,obj_id,translation_m,rotation_deg,add_m,adds_m,mssd_m,"
+              "mspd_px,vsd_20mm,diameter_m\n";
+  for (const MethodPoseAccuracy& p : poses)
+    for (const TruePositivePose& t : p.accuracy.truePositives) {
+      const PoseErrors& e = t.errors;
+      poseRows << detect::toString(p.method) << "," << t.sceneId << "," << t.viewId << ","
+               << t.objectId << "," << formatFixed(e.translation, 6) << ","
+               << formatFixed(e.rotationDeg, 4) << "," << formatFixed(e.add, 6) << ","
+               << formatFixed(e.adds, 6) << "," << formatFixed(e.mssd, 6) << ","
+               << formatFixed(e.mspd, 3) << "," << formatFixed(e.vsd20, 4) << ","
+               << formatFixed(e.diameter, 6) << "\n";
+    }
+  writeTextAtomically(staged.path() / "poses.csv", poseRows.str());
   std::ostringstream methods, scenes;
   methods.imbue(std::locale::classic());
   scenes.imbue(std::locale::classic());
@@ -150,7 +246,7 @@ void writeMethodReport(const std::filesystem::path& folder,
   }
   writeTextAtomically(staged.path() / "methods.csv", methods.str());
   writeTextAtomically(staged.path() / "scenes.csv", scenes.str());
-  writeTextAtomically(staged.path() / "report.json", methodReportJson(results, source));
+  writeTextAtomically(staged.path() / "report.json", methodReportJson(results, poses, source));
   staged.commit();
 }
 

@@ -131,4 +131,47 @@ double mspdError(const Eigen::Isometry3d& est, const Eigen::Isometry3d& gt,
                                 });
 }
 
+std::vector<double> vsdErrors(const cv::Mat& testDepth, const cv::Mat& estDepth,
+                              const cv::Mat& gtDepth, const CameraIntrinsics& camera, double delta,
+                              const std::vector<double>& taus) {
+  if (testDepth.size() != estDepth.size() || testDepth.size() != gtDepth.size() ||
+      testDepth.type() != CV_32F || estDepth.type() != CV_32F || gtDepth.type() != CV_32F)
+    throw Error("VSD: the test, estimated and true depth images differ in size or type");
+  std::vector<double> distances;  // |dist_gt - dist_est| where both are visible
+  long unionCount = 0, interCount = 0;
+  for (int y = 0; y < testDepth.rows; ++y) {
+    const float* t = testDepth.ptr<float>(y);
+    const float* e = estDepth.ptr<float>(y);
+    const float* g = gtDepth.ptr<float>(y);
+    for (int x = 0; x < testDepth.cols; ++x) {
+      if (e[x] <= 0 && g[x] <= 0) continue;
+      // Depth to distance from the camera centre along the pixel's ray.
+      const double rx = (x - camera.cx) / camera.fx, ry = (y - camera.cy) / camera.fy;
+      const double scale = std::sqrt(rx * rx + ry * ry + 1.0);
+      const double dt = t[x] * scale, de = e[x] * scale, dg = g[x] * scale;
+      const bool noTest = t[x] <= 0;
+      const bool visibleGt = g[x] > 0 && (noTest || dg - dt <= delta);
+      const bool visibleEst = e[x] > 0 && (noTest || de - dt <= delta || visibleGt);
+      if (!visibleGt && !visibleEst) continue;
+      ++unionCount;
+      if (visibleGt && visibleEst) {
+        ++interCount;
+        distances.push_back(std::abs(dg - de));
+      }
+    }
+  }
+  std::vector<double> errors;
+  for (double tau : taus) {
+    if (unionCount == 0) {
+      errors.push_back(1.0);
+      continue;
+    }
+    long costs = 0;
+    for (double d : distances)
+      costs += d >= tau;
+    errors.push_back(double(costs + (unionCount - interCount)) / double(unionCount));
+  }
+  return errors;
+}
+
 }  // namespace gts

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <optional>
 
 #include "bop_json.h"
@@ -72,6 +73,56 @@ fs::path findSplit(const fs::path& root, std::vector<std::string>& notes) {
   return {};
 }
 
+// models_info's "symmetries_discrete" (4x4 row-major, translation in mm) and
+// "symmetries_continuous" ({"axis": [3], "offset": [3] mm}).
+void readSymmetries(const json& entry, const fs::path& file, const std::string& where,
+                    ObjectModel& m) {
+  if (entry.contains("symmetries_discrete")) {
+    const json& list = entry["symmetries_discrete"];
+    if (!list.is_array())
+      throw Error(file, where + ": \"symmetries_discrete\" must be an array of 4x4 matrices");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string at = where + ", symmetries_discrete " + std::to_string(i);
+      const json& a = list[i];
+      if (!a.is_array() || a.size() != 16)
+        throw Error(file, at + ": must be an array of 16 numbers (a 4x4 matrix, row-major)");
+      std::vector<double> v;
+      for (const json& x : a) {
+        if (!x.is_number() || !std::isfinite(x.get<double>()))
+          throw Error(file, at + ": must hold 16 finite numbers");
+        v.push_back(x.get<double>());
+      }
+      Eigen::Matrix4d t;
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c)
+          t(r, c) = v[std::size_t(r * 4 + c)];
+      const Eigen::Matrix3d rot = t.topLeftCorner<3, 3>();
+      if ((rot * rot.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3)
+        throw Error(file, at + ": the rotation is not orthonormal");
+      Eigen::Isometry3d s = Eigen::Isometry3d::Identity();
+      s.linear() = rot;
+      s.translation() = t.topRightCorner<3, 1>() * 1e-3;
+      m.discreteSymmetries.push_back(s);
+    }
+  }
+  if (entry.contains("symmetries_continuous")) {
+    const json& list = entry["symmetries_continuous"];
+    if (!list.is_array()) throw Error(file, where + ": \"symmetries_continuous\" must be an array");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string at = where + ", symmetries_continuous " + std::to_string(i);
+      requireObject(list[i], file, at);
+      const std::vector<double> axis = numbers(list[i], "axis", 3, file, at);
+      const std::vector<double> offset = numbers(list[i], "offset", 3, file, at);
+      ContinuousSymmetry c;
+      c.axis = Eigen::Vector3d(axis[0], axis[1], axis[2]);
+      if (c.axis.norm() < 1e-9) throw Error(file, at + ": the axis is zero");
+      c.axis.normalize();
+      c.offset = Eigen::Vector3d(offset[0], offset[1], offset[2]) * 1e-3;
+      m.continuousSymmetries.push_back(c);
+    }
+  }
+}
+
 std::vector<ObjectModel> readModels(const fs::path& root, std::vector<std::string>& notes) {
   const fs::path folder = root / "models";
   const fs::path infoFile = folder / "models_info.json";
@@ -90,6 +141,7 @@ std::vector<ObjectModel> readModels(const fs::path& root, std::vector<std::strin
       requireObject(entry, infoFile, where);
       if (entry.contains("diameter"))
         m.diameter = number(entry, "diameter", infoFile, where) * 1e-3;
+      readSymmetries(entry, infoFile, where, m);
       if (entry.contains("name")) {
         if (!entry["name"].is_string())
           throw Error(infoFile, where + ": \"name\" must be a string");

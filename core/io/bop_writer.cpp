@@ -100,6 +100,24 @@ class BopWriter : public DatasetWriter {
     if (diameter > 0) info["diameter"] = diameter * 1e3;
     if (!model.name.empty() && model.name != bop::defaultObjectName(model.id))
       info["name"] = model.name;
+    if (!model.discreteSymmetries.empty()) {
+      json list = json::array();
+      for (const Eigen::Isometry3d& t : model.discreteSymmetries) {
+        json m = json::array();
+        for (int r = 0; r < 4; ++r)
+          for (int c = 0; c < 4; ++c)
+            m.push_back(r < 3 && c == 3 ? t(r, c) * 1e3 : t.matrix()(r, c));
+        list.push_back(m);
+      }
+      info["symmetries_discrete"] = list;
+    }
+    if (!model.continuousSymmetries.empty()) {
+      json list = json::array();
+      for (const ContinuousSymmetry& c : model.continuousSymmetries)
+        list.push_back({{"axis", {c.axis.x(), c.axis.y(), c.axis.z()}},
+                        {"offset", {c.offset.x() * 1e3, c.offset.y() * 1e3, c.offset.z() * 1e3}}});
+      info["symmetries_continuous"] = list;
+    }
     modelsInfo_[model.id] = info;
   }
 

@@ -39,8 +39,9 @@ for row in "Willow [no blending]" "Willow-Vis [blending]" "Willow-20 [blending+m
   expect_in "$WORK/out" "$row"
 done
 [ "$(grep -cE '^Willow(-Vis|-20)? \[' "$WORK/out")" -eq 9 ] || fail "nine method rows"
+grep -qE '^blending\+mf +[0-9]+ ' "$WORK/out" || fail "no pose errors row"
 expect_in "$WORK/out" "views evaluated: 4 of 4"
-for f in report.md methods.csv scenes.csv report.json; do
+for f in report.md methods.csv scenes.csv poses.csv report.json; do
   [ -s "$WORK/report/$f" ] || fail "report/$f"
 done
 [ "$(wc -l < "$WORK/report/methods.csv")" -eq 10 ] || fail "methods.csv rows"
@@ -50,7 +51,8 @@ expect_exit 1 "$CLI" eval "$D" --results "$WORK/r.csv" --report "$WORK/report" -
 expect_in "$WORK/err" "--force"
 expect_exit 0 "$CLI" eval "$D" --results "$WORK/r.csv" --json --quiet
 grep -q '"format": "gtstudio-evaluation"' "$WORK/out" || fail "JSON report format"
-[ "$(grep -cE '"method": "(none|blending|blending\+mf)"' "$WORK/out")" -eq 9 ] || fail "JSON rows"
+[ "$(grep -cE '"label_set": "Willow(-Vis|-20)?"' "$WORK/out")" -eq 9 ] || fail "JSON rows"
+grep -qE '"ar_mssd": ' "$WORK/out" || fail "no pose accuracy in the JSON"
 cp "$WORK/r.csv" "$WORK/imported.csv"
 expect_exit 1 "$CLI" eval "$D" --results "$WORK/imported.csv" --quiet
 expect_in "$WORK/err" "imported.json"

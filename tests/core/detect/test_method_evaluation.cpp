@@ -9,6 +9,7 @@
 #include "gts/detect/run.h"
 #include "gts/eval/method_evaluation.h"
 #include "gts/eval/method_report.h"
+#include "gts/eval/pose_accuracy.h"
 
 namespace gts {
 namespace {
@@ -70,13 +71,83 @@ TEST(MethodEvaluation, StoredClustersDecidedAgainMatchTheDetectorAndAddUp) {
                                        progress, ViewScope::ViewsWithHypotheses);
     EXPECT_EQ(r.total, direct.total) << toString(r.labels);
   }
+  // Each result's hypotheses are the detections as it scored them.
+  for (const MethodLabelResult& r : results)
+    EXPECT_EQ(evaluate(*dataset, r.hypotheses, options.match, r.labels, progress,
+                       ViewScope::ViewsWithHypotheses)
+                  .total,
+              r.total)
+        << detect::toString(r.method) << " " << toString(r.labels);
   const std::string table = methodTableText(results);
   EXPECT_NE(table.find("Willow-Vis [blending+mf]"), std::string::npos) << table;
   const auto dir = test::freshDir("method_report");
-  writeMethodReport(dir / "report", results, "test", false);
-  for (const char* f : {"report.md", "methods.csv", "scenes.csv", "report.json"})
+  writeMethodReport(dir / "report", results, {}, "test", false);
+  for (const char* f : {"report.md", "methods.csv", "scenes.csv", "poses.csv", "report.json"})
     EXPECT_TRUE(std::filesystem::exists(dir / "report" / f)) << f;
-  EXPECT_THROW(writeMethodReport(dir / "report", results, "test", false), Error);
+  EXPECT_THROW(writeMethodReport(dir / "report", results, {}, "test", false), Error);
+}
+
+}  // namespace
+}  // namespace gts
+
+namespace gts {
+namespace {
+
+// The true poses as results: every error is (nearly) zero and every counted instance is
+// recalled at every threshold; poses moved by 1 cm show 10 mm of translation error.
+TEST(PoseAccuracy, TruePosesAreRecalledAndAShiftIsMeasured) {
+  const auto dataset = openDataset(test::smallDetectDataset());
+  const InstancesOf instancesOf = [&](std::size_t s, std::size_t v) {
+    return dataset->instances(s, v);
+  };
+  auto resultsMovedBy = [&](const Eigen::Vector3d& shift) {
+    HypothesisSet set;
+    for (std::size_t v = 0; v < dataset->scenes()[0].views.size(); ++v) {
+      const SceneInfo& scene = dataset->scenes()[0];
+      std::vector<Hypothesis> hyps;
+      for (const GtInstance& g : dataset->instances(0, v)) {
+        Hypothesis h;
+        h.sceneId = scene.id;
+        h.viewId = scene.views[v].id;
+        h.objectId = g.objectId;
+        h.pose = Eigen::Translation3d(shift) * g.pose;
+        h.score = 1;
+        hyps.push_back(h);
+      }
+      set.setView(scene.id, scene.views[v].id, std::move(hyps));
+    }
+    return set;
+  };
+  NullProgress progress;
+  const HypothesisSet exact = resultsMovedBy(Eigen::Vector3d::Zero());
+  const Evaluation e = evaluate(*dataset, instancesOf, exact, {}, LabelSet::Original, progress);
+  ASSERT_GT(e.total.truePositives, 0);
+  const PoseAccuracy a = poseAccuracy(*dataset, instancesOf, exact, e, progress);
+  ASSERT_EQ(int(a.truePositives.size()), e.total.truePositives);
+  for (const TruePositivePose& p : a.truePositives) {
+    EXPECT_LT(p.errors.translation, 1e-9);
+    EXPECT_LT(p.errors.add, 1e-6);
+    EXPECT_LT(p.errors.mssd, 1e-6);
+    EXPECT_LT(p.errors.mspd, 1e-3);
+    EXPECT_LT(p.errors.vsd20, 1e-9);
+    EXPECT_GT(p.errors.diameter, 0.02);
+  }
+  const double recall = double(e.total.truePositives) / a.targets;
+  EXPECT_NEAR(a.ar, recall, 1e-12);
+  EXPECT_NEAR(a.arVsd, recall, 1e-12);
+
+  const HypothesisSet moved = resultsMovedBy(Eigen::Vector3d(0.01, 0, 0));
+  const Evaluation m = evaluate(*dataset, instancesOf, moved, {}, LabelSet::Original, progress);
+  const PoseAccuracy b = poseAccuracy(*dataset, instancesOf, moved, m, progress);
+  ASSERT_FALSE(b.truePositives.empty());
+  for (const TruePositivePose& p : b.truePositives) {
+    EXPECT_NEAR(p.errors.translation, 0.01, 1e-9);
+    EXPECT_NEAR(p.errors.add, 0.01, 1e-9);
+    EXPECT_LE(p.errors.adds, 0.01 + 1e-9);
+  }
+  EXPECT_LT(b.ar, a.ar) << "a 1 cm error fails the tightest thresholds";
+  EXPECT_NE(poseAccuracyText(b).find("translation 10.0 mm"), std::string::npos)
+      << poseAccuracyText(b);
 }
 
 }  // namespace

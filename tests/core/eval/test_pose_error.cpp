@@ -132,3 +132,63 @@ TEST(PoseError, MspdIsInPixels) {
 
 }  // namespace
 }  // namespace gts
+
+namespace gts {
+namespace {
+
+// VSD on 10 x 10 depth images, against counts done by hand.
+CameraIntrinsics tinyCamera() {
+  CameraIntrinsics k;
+  k.fx = k.fy = 10;
+  k.cx = k.cy = 4.5;
+  k.width = k.height = 10;
+  return k;
+}
+
+cv::Mat columns(int from, int to, float z) {
+  cv::Mat d(10, 10, CV_32F, cv::Scalar(0));
+  d.colRange(from, to + 1).setTo(z);
+  return d;
+}
+
+TEST(Vsd, HandCountedCases) {
+  const CameraIntrinsics k = tinyCamera();
+  const cv::Mat none(10, 10, CV_32F, cv::Scalar(0));
+  const std::vector<double> taus = {0.02, 0.05};
+  // The estimate where the truth is and the test agrees: no discrepancy.
+  const cv::Mat gt = columns(0, 4, 1.0f);
+  EXPECT_EQ(vsdErrors(gt, gt, gt, k, 0.015, taus), (std::vector<double>{0, 0}));
+  // Overlapping in columns 2-4 of 0-6, same depth, no test depth (everything visible): the
+  // 40 pixels covered by only one of them cost, of the 70 in the union.
+  const cv::Mat est = columns(2, 6, 1.0f);
+  for (double e : vsdErrors(none, est, gt, k, 0.015, taus))
+    EXPECT_DOUBLE_EQ(e, 40.0 / 70.0);
+  // 3 cm behind the truth: the estimate counts as visible where the truth is (it covers it), and
+  // every pixel's distances differ by at least 3 cm - a cost at tau 2 cm, none at 5 cm.
+  const cv::Mat behind = columns(0, 4, 1.03f);
+  const auto e = vsdErrors(gt, behind, gt, k, 0.015, taus);
+  EXPECT_DOUBLE_EQ(e[0], 1.0);
+  EXPECT_DOUBLE_EQ(e[1], 0.0);
+  // Both hidden behind a nearer surface: nothing visible, the error is 1 by definition.
+  const cv::Mat occluder(10, 10, CV_32F, cv::Scalar(0.5f));
+  EXPECT_EQ(vsdErrors(occluder, gt, gt, k, 0.015, taus), (std::vector<double>{1, 1}));
+  // Disjoint: all union, no intersection.
+  EXPECT_EQ(vsdErrors(none, columns(6, 9, 1.0f), gt, k, 0.015, taus), (std::vector<double>{1, 1}));
+  EXPECT_THROW(vsdErrors(none, cv::Mat(5, 5, CV_32F), gt, k, 0.015, taus), Error);
+}
+
+TEST(Vsd, DistancesAreAlongTheRayNotDepth) {
+  // One pixel far off the axis (x = 0: 4.5 px left of the centre at f = 10): a 2.0 cm depth
+  // difference is 2.0 * sqrt(1 + 0.45^2 + 0.45^2) = 2.38 cm along the ray, which tau = 2.2 cm
+  // counts and a depth difference would not.
+  const CameraIntrinsics k = tinyCamera();
+  cv::Mat gt(10, 10, CV_32F, cv::Scalar(0)), est(10, 10, CV_32F, cv::Scalar(0));
+  gt.at<float>(0, 0) = 1.0f;
+  est.at<float>(0, 0) = 1.02f;
+  const cv::Mat none(10, 10, CV_32F, cv::Scalar(0));
+  EXPECT_DOUBLE_EQ(vsdErrors(none, est, gt, k, 0.05, {0.022})[0], 1.0);
+  EXPECT_DOUBLE_EQ(vsdErrors(none, est, gt, k, 0.05, {0.025})[0], 0.0);
+}
+
+}  // namespace
+}  // namespace gts

@@ -10,6 +10,7 @@
 #include "gts/common/error.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/bop_format.h"
+#include "gts/io/convert.h"
 #include "gts/io/open_dataset.h"
 #include "gts/io/pcd_io.h"
 #include "gts/io/training_view.h"
@@ -321,6 +322,63 @@ TEST(BopRoundTrip, PointOnlyModelsBecomePointPly) {
   ASSERT_EQ(ds->models().size(), 1u);
   EXPECT_NEAR(ds->models()[0].diameter, std::sqrt(0.05), 1e-6);
   EXPECT_EQ(ds->mesh(4)->vertices.size(), 3u);
+}
+
+}  // namespace
+}  // namespace gts
+
+namespace gts {
+namespace {
+
+// models_info's symmetries are read in metres and written back in BOP's millimetres; bad ones
+// are refused by name.
+TEST(BopSymmetries, ReadAndWrittenBack) {
+  const auto d = test::makeBopTestData();
+  const fs::path root = test::freshDir("bop_symmetries");
+  test::writeBopTestData(d, root);
+  const fs::path info = root / "models" / "models_info.json";
+  json models = json::parse(readTextFile(info));
+  models["1"]["symmetries_discrete"] = {{-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 20, 0, 0, 0, 1}};
+  models["2"]["symmetries_continuous"] = {{{"axis", {0, 0, 2}}, {"offset", {0, 0, 30}}}};
+  writeTextAtomically(info, models.dump());
+  const auto ds = openBopDataset(root);
+  const ObjectModel* one = ds->model(1);
+  const ObjectModel* two = ds->model(2);
+  ASSERT_TRUE(one && two);
+  ASSERT_EQ(one->discreteSymmetries.size(), 1u);
+  EXPECT_NEAR(one->discreteSymmetries[0](0, 0), -1.0, 1e-12);
+  EXPECT_NEAR(one->discreteSymmetries[0].translation().z(), 0.020, 1e-12);  // mm -> m
+  ASSERT_EQ(two->continuousSymmetries.size(), 1u);
+  EXPECT_NEAR(two->continuousSymmetries[0].axis.z(), 1.0, 1e-12);  // normalised
+  EXPECT_NEAR(two->continuousSymmetries[0].offset.z(), 0.030, 1e-12);
+
+  const fs::path copy = test::freshDir("bop_symmetries_copy");
+  NullProgress progress;
+  convertDataset(*ds, DatasetFormat::Bop, copy / "out", {}, progress);
+  const json written = json::parse(readTextFile(copy / "out" / "models" / "models_info.json"));
+  EXPECT_NEAR(written.at("1").at("symmetries_discrete")[0][11].get<double>(), 20.0, 1e-9);
+  EXPECT_NEAR(written.at("2").at("symmetries_continuous")[0].at("offset")[2].get<double>(), 30.0,
+              1e-9);
+
+  for (const json& bad :
+       {json{{{"axis", {0, 0, 0}}, {"offset", {0, 0, 0}}}}, json{{{"axis", {0, 0, 1}}}}}) {
+    models["2"]["symmetries_continuous"] = bad;
+    writeTextAtomically(info, models.dump());
+    EXPECT_THROW(openBopDataset(root), Error) << bad.dump();
+  }
+  models["2"].erase("symmetries_continuous");
+  models["1"]["symmetries_discrete"] = {{1, 2, 3}};
+  writeTextAtomically(info, models.dump());
+  try {
+    openBopDataset(root);
+    ADD_FAILURE() << "a 3-number matrix was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("models_info.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("symmetries_discrete 0"), std::string::npos) << e.what();
+  }
+  models["1"]["symmetries_discrete"] = {{2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}};
+  writeTextAtomically(info, models.dump());
+  EXPECT_THROW(openBopDataset(root), Error);
 }
 
 }  // namespace

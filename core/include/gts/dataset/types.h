@@ -38,6 +38,13 @@ struct TrainingView {
   std::optional<Eigen::Isometry3d> cameraToObject;  // BOP: the inverse of scene_gt's pose
 };
 
+// A continuous rotational symmetry of a model (BOP models_info "symmetries_continuous"): about
+// `axis` through `offset` (model frame, metres).
+struct ContinuousSymmetry {
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+};
+
 struct ObjectModel {
   int id = 0;                       // object_NN / obj_id
   std::string name;                 // human name, e.g. "object_07" or "cereal_box"
@@ -45,6 +52,10 @@ struct ObjectModel {
   std::filesystem::path cloudFile;  // 3D_model.pcd, or empty
   std::vector<TrainingView> trainingViews;
   double diameter = 0.0;  // metres, 0 when unknown
+  // Transformations that leave the model looking the same (BOP models_info; for the pose
+  // errors MSSD, MSPD and VSD): model-frame isometries, metres.
+  std::vector<Eigen::Isometry3d> discreteSymmetries;
+  std::vector<ContinuousSymmetry> continuousSymmetries;
 };
 
 // BOP-style visibility statistics of one instance in one view.

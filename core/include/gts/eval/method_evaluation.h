@@ -36,6 +36,9 @@ struct MethodLabelResult {
   Counts total;                     // leave-one-out: each scene with its own choice
   ThresholdSetting bestOverall;     // tuned on every scene at once (reference only)
   Counts bestOverallTotal;
+  // The detections as scored: every view of a scene decided under that scene's setting (each
+  // cluster's best candidate, declared or not), for the failure browser and the pose errors.
+  HypothesisSet hypotheses;
 };
 
 struct MethodEvaluationOptions {

@@ -1,15 +1,22 @@
 #pragma once
 // The methods' figures as the paper lays them out (Tables V and IX: one row per label set and
 // method, precision / recall / F), with the thresholds leave-one-out chose per scene, as text for
-// a terminal and as a report folder: report.md (the tables), methods.csv, scenes.csv and
-// report.json (everything, for machines).
+// a terminal and as a report folder: report.md (the tables), methods.csv, scenes.csv, poses.csv
+// (every true positive's pose errors) and report.json (everything, for machines).
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "gts/eval/method_evaluation.h"
+#include "gts/eval/pose_accuracy.h"
 
 namespace gts {
+
+// The pose accuracy of one method's true positives (under the Willow labels).
+struct MethodPoseAccuracy {
+  detect::BlendMethod method = detect::BlendMethod::None;
+  PoseAccuracy accuracy;
+};
 
 // "Willow", "Willow-Vis", "Willow-20".
 const char* paperName(LabelSet labels);
@@ -18,13 +25,17 @@ const char* paperName(detect::BlendMethod method);
 
 // Aligned rows "Willow-Vis [blending+mf]  0.9882  0.8982  0.9386  (TP FP FN)".
 std::string methodTableText(const std::vector<MethodLabelResult>& results);
+// Aligned rows of median pose errors and average recalls, one per method.
+std::string poseTableText(const std::vector<MethodPoseAccuracy>& poses);
 // The whole report as one JSON document.
 std::string methodReportJson(const std::vector<MethodLabelResult>& results,
+                             const std::vector<MethodPoseAccuracy>& poses,
                              const std::string& source);
 // Writes the report folder, staged and renamed into place (an existing non-empty folder only
 // with `force`). Throws gts::Error naming the folder.
 void writeMethodReport(const std::filesystem::path& folder,
-                       const std::vector<MethodLabelResult>& results, const std::string& source,
+                       const std::vector<MethodLabelResult>& results,
+                       const std::vector<MethodPoseAccuracy>& poses, const std::string& source,
                        bool force);
 
 }  // namespace gts

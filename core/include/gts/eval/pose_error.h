@@ -8,16 +8,12 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include <opencv2/core/mat.hpp>
+
 #include "gts/dataset/camera.h"
+#include "gts/dataset/types.h"
 
 namespace gts {
-
-// A continuous rotational symmetry of a model (BOP models_info "symmetries_continuous"): about
-// `axis` through `offset` (model frame, metres).
-struct ContinuousSymmetry {
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-};
 
 // Every transformation that leaves the model looking the same: the identity, the discrete ones
 // (models_info "symmetries_discrete", as model-frame isometries), and each continuous symmetry
@@ -48,5 +44,16 @@ double mssdError(const Eigen::Isometry3d& est, const Eigen::Isometry3d& gt,
 double mspdError(const Eigen::Isometry3d& est, const Eigen::Isometry3d& gt,
                  const CameraIntrinsics& camera, const std::vector<Eigen::Vector3d>& points,
                  const std::vector<Eigen::Isometry3d>& symmetries);
+
+// VSD, the Visible Surface Discrepancy (BOP's "step" cost, "bop19" visibility): from the test
+// depth and the model rendered at the estimated and the true pose (CV_32F z in metres, 0 = none,
+// all of one size), per misalignment tolerance tau (metres), the share of the union of the two
+// visible surfaces where they are not both visible or their distances from the camera differ by
+// tau or more. A pixel of the model is visible when it lies no more than `delta` behind the test
+// surface, or where the test has no depth; the estimate is also visible wherever the truth is
+// and it covers. 1 for every tau when neither is visible.
+std::vector<double> vsdErrors(const cv::Mat& testDepth, const cv::Mat& estDepth,
+                              const cv::Mat& gtDepth, const CameraIntrinsics& camera, double delta,
+                              const std::vector<double>& taus);
 
 }  // namespace gts
