@@ -180,6 +180,15 @@ std::vector<MethodLabelResult> evaluateMethods(const Dataset& dataset,
         r.bestOverall = plan.grid[std::size_t(loo.bestOverall)];
         r.bestOverallTotal = loo.bestOverallTotal;
       }
+      for (std::size_t k = 0; k < plan.grid.size(); ++k) {
+        const ThresholdSetting& g = plan.grid[k];
+        const bool blended = plan.method != BlendMethod::None;
+        if (blended && g.rColor != r.bestOverall.rColor) continue;
+        CurvePoint point{blended ? g.blendThreshold : g.rColor, {}};
+        for (const Counts& c : counts[l][k])
+          point.counts += c;
+        r.curve.push_back(point);
+      }
       // Decide each scene's views under its own setting (one pass per distinct setting).
       std::map<int, HypothesisSet> bySetting;
       for (int k : loo.chosen)

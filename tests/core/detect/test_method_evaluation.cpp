@@ -7,6 +7,7 @@
 #include "gts/detect/detector.h"
 #include "gts/detect/occlusions.h"
 #include "gts/detect/run.h"
+#include "gts/eval/failures.h"
 #include "gts/eval/method_evaluation.h"
 #include "gts/eval/method_report.h"
 #include "gts/eval/pose_accuracy.h"
@@ -70,6 +71,12 @@ TEST(MethodEvaluation, StoredClustersDecidedAgainMatchTheDetectorAndAddUp) {
     const Evaluation direct = evaluate(*dataset, run.hypotheses(), options.match, r.labels,
                                        progress, ViewScope::ViewsWithHypotheses);
     EXPECT_EQ(r.total, direct.total) << toString(r.labels);
+  }
+  // The curve: one point per threshold tried, lowest first, each a total over the scenes.
+  for (const MethodLabelResult& r : results) {
+    ASSERT_FALSE(r.curve.empty());
+    for (std::size_t i = 1; i < r.curve.size(); ++i)
+      EXPECT_LT(r.curve[i - 1].threshold, r.curve[i].threshold);
   }
   // Each result's hypotheses are the detections as it scored them.
   for (const MethodLabelResult& r : results)
@@ -148,6 +155,90 @@ TEST(PoseAccuracy, TruePosesAreRecalledAndAShiftIsMeasured) {
   EXPECT_LT(b.ar, a.ar) << "a 1 cm error fails the tightest thresholds";
   EXPECT_NE(poseAccuracyText(b).find("translation 10.0 mm"), std::string::npos)
       << poseAccuracyText(b);
+}
+
+}  // namespace
+}  // namespace gts
+
+namespace gts {
+namespace {
+
+// The failure list, the confusion matrix and the visibility histogram of a set with one
+// instance left out and one declared as the wrong object.
+TEST(Failures, ListedCountedAndConfused) {
+  const auto dataset = openDataset(test::smallDetectDataset());
+  const InstancesOf instancesOf = [&](std::size_t s, std::size_t v) {
+    return dataset->instances(s, v);
+  };
+  const SceneInfo& scene = dataset->scenes()[0];
+  HypothesisSet set;
+  int wrongAs = 0, wrongTrue = 0, droppedObject = 0;
+  for (std::size_t v = 0; v < scene.views.size(); ++v) {
+    std::vector<Hypothesis> hyps;
+    const auto instances = dataset->instances(0, v);
+    for (std::size_t i = 0; i < instances.size(); ++i) {
+      Hypothesis h;
+      h.sceneId = scene.id;
+      h.viewId = scene.views[v].id;
+      h.objectId = instances[i].objectId;
+      h.pose = instances[i].pose;
+      h.score = 1;
+      if (v == 0 && i == 0) {
+        droppedObject = h.objectId;
+        continue;
+      }
+      if (v == 0 && i == 1) {
+        wrongTrue = h.objectId;
+        h.objectId = wrongAs = h.objectId == 1 ? 2 : 1;
+      }
+      hyps.push_back(h);
+    }
+    set.setView(scene.id, scene.views[v].id, std::move(hyps));
+  }
+  ASSERT_NE(droppedObject, 0);
+  ASSERT_NE(wrongTrue, 0);
+  NullProgress progress;
+  const Evaluation e = evaluate(*dataset, instancesOf, set, {}, LabelSet::Original, progress);
+  const auto failures = listFailures(*dataset, instancesOf, set, e);
+  int fp = 0, fn = 0;
+  for (const Failure& f : failures) {
+    if (f.kind == Failure::Kind::FalsePositive) {
+      ++fp;
+      EXPECT_EQ(f.objectId, wrongAs);
+      EXPECT_EQ(f.trueObjectId, wrongTrue);
+      EXPECT_NE(f.why.find("object " + std::to_string(wrongTrue) + " is there"), std::string::npos)
+          << f.why;
+    } else {
+      ++fn;
+    }
+  }
+  EXPECT_EQ(fp, e.total.falsePositives);
+  EXPECT_EQ(fn, e.total.falseNegatives);
+  EXPECT_EQ(fp, 1);
+  EXPECT_EQ(fn, 2) << "the instance left out and the one declared as another object";
+
+  const ConfusionMatrix c = confusionMatrix(*dataset, instancesOf, set, e);
+  const std::size_t n = c.objects.size();
+  int diagonal = 0, missed = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    diagonal += c.counts[i][i];
+    missed += c.counts[n][i];
+  }
+  EXPECT_EQ(diagonal, e.total.truePositives);
+  EXPECT_EQ(missed, e.total.falseNegatives);
+  const auto at = [&](int id) {
+    return std::size_t(std::find(c.objects.begin(), c.objects.end(), id) - c.objects.begin());
+  };
+  EXPECT_EQ(c.counts[at(wrongAs)][at(wrongTrue)], 1);
+
+  const VisibilityHistogram hist = visibilityHistogram(instancesOf, e);
+  int detected = 0, lost = 0;
+  for (std::size_t b = 0; b < hist.detected.size(); ++b) {
+    detected += hist.detected[b];
+    lost += hist.missed[b];
+  }
+  EXPECT_EQ(detected, e.total.truePositives) << "the generator knows every fraction";
+  EXPECT_EQ(lost, e.total.falseNegatives);
 }
 
 }  // namespace

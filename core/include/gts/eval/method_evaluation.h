@@ -29,6 +29,12 @@ struct SceneChoice {
   Counts counts;             // this scene's, under it
 };
 
+// Totals over every scene at one threshold (for a precision-recall curve).
+struct CurvePoint {
+  double threshold = 0;
+  Counts counts;
+};
+
 struct MethodLabelResult {
   detect::BlendMethod method = detect::BlendMethod::None;
   LabelSet labels = LabelSet::Original;
@@ -36,6 +42,9 @@ struct MethodLabelResult {
   Counts total;                     // leave-one-out: each scene with its own choice
   ThresholdSetting bestOverall;     // tuned on every scene at once (reference only)
   Counts bestOverallTotal;
+  // With blending: the totals at each blended-score threshold, r_color held at bestOverall's;
+  // without: at each r_color. Lowest threshold first.
+  std::vector<CurvePoint> curve;
   // The detections as scored: every view of a scene decided under that scene's setting (each
   // cluster's best candidate, declared or not), for the failure browser and the pose errors.
   HypothesisSet hypotheses;
