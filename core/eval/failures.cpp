@@ -115,15 +115,19 @@ std::vector<Failure> listFailures(const Dataset& dataset, const InstancesOf& ins
           f.trueObjectId = g.objectId;
           if (g.visibleFraction) f.visibleFraction = *g.visibleFraction;
         }
+        const double tolerance = evaluation.options.translationTolerance;
         if (imposter)
           f.why = "stands on an imposter";
         else if (under >= 0 && f.trueObjectId != hyp.objectId)
           f.why = "object " + std::to_string(f.trueObjectId) + " is there";
-        else if (under >= 0)
-          f.why = "a second detection of the same instance, or one the labels do not count";
-        else if (m.nearestGt >= 0)
+        else if (m.nearestGt >= 0 && m.translationError > tolerance)
           f.why = "object " + std::to_string(hyp.objectId) + " is " +
                   formatFixed(100 * m.translationError, 1) + " cm away";
+        else if (m.nearestGt >= 0 && m.rotationError > evaluation.options.rotationTolerance)
+          f.why = "its rotation is " + formatFixed(m.rotationError * 180 / 3.14159265358979, 0) +
+                  " degrees off";
+        else if (m.nearestGt >= 0)
+          f.why = "a second detection of the same instance, or one the labels do not count";
         else
           f.why = "no object " + std::to_string(hyp.objectId) + " in the view";
         out.push_back(std::move(f));
@@ -169,9 +173,12 @@ ConfusionMatrix confusionMatrix(const Dataset& dataset, const InstancesOf& insta
         const std::size_t k = indexOf(hyps[h].objectId);
         ++c.counts[k][k];
       } else if (m.status == HypothesisStatus::FalsePositive) {
+        // On an instance of another object: a confusion. On its own object (a pose too far off,
+        // a second detection) or on nothing: the last column.
         const int under = standingOn(instances, hyps[h], evaluation.options, bounds);
+        const int there = under >= 0 ? instances[std::size_t(under)].objectId : 0;
         ++c.counts[indexOf(hyps[h].objectId)]
-                  [under >= 0 ? indexOf(instances[std::size_t(under)].objectId) : n];
+                  [there != 0 && there != hyps[h].objectId ? indexOf(there) : n];
       }
     }
     for (std::size_t i = 0; i < v.match.instances.size() && i < instances.size(); ++i)

@@ -23,6 +23,7 @@ gts_ui_test(test_pose_edit)
 gts_ui_test(test_view_state)
 gts_ui_test(test_jobs)
 gts_ui_test(test_detection)
+gts_ui_test(test_evaluation)
 gts_ui_test(test_instance_edits)
 # A German desktop: QApplication adopts LC_ALL, and with it strtod and printf would use commas.
 gts_ui_test(test_locale ENV LC_ALL=de_DE.UTF-8)

@@ -178,6 +178,13 @@ DetectionController::Standing DetectionController::standing(int sceneId, int vie
   return out;
 }
 
+std::shared_ptr<const detect::DetectionRun> DetectionController::currentRun() const {
+  if (breakdowns_.empty()) return nullptr;
+  auto run = std::make_shared<detect::DetectionRun>(runInfo_ ? *runInfo_ : detect::DetectionRun{});
+  run->views = breakdowns_;
+  return run;
+}
+
 bool DetectionController::saveResults(const QString& csv) {
   if (!hypotheses_) {
     context_.reportError("No results to save: run the detector or import results first");

@@ -41,6 +41,7 @@ bool JobManager::isLong(JobKind kind) {
     case JobKind::AutoLabel:
     case JobKind::Train:
     case JobKind::Detect:
+    case JobKind::Evaluate:
       return true;
     default:
       return false;
@@ -60,6 +61,7 @@ JobManager::Meeting JobManager::meet(JobKind incoming, JobKind running) {
     case JobKind::Import:
     case JobKind::Score:
     case JobKind::Survey:
+    case JobKind::Evaluate:
       return running == incoming ? Meeting::Supersedes : Meeting::Alongside;
     case JobKind::Export:
     case JobKind::AutoLabel:

@@ -24,6 +24,7 @@
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/detection_breakdown.h"
 #include "gts/ui/detection_controller.h"
+#include "gts/ui/evaluation_controller.h"
 #include "gts/ui/export_controller.h"
 #include "gts/ui/hypothesis_table.h"
 #include "gts/ui/image_view.h"
@@ -102,6 +103,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   scoring_ = new ScoreController(*this, scores_, this);
   connect(scoring_, &ScoreController::rescored, this, &MainWindow::rescored);
   connect(detection_, &DetectionController::scoresStale, scoring_, &ScoreController::schedule);
+  evaluation_ =
+      new EvaluationController(*this, *detection_, *navigation_, dashboard_, failureBrowser_, this);
+  connect(evaluation_, &EvaluationController::evaluated, this, [this] {
+    // The dashboard in front, the failures a tab away.
+    for (const char* name : {"FailuresDock", "EvaluationDock"})
+      if (auto* dock = findChild<QDockWidget*>(name)) {
+        dock->show();
+        dock->raise();
+      }
+    Q_EMIT evaluated();
+  });
   align_ = new AlignController(*this, imageView_, properties_, this);
   connect(align_, &AlignController::snapped, this, &MainWindow::snapped);
   measure_ = new MeasureController(*this, cloudView_, imageView_, this);
@@ -187,6 +199,7 @@ void MainWindow::onDatasetOpened(const QString& path) {
   bundle_.reset();
   selectedInstance_ = selectedHypothesis_ = -1;
   selectWhenShown_.reset();
+  selectHypothesisWhenShown_.reset();
   std::map<int, QString> names;
   for (const ObjectModel& m : dataset->models())
     names[m.id] = QString::fromStdString(m.name);
@@ -260,6 +273,26 @@ void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
     }
   }
   selectInstance(selectedInstance_);
+  selectPendingHypothesis();
+}
+
+void MainWindow::selectPendingHypothesis() {
+  // A hypothesis asked for (the failure browser): select it, its breakdown in view.
+  if (!bundle_ || !selectHypothesisWhenShown_ ||
+      selectHypothesisWhenShown_->sceneId != bundle_->view->sceneId ||
+      selectHypothesisWhenShown_->viewId != bundle_->view->viewId)
+    return;
+  const int wanted = selectHypothesisWhenShown_->setIndex;
+  selectHypothesisWhenShown_.reset();
+  for (std::size_t i = 0; i < bundle_->hypotheses.size(); ++i)
+    if (bundle_->hypotheses[i].setIndex == wanted) {
+      selectHypothesis(int(i));
+      if (auto* dock = findChild<QDockWidget*>("HypothesesDock")) {
+        dock->show();
+        dock->raise();
+      }
+      return;
+    }
 }
 
 void MainWindow::showEmptyView(const QString& error) {

@@ -190,6 +190,12 @@ void MainWindow::selectWhenShown(const InstanceKey& key, bool snap) {
   selectWhenShown_ = std::make_pair(key, snap);
 }
 
+void MainWindow::selectHypothesisWhenShown(int sceneId, int viewId, int setIndex) {
+  selectHypothesisWhenShown_ = PendingHypothesis{sceneId, viewId, setIndex};
+  if (bundle_ && bundle_->view->sceneId == sceneId && bundle_->view->viewId == viewId)
+    selectPendingHypothesis();  // shown already
+}
+
 void MainWindow::scopeToViews(QAction* action) {
   // Pose keys act while the 3D or the 2D view has the focus (click into one): bare letters and
   // arrows must stay with the tables, the browser and the number fields everywhere else.

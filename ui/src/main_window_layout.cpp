@@ -11,6 +11,8 @@
 
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/detection_breakdown.h"
+#include "gts/ui/evaluation_dashboard.h"
+#include "gts/ui/failure_browser.h"
 #include "gts/ui/hypothesis_table.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_table.h"
@@ -79,6 +81,16 @@ void MainWindow::buildDocks() {
   makeDock("Hypotheses", "HypothesesDock", hypothesesSplit, Qt::RightDockWidgetArea);
   scores_ = new ScorePanel(this);
   makeDock("Scores", "ScoresDock", scores_, Qt::RightDockWidgetArea);
+  // The evaluation's docks start hidden, tabbed at the bottom: Evaluation -> Evaluate shows them.
+  dashboard_ = new EvaluationDashboard(this);
+  QDockWidget* evaluation =
+      makeDock("Evaluation", "EvaluationDock", dashboard_, Qt::BottomDockWidgetArea);
+  failureBrowser_ = new FailureBrowser(this);
+  QDockWidget* failures =
+      makeDock("Failures", "FailuresDock", failureBrowser_, Qt::BottomDockWidgetArea);
+  tabifyDockWidget(evaluation, failures);
+  evaluation->hide();
+  failures->hide();
 }
 
 void MainWindow::buildStatusBar() {

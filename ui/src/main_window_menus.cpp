@@ -13,6 +13,7 @@
 #include "gts/ui/auto_label_controller.h"
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/detection_controller.h"
+#include "gts/ui/evaluation_controller.h"
 #include "gts/ui/export_controller.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_edit_controller.h"
@@ -150,6 +151,10 @@ void MainWindow::buildMenus() {
 
   QMenu* detection = menuBar()->addMenu("&Detection");
   detection_->addActions(detection);
+
+  QMenu* evaluation = menuBar()->addMenu("E&valuation");
+  evaluation->setObjectName("menuEvaluation");
+  evaluation_->addActions(evaluation);
 
   QMenu* help = menuBar()->addMenu("&Help");
   connect(addMenuAction(help, "actionShortcuts", "&Keyboard shortcuts", QKeySequence::HelpContents),

@@ -37,7 +37,9 @@ std::vector<Failure> listFailures(const Dataset& dataset, const InstancesOf& ins
 
 // Declared object (rows) against the object really there (columns), over the objects of the
 // dataset in id order; the last row counts missed instances ("nothing declared"), the last
-// column declarations where no instance stands ("nothing there": background or an imposter).
+// column false positives that are no confusion: where no instance stands (background, an
+// imposter) or on an instance of the declared object itself (its pose too far off, a second
+// detection).
 struct ConfusionMatrix {
   std::vector<int> objects;              // ids, one row and one column each
   std::vector<std::vector<int>> counts;  // (objects + 1) x (objects + 1)

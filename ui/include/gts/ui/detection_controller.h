@@ -75,6 +75,9 @@ class DetectionController : public QObject {
   // (<project>.detections.csv + .json) so that resultFiles() names it; false on failure.
   bool storeWithProject(const QString& projectFile);
 
+  // The loaded built-in run as a whole (models, parameters and every view's breakdown), for
+  // evaluating the methods again from it; null when the results have no breakdown.
+  std::shared_ptr<const detect::DetectionRun> currentRun() const;
   // The detector's explanation of one view (null: imported results, or not run there).
   std::shared_ptr<const detect::ViewDetections> breakdown(int sceneId, int viewId) const;
   // Names the hypotheses of one view: equal versions, equal hypotheses (for the view cache).

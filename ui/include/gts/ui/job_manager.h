@@ -53,6 +53,7 @@ enum class JobKind {
   Snap,
   Train,
   Detect,
+  Evaluate,
   Survey
 };
 enum class JobState { Running, Finished, Failed, Cancelled, Superseded };

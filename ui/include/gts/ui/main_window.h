@@ -52,6 +52,9 @@ class PoseEditController;
 class ProjectController;
 class PropertiesPanel;
 class ScoreController;
+class EvaluationController;
+class EvaluationDashboard;
+class FailureBrowser;
 class ScorePanel;
 struct ViewBundle;
 
@@ -135,6 +138,9 @@ class MainWindow : public QMainWindow, private WindowContext {
   DetectionBreakdown* detectionBreakdown() const { return breakdown_; }
   PropertiesPanel* propertiesPanel() const { return properties_; }
   ScorePanel* scorePanel() const { return scores_; }
+  EvaluationController* evaluation() const { return evaluation_; }
+  EvaluationDashboard* dashboard() const { return dashboard_; }
+  FailureBrowser* failureBrowser() const { return failureBrowser_; }
   QAction* action(const QString& objectName) const;
 
   // An exception that escaped an event handler (gts::ui::Application catches it): says so, and
@@ -160,6 +166,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   void exportFailed(const QString& message);
   void autosaved(const QString& file);
   void rescored();
+  void evaluated();  // the Evaluation and Failures docks show a new evaluation
   void datasetAutoLabelled(int changed);
   void snapped(bool applied);
   void importFailed(const QString& message);
@@ -195,6 +202,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   std::optional<InstanceKey> selectedKey() const override;
   Eigen::Isometry3d selectedPose() const override;  // its pose in the document
   void selectWhenShown(const InstanceKey& key, bool snap) override;
+  void selectHypothesisWhenShown(int sceneId, int viewId, int setIndex) override;
   void scopeToViews(QAction* action) override;  // a pose key: active while a view has the focus
 
   // The view shown and the selection in it.
@@ -203,12 +211,19 @@ class MainWindow : public QMainWindow, private WindowContext {
   // An instance just added or promoted, or found for review: selected (and snapped, with the
   // flag) once the view shows it.
   std::optional<std::pair<InstanceKey, bool>> selectWhenShown_;
+  struct PendingHypothesis {
+    int sceneId, viewId, setIndex;
+  };
+  std::optional<PendingHypothesis> selectHypothesisWhenShown_;
+  void selectPendingHypothesis();
 
   // Widgets.
   QTreeWidget* browser_ = nullptr;
   InstanceTable* instances_ = nullptr;
   PropertiesPanel* properties_ = nullptr;
   ScorePanel* scores_ = nullptr;
+  EvaluationDashboard* dashboard_ = nullptr;
+  FailureBrowser* failureBrowser_ = nullptr;
   HypothesisTable* hypothesisTable_ = nullptr;
   DetectionBreakdown* breakdown_ = nullptr;
   CloudView* cloudView_ = nullptr;
@@ -230,6 +245,7 @@ class MainWindow : public QMainWindow, private WindowContext {
   AlignController* align_ = nullptr;
   MeasureController* measure_ = nullptr;  // View -> Measure distance
   ScoreController* scoring_ = nullptr;
+  EvaluationController* evaluation_ = nullptr;
   DetectionController* detection_ = nullptr;
   InstanceEditController* instanceEdits_ = nullptr;  // add, delete, promote
 

@@ -50,6 +50,9 @@ class WindowContext {
   virtual void selectInstance(int index) = 0;
   // Selects `key` (and snaps it, with `snap`) once a view that holds it is shown.
   virtual void selectWhenShown(const InstanceKey& key, bool snap) = 0;
+  // Selects hypothesis `setIndex` of view (sceneId, viewId) of the loaded results, with its
+  // score breakdown in view, once that view is shown.
+  virtual void selectHypothesisWhenShown(int sceneId, int viewId, int setIndex) = 0;
   virtual std::optional<InstanceKey> selectedKey() const = 0;
   virtual Eigen::Isometry3d selectedPose() const = 0;  // its pose in the document
   // Sets its pose as one undoable edit (every view of the scene); false when nothing changed.
