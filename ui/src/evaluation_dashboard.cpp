@@ -1,9 +1,11 @@
 #include "gts/ui/evaluation_dashboard.h"
 
 #include <QComboBox>
+#include <QGraphicsLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QSplitter>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -30,7 +32,13 @@ QChartView* makeChartView(QWidget* parent, const QString& name) {
   auto* view = new QChartView(new QChart, parent);
   view->setObjectName(name);
   view->setRenderHint(QPainter::Antialiasing);
-  view->chart()->legend()->setAlignment(Qt::AlignBottom);
+  // A dock is short: the legend beside the plot, no margins beyond the axes' own.
+  QChart* chart = view->chart();
+  chart->legend()->setAlignment(Qt::AlignRight);
+  chart->setMargins(QMargins(2, 2, 2, 2));
+  chart->layout()->setContentsMargins(0, 0, 0, 0);
+  chart->setBackgroundRoundness(0);
+  view->setMinimumHeight(160);
   return view;
 }
 
@@ -83,16 +91,16 @@ EvaluationDashboard::EvaluationDashboard(QWidget* parent) : QWidget(parent) {
   curve_ = makeChartView(this, "CurveChart");
   confusion_ = new QTableWidget(this);
   confusion_->setObjectName("ConfusionTable");
-  auto* posePage = new QWidget(this);
-  auto* poseLayout = new QVBoxLayout(posePage);
-  poseLayout->setContentsMargins(0, 0, 0, 0);
+  auto* posePage = new QSplitter(Qt::Horizontal, this);
   poses_ = new QTableWidget(0, 11, posePage);
   poses_->setObjectName("PoseTable");
   poses_->setHorizontalHeaderLabels({"Method", "TP", "t mm", "R deg", "ADD mm", "ADD-S mm",
                                      "MSSD mm", "MSPD px", "VSD 20 mm", "AR", "AR VSD/MSSD/MSPD"});
   poseChart_ = makeChartView(posePage, "PoseChart");
-  poseLayout->addWidget(poses_, 1);
-  poseLayout->addWidget(poseChart_, 2);
+  posePage->addWidget(poses_);
+  posePage->addWidget(poseChart_);
+  posePage->setStretchFactor(1, 1);
+  posePage->setSizes({620, 700});
   visibility_ = makeChartView(this, "VisibilityChart");
   for (QTableWidget* t : {methods_, poses_, confusion_}) {
     t->setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -299,15 +307,16 @@ void EvaluationDashboard::fillPoses() {
   chart->addSeries(series);
   auto* x = new QBarCategoryAxis;
   for (int b = 0; b < kBins; ++b)
-    x->append(b + 1 < kBins ? QString("%1-%2").arg(b * kBinMm).arg((b + 1) * kBinMm)
-                            : QString(">%1").arg(b * kBinMm));
-  x->setTitleText("translation error, mm");
+    x->append(b + 1 < kBins ? QString::number((b + 1) * kBinMm) : QString(">%1").arg(b * kBinMm));
+  x->setTitleText("translation error up to, mm");
   auto* y = new QValueAxis;
   y->setTitleText("true positives");
+  y->setLabelFormat("%d");
   chart->addAxis(x, Qt::AlignBottom);
   chart->addAxis(y, Qt::AlignLeft);
   series->attachAxis(x);
   series->attachAxis(y);
+  y->applyNiceNumbers();
 }
 
 void EvaluationDashboard::fillVisibility() {
@@ -327,7 +336,7 @@ void EvaluationDashboard::fillVisibility() {
     *found << h.detected[std::size_t(b)];
     *missed << h.missed[std::size_t(b)];
     top = std::max({top, h.detected[std::size_t(b)], h.missed[std::size_t(b)]});
-    bins << QString("%1-%2 %").arg(100 * b / n).arg(100 * (b + 1) / n);
+    bins << QString("%1").arg(100 * (b + 1) / n);
   }
   auto* series = new QBarSeries;
   series->append(found);
@@ -335,10 +344,12 @@ void EvaluationDashboard::fillVisibility() {
   chart->addSeries(series);
   auto* x = new QBarCategoryAxis;
   x->append(bins);
-  x->setTitleText("visible fraction");
+  x->setTitleText("visible fraction up to, %");
   auto* y = new QValueAxis;
   y->setRange(0, top);
   y->setTitleText("instances");
+  y->setLabelFormat("%d");
+  y->applyNiceNumbers();
   chart->addAxis(x, Qt::AlignBottom);
   chart->addAxis(y, Qt::AlignLeft);
   series->attachAxis(x);

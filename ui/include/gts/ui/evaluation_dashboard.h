@@ -24,6 +24,8 @@ class EvaluationDashboard : public QWidget {
   Q_OBJECT
  public:
   explicit EvaluationDashboard(QWidget* parent = nullptr);
+  // Tall enough for a chart or a few thumbnails when its dock first opens.
+  QSize sizeHint() const override { return {900, 420}; }
   void setReport(std::shared_ptr<const EvaluationReport> report);
   void clear(const QString& message);
   // The label set the per-scene, curve, confusion and visibility tabs show.

@@ -22,6 +22,8 @@ class FailureBrowser : public QWidget {
   Q_OBJECT
  public:
   explicit FailureBrowser(QWidget* parent = nullptr);
+  // Tall enough for a chart or a few thumbnails when its dock first opens.
+  QSize sizeHint() const override { return {900, 420}; }
   void setReport(std::shared_ptr<const EvaluationReport> report);
   void clear(const QString& message);
 
