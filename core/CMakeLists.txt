@@ -46,7 +46,8 @@ gts_core_module(annotate PUBLIC_DEPS gts_dataset gts_io PRIVATE_DEPS nlohmann_js
 # It also decides stored detection runs again under other thresholds and methods (detect's rules
 # and blenders), for leave-one-out threshold selection.
 gts_core_module(eval PUBLIC_DEPS gts_dataset gts_detect
-  PRIVATE_DEPS gts_pcl gts_render opencv_imgproc opencv_flann nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS gts_pcl gts_render opencv_imgproc opencv_imgcodecs opencv_flann
+  nlohmann_json::nlohmann_json)
 # Pose alignment (ICP snap, point-pair placement): PCL stays private, as in io.
 # The project finds PCL's common/io/filters only; registration (ICP) is linked by library name,
 # which resolves to PCL's imported target if that component is ever found too.

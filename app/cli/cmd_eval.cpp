@@ -7,14 +7,12 @@
 #include <optional>
 
 #include "commands.h"
-#include "gts/annotate/document.h"
-#include "gts/annotate/project.h"
+#include "ground_truth_source.h"
 #include "gts/common/error.h"
 #include "gts/detect/blend.h"
 #include "gts/detect/breakdown.h"
 #include "gts/detect/params.h"
 #include "gts/eval/method_report.h"
-#include "gts/io/open_dataset.h"
 #include "stderr_progress.h"
 
 namespace fs = std::filesystem;
@@ -54,19 +52,9 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
                 "Skip the pose errors of the true positives (they render every model twice)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
-    std::shared_ptr<const Dataset> dataset;
-    std::unique_ptr<AnnotationDocument> document;
-    if (fs::path(args->source).extension() == ".gtsproj") {
-      const Project project = readProject(args->source);
-      dataset = openDataset(project.dataset);
-      document =
-          std::make_unique<AnnotationDocument>(AnnotationDocument::fromProject(dataset, project));
-    } else {
-      dataset = openDataset(args->source);
-    }
-    const InstancesOf instancesOf = [&](std::size_t s, std::size_t v) {
-      return document ? document->instances(s, v) : dataset->instances(s, v);
-    };
+    const GroundTruthSource truth = openGroundTruth(args->source, "evaluating");
+    const std::shared_ptr<const Dataset>& dataset = truth.dataset;
+    const InstancesOf instancesOf = truth.instancesOf();
     const fs::path breakdown = detect::breakdownFileOf(args->results);
     if (!fs::exists(breakdown))
       throw Error(breakdown,
@@ -111,8 +99,17 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
       }
     }
     progress.done();
-    if (!args->report.empty())
-      writeMethodReport(args->report, results, poses, args->results, args->force);
+    if (!args->report.empty()) {
+      // The visible fractions of found and missed per method, under the Willow-Vis labels.
+      std::vector<VisibilityHistogram> visibility;
+      NullProgress quiet;
+      for (const MethodLabelResult& r : results)
+        if (r.labels == LabelSet::Vis)
+          visibility.push_back(visibilityHistogram(
+              instancesOf, evaluate(*dataset, instancesOf, r.hypotheses, options.match,
+                                    LabelSet::Vis, quiet, ViewScope::ViewsWithHypotheses)));
+      writeMethodReport(args->report, results, poses, visibility, args->results, args->force);
+    }
     if (args->json) {
       std::cout << methodReportJson(results, poses, args->results);
     } else {

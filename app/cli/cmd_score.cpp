@@ -14,14 +14,12 @@
 #include <sstream>
 
 #include "commands.h"
-#include "gts/annotate/document.h"
-#include "gts/annotate/project.h"
+#include "ground_truth_source.h"
 #include "gts/common/numbers.h"
 #include "gts/detect/breakdown.h"
 #include "gts/eval/evaluate.h"
 #include "gts/eval/pose_accuracy.h"
 #include "gts/io/bop_results.h"
-#include "gts/io/open_dataset.h"
 #include "stderr_progress.h"
 
 namespace gts::cli {
@@ -59,22 +57,9 @@ void addScoreCommand(CLI::App& app, int& exitCode) {
                 "Skip the pose errors of the true positives (they render every model twice)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
-    // A project: its dataset, with the user's corrections applied to every view's labels.
-    std::shared_ptr<const Dataset> dataset;
-    std::unique_ptr<AnnotationDocument> document;
-    if (std::filesystem::path(args->dataset).extension() == ".gtsproj") {
-      const Project project = readProject(args->dataset);
-      dataset = openDataset(project.dataset);
-      document =
-          std::make_unique<AnnotationDocument>(AnnotationDocument::fromProject(dataset, project));
-      std::cerr << "scoring the corrected labels of " << args->dataset << " ("
-                << project.corrections.log.entries().size() << " logged changes)\n";
-    } else {
-      dataset = openDataset(args->dataset);
-    }
-    const InstancesOf instancesOf = [&](std::size_t s, std::size_t v) {
-      return document ? document->instances(s, v) : dataset->instances(s, v);
-    };
+    const GroundTruthSource truth = openGroundTruth(args->dataset, "scoring");
+    const std::shared_ptr<const Dataset>& dataset = truth.dataset;
+    const InstancesOf instancesOf = truth.instancesOf();
     BopResults results = readBopResults(args->results);
     for (const auto& note : results.notes)
       std::cerr << "note: " << note << "\n";

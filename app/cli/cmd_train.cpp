@@ -61,8 +61,9 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
     StderrProgress progress(args->quiet);
     const auto dataset = openDataset(args->dataset);
     if (args->models.empty() && !args->force && fs::exists(folder) && !fs::is_empty(folder))
-      throw Error(folder, "is not empty; pass --force to replace it once the new models are "
-                          "complete");
+      throw Error(folder,
+                  "is not empty; pass --force to replace it once the new models are "
+                  "complete");
     const fs::path blenderFile = detect::blenderFileOf(folder);
     if (!args->models.empty() && fs::exists(blenderFile) && !args->force)
       throw Error(blenderFile, "exists; pass --force to replace it");
@@ -109,9 +110,9 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
     detect::BlendTrainParams svm;
     svm.C = args->c;
     const auto svmStart = std::chrono::steady_clock::now();
-    set.scores = detect::trainBlender(detect::BlendMethod::Scores,
-                                      detect::blendExamples(detect::BlendMethod::Scores, sim.samples),
-                                      svm);
+    set.scores =
+        detect::trainBlender(detect::BlendMethod::Scores,
+                             detect::blendExamples(detect::BlendMethod::Scores, sim.samples), svm);
     set.scoresAndMetafeatures = detect::trainBlender(
         detect::BlendMethod::ScoresAndMetafeatures,
         detect::blendExamples(detect::BlendMethod::ScoresAndMetafeatures, sim.samples), svm);
@@ -126,8 +127,8 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
               << formatFixed(sim.seconds, 1) << " s; the true object is a candidate in "
               << withTruth << "\n";
     for (const detect::Blender* b : {&set.scores, &set.scoresAndMetafeatures})
-      std::cout << "blender " << detect::toString(b->method) << ": " << b->examples
-                << " examples, " << b->pairs << " ranking pairs, true object first in "
+      std::cout << "blender " << detect::toString(b->method) << ": " << b->examples << " examples, "
+                << b->pairs << " ranking pairs, true object first in "
                 << formatFixed(100 * b->trainingAccuracy, 1) << " % of them\n";
     std::cout << "ranking SVMs trained in "
               << formatFixed(std::chrono::duration<double>(end - svmStart).count(), 1)

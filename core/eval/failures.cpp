@@ -91,6 +91,19 @@ void forEachFailure(const Dataset& dataset, const InstancesOf& instancesOf,
   }
 }
 
+// A failure of kind `kind` in view `v`, about `objectId`, item `index`.
+Failure failureIn(const ViewEvaluation& v, Failure::Kind kind, int objectId, int index) {
+  Failure f;
+  f.kind = kind;
+  f.sceneIndex = v.sceneIndex;
+  f.viewIndex = v.viewIndex;
+  f.sceneId = v.sceneId;
+  f.viewId = v.viewId;
+  f.objectId = objectId;
+  f.index = index;
+  return f;
+}
+
 }  // namespace
 
 std::vector<Failure> listFailures(const Dataset& dataset, const InstancesOf& instancesOf,
@@ -100,14 +113,7 @@ std::vector<Failure> listFailures(const Dataset& dataset, const InstancesOf& ins
       dataset, instancesOf, hypotheses, evaluation,
       [&](const ViewEvaluation& v, int h, const Hypothesis& hyp, const HypothesisMatch& m,
           const std::vector<GtInstance>& instances, int under, bool imposter) {
-        Failure f;
-        f.kind = Failure::Kind::FalsePositive;
-        f.sceneIndex = v.sceneIndex;
-        f.viewIndex = v.viewIndex;
-        f.sceneId = v.sceneId;
-        f.viewId = v.viewId;
-        f.objectId = hyp.objectId;
-        f.index = h;
+        Failure f = failureIn(v, Failure::Kind::FalsePositive, hyp.objectId, h);
         f.score = hyp.score;
         f.onImposter = imposter;
         if (under >= 0) {
@@ -133,15 +139,8 @@ std::vector<Failure> listFailures(const Dataset& dataset, const InstancesOf& ins
         out.push_back(std::move(f));
       },
       [&](const ViewEvaluation& v, int i, const GtInstance& g) {
-        Failure f;
-        f.kind = Failure::Kind::FalseNegative;
-        f.sceneIndex = v.sceneIndex;
-        f.viewIndex = v.viewIndex;
-        f.sceneId = v.sceneId;
-        f.viewId = v.viewId;
-        f.objectId = g.objectId;
+        Failure f = failureIn(v, Failure::Kind::FalseNegative, g.objectId, i);
         f.trueObjectId = g.objectId;
-        f.index = i;
         if (g.visibleFraction) f.visibleFraction = *g.visibleFraction;
         f.why = g.visibleFraction
                     ? "missed, " + formatFixed(100 * *g.visibleFraction, 0) + " % visible"

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "gts/common/numbers.h"
+#include "gts/eval/report_plots.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/staged_folder.h"
 
@@ -91,6 +92,11 @@ std::string markdown(const std::vector<MethodLabelResult>& results,
          << formatFixed(p.accuracy.ar, 3) << " |\n";
     }
   }
+  md << "\n## Plots\n\n![F per scene, Willow-Vis](per_scene_f_vis.png)\n\n"
+     << "![Precision against recall, Willow-Vis](precision_recall_vis.png)\n\n";
+  if (!poses.empty()) md << "![Translation errors of the true positives](pose_errors.png)\n\n";
+  md << "Also `per_scene_f_original.png`, `per_scene_f_twenty.png` and their precision-recall "
+        "plots; `visibility.png` when the visible fractions are known.\n";
   md << "\n## Per scene\n\n| Method | Scene | F-score | Chosen on the other scenes |\n"
      << "|---|---|---|---|\n";
   for (const MethodLabelResult& r : results)
@@ -206,8 +212,9 @@ std::string methodReportJson(const std::vector<MethodLabelResult>& results,
 
 void writeMethodReport(const std::filesystem::path& folder,
                        const std::vector<MethodLabelResult>& results,
-                       const std::vector<MethodPoseAccuracy>& poses, const std::string& source,
-                       bool force) {
+                       const std::vector<MethodPoseAccuracy>& poses,
+                       const std::vector<VisibilityHistogram>& visibility,
+                       const std::string& source, bool force) {
   StagedFolder staged(folder, force, "report");
   writeTextAtomically(staged.path() / "report.md", markdown(results, poses, source));
   std::ostringstream poseRows;
@@ -247,6 +254,7 @@ void writeMethodReport(const std::filesystem::path& folder,
   writeTextAtomically(staged.path() / "methods.csv", methods.str());
   writeTextAtomically(staged.path() / "scenes.csv", scenes.str());
   writeTextAtomically(staged.path() / "report.json", methodReportJson(results, poses, source));
+  writeReportPlots(staged.path(), results, poses, visibility);
   staged.commit();
 }
 

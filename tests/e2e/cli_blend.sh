@@ -41,7 +41,7 @@ done
 [ "$(grep -cE '^Willow(-Vis|-20)? \[' "$WORK/out")" -eq 9 ] || fail "nine method rows"
 grep -qE '^blending\+mf +[0-9]+ ' "$WORK/out" || fail "no pose errors row"
 expect_in "$WORK/out" "views evaluated: 4 of 4"
-for f in report.md methods.csv scenes.csv poses.csv report.json; do
+for f in report.md methods.csv scenes.csv poses.csv report.json per_scene_f_vis.png precision_recall_vis.png pose_errors.png visibility.png; do
   [ -s "$WORK/report/$f" ] || fail "report/$f"
 done
 [ "$(wc -l < "$WORK/report/methods.csv")" -eq 10 ] || fail "methods.csv rows"

@@ -17,6 +17,7 @@
 #include <QtCharts/QChart>
 #include <QtCharts/QChartView>
 #include <QtTest>
+#include <cmath>
 #include <filesystem>
 
 #include "gts/dataset/dataset.h"
@@ -152,6 +153,46 @@ class EvaluationTest : public QObject {
     dash->setLabelSet(gts::LabelSet::Twenty);
     QVERIFY(dash->sceneChart()->chart()->title().contains("Willow-20"));
     QCOMPARE(dash->tabs()->count(), 6);
+  }
+
+  void theMethodMenuRunsTheDetectorWithBlending() {
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    w.detection()->setModelsFolder(models_);
+    auto* mf = w.findChild<QAction*>("actionMethodBlendingMf");
+    QVERIFY(mf);
+    mf->trigger();
+    QVERIFY(w.detection()->method() == gts::detect::BlendMethod::ScoresAndMetafeatures);
+    QVERIFY(mf->isChecked());
+    QVERIFY(!w.findChild<QAction*>("actionMethodNone")->isChecked());
+    QSignalSpy finished(w.detection(), &DetectionController::detectionFinished);
+    w.detection()->runDetection(DetectionController::Scope::View);
+    QVERIFY(finished.wait(120000));
+    QTRY_VERIFY_WITH_TIMEOUT(w.currentBundle() && w.currentBundle()->detections, 10000);
+    const auto& d = *w.currentBundle()->detections;
+    QVERIFY(!d.clusters.empty());
+    for (const auto& c : d.clusters) {
+      QVERIFY(c.decision.rule != gts::detect::Rule::RatioTest);
+      for (const auto& k : c.candidates)
+        QVERIFY(std::isfinite(k.blended));
+    }
+    // Its hypotheses are scored by the blended score.
+    const auto set = w.detection()->hypotheses();
+    for (const auto& [key, hyps] : set->byView())
+      for (const gts::Hypothesis& h : hyps)
+        QCOMPARE(h.score, h.modalityScores.at("blended"));
+
+    // Without a blender beside the models, a blending run fails and says what to do.
+    const fs::path bare = fs::path(GTS_TEST_TMP) / "evaluation-ui-bare-models";
+    fs::remove_all(bare);
+    fs::copy(models_.toStdString(), bare, fs::copy_options::recursive);
+    fs::remove(gts::detect::blenderFileOf(bare));
+    w.detection()->setModelsFolder(QString::fromStdString(bare.string()));
+    QSignalSpy failed(w.detection(), &DetectionController::detectionFailed);
+    w.detection()->runDetection(DetectionController::Scope::View);
+    QVERIFY(failed.wait(60000));
+    QVERIFY2(failed.first().at(0).toString().contains("blender"),
+             qPrintable(failed.first().at(0).toString()));
   }
 
   void selectingAFailureSelectsItInBothViews() {

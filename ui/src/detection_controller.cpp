@@ -2,15 +2,18 @@
 #include "gts/ui/detection_controller.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QInputDialog>
 #include <QMenu>
 #include <QTimer>
 #include <filesystem>
+#include <tuple>
 
 #include "detection_state.h"
 #include "gts/dataset/hypothesis.h"
+#include "gts/detect/blend.h"
 #include "gts/detect/breakdown.h"
 #include "gts/io/bop_results.h"
 #include "gts/ui/job_manager.h"
@@ -54,6 +57,24 @@ void DetectionController::addActions(QMenu* menu) {
   })->setShortcut(Qt::SHIFT | Qt::Key_F5);
   add("actionDetectDataset", "Run on the &whole dataset", [this] { runDetection(Scope::Dataset); });
   add("actionCancelDetection", "&Cancel detection", [this] { cancelDetection(); });
+  QMenu* methods = menu->addMenu("&Method");
+  methods->setObjectName("menuDetectionMethod");
+  auto* group = new QActionGroup(methods);
+  for (const auto& [name, text, m] :
+       {std::tuple{"actionMethodNone", "&No blending (the hand-set rules)",
+                   detect::BlendMethod::None},
+        std::tuple{"actionMethodBlending", "&Blending", detect::BlendMethod::Scores},
+        std::tuple{"actionMethodBlendingMf", "Blending + &metafeatures",
+                   detect::BlendMethod::ScoresAndMetafeatures}}) {
+    QAction* a = methods->addAction(text);
+    a->setObjectName(name);
+    a->setCheckable(true);
+    a->setChecked(m == method_);
+    group->addAction(a);
+    const detect::BlendMethod chosen = m;
+    connect(a, &QAction::triggered, this, [this, chosen] { setMethod(chosen); });
+    actions_[name] = a;
+  }
   QAction* rejected = add("actionShowRejected", "Show &rejected candidates",
                           [this](bool on) { setShowRejected(on); });
   rejected->setCheckable(true);
@@ -85,6 +106,18 @@ void DetectionController::addActions(QMenu* menu) {
   });
   connect(&context_.jobManager(), &JobManager::changed, this, &DetectionController::updateActions);
   updateActions();
+}
+
+void DetectionController::setMethod(detect::BlendMethod method) {
+  method_ = method;
+  for (const auto& [name, m] :
+       {std::pair{"actionMethodNone", detect::BlendMethod::None},
+        std::pair{"actionMethodBlending", detect::BlendMethod::Scores},
+        std::pair{"actionMethodBlendingMf", detect::BlendMethod::ScoresAndMetafeatures}})
+    if (auto it = actions_.find(name); it != actions_.end()) it->second->setChecked(m == method);
+  context_.showStatus(QString("Detection method: %1 (the next run uses it)")
+                          .arg(QString::fromLatin1(detect::toString(method))),
+                      5000);
 }
 
 void DetectionController::updateActions() {

@@ -2,9 +2,11 @@
 // background job whose finished views land in the window while the rest still run.
 #include <QTimer>
 #include <algorithm>
+#include <optional>
 
 #include "detection_state.h"
 #include "gts/dataset/dataset.h"
+#include "gts/detect/blend.h"
 #include "gts/detect/params.h"
 #include "gts/detect/run.h"
 #include "gts/ui/detection_controller.h"
@@ -22,13 +24,22 @@ struct RunOutcome {
   detect::DetectViewsResult result;
 };
 
-// The models of `folder`, checked against the dataset as it is now, and a detector on them.
-std::shared_ptr<LoadedDetector> loadDetector(const QString& folder, const Dataset& dataset) {
+// The models of `folder`, checked against the dataset as it is now, and a detector on them with
+// `method` (blending reads the blender beside the models).
+std::shared_ptr<LoadedDetector> loadDetector(const QString& folder, const Dataset& dataset,
+                                             detect::BlendMethod method) {
   auto loaded = std::make_shared<LoadedDetector>();
   loaded->folder = folder;
+  loaded->method = method;
   loaded->models = std::make_unique<detect::ModelSet>(detect::readModelSet(folder.toStdString()));
   detect::requireCurrent(*loaded->models, dataset, folder.toStdString());
-  loaded->detector = std::make_unique<detect::Detector>(*loaded->models);
+  detect::DetectorParams params;
+  params.blending = method;
+  std::optional<detect::BlenderSet> blenders;
+  if (method != detect::BlendMethod::None)
+    blenders = detect::readBlenderSet(detect::blenderFileOf(folder.toStdString()));
+  loaded->detector =
+      std::make_unique<detect::Detector>(*loaded->models, params, blenders ? &*blenders : nullptr);
   auto info = std::make_shared<detect::DetectionRun>();
   info->models = folder.toStdString();
   info->dataset = dataset.root().string();
@@ -122,15 +133,16 @@ void DetectionController::runDetection(Scope scope) {
   inbox->requested = int(views.size());
   inbox_ = inbox;
   drainTimer_->start();
+  const detect::BlendMethod method = method_;
   std::shared_ptr<LoadedDetector> cached =
-      detector_ && detector_->folder == folder ? detector_ : nullptr;
+      detector_ && detector_->folder == folder && detector_->method == method ? detector_ : nullptr;
   const int requested = int(views.size());
   runJob<RunOutcome>(
       this, &context_.jobManager(), job,
-      [dataset, folder, cached, views, inbox](Job& progress) {
+      [dataset, folder, cached, views, inbox, method](Job& progress) {
         auto out = std::make_shared<RunOutcome>();
         progress.report(0, "loading the models");
-        out->detector = cached ? cached : loadDetector(folder, *dataset);
+        out->detector = cached ? cached : loadDetector(folder, *dataset, method);
         {
           std::lock_guard<std::mutex> lock(inbox->mutex);
           inbox->info = out->detector->info;

@@ -13,6 +13,7 @@ namespace gts::ui {
 
 struct LoadedDetector {
   QString folder;
+  detect::BlendMethod method = detect::BlendMethod::None;
   std::unique_ptr<detect::ModelSet> models;  // before the detector, which refers to it
   std::unique_ptr<detect::Detector> detector;
   std::shared_ptr<const detect::DetectionRun> info;  // models folder, parameters, tolerances

@@ -3,6 +3,8 @@
 // method and label set adds up to what scoring those decisions directly gives.
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "detect_data.h"
 #include "gts/detect/detector.h"
 #include "gts/detect/occlusions.h"
@@ -88,10 +90,16 @@ TEST(MethodEvaluation, StoredClustersDecidedAgainMatchTheDetectorAndAddUp) {
   const std::string table = methodTableText(results);
   EXPECT_NE(table.find("Willow-Vis [blending+mf]"), std::string::npos) << table;
   const auto dir = test::freshDir("method_report");
-  writeMethodReport(dir / "report", results, {}, "test", false);
-  for (const char* f : {"report.md", "methods.csv", "scenes.csv", "poses.csv", "report.json"})
+  writeMethodReport(dir / "report", results, {}, {}, "test", false);
+  for (const char* f : {"report.md", "methods.csv", "scenes.csv", "poses.csv", "report.json",
+                        "per_scene_f_vis.png", "precision_recall_twenty.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "report" / f)) << f;
-  EXPECT_THROW(writeMethodReport(dir / "report", results, {}, "test", false), Error);
+  }
+  // The plots are real PNG images of the size drawn.
+  const cv::Mat plot = cv::imread((dir / "report" / "per_scene_f_vis.png").string());
+  EXPECT_EQ(plot.cols, 960);
+  EXPECT_EQ(plot.rows, 480);
+  EXPECT_THROW(writeMethodReport(dir / "report", results, {}, {}, "test", false), Error);
 }
 
 }  // namespace

@@ -2,11 +2,13 @@
 // The methods' figures as the paper lays them out (Tables V and IX: one row per label set and
 // method, precision / recall / F), with the thresholds leave-one-out chose per scene, as text for
 // a terminal and as a report folder: report.md (the tables), methods.csv, scenes.csv, poses.csv
-// (every true positive's pose errors) and report.json (everything, for machines).
+// (every true positive's pose errors), report.json (everything, for machines) and the plots as
+// PNG (report_plots.h).
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "gts/eval/failures.h"
 #include "gts/eval/method_evaluation.h"
 #include "gts/eval/pose_accuracy.h"
 
@@ -33,9 +35,12 @@ std::string methodReportJson(const std::vector<MethodLabelResult>& results,
                              const std::string& source);
 // Writes the report folder, staged and renamed into place (an existing non-empty folder only
 // with `force`). Throws gts::Error naming the folder.
+// With each method's visibility histogram under the Willow-Vis labels (results' order; may be
+// empty), the plots of report_plots.h too.
 void writeMethodReport(const std::filesystem::path& folder,
                        const std::vector<MethodLabelResult>& results,
-                       const std::vector<MethodPoseAccuracy>& poses, const std::string& source,
-                       bool force);
+                       const std::vector<MethodPoseAccuracy>& poses,
+                       const std::vector<VisibilityHistogram>& visibility,
+                       const std::string& source, bool force);
 
 }  // namespace gts

@@ -25,6 +25,7 @@ class HypothesisSet;
 namespace gts::detect {
 struct ViewDetections;
 struct DetectionRun;
+enum class BlendMethod;
 }  // namespace gts::detect
 
 namespace gts::ui {
@@ -39,8 +40,9 @@ class DetectionController : public QObject {
   // `dialogParent`: the window the file and threshold dialogs belong to.
   DetectionController(WindowContext& context, QWidget* dialogParent);
   ~DetectionController() override;
-  // Train models…, Run on this view / scene / whole dataset, Cancel detection, Show rejected
-  // candidates, Import results… (Ctrl+I), Save results as…, Score threshold…, Clear hypotheses.
+  // Train models…, Run on this view / scene / whole dataset, Method (no blending, blending,
+  // blending + metafeatures), Cancel detection, Show rejected candidates, Import results… (Ctrl+I),
+  // Save results as…, Score threshold…, Clear hypotheses.
   void addActions(QMenu* menu);
 
   // --- Models (detection_training.cpp) -------------------------------------------------------
@@ -82,6 +84,11 @@ class DetectionController : public QObject {
   std::shared_ptr<const detect::ViewDetections> breakdown(int sceneId, int viewId) const;
   // Names the hypotheses of one view: equal versions, equal hypotheses (for the view cache).
   long version(int sceneId, int viewId) const;
+  // The paper's method the next run uses: the hand-set rules, blending, or blending with
+  // metafeatures (the last two with the blender `gtstudio-cli train --blender` leaves beside the
+  // models; a run without one fails and says so).
+  detect::BlendMethod method() const { return method_; }
+  void setMethod(detect::BlendMethod method);
   // Whether best candidates the rules rejected are drawn (styled apart) or hidden.
   bool showRejected() const { return showRejected_; }
   void setShowRejected(bool show);
@@ -141,6 +148,7 @@ class DetectionController : public QObject {
   double scoreThreshold_ = -1e300;
   bool unsavedRun_ = false;
   bool showRejected_ = true;
+  detect::BlendMethod method_{};  // None, the first (declared opaque here: blend.h is not needed)
   long baseVersion_ = 1, nextVersion_ = 1;
   std::map<ViewKey, long> viewVersions_;
   QString modelsFolder_;
