@@ -32,25 +32,30 @@ void silenceLiblinear() {
 
 const char* toString(BlendMethod m) {
   switch (m) {
-    case BlendMethod::None: return "none";
-    case BlendMethod::Scores: return "blending";
-    case BlendMethod::ScoresAndMetafeatures: return "blending+mf";
+    case BlendMethod::None:
+      return "none";
+    case BlendMethod::Scores:
+      return "blending";
+    case BlendMethod::ScoresAndMetafeatures:
+      return "blending+mf";
   }
   return "?";
 }
 
 BlendMethod blendMethodFromString(const std::string& s) {
-  for (BlendMethod m :
-       {BlendMethod::None, BlendMethod::Scores, BlendMethod::ScoresAndMetafeatures})
+  for (BlendMethod m : {BlendMethod::None, BlendMethod::Scores, BlendMethod::ScoresAndMetafeatures})
     if (s == toString(m)) return m;
   throw Error("unknown blending method '" + s + "' (expected none, blending or blending+mf)");
 }
 
 int blendFeatureCount(BlendMethod m) {
   switch (m) {
-    case BlendMethod::None: return 0;
-    case BlendMethod::Scores: return kBlendScores;
-    case BlendMethod::ScoresAndMetafeatures: return kBlendScores * (1 + kMetafeatures);
+    case BlendMethod::None:
+      return 0;
+    case BlendMethod::Scores:
+      return kBlendScores;
+    case BlendMethod::ScoresAndMetafeatures:
+      return kBlendScores * (1 + kMetafeatures);
   }
   return 0;
 }
@@ -183,17 +188,20 @@ nlohmann::json toJson(const Blender& b) {
   nlohmann::json names = nlohmann::json::array();
   for (int i = 0; i < blendFeatureCount(b.method); ++i)
     names.push_back(blendFeatureName(b.method, i));
-  return {{"method", toString(b.method)},   {"features", names},
-          {"weights", b.weights},           {"examples", b.examples},
-          {"pairs", b.pairs},               {"training_accuracy", b.trainingAccuracy}};
+  return {{"method", toString(b.method)},
+          {"features", names},
+          {"weights", b.weights},
+          {"examples", b.examples},
+          {"pairs", b.pairs},
+          {"training_accuracy", b.trainingAccuracy}};
 }
 
 Blender blenderFrom(const nlohmann::json& j, BlendMethod expected, const std::filesystem::path& f) {
   Blender b;
   b.method = blendMethodFromString(j.at("method").get<std::string>());
   if (b.method != expected)
-    throw Error(f, std::string("holds '") + toString(b.method) + "' where '" +
-                       toString(expected) + "' belongs");
+    throw Error(f, std::string("holds '") + toString(b.method) + "' where '" + toString(expected) +
+                       "' belongs");
   b.weights = j.at("weights").get<std::vector<double>>();
   if (int(b.weights.size()) != blendFeatureCount(b.method))
     throw Error(f, std::string("'") + toString(b.method) + "' has " +
@@ -222,8 +230,7 @@ void writeBlenderSet(const BlenderSet& set, const std::filesystem::path& file) {
 
 BlenderSet readBlenderSet(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in)
-    throw Error(file, "cannot be read (train a blender with gtstudio-cli train --blender)");
+  if (!in) throw Error(file, "cannot be read (train a blender with gtstudio-cli train --blender)");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);

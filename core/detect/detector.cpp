@@ -75,8 +75,9 @@ Detector::Detector(const ModelSet& models, DetectorParams params, const BlenderS
       throw Error(std::string("the method '") + toString(params_.blending) +
                   "' needs a trained blender (gtstudio-cli train --blender)");
     if (blenders->modelsHash != models_.inputHash)
-      throw Error("the blender was trained with other models (train it again with "
-                  "gtstudio-cli train --blender)");
+      throw Error(
+          "the blender was trained with other models (train it again with "
+          "gtstudio-cli train --blender)");
     blender_ = *blenders->of(params_.blending);
   }
   // Test features must be described as the models' were: only where they are sampled is the
@@ -126,14 +127,13 @@ void Detector::setMetafeatures(ClusterResult& r, const Cluster& cluster,
   for (std::size_t i = 0; i < r.candidates.size(); ++i) {
     CandidateResult& c = r.candidates[i];
     const int modelSize = models_.objects[std::size_t(poses[i].object)].of(Modality::Sift).size();
-    c.metafeatures = {
-        image.medianSaturation,
-        image.gradientShare,
-        modelSize > 0 ? double(cluster.pixels.size()) / modelSize : 0.0,
-        double(first([](const CandidateResult& o) { return o.ransac; }, c)),
-        double(first([](const CandidateResult& o) { return o.verification[1]; }, c)),
-        double(first([](const CandidateResult& o) { return o.verification[2]; }, c)),
-        double(first([](const CandidateResult& o) { return o.verification[0]; }, c))};
+    c.metafeatures = {image.medianSaturation,
+                      image.gradientShare,
+                      modelSize > 0 ? double(cluster.pixels.size()) / modelSize : 0.0,
+                      double(first([](const CandidateResult& o) { return o.ransac; }, c)),
+                      double(first([](const CandidateResult& o) { return o.verification[1]; }, c)),
+                      double(first([](const CandidateResult& o) { return o.verification[2]; }, c)),
+                      double(first([](const CandidateResult& o) { return o.verification[0]; }, c))};
   }
 }
 

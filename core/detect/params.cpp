@@ -121,8 +121,9 @@ DetectorParams parseDetectorParams(const std::string& text, const std::filesyste
     auto s = std::find_if(sections.begin(), sections.end(),
                           [&](const Section& x) { return key == x.key; });
     if (s == sections.end())
-      throw Error(source, "unknown parameter group \"" + key +
-                              "\" (known: features, segment, pose, refine, rules, verify_top, blending)");
+      throw Error(source,
+                  "unknown parameter group \"" + key +
+                      "\" (known: features, segment, pose, refine, rules, verify_top, blending)");
     if (!value.is_object()) throw Error(source, "\"" + key + "\" must be an object");
     for (const auto& [name, v] : value.items()) {
       auto f = std::find_if(s->fields.begin(), s->fields.end(),

@@ -123,13 +123,13 @@ RuleDecision applyBlendedRules(const std::vector<CandidateScores>& candidates, i
   d.colorRatio = colorRatioOf(*best, colorFeatures);
   d.ratio = second && second->ransac > 0 ? double(best->ransac) / second->ransac
                                          : std::numeric_limits<double>::infinity();
-  d.firstIn = int(std::none_of(candidates.begin(), candidates.end(), [&](const CandidateScores& c) {
-    return c.ransac > best->ransac;
-  }));
+  d.firstIn = int(std::none_of(candidates.begin(), candidates.end(),
+                               [&](const CandidateScores& c) { return c.ransac > best->ransac; }));
   for (int m = 0; m < 3; ++m)
-    d.firstIn += int(std::none_of(candidates.begin(), candidates.end(), [&](const CandidateScores& c) {
-      return c.verification[std::size_t(m)] > best->verification[std::size_t(m)];
-    }));
+    d.firstIn +=
+        int(std::none_of(candidates.begin(), candidates.end(), [&](const CandidateScores& c) {
+          return c.verification[std::size_t(m)] > best->verification[std::size_t(m)];
+        }));
   if (!(d.colorRatio > p.rColor)) {
     d.rule = Rule::ColorCheck;
     d.reason = "colour confirms " + formatFixed(100 * d.colorRatio, 1) + " % of the cluster, " +
@@ -142,8 +142,8 @@ RuleDecision applyBlendedRules(const std::vector<CandidateScores>& candidates, i
     d.declared = true;
     d.rule = Rule::Declared;
     d.reason = "blended score " + formatFixed(d.blended, 3) + " (threshold " +
-               formatFixed(p.blendThreshold, 3) + "), colour " + formatFixed(100 * d.colorRatio, 1) +
-               " %";
+               formatFixed(p.blendThreshold, 3) + "), colour " +
+               formatFixed(100 * d.colorRatio, 1) + " %";
   }
   return d;
 }

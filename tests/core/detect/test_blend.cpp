@@ -253,8 +253,9 @@ TEST(Blend, SimulatedOcclusionsTrainABlenderThatTheDetectorUses) {
   for (const ClusterResult& r : d.clusters) {
     for (const CandidateResult& c : r.candidates) {
       EXPECT_TRUE(std::isfinite(c.blended));
-      EXPECT_NEAR(c.blended, set.scoresAndMetafeatures.score(blendFeatures(
-                                 BlendMethod::ScoresAndMetafeatures, c, r.features)),
+      EXPECT_NEAR(c.blended,
+                  set.scoresAndMetafeatures.score(
+                      blendFeatures(BlendMethod::ScoresAndMetafeatures, c, r.features)),
                   1e-12);
     }
     if (r.decision.object >= 0) {

@@ -78,8 +78,7 @@ ImageMetafeatures imageMetafeatures(const cv::Mat& bgr);
 // Sets every candidate's blended score (with a blender) and decides the cluster by the rules or
 // the blended rules, from its scores alone: a threshold can be changed on a stored run without
 // detecting again.
-RuleDecision decideCluster(ClusterResult& cluster, const RuleParams& rules,
-                           const Blender* blender);
+RuleDecision decideCluster(ClusterResult& cluster, const RuleParams& rules, const Blender* blender);
 
 struct ViewDetections {
   Segmentation segmentation;
@@ -106,7 +105,9 @@ class Detector {
   ClusterResult detectCluster(const DetectionView& view, const Cluster& cluster,
                               const ImageMetafeatures& image, StageTimes& times,
                               const ProgressSink* cancel = nullptr) const;
-  const Blender* blender() const { return blender_.method == BlendMethod::None ? nullptr : &blender_; }
+  const Blender* blender() const {
+    return blender_.method == BlendMethod::None ? nullptr : &blender_;
+  }
 
  private:
   void setMetafeatures(ClusterResult& r, const Cluster& cluster, const ImageMetafeatures& image,

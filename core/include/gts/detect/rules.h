@@ -64,9 +64,9 @@ struct RuleDecision {
   Rule rule = Rule::NoCandidate;  // Declared, or the first rule that rejected it
   double ratio = 0;               // best / runner-up RANSAC score (inf without a runner-up)
   double blended = std::numeric_limits<double>::quiet_NaN();  // the best's, with blending
-  double colorRatio = 0;          // s_color / colour features of the cluster
-  int firstIn = 0;                // model scores in which the best ranks first (of 4)
-  std::string reason;             // in words
+  double colorRatio = 0;  // s_color / colour features of the cluster
+  int firstIn = 0;        // model scores in which the best ranks first (of 4)
+  std::string reason;     // in words
 };
 
 RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colorFeatures,
