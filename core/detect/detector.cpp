@@ -139,7 +139,7 @@ void Detector::setMetafeatures(ClusterResult& r, const Cluster& cluster,
 
 ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& cluster,
                                       const ImageMetafeatures& image, StageTimes& times,
-                                      const ProgressSink* cancel) const {
+                                      const ProgressSink* cancel, Refine refine) const {
   auto checkCancel = [cancel] {
     if (cancel) cancel->throwIfCancelled();
   };
@@ -188,7 +188,7 @@ ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& 
   r.decision = decideCluster(r, params_.rules, blender());
   // The best candidate's pose is refined even when it is not declared: a threshold changed on
   // the stored run (decideCluster) may declare it, and the window shows its pose either way.
-  if (r.decision.object >= 0) {
+  if (r.decision.object >= 0 && refine == Refine::BestPose) {
     checkCancel();
     t = Clock::now();
     std::vector<Eigen::Vector3f> points;

@@ -59,6 +59,7 @@ Eigen::Isometry3d aboutZ(double angle, const Eigen::Vector3d& through) {
 // enough of it in sight.
 struct Timing {
   double render = 0, detect = 0;
+  StageTimes stages;
 };
 
 double secondsSince(std::chrono::steady_clock::time_point t) {
@@ -133,12 +134,11 @@ bool simulate(const Stage& stage, const Detector& detector, const Subject& s, in
         }
     }
     if (cluster.pixels.empty()) continue;
-    StageTimes times;
     out.visibleFraction = std::min(1.0, fraction);
     timing.render += secondsSince(start);
     const auto detectStart = std::chrono::steady_clock::now();
-    out.cluster =
-        detector.detectCluster(view, cluster, imageMetafeatures(view.color), times, cancel);
+    out.cluster = detector.detectCluster(view, cluster, imageMetafeatures(view.color),
+                                         timing.stages, cancel, Detector::Refine::No);
     timing.detect += secondsSince(detectStart);
     return true;
   }
@@ -237,6 +237,9 @@ OcclusionRun simulateOcclusions(const MeshOf& meshOf, const Detector& detector,
     if (made[k]) run.samples.push_back(std::move(samples[k]));
     run.renderSeconds += timings[k].render;
     run.detectSeconds += timings[k].detect;
+    run.stages.features += timings[k].stages.features;
+    run.stages.pose += timings[k].stages.pose;
+    run.stages.verification += timings[k].stages.verification;
   }
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return run;

@@ -5,6 +5,7 @@
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 namespace gts::detect {
@@ -19,13 +20,20 @@ std::unique_ptr<Tree> treeOf(const Features& f) {
   cloud->reserve(std::size_t(f.size()));
   for (const Eigen::Vector3f& p : f.points)
     cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-  auto tree = std::make_unique<Tree>();
+  // Unsorted: every use takes any neighbour within the radius (or the best by descriptor), so
+  // ordering them by distance would be wasted work in the detector's innermost loop.
+  auto tree = std::make_unique<Tree>(false);
   tree->setInputCloud(cloud);
   return tree;
 }
 
+// Row i of a against row j of b (both CV_32F, as wide). On raw rows rather than cv::norm of
+// two row headers: this runs for every test feature near a model feature of every candidate, and
+// making the headers cost more than the few dozen multiplications.
 float descriptorDistance(const cv::Mat& a, int i, const cv::Mat& b, int j) {
-  return float(cv::norm(a.row(i), b.row(j), cv::NORM_L2));
+  const Eigen::Map<const Eigen::VectorXf> x(a.ptr<float>(i), a.cols);
+  const Eigen::Map<const Eigen::VectorXf> y(b.ptr<float>(j), b.cols);
+  return (x - y).norm();
 }
 
 }  // namespace

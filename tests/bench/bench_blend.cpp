@@ -79,6 +79,9 @@ void BM_TrainBlender(benchmark::State& state) {
   state.counters["occlusions"] = n;
   state.counters["ms_per_occlusion"] = 1e3 * perOcclusion;
   state.counters["render_share"] = run.renderSeconds / (run.renderSeconds + run.detectSeconds);
+  state.counters["features_share"] = run.stages.features / run.detectSeconds;
+  state.counters["ransac_share"] = run.stages.pose / run.detectSeconds;
+  state.counters["verify_share"] = run.stages.verification / run.detectSeconds;
   state.counters["svm_s"] = svmSeconds;
   state.counters["s_for_35_objects"] = projected;
   state.counters["truth_candidate"] = double(withTruth) / std::max(1, n);

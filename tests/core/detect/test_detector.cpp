@@ -48,6 +48,36 @@ TEST(Detector, EveryClusterGetsItsCandidatesScoresAndADecision) {
   }
 }
 
+// The best candidate's pose is refined by default; without refinement (what training the
+// blender asks for, to save the ICP) the scores and decision are the same and the pose is
+// RANSAC's.
+TEST(Detector, ClusterWithoutRefinementKeepsRansacPoseAndTheSameScores) {
+  const auto d = openDataset(test::smallDetectDataset());
+  const Detector detector(models());
+  const auto view = d->view(0, 0);
+  const Eigen::Vector3d g = view->cameraToScene->linear().transpose() * *d->gravity;
+  const DetectionView in{view->color, view->cloud, view->intrinsics, g};
+  const Segmentation seg = segmentTabletop(in, detector.params().segment);
+  const ImageMetafeatures image = imageMetafeatures(in.color);
+  int refined = 0;
+  for (const Cluster& cluster : seg.clusters) {
+    StageTimes times;
+    const ClusterResult a = detector.detectCluster(in, cluster, image, times);
+    const ClusterResult b =
+        detector.detectCluster(in, cluster, image, times, nullptr, Detector::Refine::No);
+    ASSERT_EQ(a.candidates.size(), b.candidates.size());
+    EXPECT_EQ(a.decision.object, b.decision.object);
+    for (std::size_t i = 0; i < a.candidates.size(); ++i) {
+      EXPECT_EQ(a.candidates[i].verification, b.candidates[i].verification);
+      EXPECT_TRUE(b.candidates[i].pose.isApprox(b.candidates[i].ransacPose));
+    }
+    if (a.decision.object >= 0)
+      refined += !a.candidates[std::size_t(a.decision.object)].pose.isApprox(
+          a.candidates[std::size_t(a.decision.object)].ransacPose);
+  }
+  EXPECT_GT(refined, 0) << "no best pose was refined by default";
+}
+
 TEST(Detector, AViewWithoutTableOrObjectsGivesNothing) {
   const Detector detector(models());
   const CameraIntrinsics k{};

@@ -100,11 +100,15 @@ class Detector {
   // Thread-safe: several views may be detected at once. Throws gts::Cancelled soon (between
   // stages, clusters and candidates: well within 200 ms) once `cancel` is cancelled.
   ViewDetections detect(const DetectionView& view, const ProgressSink* cancel = nullptr) const;
+  // Whether detectCluster refines the best candidate's pose by ICP. Training the blender needs
+  // only the scores, which do not depend on the refined pose, and skips it.
+  enum class Refine { BestPose, No };
   // The stages after segmentation for one cluster of `view` (features, RANSAC, verification,
-  // rules or blending, refinement of a declared pose, metafeatures), adding to `times`.
+  // metafeatures, rules or blending, refinement of the best pose), adding to `times`.
   ClusterResult detectCluster(const DetectionView& view, const Cluster& cluster,
                               const ImageMetafeatures& image, StageTimes& times,
-                              const ProgressSink* cancel = nullptr) const;
+                              const ProgressSink* cancel = nullptr,
+                              Refine refine = Refine::BestPose) const;
   const Blender* blender() const {
     return blender_.method == BlendMethod::None ? nullptr : &blender_;
   }

@@ -48,6 +48,7 @@ struct OcclusionRun {
   double seconds = 0;                    // wall clock
   // Thread seconds spent making the views (render, sensor) and running the detector on them.
   double renderSeconds = 0, detectSeconds = 0;
+  StageTimes stages;  // the detector's part, by stage (thread seconds)
 };
 
 // An object's mesh by id; null (or a gts::Error) when it has none.
