@@ -121,7 +121,8 @@ json viewJson(int sceneId, int viewId, const ViewDetections& d) {
          {"ratio", number(r.decision.ratio)},
          {"color_ratio", number(r.decision.colorRatio)},
          {"blended", number(r.decision.blended)},
-         {"first_in", r.decision.firstIn}});
+         {"first_in", r.decision.firstIn},
+         {"split_from", r.splitFrom}});
   }
   const Segmentation& s = d.segmentation;
   const cv::Size size = s.clusters.empty() ? cv::Size() : s.clusters.front().mask.size();
@@ -220,6 +221,10 @@ ViewDetections viewFrom(const json& v) {
     r.decision.blended =
         numberOr(c.value("blended", json(nullptr)), std::numeric_limits<double>::quiet_NaN());
     r.decision.firstIn = c.at("first_in").get<int>();
+    // Runs written before clusters were split have none.
+    r.splitFrom = c.value("split_from", -1);
+    if (r.splitFrom < -1 || r.splitFrom >= int(d.clusters.size()))
+      throw std::runtime_error("split_from must name an earlier cluster");
     d.clusters.push_back(std::move(r));
   }
   return d;

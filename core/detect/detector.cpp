@@ -108,9 +108,32 @@ ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* c
   out.segmentation = segmentTabletop(view, params_.segment, cancel);
   out.times.segmentation = since(t);
   const ImageMetafeatures image = imageMetafeatures(view.color);
-  for (const Cluster& cluster : out.segmentation.clusters) {
+  std::vector<Cluster>& clusters = out.segmentation.clusters;
+  // Per cluster: the objects declared in the clusters it is the rest of, and which one it is
+  // the rest of.
+  std::vector<int> objectsBefore(clusters.size(), 0), splitFrom(clusters.size(), -1);
+  // Rests are appended as they are found, so this loop reaches them too.
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
     checkCancel();
-    out.clusters.push_back(detectCluster(view, cluster, image, out.times, cancel));
+    ClusterResult r = detectCluster(view, clusters[i], image, out.times, cancel);
+    r.splitFrom = splitFrom[i];
+    if (r.decision.declared && objectsBefore[i] + 1 < params_.split.maxObjects) {
+      const CandidateResult& d = r.candidates[std::size_t(r.decision.object)];
+      const auto model =
+          std::find_if(models_.objects.begin(), models_.objects.end(),
+                       [&](const TrainedObject& o) { return o.objectId == d.objectId; });
+      const auto t = Clock::now();
+      std::vector<Cluster> rest =
+          restOfCluster(view, out.segmentation.plane, clusters[i], *refine_,
+                        int(model - models_.objects.begin()), d.pose, params_.split);
+      out.times.segmentation += since(t);
+      for (Cluster& part : rest) {
+        clusters.push_back(std::move(part));
+        objectsBefore.push_back(objectsBefore[i] + 1);
+        splitFrom.push_back(int(i));
+      }
+    }
+    out.clusters.push_back(std::move(r));
   }
   out.times.total = since(start);
   return out;

@@ -55,18 +55,30 @@ Eigen::Vector3f pointAt(const cv::Mat& cloud, cv::Point p) {
 // The grey image of the masked pixels alone, black elsewhere. Training views show an object
 // alone (the generator's on black, a real turntable's masked), a test cluster shows it among
 // table and neighbours: describing both on black keeps a descriptor near the outline the same
-// in both, instead of mixing in whatever happened to be beside the object.
-cv::Mat maskedGrey(const FeatureInput& in) {
-  cv::Mat g, out = cv::Mat::zeros(in.color.size(), CV_8U);
-  cv::cvtColor(in.color, g, cv::COLOR_BGR2GRAY);
-  g.copyTo(out, in.mask);
+// in both, instead of mixing in whatever happened to be beside the object. Of the crop `around`
+// of the view.
+cv::Mat maskedGrey(const FeatureInput& in, const cv::Rect& around) {
+  cv::Mat g, out = cv::Mat::zeros(around.size(), CV_8U);
+  cv::cvtColor(in.color(around), g, cv::COLOR_BGR2GRAY);
+  g.copyTo(out, in.mask(around));
   return out;
+}
+
+// The mask's bounding box grown by `margin` pixels, its corner on a multiple of `align`, within
+// the image. The features of one cluster are computed on this crop rather than the whole view
+// (per cluster, the whole view's filters were most of the features' time); the margins below
+// reach past every filter, so the features are the whole view's.
+cv::Rect neighbourhood(const cv::Mat& mask, int margin, int align = 1) {
+  const cv::Rect box = cv::boundingRect(mask);
+  const int x0 = std::max(0, (box.x - margin) / align * align);
+  const int y0 = std::max(0, (box.y - margin) / align * align);
+  return cv::Rect(x0, y0, box.br().x + margin - x0, box.br().y + margin - y0) &
+         cv::Rect(0, 0, mask.cols, mask.rows);
 }
 
 Features siftFeatures(const FeatureInput& in, const FeatureParams& p) {
   Features f;
   std::vector<cv::KeyPoint> kps;
-  const cv::Mat grey = maskedGrey(in);
   for (const cv::Point& px : gridPixels(in, p)) {
     const double z = in.cloud.at<cv::Vec3f>(px)[2];
     const double patch =
@@ -79,9 +91,20 @@ Features siftFeatures(const FeatureInput& in, const FeatureParams& p) {
   // Upright descriptors: tabletop objects turn about the vertical, which the training views
   // cover, while the camera barely rolls. (Turning each to its dominant orientation was
   // measured: it found fewer objects on the default dataset.)
+  // Described on the keypoints' neighbourhood only: SIFT builds its scale pyramid (from twice
+  // the image size) over whatever it is given, and per cluster of a 640 x 480 view that was
+  // most of the features' time. The crop starts on a multiple of 32 pixels so that each octave
+  // samples the pixels it sampled on the whole image, and reaches past the largest patch, so
+  // the descriptors are the whole image's.
+  const cv::Rect around = neighbourhood(in.mask, int(std::ceil(p.maxSiftPatchPx)) + 32, 32);
+  const cv::Mat grey = maskedGrey(in, around);
+  for (cv::KeyPoint& k : kps)
+    k.pt -= cv::Point2f(float(around.x), float(around.y));
   cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
   cv::Mat desc;
   sift->compute(grey, kps, desc);
+  for (cv::KeyPoint& k : kps)
+    k.pt += cv::Point2f(float(around.x), float(around.y));
   // compute() may drop keypoints it cannot describe; the survivors keep their positions.
   f.descriptors = desc;
   for (const cv::KeyPoint& k : kps) {
@@ -96,13 +119,16 @@ Features colorFeatures(const FeatureInput& in, const FeatureParams& p) {
   Features f;
   const std::vector<cv::Point> px = gridPixels(in, p);
   if (px.empty()) return f;
+  // The 3 x 3 blur of the mask's pixels needs one pixel around them; the crop's own border is
+  // then never read, except at the image's border, where it is the image's.
+  const cv::Rect around = neighbourhood(in.mask, 2);
   cv::Mat smooth, lab;
-  cv::blur(in.color, smooth, cv::Size(3, 3));
+  cv::blur(in.color(around), smooth, cv::Size(3, 3));
   smooth.convertTo(smooth, CV_32FC3, 1.0 / 255.0);
   cv::cvtColor(smooth, lab, cv::COLOR_BGR2Lab);  // L in [0, 100], a and b about [-127, 127]
   f.descriptors.create(int(px.size()), 3, CV_32F);
   for (std::size_t i = 0; i < px.size(); ++i) {
-    const cv::Vec3f& v = lab.at<cv::Vec3f>(px[i]);
+    const cv::Vec3f& v = lab.at<cv::Vec3f>(px[i] - around.tl());
     float* d = f.descriptors.ptr<float>(int(i));
     d[0] = v[0], d[1] = v[1], d[2] = v[2];
     f.pixels.push_back(px[i]);
@@ -116,15 +142,18 @@ Features shapeFeatures(const FeatureInput& in, const FeatureParams& p) {
   const std::vector<cv::Point> px = gridPixels(in, p);
   if (px.empty()) return f;
   // Edge points: intensity edges inside the (slightly grown) mask, so the silhouette counts.
+  // Outside the mask the grey image is black: its gradients, and so Canny's edges and their
+  // hysteresis, end within a few pixels of it.
+  const cv::Rect around = neighbourhood(in.mask, 8);
   cv::Mat edges, grown;
-  cv::Canny(maskedGrey(in), edges, p.edgeLow, p.edgeHigh);
-  cv::dilate(in.mask, grown, cv::Mat(), cv::Point(-1, -1), 2);
+  cv::Canny(maskedGrey(in, around), edges, p.edgeLow, p.edgeHigh);
+  cv::dilate(in.mask(around), grown, cv::Mat(), cv::Point(-1, -1), 2);
   std::vector<cv::Point> edgePts;
   int seen = 0;
   for (int y = 0; y < edges.rows; ++y)
     for (int x = 0; x < edges.cols; ++x)
       if (edges.at<uchar>(y, x) && grown.at<uchar>(y, x) && seen++ % std::max(1, p.edgeStride) == 0)
-        edgePts.emplace_back(x, y);
+        edgePts.emplace_back(x + around.x, y + around.y);
   const int nr = p.shapeRadialBins, na = p.shapeAngularBins;
   const double rMax = p.shapeRadiusMetres, rMin = rMax / 16.0, logSpan = std::log(rMax / rMin);
   f.descriptors = cv::Mat::zeros(int(px.size()), nr * na, CV_32F);

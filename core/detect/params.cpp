@@ -59,6 +59,10 @@ std::vector<Section> sectionsOf(DetectorParams& p) {
        {{"max_distance", &p.refine.maxDistance, 1e-4},
         {"iterations", &p.refine.iterations, 0},
         {"max_points", &p.refine.maxPoints, 10}}},
+      {"split",
+       {{"max_objects", &p.split.maxObjects, 1},
+        {"radius", &p.split.radius, 1e-4},
+        {"min_points", &p.split.minPoints, 1}}},
       {"rules",
        {{"r_nn", &p.rules.rNN, 0},
         {"r_color", &p.rules.rColor, 0},
@@ -121,9 +125,10 @@ DetectorParams parseDetectorParams(const std::string& text, const std::filesyste
     auto s = std::find_if(sections.begin(), sections.end(),
                           [&](const Section& x) { return key == x.key; });
     if (s == sections.end())
-      throw Error(source,
-                  "unknown parameter group \"" + key +
-                      "\" (known: features, segment, pose, refine, rules, verify_top, blending)");
+      throw Error(
+          source,
+          "unknown parameter group \"" + key +
+              "\" (known: features, segment, pose, refine, split, rules, verify_top, blending)");
     if (!value.is_object()) throw Error(source, "\"" + key + "\" must be an object");
     for (const auto& [name, v] : value.items()) {
       auto f = std::find_if(s->fields.begin(), s->fields.end(),

@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstdlib>
+#include <mutex>
 #include <random>
 
 #include <opencv2/core.hpp>
@@ -26,9 +28,19 @@ SiftIndex::SiftIndex(const ModelSet& models, const PoseParams& params)
       impl_->row.push_back(i);
     }
   }
-  if (!impl_->descriptors.empty())
-    impl_->index =
-        std::make_unique<cv::flann::Index>(impl_->descriptors, cv::flann::KDTreeIndexParams(4));
+  if (impl_->descriptors.empty()) return;
+  // FLANN's randomised kd-trees draw from this thread's cv::theRNG() and from std::rand(), so
+  // the index - and every match found with a bounded number of checks - would depend on what
+  // the thread drew before (results changed with the order tests ran in). Both are seeded for
+  // the build, which is serialised, and the thread's RNG is given back.
+  static std::mutex buildMutex;
+  std::lock_guard<std::mutex> lock(buildMutex);
+  const cv::RNG before = cv::theRNG();
+  cv::theRNG() = cv::RNG(0x5eed + params.seed);
+  std::srand(0x5eed + params.seed);
+  impl_->index =
+      std::make_unique<cv::flann::Index>(impl_->descriptors, cv::flann::KDTreeIndexParams(4));
+  cv::theRNG() = before;
 }
 
 SiftIndex::~SiftIndex() = default;

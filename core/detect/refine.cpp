@@ -82,4 +82,23 @@ Eigen::Isometry3d RefineIndex::refine(int object, const Eigen::Isometry3d& pose,
   return pose * m.inverse();
 }
 
+std::vector<char> RefineIndex::nearModel(int object, const Eigen::Isometry3d& pose,
+                                         const std::vector<Eigen::Vector3f>& points,
+                                         double radius) const {
+  std::vector<char> near(points.size(), 0);
+  const auto o = std::size_t(object);
+  if (o >= impl_->trees.size() || !impl_->trees[o]) return near;
+  const Eigen::Isometry3f toModel = pose.inverse().cast<float>();
+  const float r2 = float(radius * radius);
+  std::vector<int> index(1);
+  std::vector<float> d2(1);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3f p = toModel * points[i];
+    near[i] =
+        impl_->trees[o]->nearestKSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), 1, index, d2) > 0 &&
+        d2[0] <= r2;
+  }
+  return near;
+}
+
 }  // namespace gts::detect

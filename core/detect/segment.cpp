@@ -141,6 +141,37 @@ void planeBasis(const Eigen::Vector3d& n, Eigen::Vector3d& u, Eigen::Vector3d& v
 
 }  // namespace
 
+Cluster makeCluster(const DetectionView& view, const Eigen::Vector4d& plane,
+                    std::vector<int> pixels) {
+  const cv::Mat& xyz = view.cloud;
+  const Eigen::Vector3d n = plane.head<3>();
+  Eigen::Vector3d u, v;
+  planeBasis(n, u, v);
+  Cluster c;
+  c.pixels = std::move(pixels);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
+  for (int px : c.pixels) {
+    const cv::Vec3f& q = xyz.at<cv::Vec3f>(px / xyz.cols, px % xyz.cols);
+    const Eigen::Vector3d pt(q[0], q[1], q[2]);
+    sum += pt;
+    const Eigen::Vector3d local(u.dot(pt), v.dot(pt), n.dot(pt) + plane[3]);
+    lo = lo.cwiseMin(local);
+    hi = hi.cwiseMax(local);
+  }
+  if (c.pixels.empty()) lo = hi = Eigen::Vector3d::Zero();
+  c.centroid = (sum / double(std::max<std::size_t>(1, c.pixels.size()))).cast<float>();
+  c.extent = (hi - lo).cast<float>();
+  c.height = float(hi.z());
+  c.mask = cv::Mat::zeros(xyz.rows, xyz.cols, CV_8U);
+  for (int px : c.pixels)
+    c.mask.data[px] = 255;
+  // Pixels without depth inside the cluster's outline belong to it too.
+  cv::morphologyEx(c.mask, c.mask, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+  return c;
+}
+
 Segmentation segmentTabletop(const DetectionView& view, const SegmentParams& p,
                              const ProgressSink* cancel) {
   // PCL's RANSAC reports every degenerate sample and every view without a plane on stderr: in
@@ -246,11 +277,10 @@ Segmentation segmentTabletop(const DetectionView& view, const SegmentParams& p,
     for (Part& g : parts)
       if (&g != &f && g.alive && g.lo.z() <= p.maxFloat && overlap(f, g) > best)
         best = overlap(f, g), host = &g;
+    // Over no standing part's footprint it is an object of its own whose foot is hidden (behind
+    // a nearer object, below the image's edge): it stays a cluster.
+    if (!host) continue;
     f.alive = false;
-    if (!host) {
-      ++s.droppedClusters;
-      continue;
-    }
     host->points.insert(host->points.end(), f.points.begin(), f.points.end());
     host->lo = host->lo.cwiseMin(f.lo);
     host->hi = host->hi.cwiseMax(f.hi);
@@ -258,34 +288,25 @@ Segmentation segmentTabletop(const DetectionView& view, const SegmentParams& p,
 
   for (const Part& part : parts) {
     if (!part.alive) continue;
-    Cluster c;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int i : part.points) {
-      const pcl::PointXYZ& q = (*above)[std::size_t(i)];
-      sum += Eigen::Vector3d(q.x, q.y, q.z);
-      c.pixels.push_back(abovePixel[std::size_t(i)]);
-    }
-    const Eigen::Vector3d centroid = sum / double(part.points.size());
-    c.centroid = centroid.cast<float>();
-    c.extent = (part.hi - part.lo).cast<float>();
-    c.height = float(part.hi.z());
     // Where the cluster stands: its footprint's centre, which must lie on the support (a
     // cluster beside the table does not).
     const cv::Point2f foot(float(0.5 * (part.lo.x() + part.hi.x())),
                            float(0.5 * (part.lo.y() + part.hi.y())));
     const bool onSupport = cv::pointPolygonTest(hull, foot, true) > -p.supportMargin;
-    const bool objectSized =
-        std::max({c.extent.x(), c.extent.y(), c.extent.z()}) <= float(p.maxClusterExtent);
-    if (!onSupport || !objectSized || centroid.norm() > p.maxDistance) {
+    const double extent = (part.hi - part.lo).maxCoeff();
+    if (!onSupport || extent > p.maxClusterExtent) {
       ++s.droppedClusters;
       continue;
     }
-    c.mask = cv::Mat::zeros(xyz.rows, xyz.cols, CV_8U);
-    for (int px : c.pixels)
-      c.mask.data[px] = 255;
-    // Pixels without depth inside the cluster's outline belong to it too.
-    cv::morphologyEx(c.mask, c.mask, cv::MORPH_CLOSE,
-                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+    std::vector<int> pixels;
+    pixels.reserve(part.points.size());
+    for (int i : part.points)
+      pixels.push_back(abovePixel[std::size_t(i)]);
+    Cluster c = makeCluster(view, s.plane, std::move(pixels));
+    if (c.centroid.norm() > p.maxDistance) {
+      ++s.droppedClusters;
+      continue;
+    }
     s.clusters.push_back(std::move(c));
   }
   return s;

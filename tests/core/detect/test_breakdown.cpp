@@ -80,6 +80,14 @@ TEST(DetectionRun, TheBreakdownReadsBackAsItWasWritten) {
               [&](const ViewIndex&, int scene, int view, ViewDetections&& v) {
                 run.views[{scene, view}] = std::make_shared<const ViewDetections>(std::move(v));
               });
+  // A rest of a cluster names the cluster it was split from.
+  for (auto& [key, v] : run.views)
+    if (v->clusters.size() >= 2) {
+      auto split = std::make_shared<ViewDetections>(*v);
+      split->clusters[1].splitFrom = 0;
+      v = split;
+      break;
+    }
   const auto dir = test::freshDir("breakdown_roundtrip");
   const auto csv = dir / "run.csv";
   writeDetectionRun(csv, run);
@@ -104,6 +112,7 @@ TEST(DetectionRun, TheBreakdownReadsBackAsItWasWritten) {
       EXPECT_EQ(y.decision.declared, x.decision.declared);
       EXPECT_EQ(y.decision.rule, x.decision.rule);
       EXPECT_EQ(y.decision.reason, x.decision.reason);
+      EXPECT_EQ(y.splitFrom, x.splitFrom);
       ASSERT_EQ(y.candidates.size(), x.candidates.size());
       for (std::size_t k = 0; k < x.candidates.size(); ++k) {
         const CandidateResult& p = x.candidates[k];

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
+
+#include <opencv2/core.hpp>
 
 #include "detect_data.h"
 #include "gts/detect/detector.h"
@@ -76,6 +79,93 @@ TEST(Detector, ClusterWithoutRefinementKeepsRansacPoseAndTheSameScores) {
           a.candidates[std::size_t(a.decision.object)].ransacPose);
   }
   EXPECT_GT(refined, 0) << "no best pose was refined by default";
+}
+
+// Two objects standing together make one cluster; once the first is declared, the rest of the
+// cluster (what its posed model does not explain) is the second object, and is declared too.
+TEST(Detector, TheRestOfAClusterWithADeclaredObjectIsDetectedAgain) {
+  const auto d = openDataset(test::smallDetectDataset());
+  const Detector detector(models());
+  const auto view = d->view(0, 0);
+  const Eigen::Vector3d g = view->cameraToScene->linear().transpose() * *d->gravity;
+  const DetectionView in{view->color, view->cloud, view->intrinsics, g};
+  const Segmentation seg = segmentTabletop(in, detector.params().segment);
+  const ImageMetafeatures image = imageMetafeatures(in.color);
+  StageTimes times;
+  // Two clusters whose objects are declared on their own, merged as touching objects would be.
+  std::vector<std::pair<std::size_t, int>> declared;  // cluster, object
+  for (std::size_t i = 0; i < seg.clusters.size(); ++i) {
+    const ClusterResult r = detector.detectCluster(in, seg.clusters[i], image, times);
+    if (r.decision.declared)
+      declared.push_back({i, r.candidates[std::size_t(r.decision.object)].objectId});
+  }
+  ASSERT_GE(declared.size(), 2u);
+  const Cluster& a = seg.clusters[declared[0].first];
+  const Cluster& b = seg.clusters[declared[1].first];
+  std::vector<int> both = a.pixels;
+  both.insert(both.end(), b.pixels.begin(), b.pixels.end());
+  const Cluster merged = makeCluster(in, seg.plane, both);
+  const ClusterResult first = detector.detectCluster(in, merged, image, times);
+  ASSERT_TRUE(first.decision.declared) << first.decision.reason;
+  const CandidateResult& f = first.candidates[std::size_t(first.decision.object)];
+  const bool firstIsA = f.objectId == declared[0].second;
+  ASSERT_TRUE(firstIsA || f.objectId == declared[1].second);
+  const int model =
+      int(std::find_if(models().objects.begin(), models().objects.end(),
+                       [&](const TrainedObject& o) { return o.objectId == f.objectId; }) -
+          models().objects.begin());
+  const std::vector<Cluster> rest =
+      restOfCluster(in, seg.plane, merged, detector.refineIndex(), model, f.pose, {});
+  ASSERT_FALSE(rest.empty());
+  // The largest part is the other object's cluster, but for its rim.
+  const Cluster& other = firstIsA ? b : a;
+  EXPECT_GT(cv::countNonZero(rest[0].mask & other.mask), 0.8 * double(other.pixels.size()));
+  EXPECT_LT(cv::countNonZero(rest[0].mask & ~other.mask), 0.1 * double(other.pixels.size()));
+  const ClusterResult second = detector.detectCluster(in, rest[0], image, times);
+  ASSERT_TRUE(second.decision.declared) << second.decision.reason;
+  EXPECT_EQ(second.candidates[std::size_t(second.decision.object)].objectId,
+            firstIsA ? declared[1].second : declared[0].second);
+
+  // detect() appends the rests of its clusters and names where they came from; with one object
+  // per cluster (the paper) it has none.
+  const ViewDetections all = detector.detect(in);
+  ASSERT_EQ(all.clusters.size(), all.segmentation.clusters.size());
+  for (std::size_t i = 0; i < all.clusters.size(); ++i) {
+    EXPECT_LT(all.clusters[i].splitFrom, int(i));
+    if (all.clusters[i].splitFrom >= 0) {
+      EXPECT_TRUE(all.clusters[std::size_t(all.clusters[i].splitFrom)].decision.declared);
+    }
+  }
+  DetectorParams one;
+  one.split.maxObjects = 1;
+  const ViewDetections unsplit = Detector(models(), one).detect(in);
+  for (const ClusterResult& r : unsplit.clusters)
+    EXPECT_EQ(r.splitFrom, -1);
+  EXPECT_EQ(unsplit.clusters.size(), seg.clusters.size());
+}
+
+// FLANN's randomised kd-trees draw from the thread's OpenCV RNG and std::rand: the detector's
+// results depended on what had been drawn before it was built (a test's outcome changed with
+// the tests run before it).
+TEST(Detector, TheSameViewGivesTheSameResultsWhateverWasDrawnBefore) {
+  const auto d = openDataset(test::smallDetectDataset());
+  const auto view = d->view(0, 1);
+  const Eigen::Vector3d g = view->cameraToScene->linear().transpose() * *d->gravity;
+  const DetectionView in{view->color, view->cloud, view->intrinsics, g};
+  auto run = [&](int draws) {
+    for (int i = 0; i < draws; ++i)
+      (void)cv::theRNG().next(), (void)std::rand();
+    const Detector detector(models());
+    std::vector<std::pair<int, int>> out;  // per candidate: object, RANSAC score
+    for (const ClusterResult& r : detector.detect(in).clusters)
+      for (const CandidateResult& c : r.candidates)
+        out.push_back({c.objectId, c.ransac});
+    return out;
+  };
+  const auto first = run(0);
+  ASSERT_FALSE(first.empty());
+  EXPECT_EQ(run(1), first);
+  EXPECT_EQ(run(1000), first);
 }
 
 TEST(Detector, AViewWithoutTableOrObjectsGivesNothing) {

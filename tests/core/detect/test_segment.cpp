@@ -90,6 +90,17 @@ TEST(Segment, NoTableOrNoObjectsGiveNoClustersAndNoError) {
   s = segmentTabletop({real.color, plane, real.camera, std::nullopt});
   EXPECT_TRUE(s.hasPlane);
   EXPECT_TRUE(s.clusters.empty());
+
+  // The top of a box whose foot is hidden (behind a nearer object): 6 cm above the plane, over
+  // no standing part. It is an object, and a cluster (it was dropped as a floating part).
+  const cv::Rect top(300, 200, 40, 60);
+  for (int y = top.y; y < top.br().y; ++y)
+    for (int x = top.x; x < top.br().x; ++x)
+      plane.at<cv::Vec3f>(y, x) += 0.06f * cv::Vec3f(0, -0.8f, -0.6f);
+  s = segmentTabletop({real.color, plane, real.camera, std::nullopt});
+  ASSERT_EQ(s.clusters.size(), 1u);
+  EXPECT_EQ(s.clusters[0].pixels.size(), std::size_t(top.area()));
+  EXPECT_NEAR(s.clusters[0].height, 0.06, 0.005);
 }
 
 // The clustering itself asks for a Cancel as it grows its clusters (PCL's clustering call could

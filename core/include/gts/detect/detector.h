@@ -16,6 +16,7 @@
 #include "gts/detect/refine.h"
 #include "gts/detect/rules.h"
 #include "gts/detect/segment.h"
+#include "gts/detect/split.h"
 #include "gts/detect/verify.h"
 
 namespace gts::detect {
@@ -26,6 +27,7 @@ struct DetectorParams {
   PoseParams pose;
   RuleParams rules;
   RefineParams refine;  // of the declared candidate's pose
+  SplitParams split;    // further objects in the rest of a cluster
   // Candidates per cluster verified (best RANSAC scores first): a look-alike or two can push
   // the right object down the RANSAC ranking, and verification is cheap.
   int verifyTop = 10;
@@ -61,6 +63,9 @@ struct ClusterResult {
   std::array<int, kModalities> features{};  // test features of the cluster per modality
   std::vector<CandidateResult> candidates;  // best RANSAC score first
   RuleDecision decision;                    // decision.object indexes `candidates`
+  // -1 for a cluster of the segmentation; else the index of the cluster whose rest it is (what
+  // the object declared there did not explain, split.h).
+  int splitFrom = -1;
 };
 
 // Seconds per stage of one view, as the paper's Table VIII lists them.
@@ -97,6 +102,9 @@ class Detector {
   const Tolerances& tolerances() const { return tolerances_; }
   const DetectorParams& params() const { return params_; }
   const ModelSet& models() const { return models_; }
+  const RefineIndex& refineIndex() const { return *refine_; }
+  // Every cluster of the segmentation, then the rests of clusters with a declared object
+  // (appended to the segmentation's clusters, ClusterResult::splitFrom naming their origin).
   // Thread-safe: several views may be detected at once. Throws gts::Cancelled soon (between
   // stages, clusters and candidates: well within 200 ms) once `cancel` is cancelled.
   ViewDetections detect(const DetectionView& view, const ProgressSink* cancel = nullptr) const;

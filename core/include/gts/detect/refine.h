@@ -36,6 +36,10 @@ class RefineIndex {
   Eigen::Isometry3d refine(int object, const Eigen::Isometry3d& pose,
                            const std::vector<Eigen::Vector3f>& points, const RefineParams& params,
                            const ProgressSink* cancel = nullptr) const;
+  // For each of `points` (camera frame), whether it lies within `radius` of the object's model
+  // cloud placed at `pose`: what a detection of the object explains of a cluster. Thread-safe.
+  std::vector<char> nearModel(int object, const Eigen::Isometry3d& pose,
+                              const std::vector<Eigen::Vector3f>& points, double radius) const;
 
  private:
   struct Impl;

@@ -43,7 +43,8 @@ struct SegmentParams {
   double maxDistance = 1.6;
   // A cluster whose lowest point is higher than this above the plane does not stand on it: it
   // is part of the object under it (a bottle's handle beyond the clustering distance) and joins
-  // the cluster whose footprint it overlaps, or it is dropped.
+  // the cluster whose footprint it overlaps; over none, it is an object whose foot is hidden
+  // (the top of a box behind a nearer one) and stays a cluster of its own.
   double maxFloat = 0.03;
   double supportMargin = 0.03;  // how far outside the plane's inliers a footprint may lie
 };
@@ -63,6 +64,12 @@ struct Segmentation {
   std::vector<Cluster> clusters;
   int droppedClusters = 0;  // found but not on the support, too far, too big or too small
 };
+
+// The cluster of `view` made of `pixels` (row-major indices of pixels with depth): its centroid,
+// its box in the frame of `plane` and its height above it, and its mask (pixels without depth
+// inside its outline included).
+Cluster makeCluster(const DetectionView& view, const Eigen::Vector4d& plane,
+                    std::vector<int> pixels);
 
 // Never throws on a view without a plane or clusters: it then has none. Throws gts::Cancelled
 // between its steps once `cancel` is cancelled.
