@@ -21,7 +21,7 @@ namespace gts::cli {
 
 void addDetectCommand(CLI::App& app, int& exitCode) {
   struct Args {
-    std::string dataset, models, out, params, blending;
+    std::string dataset, models, out, params, blending, verify;
     std::optional<double> blendThreshold;
     std::vector<int> scenes;
     int threads = 0;
@@ -45,6 +45,9 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
                   "none (the hand-set rules), blending, or blending+mf (needs train --blender)");
   cmd->add_option("--blend-threshold", args->blendThreshold,
                   "Blended score a detection needs (default: the parameters')");
+  cmd->add_option("--verify", args->verify,
+                  "none, or mcts: verify each view's hypotheses together by a tree search over "
+                  "which subset best explains its depth (renders the dataset's meshes)");
   cmd->add_flag("--force", args->force, "Replace existing results files");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
@@ -56,6 +59,7 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
         args->params.empty() ? detect::DetectorParams{} : detect::readDetectorParams(args->params);
     if (!args->blending.empty()) params.blending = detect::blendMethodFromString(args->blending);
     if (args->blendThreshold) params.rules.blendThreshold = *args->blendThreshold;
+    if (!args->verify.empty()) params.verify.method = detect::verifyMethodFromString(args->verify);
     StderrProgress progress(args->quiet);
     const auto dataset = openDataset(args->dataset);
     const detect::ModelSet models = detect::readModelSet(args->models);
@@ -63,7 +67,16 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
     std::optional<detect::BlenderSet> blenders;
     if (params.blending != detect::BlendMethod::None)
       blenders = detect::readBlenderSet(detect::blenderFileOf(args->models));
-    const detect::Detector detector(models, params, blenders ? &*blenders : nullptr);
+    detect::Detector detector(models, params, blenders ? &*blenders : nullptr);
+    if (params.verify.method != detect::VerifyMethod::None)
+      detector.setMeshes([&](int id) -> std::shared_ptr<const Mesh> {
+        try {
+          return dataset->mesh(id);
+        } catch (const Error& e) {
+          std::cerr << "warning: " << e.what() << ": its detections are not verified\n";
+          return nullptr;
+        }
+      });
 
     std::vector<detect::ViewIndex> items;
     const std::set<int> wanted(args->scenes.begin(), args->scenes.end());

@@ -48,7 +48,8 @@ Eigen::Isometry3d poseFrom(const json& j) {
 
 Rule ruleFrom(const std::string& s) {
   for (Rule r : {Rule::Declared, Rule::NoCandidate, Rule::TooFewInliers, Rule::RatioTest,
-                 Rule::ColorCheck, Rule::HalfOfScores, Rule::BlendThreshold})
+                 Rule::ColorCheck, Rule::HalfOfScores, Rule::BlendThreshold, Rule::VerificationKept,
+                 Rule::VerificationLeftOut})
     if (s == toString(r)) return r;
   throw std::runtime_error("unknown rule \"" + s + "\"");
 }
@@ -92,6 +93,15 @@ json candidateJson(const CandidateResult& k) {
           {"metafeatures", meta},
           {"blended", number(k.blended)},
           {"inliers_px_camera_model_m", inliers}};
+}
+
+json verificationJson(const ViewVerification& v) {
+  if (!v.ran) return nullptr;
+  return {{"reward", v.reward},
+          {"iterations", v.iterations},
+          {"evaluations", v.evaluations},
+          {"seconds", v.seconds},
+          {"solution", v.solution}};
 }
 
 json viewJson(int sceneId, int viewId, const ViewDetections& d) {
@@ -139,6 +149,7 @@ json viewJson(int sceneId, int viewId, const ViewDetections& d) {
             {"pose", d.times.pose},
             {"verification", d.times.verification},
             {"total", d.times.total}}},
+          {"verification", verificationJson(d.verification)},
           {"clusters", clusters}};
 }
 
@@ -182,6 +193,18 @@ ViewDetections viewFrom(const json& v) {
   d.times = {t.at("segmentation").get<double>(), t.at("features").get<double>(),
              t.at("pose").get<double>(), t.at("verification").get<double>(),
              t.at("total").get<double>()};
+  // Runs written before the global verification existed have none.
+  if (v.contains("verification") && !v["verification"].is_null()) {
+    const json& g = v["verification"];
+    d.verification.ran = true;
+    d.verification.reward = g.at("reward").get<double>();
+    d.verification.iterations = g.at("iterations").get<int>();
+    d.verification.evaluations = g.at("evaluations").get<int>();
+    d.verification.seconds = g.at("seconds").get<double>();
+    d.verification.solution = g.at("solution").get<std::vector<int>>();
+    if (d.verification.solution.size() != v.at("clusters").size())
+      throw std::runtime_error("the verification's solution needs one entry per cluster");
+  }
   for (const json& c : v.at("clusters")) {
     Cluster seg;
     const json& runs = c.at("mask_runs");

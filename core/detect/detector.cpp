@@ -18,6 +18,17 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// The cluster's points with depth, camera frame.
+std::vector<Eigen::Vector3f> clusterPoints(const DetectionView& view, const Cluster& cluster) {
+  std::vector<Eigen::Vector3f> points;
+  points.reserve(cluster.pixels.size());
+  for (int px : cluster.pixels) {
+    const cv::Vec3f& q = view.cloud.at<cv::Vec3f>(px / view.cloud.cols, px % view.cloud.cols);
+    if (std::isfinite(q[2])) points.emplace_back(q[0], q[1], q[2]);
+  }
+  return points;
+}
+
 }  // namespace
 
 ImageMetafeatures imageMetafeatures(const cv::Mat& bgr) {
@@ -98,6 +109,12 @@ Detector::Detector(const ModelSet& models, DetectorParams params, const BlenderS
 
 Detector::~Detector() = default;
 
+void Detector::setMeshes(const VerifyMeshOf& meshOf) {
+  GlobalVerifyParams p = params_.verify;
+  p.minColorRatio = std::max(p.minColorRatio, params_.rules.rColor);
+  verifier_ = std::make_unique<GlobalVerifier>(models_, meshOf, p);
+}
+
 ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* cancel) const {
   auto checkCancel = [cancel] {
     if (cancel) cancel->throwIfCancelled();
@@ -134,6 +151,26 @@ ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* c
       }
     }
     out.clusters.push_back(std::move(r));
+  }
+  if (params_.verify.method != VerifyMethod::None) {
+    if (!verifier_)
+      throw Error("the global verification needs the objects' meshes, and the detector has none");
+    std::vector<int> before;
+    for (const ClusterResult& r : out.clusters)
+      before.push_back(r.decision.object);
+    verifier_->verify(view, out, cancel);
+    // A candidate the verification chose in place of the best one still has RANSAC's pose.
+    for (std::size_t i = 0; i < out.clusters.size(); ++i) {
+      ClusterResult& r = out.clusters[i];
+      if (!r.decision.declared || r.decision.object == before[i]) continue;
+      checkCancel();
+      CandidateResult& c = r.candidates[std::size_t(r.decision.object)];
+      const auto model =
+          std::find_if(models_.objects.begin(), models_.objects.end(),
+                       [&](const TrainedObject& o) { return o.objectId == c.objectId; });
+      c.pose = refine_->refine(int(model - models_.objects.begin()), c.ransacPose,
+                               clusterPoints(view, clusters[i]), params_.refine, cancel);
+    }
   }
   out.times.total = since(start);
   return out;
@@ -214,15 +251,9 @@ ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& 
   if (r.decision.object >= 0 && refine == Refine::BestPose) {
     checkCancel();
     t = Clock::now();
-    std::vector<Eigen::Vector3f> points;
-    points.reserve(cluster.pixels.size());
-    for (int px : cluster.pixels) {
-      const cv::Vec3f& q = view.cloud.at<cv::Vec3f>(px / view.cloud.cols, px % view.cloud.cols);
-      if (std::isfinite(q[2])) points.emplace_back(q[0], q[1], q[2]);
-    }
     CandidateResult& d = r.candidates[std::size_t(r.decision.object)];
-    d.pose = refine_->refine(poses[std::size_t(r.decision.object)].object, d.ransacPose, points,
-                             params_.refine, cancel);
+    d.pose = refine_->refine(poses[std::size_t(r.decision.object)].object, d.ransacPose,
+                             clusterPoints(view, cluster), params_.refine, cancel);
     times.pose += since(t);
   }
   return r;

@@ -71,6 +71,18 @@ std::vector<Section> sectionsOf(DetectorParams& p) {
   };
 }
 
+// The global verification's numbers; its method and reward kind are words, read apart.
+std::vector<Field> verifyFields(DetectorParams& p) {
+  return {{"top_k", &p.verify.topK, 1},
+          {"iterations", &p.verify.mcts.iterations, 0},
+          {"exploration", &p.verify.mcts.exploration, 0},
+          {"seed", &p.verify.mcts.seed, 0},
+          {"augment_confidence", &p.verify.mcts.augmentConfidence, 0},
+          {"refine_passes", &p.verify.mcts.refinePasses, 0},
+          {"tau", &p.verify.reward.tau, 1e-4},
+          {"margin", &p.verify.margin, 0}};
+}
+
 std::string knownKeys(const std::vector<Field>& fields) {
   std::string s;
   for (const Field& f : fields)
@@ -112,6 +124,33 @@ DetectorParams parseDetectorParams(const std::string& text, const std::filesyste
       assign({"verify_top", &base.verifyTop, 1}, value, source, "verify_top");
       continue;
     }
+    if (key == "verification") {
+      if (!value.is_object()) throw Error(source, "\"verification\" must be an object");
+      const std::vector<Field> fields = verifyFields(base);
+      for (const auto& [name, v] : value.items()) {
+        try {
+          if (name == "method") {
+            if (!v.is_string()) throw Error("verification.method must be \"none\" or \"mcts\"");
+            base.verify.method = verifyMethodFromString(v.get<std::string>());
+          } else if (name == "reward") {
+            if (v != "delta1" && v != "delta2")
+              throw Error("verification.reward must be \"delta1\" or \"delta2\"");
+            base.verify.reward.kind = v == "delta1" ? RewardKind::Delta1 : RewardKind::Delta2;
+          } else {
+            auto f = std::find_if(fields.begin(), fields.end(),
+                                  [&](const Field& x) { return name == x.key; });
+            if (f == fields.end())
+              throw Error("unknown parameter \"verification." + name +
+                          "\" (known in verification: method, reward, " + knownKeys(fields) + ")");
+            assign(*f, v, source, "verification." + name);
+          }
+        } catch (const Error& e) {
+          if (std::string(e.what()).find(source.string()) != std::string::npos) throw;
+          throw Error(source, e.what());
+        }
+      }
+      continue;
+    }
     if (key == "blending") {
       if (!value.is_string())
         throw Error(source, "blending must be \"none\", \"blending\" or \"blending+mf\"");
@@ -128,7 +167,8 @@ DetectorParams parseDetectorParams(const std::string& text, const std::filesyste
       throw Error(
           source,
           "unknown parameter group \"" + key +
-              "\" (known: features, segment, pose, refine, split, rules, verify_top, blending)");
+              "\" (known: features, segment, pose, refine, split, rules, verify_top, blending, "
+              "verification)");
     if (!value.is_object()) throw Error(source, "\"" + key + "\" must be an object");
     for (const auto& [name, v] : value.items()) {
       auto f = std::find_if(s->fields.begin(), s->fields.end(),
@@ -167,6 +207,16 @@ std::string detectorParamsJson(const DetectorParams& params) {
   }
   doc["verify_top"] = p.verifyTop;
   doc["blending"] = toString(p.blending);
+  nlohmann::json verification = {
+      {"method", toString(p.verify.method)},
+      {"reward", p.verify.reward.kind == RewardKind::Delta1 ? "delta1" : "delta2"}};
+  for (const Field& f : verifyFields(p))
+    std::visit(
+        [&](auto* v) {
+          if (std::isfinite(double(*v))) verification[f.key] = *v;
+        },
+        f.value);
+  doc["verification"] = verification;
   return doc.dump(1);
 }
 

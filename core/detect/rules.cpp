@@ -24,6 +24,10 @@ const char* toString(Rule r) {
       return "half_of_scores";
     case Rule::BlendThreshold:
       return "blend_threshold";
+    case Rule::VerificationKept:
+      return "verification_kept";
+    case Rule::VerificationLeftOut:
+      return "verification_left_out";
   }
   return "?";
 }

@@ -56,6 +56,13 @@ printf '{"rules": {"rnn": 2.5}}\n' > "$WORK/params.json"
 expect_exit 1 "$CLI" detect "$D" --models "$M" --out "$WORK/q.csv" --params "$WORK/params.json" --quiet
 expect_in "$WORK/err" 'unknown parameter "rules.rnn"'
 [ ! -e "$WORK/q.csv" ] || fail "results written despite a bad parameters file"
+# --verify mcts: every view's hypotheses verified together; the breakdown records the solution.
+expect_exit 0 "$CLI" detect "$D" --models "$M" --out "$WORK/v.csv" --verify mcts --quiet
+grep -Eq '"reward": ?-?[0-9]' "$WORK/v.json" || fail "no verification reward in the breakdown"
+grep -Eq '"method": ?"mcts"' "$WORK/v.json" || fail "verification method not in the breakdown"
+expect_exit 0 "$CLI" score "$D" --results "$WORK/v.csv" --quiet
+expect_exit 1 "$CLI" detect "$D" --models "$M" --out "$WORK/w.csv" --verify exhaustive --quiet
+expect_in "$WORK/err" "known: none, mcts"
 
 # A BOP dataset trains from its train/ split: the same training views as the TUW copy of the
 # same dataset, so the same feature counts.

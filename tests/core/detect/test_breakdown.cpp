@@ -85,6 +85,15 @@ TEST(DetectionRun, TheBreakdownReadsBackAsItWasWritten) {
     if (v->clusters.size() >= 2) {
       auto split = std::make_shared<ViewDetections>(*v);
       split->clusters[1].splitFrom = 0;
+      // And a verified view: its solution, reward and effort read back.
+      split->verification.ran = true;
+      split->verification.reward = 1234.5;
+      split->verification.iterations = 300;
+      split->verification.evaluations = 420;
+      split->verification.seconds = 0.25;
+      split->verification.solution.assign(split->clusters.size(), -1);
+      split->verification.solution[0] = 0;
+      split->clusters[0].decision.rule = Rule::VerificationKept;
       v = split;
       break;
     }
@@ -100,6 +109,11 @@ TEST(DetectionRun, TheBreakdownReadsBackAsItWasWritten) {
     EXPECT_EQ(w.segmentation.hasPlane, v->segmentation.hasPlane);
     EXPECT_TRUE(w.segmentation.plane.isApprox(v->segmentation.plane, 1e-9));
     ASSERT_EQ(w.clusters.size(), v->clusters.size());
+    EXPECT_EQ(w.verification.ran, v->verification.ran);
+    EXPECT_EQ(w.verification.solution, v->verification.solution);
+    EXPECT_EQ(w.verification.reward, v->verification.reward);
+    EXPECT_EQ(w.verification.iterations, v->verification.iterations);
+    EXPECT_EQ(w.verification.evaluations, v->verification.evaluations);
     for (std::size_t c = 0; c < v->clusters.size(); ++c) {
       const Cluster& a = v->segmentation.clusters[c];
       const Cluster& b = w.segmentation.clusters[c];

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "detect_data.h"
+#include "gts/common/error.h"
 #include "gts/detect/detector.h"
 #include "gts/detect/training.h"
 
@@ -166,6 +167,41 @@ TEST(Detector, TheSameViewGivesTheSameResultsWhateverWasDrawnBefore) {
   ASSERT_FALSE(first.empty());
   EXPECT_EQ(run(1), first);
   EXPECT_EQ(run(1000), first);
+}
+
+// With the global verification the view's solution decides every cluster that has a candidate
+// to render: what it keeps is declared, what it leaves out is not.
+TEST(Detector, TheGlobalVerificationDecidesTheView) {
+  const auto d = openDataset(test::smallDetectDataset());
+  const auto view = d->view(0, 0);
+  const Eigen::Vector3d g = view->cameraToScene->linear().transpose() * *d->gravity;
+  const DetectionView in{view->color, view->cloud, view->intrinsics, g};
+  DetectorParams p;
+  p.verify.method = VerifyMethod::Mcts;
+  Detector detector(models(), p);
+  EXPECT_THROW(detector.detect(in), Error) << "no meshes to render";
+  detector.setMeshes([&](int id) { return d->mesh(id); });
+  const ViewDetections r = detector.detect(in);
+  ASSERT_TRUE(r.verification.ran);
+  ASSERT_EQ(r.verification.solution.size(), r.clusters.size());
+  EXPECT_GT(r.verification.evaluations, 1);
+  int kept = 0;
+  for (std::size_t i = 0; i < r.clusters.size(); ++i) {
+    const ClusterResult& c = r.clusters[i];
+    const int chosen = r.verification.solution[i];
+    if (chosen >= 0) {
+      ++kept;
+      EXPECT_TRUE(c.decision.declared);
+      EXPECT_EQ(c.decision.object, chosen);
+      EXPECT_EQ(c.decision.rule, Rule::VerificationKept);
+    } else {
+      EXPECT_FALSE(c.decision.declared && c.decision.rule == Rule::VerificationKept);
+      EXPECT_NE(c.decision.rule, Rule::VerificationKept);
+    }
+  }
+  EXPECT_GT(kept, 0);
+  // The same view, the same solution.
+  EXPECT_EQ(detector.detect(in).verification.solution, r.verification.solution);
 }
 
 TEST(Detector, AViewWithoutTableOrObjectsGivesNothing) {

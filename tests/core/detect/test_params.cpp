@@ -51,6 +51,33 @@ TEST(DetectorParams, MistakesAreRefusedByName) {
   expectRefused(R"({"rules": 1.5})", "must be an object");
   expectRefused(R"([1, 2])", "JSON object");
   expectRefused(R"({"rules": {"r_nn": 1.5})", "not valid JSON");
+  expectRefused(R"({"verification": {"method": "exhaustive"}})", "known: none, mcts");
+  expectRefused(R"({"verification": {"reward": "delta3"}})", "delta1");
+  expectRefused(R"({"verification": {"iterations": -1}})", "verification.iterations");
+  expectRefused(R"({"verification": {"budget": 3}})", "top_k");
+  expectRefused(R"({"split": {"max_objects": 0}})", "split.max_objects");
+}
+
+TEST(DetectorParams, TheVerificationAndTheSplitAreParameters) {
+  const DetectorParams p = parseDetectorParams(
+      R"({"verification": {"method": "mcts", "reward": "delta2", "tau": 0.03, "top_k": 3,
+          "iterations": 100, "refine_passes": 0}, "split": {"max_objects": 1}})",
+      "P.json");
+  EXPECT_EQ(p.verify.method, VerifyMethod::Mcts);
+  EXPECT_EQ(p.verify.reward.kind, RewardKind::Delta2);
+  EXPECT_DOUBLE_EQ(p.verify.reward.tau, 0.03);
+  EXPECT_EQ(p.verify.topK, 3);
+  EXPECT_EQ(p.verify.mcts.iterations, 100);
+  EXPECT_EQ(p.verify.mcts.refinePasses, 0);
+  EXPECT_EQ(p.split.maxObjects, 1);
+  const DetectorParams q = parseDetectorParams(detectorParamsJson(p), "P.json");
+  EXPECT_EQ(detectorParamsJson(q), detectorParamsJson(p));
+  EXPECT_EQ(q.verify.reward.kind, RewardKind::Delta2);
+  // The defaults: no verification, delta1 at 1 cm (the paper on LINEMOD), 300 iterations.
+  const DetectorParams d;
+  EXPECT_EQ(d.verify.method, VerifyMethod::None);
+  EXPECT_EQ(d.verify.reward.kind, RewardKind::Delta1);
+  EXPECT_EQ(d.verify.mcts.iterations, 300);
 }
 
 TEST(DetectorParams, EveryParameterRoundTrips) {

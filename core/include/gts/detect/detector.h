@@ -11,6 +11,7 @@
 #include "gts/dataset/hypothesis.h"
 #include "gts/detect/blend.h"
 #include "gts/detect/features.h"
+#include "gts/detect/global_verify.h"
 #include "gts/detect/models.h"
 #include "gts/detect/pose.h"
 #include "gts/detect/refine.h"
@@ -34,6 +35,9 @@ struct DetectorParams {
   // The paper's three methods: the hand-set rules, or a trained blender (blend.h) with its
   // threshold rules.blendThreshold.
   BlendMethod blending = BlendMethod::None;
+  // Global verification of each view's hypotheses after the rules or blending (needs the
+  // objects' meshes: Detector::setMeshes).
+  GlobalVerifyParams verify;
 };
 
 // Table II of the paper, for one candidate of one cluster.
@@ -89,6 +93,7 @@ struct ViewDetections {
   Segmentation segmentation;
   std::vector<ClusterResult> clusters;  // one per segmentation cluster, same order
   StageTimes times;
+  ViewVerification verification;  // what the global verification did, when it ran
 };
 
 class Detector {
@@ -117,6 +122,9 @@ class Detector {
                               const ImageMetafeatures& image, StageTimes& times,
                               const ProgressSink* cancel = nullptr,
                               Refine refine = Refine::BestPose) const;
+  // The objects' meshes, which the global verification renders (params.verify). Without them a
+  // detection asking for it is a gts::Error.
+  void setMeshes(const VerifyMeshOf& meshOf);
   const Blender* blender() const {
     return blender_.method == BlendMethod::None ? nullptr : &blender_;
   }
@@ -132,6 +140,7 @@ class Detector {
   std::unique_ptr<VerifyIndex> verify_;
   std::unique_ptr<RefineIndex> refine_;
   Blender blender_;
+  std::unique_ptr<GlobalVerifier> verifier_;
 };
 
 // The hypotheses of one view: the best candidate of every cluster (declared or not, so the GUI

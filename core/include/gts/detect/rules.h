@@ -54,7 +54,10 @@ enum class Rule {
   RatioTest,
   ColorCheck,
   HalfOfScores,
-  BlendThreshold
+  BlendThreshold,
+  // Decided by the global verification of the whole view (global_verify.h), over the rules.
+  VerificationKept,
+  VerificationLeftOut
 };
 const char* toString(Rule r);
 

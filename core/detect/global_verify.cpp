@@ -1,0 +1,150 @@
+#include "gts/detect/global_verify.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "gts/common/error.h"
+#include "gts/common/numbers.h"
+#include "gts/detect/detector.h"
+#include "gts/detect/verify.h"
+#include "gts/render/renderer.h"
+
+namespace gts::detect {
+
+const char* toString(VerifyMethod m) {
+  return m == VerifyMethod::Mcts ? "mcts" : "none";
+}
+
+VerifyMethod verifyMethodFromString(const std::string& s) {
+  if (s == "none") return VerifyMethod::None;
+  if (s == "mcts") return VerifyMethod::Mcts;
+  throw Error("unknown verification \"" + s + "\" (known: none, mcts)");
+}
+
+struct GlobalVerifier::Impl {
+  Renderer renderer;
+  std::map<int, int> meshOf;  // object id -> renderer handle
+};
+
+GlobalVerifier::GlobalVerifier(const ModelSet& models, const VerifyMeshOf& meshOf,
+                               GlobalVerifyParams params)
+    : impl_(std::make_unique<Impl>()), params_(std::move(params)) {
+  for (const TrainedObject& o : models.objects) {
+    std::shared_ptr<const Mesh> mesh;
+    try {
+      mesh = meshOf(o.objectId);
+    } catch (const Error&) {
+    }
+    if (mesh && !mesh->triangles.empty()) impl_->meshOf[o.objectId] = impl_->renderer.addMesh(mesh);
+  }
+}
+
+GlobalVerifier::~GlobalVerifier() = default;
+
+namespace {
+
+// How sure the detector is of a candidate, in [0, 1]: with blending the logistic of its blended
+// score, else the mean share of the cluster's features its pose confirms per modality.
+double confidenceOf(const CandidateResult& c, const ClusterResult& r) {
+  if (std::isfinite(c.blended)) return 1.0 / (1.0 + std::exp(-c.blended));
+  double sum = 0;
+  for (int m = 0; m < kModalities; ++m)
+    sum += double(c.verification[std::size_t(m)]) / std::max(1, r.features[std::size_t(m)]);
+  return std::clamp(sum / kModalities, 0.0, 1.0);
+}
+
+}  // namespace
+
+void GlobalVerifier::verify(const DetectionView& view, ViewDetections& d,
+                            const ProgressSink* cancel) const {
+  const auto start = std::chrono::steady_clock::now();
+  ViewVerification& out = d.verification;
+  out = {};
+  out.solution.assign(d.clusters.size(), -1);
+  if (params_.method == VerifyMethod::None || d.clusters.empty() || view.cloud.empty()) return;
+  // Per cluster, its verifiable candidates (with a mesh), most confident first, at most topK.
+  std::vector<std::vector<int>> options(d.clusters.size());
+  std::vector<std::vector<double>> conf(d.clusters.size());
+  cv::Rect region;
+  for (std::size_t c = 0; c < d.clusters.size(); ++c) {
+    const ClusterResult& r = d.clusters[c];
+    std::vector<int> order(r.candidates.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::vector<double> all;
+    for (const CandidateResult& k : r.candidates)
+      all.push_back(confidenceOf(k, r));
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return all[std::size_t(a)] > all[std::size_t(b)]; });
+    for (int k : order)
+      if (int(options[c].size()) < params_.topK &&
+          impl_->meshOf.count(r.candidates[std::size_t(k)].objectId) &&
+          colorShare(r.candidates[std::size_t(k)].verification[1],
+                     r.candidates[std::size_t(k)].colorOnSurface,
+                     r.features[1]) > params_.minColorRatio) {
+        options[c].push_back(k);
+        conf[c].push_back(all[std::size_t(k)]);
+      }
+    if (!options[c].empty()) {
+      const cv::Rect box = cv::boundingRect(d.segmentation.clusters[c].mask);
+      region = region.empty() ? box : (region | box);
+    }
+  }
+  if (region.empty()) return;
+  region = cv::Rect(region.x - params_.margin, region.y - params_.margin,
+                    region.width + 2 * params_.margin, region.height + 2 * params_.margin);
+  std::vector<cv::Mat> xyz;
+  cv::split(view.cloud, xyz);
+  cv::Mat observed = xyz[2].clone();
+  cv::patchNaNs(observed, 0.0);
+  DepthReward reward(impl_->renderer, view.camera, observed,
+                     d.segmentation.hasPlane ? std::optional(d.segmentation.plane) : std::nullopt,
+                     region, params_.reward);
+  std::vector<std::vector<int>> handles(d.clusters.size());
+  for (std::size_t c = 0; c < d.clusters.size(); ++c)
+    for (int k : options[c]) {
+      if (cancel) cancel->throwIfCancelled();
+      const CandidateResult& cand = d.clusters[c].candidates[std::size_t(k)];
+      handles[c].push_back(reward.add({impl_->meshOf.at(cand.objectId), cand.pose}));
+    }
+  int calls = 0;
+  const MctsResult result = searchHypotheses(
+      conf,
+      [&](const Solution& s) {
+        if (cancel && ++calls % 32 == 0) cancel->throwIfCancelled();
+        std::vector<int> active;
+        for (std::size_t c = 0; c < s.size(); ++c)
+          if (s[c] >= 0) active.push_back(handles[c][std::size_t(s[c])]);
+        return reward.reward(active);
+      },
+      params_.mcts);
+  out.ran = true;
+  out.reward = result.reward;
+  out.iterations = result.iterations;
+  out.evaluations = result.evaluations;
+  for (std::size_t c = 0; c < d.clusters.size(); ++c) {
+    if (options[c].empty()) continue;  // nothing to render: the rules' decision stands
+    RuleDecision& dec = d.clusters[c].decision;
+    const int chosen = result.solution[c] >= 0 ? options[c][std::size_t(result.solution[c])] : -1;
+    out.solution[c] = chosen;
+    if (chosen >= 0) {
+      dec.object = chosen;
+      dec.declared = true;
+      dec.rule = Rule::VerificationKept;
+      dec.reason = "kept by the global verification (confidence " +
+                   formatFixed(conf[c][std::size_t(result.solution[c])], 2) + ")";
+    } else if (dec.declared) {
+      dec.declared = false;
+      dec.rule = Rule::VerificationLeftOut;
+      dec.reason = "left out by the global verification: the view is explained better without it";
+    }
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace gts::detect
