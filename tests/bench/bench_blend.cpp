@@ -1,8 +1,8 @@
 // Training blending: simulated occlusions of the default generator's objects (trained once from
 // their 37 training views, not timed) rendered through the Kinect sensor model and run through
 // the detector, then the two ranking SVMs, on 2 cores as `gtstudio-cli train --blender` runs
-// them. 10 objects are simulated with the default 10 views x 4 occlusions each; the figure that
-// counts is the projection to 35 objects (1,400 occlusions), whose target is at most 2 minutes.
+// them. 10 objects are simulated with the default 10 views x 8 occlusions each; the figure that
+// counts is the projection to 35 objects (2,800 occlusions), whose target is at most 2 minutes.
 // Checked, not only timed: the true object is among the candidates of most occluded clusters,
 // and both blenders rank it first in most of them.
 #include <chrono>

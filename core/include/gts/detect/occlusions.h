@@ -25,7 +25,7 @@ namespace gts::detect {
 
 struct OcclusionParams {
   int viewsPerObject = 10;
-  int occlusionsPerView = 4;
+  int occlusionsPerView = 8;
   int occluders = 8;  // objects in the separate occluder set
   // Occlusions leaving less of the object visible are drawn again (a cluster that small is
   // dropped by segmentation at test time).
