@@ -11,6 +11,7 @@
 #include "detect_data.h"
 #include "gts/common/error.h"
 #include "gts/detect/detector.h"
+#include "gts/detect/run.h"
 #include "gts/detect/training.h"
 
 namespace gts::detect {
@@ -52,17 +53,23 @@ TEST(Detector, EveryClusterGetsItsCandidatesScoresAndADecision) {
   }
 }
 
+// View 0 of the shared dataset as the detector sees it, segmented.
+struct SegmentedView {
+  decltype(openDataset(std::filesystem::path())) dataset = openDataset(test::smallDetectDataset());
+  DetectionView in = detectionInput(*dataset, *dataset->view(0, 0));
+  Segmentation seg = segmentTabletop(in);
+  ImageMetafeatures image = imageMetafeatures(in.color);
+};
+
 // The best candidate's pose is refined by default; without refinement (what training the
 // blender asks for, to save the ICP) the scores and decision are the same and the pose is
 // RANSAC's.
 TEST(Detector, ClusterWithoutRefinementKeepsRansacPoseAndTheSameScores) {
-  const auto d = openDataset(test::smallDetectDataset());
   const Detector detector(models());
-  const auto view = d->view(0, 0);
-  const Eigen::Vector3d g = view->cameraToScene->linear().transpose() * *d->gravity;
-  const DetectionView in{view->color, view->cloud, view->intrinsics, g};
-  const Segmentation seg = segmentTabletop(in, detector.params().segment);
-  const ImageMetafeatures image = imageMetafeatures(in.color);
+  const SegmentedView v;
+  const DetectionView& in = v.in;
+  const Segmentation& seg = v.seg;
+  const ImageMetafeatures& image = v.image;
   int refined = 0;
   for (const Cluster& cluster : seg.clusters) {
     StageTimes times;
@@ -85,13 +92,11 @@ TEST(Detector, ClusterWithoutRefinementKeepsRansacPoseAndTheSameScores) {
 // Two objects standing together make one cluster; once the first is declared, the rest of the
 // cluster (what its posed model does not explain) is the second object, and is declared too.
 TEST(Detector, TheRestOfAClusterWithADeclaredObjectIsDetectedAgain) {
-  const auto d = openDataset(test::smallDetectDataset());
   const Detector detector(models());
-  const auto view = d->view(0, 0);
-  const Eigen::Vector3d g = view->cameraToScene->linear().transpose() * *d->gravity;
-  const DetectionView in{view->color, view->cloud, view->intrinsics, g};
-  const Segmentation seg = segmentTabletop(in, detector.params().segment);
-  const ImageMetafeatures image = imageMetafeatures(in.color);
+  const SegmentedView v;
+  const DetectionView& in = v.in;
+  const Segmentation& seg = v.seg;
+  const ImageMetafeatures& image = v.image;
   StageTimes times;
   // Two clusters whose objects are declared on their own, merged as touching objects would be.
   std::vector<std::pair<std::size_t, int>> declared;  // cluster, object
@@ -151,8 +156,7 @@ TEST(Detector, TheRestOfAClusterWithADeclaredObjectIsDetectedAgain) {
 TEST(Detector, TheSameViewGivesTheSameResultsWhateverWasDrawnBefore) {
   const auto d = openDataset(test::smallDetectDataset());
   const auto view = d->view(0, 1);
-  const Eigen::Vector3d g = view->cameraToScene->linear().transpose() * *d->gravity;
-  const DetectionView in{view->color, view->cloud, view->intrinsics, g};
+  const DetectionView in = detectionInput(*d, *view);
   auto run = [&](int draws) {
     for (int i = 0; i < draws; ++i)
       (void)cv::theRNG().next(), (void)std::rand();
@@ -174,8 +178,7 @@ TEST(Detector, TheSameViewGivesTheSameResultsWhateverWasDrawnBefore) {
 TEST(Detector, TheGlobalVerificationDecidesTheView) {
   const auto d = openDataset(test::smallDetectDataset());
   const auto view = d->view(0, 0);
-  const Eigen::Vector3d g = view->cameraToScene->linear().transpose() * *d->gravity;
-  const DetectionView in{view->color, view->cloud, view->intrinsics, g};
+  const DetectionView in = detectionInput(*d, *view);
   DetectorParams p;
   p.verify.method = VerifyMethod::Mcts;
   Detector detector(models(), p);
@@ -219,8 +222,7 @@ TEST(Detector, CancelStopsAViewWithin200ms) {
   const auto d = openDataset(test::smallDetectDataset());
   const Detector detector(models());
   const auto view = d->view(0, 1);
-  const Eigen::Vector3d g = view->cameraToScene->linear().transpose() * *d->gravity;
-  const DetectionView in{view->color, view->cloud, view->intrinsics, g};
+  const DetectionView in = detectionInput(*d, *view);
   // Not cancelled: every stage asks often enough that a Cancel would wait less than 200 ms.
   test::CountingCancel watch;
   const ViewDetections full = detector.detect(in, &watch);
