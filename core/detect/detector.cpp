@@ -18,6 +18,13 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// The index in `models` of the object with id `objectId`.
+int modelIndexOf(const ModelSet& models, int objectId) {
+  const auto at = std::find_if(models.objects.begin(), models.objects.end(),
+                               [&](const TrainedObject& o) { return o.objectId == objectId; });
+  return int(at - models.objects.begin());
+}
+
 // The cluster's points with depth, camera frame.
 std::vector<Eigen::Vector3f> clusterPoints(const DetectionView& view, const Cluster& cluster) {
   std::vector<Eigen::Vector3f> points;
@@ -136,13 +143,10 @@ ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* c
     r.splitFrom = splitFrom[i];
     if (r.decision.declared && objectsBefore[i] + 1 < params_.split.maxObjects) {
       const CandidateResult& d = r.candidates[std::size_t(r.decision.object)];
-      const auto model =
-          std::find_if(models_.objects.begin(), models_.objects.end(),
-                       [&](const TrainedObject& o) { return o.objectId == d.objectId; });
       const auto t = Clock::now();
       std::vector<Cluster> rest =
           restOfCluster(view, out.segmentation.plane, clusters[i], *refine_,
-                        int(model - models_.objects.begin()), d.pose, params_.split);
+                        modelIndexOf(models_, d.objectId), d.pose, params_.split);
       out.times.segmentation += since(t);
       for (Cluster& part : rest) {
         clusters.push_back(std::move(part));
@@ -165,10 +169,7 @@ ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* c
       if (!r.decision.declared || r.decision.object == before[i]) continue;
       checkCancel();
       CandidateResult& c = r.candidates[std::size_t(r.decision.object)];
-      const auto model =
-          std::find_if(models_.objects.begin(), models_.objects.end(),
-                       [&](const TrainedObject& o) { return o.objectId == c.objectId; });
-      c.pose = refine_->refine(int(model - models_.objects.begin()), c.ransacPose,
+      c.pose = refine_->refine(modelIndexOf(models_, c.objectId), c.ransacPose,
                                clusterPoints(view, clusters[i]), params_.refine, cancel);
     }
   }

@@ -98,10 +98,8 @@ void GlobalVerifier::verify(const DetectionView& view, ViewDetections& d,
   if (region.empty()) return;
   region = cv::Rect(region.x - params_.margin, region.y - params_.margin,
                     region.width + 2 * params_.margin, region.height + 2 * params_.margin);
-  std::vector<cv::Mat> xyz;
-  cv::split(view.cloud, xyz);
-  cv::Mat observed = xyz[2].clone();
-  cv::patchNaNs(observed, 0.0);
+  cv::Mat observed;  // the cloud's z; DepthReward takes NaN for no measurement
+  cv::extractChannel(view.cloud, observed, 2);
   DepthReward reward(impl_->renderer, view.camera, observed,
                      d.segmentation.hasPlane ? std::optional(d.segmentation.plane) : std::nullopt,
                      region, params_.reward);
