@@ -37,6 +37,14 @@ find_library(LIBLINEAR_LIBRARY linear REQUIRED)
 add_library(gts_liblinear INTERFACE)
 target_include_directories(gts_liblinear SYSTEM INTERFACE ${LIBLINEAR_INCLUDE_DIR})
 target_link_libraries(gts_liblinear INTERFACE ${LIBLINEAR_LIBRARY})
+# Bullet (libbullet-dev, single precision) settles the global verification's hypotheses; HACD
+# (libbullet-extras-dev) decomposes their meshes into convex parts. Bullet's CMake config holds
+# relative paths, so pkg-config finds it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+find_library(HACD_LIBRARY HACD REQUIRED)
+add_library(gts_bullet INTERFACE)
+target_link_libraries(gts_bullet INTERFACE PkgConfig::BULLET ${HACD_LIBRARY})
 # Only the PCL modules the core uses; io pulls in VTK libraries underneath, which is fine: the
 # project's own core code includes no VTK header.
 find_package(PCL 1.12 REQUIRED COMPONENTS common io filters sample_consensus search kdtree segmentation

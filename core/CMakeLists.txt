@@ -33,10 +33,11 @@ gts_core_module(visibility PUBLIC_DEPS gts_render gts_dataset)
 # The detector: features, trained models (read through io, stored in a staged folder), the
 # pipeline's stages. PCL (plane, clusters) and OpenCV's SIFT and FLANN stay private; the
 # generator's camera rings and sensor model render training views for objects with a mesh only,
-# and the simulated occlusions blending learns from; liblinear solves blending's ranking SVM.
+# and the simulated occlusions blending learns from; liblinear solves blending's ranking SVM;
+# Bullet, in physics.cpp alone, settles the global verification's hypotheses.
 gts_core_module(detect PUBLIC_DEPS gts_dataset gts_io opencv_core
   PRIVATE_DEPS gts_pcl gts_synth opencv_imgproc opencv_features2d opencv_flann
-  nlohmann_json::nlohmann_json gts_liblinear)
+  nlohmann_json::nlohmann_json gts_liblinear gts_bullet)
 # PCL's ICP templates inline Eigen's SSE loads, which GCC 12 flags as reading past a 3-vector
 # (-Warray-bounds, a known false positive for Eigen's unaligned packet loads); only there.
 set_source_files_properties(detect/refine.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)

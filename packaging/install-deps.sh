@@ -15,6 +15,7 @@ packages=(
   libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev
+  libbullet-dev libbullet-extras-dev
   liblinear-dev
   clang libclang-rt-14-dev llvm
   xvfb xauth imagemagick

@@ -25,7 +25,7 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
     std::optional<double> blendThreshold;
     std::vector<int> scenes;
     int threads = 0;
-    bool force = false, quiet = false;
+    bool force = false, quiet = false, physics = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -48,6 +48,9 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--verify", args->verify,
                   "none, or mcts: verify each view's hypotheses together by a tree search over "
                   "which subset best explains its depth (renders the dataset's meshes)");
+  cmd->add_flag("--physics", args->physics,
+                "With --verify mcts: settle each candidate solution on the table by a constrained "
+                "physics simulation before scoring it; the settled poses are the output");
   cmd->add_flag("--force", args->force, "Replace existing results files");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
@@ -60,6 +63,9 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
     if (!args->blending.empty()) params.blending = detect::blendMethodFromString(args->blending);
     if (args->blendThreshold) params.rules.blendThreshold = *args->blendThreshold;
     if (!args->verify.empty()) params.verify.method = detect::verifyMethodFromString(args->verify);
+    if (args->physics) params.verify.physics = true;
+    if (params.verify.physics && params.verify.method == detect::VerifyMethod::None)
+      throw Error("--physics needs the global verification: add --verify mcts");
     StderrProgress progress(args->quiet);
     const auto dataset = openDataset(args->dataset);
     const detect::ModelSet models = detect::readModelSet(args->models);

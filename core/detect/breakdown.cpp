@@ -97,10 +97,8 @@ json candidateJson(const CandidateResult& k) {
 
 json verificationJson(const ViewVerification& v) {
   if (!v.ran) return nullptr;
-  return {{"reward", v.reward},
-          {"iterations", v.iterations},
-          {"evaluations", v.evaluations},
-          {"seconds", v.seconds},
+  return {{"reward", v.reward},    {"iterations", v.iterations}, {"evaluations", v.evaluations},
+          {"seconds", v.seconds},  {"physics", v.physics},       {"simulations", v.simulations},
           {"solution", v.solution}};
 }
 
@@ -202,6 +200,8 @@ ViewDetections viewFrom(const json& v) {
     d.verification.evaluations = g.at("evaluations").get<int>();
     d.verification.seconds = g.at("seconds").get<double>();
     d.verification.solution = g.at("solution").get<std::vector<int>>();
+    d.verification.physics = g.value("physics", false);  // absent before physics existed
+    d.verification.simulations = g.value("simulations", 0);
     if (d.verification.solution.size() != v.at("clusters").size())
       throw std::runtime_error("the verification's solution needs one entry per cluster");
   }

@@ -163,8 +163,9 @@ ViewDetections Detector::detect(const DetectionView& view, const ProgressSink* c
     for (const ClusterResult& r : out.clusters)
       before.push_back(r.decision.object);
     verifier_->verify(view, out, cancel);
-    // A candidate the verification chose in place of the best one still has RANSAC's pose.
-    for (std::size_t i = 0; i < out.clusters.size(); ++i) {
+    // A candidate the verification chose in place of the best one still has RANSAC's pose;
+    // with physics, the settled poses are the output (the simulation started from RANSAC's).
+    for (std::size_t i = 0; i < out.clusters.size() && !params_.verify.physics; ++i) {
       ClusterResult& r = out.clusters[i];
       if (!r.decision.declared || r.decision.object == before[i]) continue;
       checkCancel();

@@ -11,7 +11,9 @@
 
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
+#include "gts/common/parallel.h"
 #include "gts/detect/detector.h"
+#include "gts/detect/settled_reward.h"
 #include "gts/detect/verify.h"
 #include "gts/render/renderer.h"
 
@@ -29,20 +31,30 @@ VerifyMethod verifyMethodFromString(const std::string& s) {
 
 struct GlobalVerifier::Impl {
   Renderer renderer;
-  std::map<int, int> meshOf;  // object id -> renderer handle
+  std::map<int, int> meshOf;           // object id -> renderer handle
+  std::map<int, ConvexParts> partsOf;  // object id -> its convex parts (with physics)
 };
 
 GlobalVerifier::GlobalVerifier(const ModelSet& models, const VerifyMeshOf& meshOf,
                                GlobalVerifyParams params)
     : impl_(std::make_unique<Impl>()), params_(std::move(params)) {
+  std::vector<std::pair<int, std::shared_ptr<const Mesh>>> meshes;
   for (const TrainedObject& o : models.objects) {
     std::shared_ptr<const Mesh> mesh;
     try {
       mesh = meshOf(o.objectId);
     } catch (const Error&) {
     }
-    if (mesh && !mesh->triangles.empty()) impl_->meshOf[o.objectId] = impl_->renderer.addMesh(mesh);
+    if (mesh && !mesh->triangles.empty()) {
+      impl_->meshOf[o.objectId] = impl_->renderer.addMesh(mesh);
+      if (params_.physics) impl_->partsOf[o.objectId] = ConvexParts{};
+      if (params_.physics) meshes.push_back({o.objectId, mesh});
+    }
   }
+  // The decompositions once per model set, an object per task.
+  parallelFor(0, meshes.size(), [&](std::size_t i) {
+    impl_->partsOf.at(meshes[i].first) = decompose(*meshes[i].second, params_.simulation);
+  });
 }
 
 GlobalVerifier::~GlobalVerifier() = default;
@@ -103,33 +115,63 @@ void GlobalVerifier::verify(const DetectionView& view, ViewDetections& d,
   DepthReward reward(impl_->renderer, view.camera, observed,
                      d.segmentation.hasPlane ? std::optional(d.segmentation.plane) : std::nullopt,
                      region, params_.reward);
+  // Without physics a hypothesis is rendered once at its pose; with it, settled (alone, and
+  // with the hypotheses it can touch) before it is rendered.
+  std::optional<SettledReward> settled;
+  if (params_.physics)
+    settled.emplace(reward,
+                    d.segmentation.hasPlane ? std::optional(d.segmentation.plane) : std::nullopt,
+                    params_.simulation);
   std::vector<std::vector<int>> handles(d.clusters.size());
   for (std::size_t c = 0; c < d.clusters.size(); ++c)
     for (int k : options[c]) {
       if (cancel) cancel->throwIfCancelled();
       const CandidateResult& cand = d.clusters[c].candidates[std::size_t(k)];
-      handles[c].push_back(reward.add({impl_->meshOf.at(cand.objectId), cand.pose}));
+      const int mesh = impl_->meshOf.at(cand.objectId);
+      if (!settled) {
+        handles[c].push_back(reward.add({mesh, cand.pose}));
+        continue;
+      }
+      std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
+      for (const Correspondence& m : cand.inliers)
+        pairs.emplace_back(m.model.cast<double>(), m.test.cast<double>());
+      handles[c].push_back(
+          settled->add({mesh, &impl_->partsOf.at(cand.objectId), cand.pose,
+                        anchorsFrom(pairs, cand.pose, params_.simulation.anchorTolerance)}));
     }
+  const auto activeOf = [&](const Solution& s) {
+    std::vector<int> active;
+    for (std::size_t c = 0; c < s.size(); ++c)
+      if (s[c] >= 0) active.push_back(handles[c][std::size_t(s[c])]);
+    return active;
+  };
   int calls = 0;
   const MctsResult result = searchHypotheses(
       conf,
       [&](const Solution& s) {
         if (cancel && ++calls % 32 == 0) cancel->throwIfCancelled();
-        std::vector<int> active;
-        for (std::size_t c = 0; c < s.size(); ++c)
-          if (s[c] >= 0) active.push_back(handles[c][std::size_t(s[c])]);
-        return reward.reward(active);
+        return settled ? settled->reward(activeOf(s)) : reward.reward(activeOf(s));
       },
       params_.mcts);
+  // With physics, the chosen hypotheses (after augmentation) take the poses they settle to.
+  std::vector<Eigen::Isometry3d> settledPoses;
+  if (settled) settledPoses = settled->settled(activeOf(result.solution));
+  std::size_t nextSettled = 0;
   out.ran = true;
   out.reward = result.reward;
   out.iterations = result.iterations;
   out.evaluations = result.evaluations;
+  out.physics = bool(settled);
+  out.simulations = settled ? settled->simulations() : 0;
   for (std::size_t c = 0; c < d.clusters.size(); ++c) {
     if (options[c].empty()) continue;  // nothing to render: the rules' decision stands
     RuleDecision& dec = d.clusters[c].decision;
     const int chosen = result.solution[c] >= 0 ? options[c][std::size_t(result.solution[c])] : -1;
     out.solution[c] = chosen;
+    if (result.solution[c] >= 0 && settled) {
+      CandidateResult& cand = d.clusters[c].candidates[std::size_t(chosen)];
+      cand.pose = settledPoses[nextSettled++];
+    }
     if (chosen >= 0) {
       dec.object = chosen;
       dec.declared = true;

@@ -68,6 +68,18 @@ std::vector<Section> sectionsOf(DetectorParams& p) {
         {"r_color", &p.rules.rColor, 0},
         {"min_ransac", &p.rules.minRansac, 0},
         {"blend_threshold", &p.rules.blendThreshold, -std::numeric_limits<double>::infinity()}}},
+      // The constrained physics of the global verification (switched by verification.physics).
+      {"physics",
+       {{"gravity", &p.verify.simulation.gravity, 0},
+        {"time_step", &p.verify.simulation.timeStep, 1e-5},
+        {"steps", &p.verify.simulation.steps, 0},
+        {"com_lowering", &p.verify.simulation.comLowering, 0},
+        {"anchors", &p.verify.simulation.anchors, 0},
+        {"anchor_force", &p.verify.simulation.anchorForce, 0},
+        {"anchor_tolerance", &p.verify.simulation.anchorTolerance, 1e-5},
+        {"friction", &p.verify.simulation.friction, 0},
+        {"concavity", &p.verify.simulation.concavity, 0},
+        {"max_parts", &p.verify.simulation.maxParts, 1}}},
   };
 }
 
@@ -136,12 +148,16 @@ DetectorParams parseDetectorParams(const std::string& text, const std::filesyste
             if (v != "delta1" && v != "delta2")
               throw Error("verification.reward must be \"delta1\" or \"delta2\"");
             base.verify.reward.kind = v == "delta1" ? RewardKind::Delta1 : RewardKind::Delta2;
+          } else if (name == "physics") {
+            if (!v.is_boolean()) throw Error("verification.physics must be true or false");
+            base.verify.physics = v.get<bool>();
           } else {
             auto f = std::find_if(fields.begin(), fields.end(),
                                   [&](const Field& x) { return name == x.key; });
             if (f == fields.end())
               throw Error("unknown parameter \"verification." + name +
-                          "\" (known in verification: method, reward, " + knownKeys(fields) + ")");
+                          "\" (known in verification: method, reward, physics, " +
+                          knownKeys(fields) + ")");
             assign(*f, v, source, "verification." + name);
           }
         } catch (const Error& e) {
@@ -167,8 +183,8 @@ DetectorParams parseDetectorParams(const std::string& text, const std::filesyste
       throw Error(
           source,
           "unknown parameter group \"" + key +
-              "\" (known: features, segment, pose, refine, split, rules, verify_top, blending, "
-              "verification)");
+              "\" (known: features, segment, pose, refine, split, rules, physics, verify_top, "
+              "blending, verification)");
     if (!value.is_object()) throw Error(source, "\"" + key + "\" must be an object");
     for (const auto& [name, v] : value.items()) {
       auto f = std::find_if(s->fields.begin(), s->fields.end(),
@@ -209,7 +225,8 @@ std::string detectorParamsJson(const DetectorParams& params) {
   doc["blending"] = toString(p.blending);
   nlohmann::json verification = {
       {"method", toString(p.verify.method)},
-      {"reward", p.verify.reward.kind == RewardKind::Delta1 ? "delta1" : "delta2"}};
+      {"reward", p.verify.reward.kind == RewardKind::Delta1 ? "delta1" : "delta2"},
+      {"physics", p.verify.physics}};
   for (const Field& f : verifyFields(p))
     std::visit(
         [&](auto* v) {

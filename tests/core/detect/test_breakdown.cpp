@@ -91,6 +91,8 @@ TEST(DetectionRun, TheBreakdownReadsBackAsItWasWritten) {
       split->verification.iterations = 300;
       split->verification.evaluations = 420;
       split->verification.seconds = 0.25;
+      split->verification.physics = true;
+      split->verification.simulations = 17;
       split->verification.solution.assign(split->clusters.size(), -1);
       split->verification.solution[0] = 0;
       split->clusters[0].decision.rule = Rule::VerificationKept;
@@ -112,6 +114,8 @@ TEST(DetectionRun, TheBreakdownReadsBackAsItWasWritten) {
     EXPECT_EQ(w.verification.ran, v->verification.ran);
     EXPECT_EQ(w.verification.solution, v->verification.solution);
     EXPECT_EQ(w.verification.reward, v->verification.reward);
+    EXPECT_EQ(w.verification.physics, v->verification.physics);
+    EXPECT_EQ(w.verification.simulations, v->verification.simulations);
     EXPECT_EQ(w.verification.iterations, v->verification.iterations);
     EXPECT_EQ(w.verification.evaluations, v->verification.evaluations);
     for (std::size_t c = 0; c < v->clusters.size(); ++c) {

@@ -207,6 +207,49 @@ TEST(Detector, TheGlobalVerificationDecidesTheView) {
   EXPECT_EQ(detector.detect(in).verification.solution, r.verification.solution);
 }
 
+TEST(Detector, WithPhysicsTheKeptHypothesesRestOnTheTable) {
+  const auto d = openDataset(test::smallDetectDataset());
+  const DetectionView in = detectionInput(*d, *d->view(0, 0));
+  DetectorParams p;
+  p.verify.method = VerifyMethod::Mcts;
+  Detector still(models(), p);
+  still.setMeshes([&](int id) { return d->mesh(id); });
+  p.verify.physics = true;
+  Detector settled(models(), p);
+  settled.setMeshes([&](int id) { return d->mesh(id); });
+  const ViewDetections before = still.detect(in), after = settled.detect(in);
+  ASSERT_TRUE(after.verification.ran);
+  EXPECT_TRUE(after.verification.physics);
+  EXPECT_FALSE(before.verification.physics);
+  EXPECT_GT(after.verification.simulations, 0);
+  ASSERT_TRUE(after.segmentation.hasPlane);
+  const Eigen::Vector4d plane = after.segmentation.plane;
+  const double side = plane[3] >= 0 ? 1 : -1;  // the camera's side of the table is positive
+  int kept = 0;
+  for (std::size_t i = 0; i < after.clusters.size(); ++i) {
+    if (after.verification.solution[i] < 0) continue;
+    const CandidateResult& c =
+        after.clusters[i].candidates[std::size_t(after.verification.solution[i])];
+    const auto mesh = d->mesh(c.objectId);
+    double lowest = INFINITY;
+    for (const Eigen::Vector3f& v : mesh->vertices)
+      lowest = std::min(lowest, side * (plane.head<3>().dot(c.pose * v.cast<double>()) + plane[3]) /
+                                    plane.head<3>().norm());
+    // Resting on the table: neither floating nor sunk into it (the sensor's noise and the
+    // collision margins allow a few millimetres).
+    EXPECT_NEAR(lowest, 0.0, 0.004) << "cluster " << i << " object " << c.objectId;
+    ++kept;
+    // and near where the detection without physics put it
+    if (before.verification.solution[i] == after.verification.solution[i]) {
+      const CandidateResult& b =
+          before.clusters[i].candidates[std::size_t(before.verification.solution[i])];
+      EXPECT_LT((b.pose.translation() - c.pose.translation()).norm(), 0.01);
+    }
+  }
+  EXPECT_GT(kept, 0);
+  EXPECT_EQ(settled.detect(in).verification.solution, after.verification.solution);
+}
+
 TEST(Detector, AViewWithoutTableOrObjectsGivesNothing) {
   const Detector detector(models());
   const CameraIntrinsics k{};

@@ -4,7 +4,8 @@
 // search (mcts.h, depth_reward.h), and the solution it returns replaces the clusters' decisions:
 // a cluster's chosen candidate is declared (Rule::VerificationKept), a cluster left empty
 // declares nothing (Rule::VerificationLeftOut when the rules had declared something there).
-// Objects without a mesh cannot be rendered: their clusters keep the rules' decision.
+// Objects without a mesh cannot be rendered: their clusters keep the rules' decision. With
+// physics, the kept hypotheses' poses are the settled ones.
 #include <functional>
 #include <limits>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "gts/detect/depth_reward.h"
 #include "gts/detect/mcts.h"
 #include "gts/detect/models.h"
+#include "gts/detect/physics.h"
 
 namespace gts::detect {
 
@@ -35,6 +37,10 @@ struct GlobalVerifyParams {
   // to its rules' r_color): the depth tells where an object is, not which one, and an imposter
   // or look-alike explains the depth as well as the object.
   double minColorRatio = 0;
+  // Constrained physics (physics.h): each candidate solution is settled before its reward is
+  // computed, and the chosen hypotheses take their settled poses.
+  bool physics = false;
+  PhysicsParams simulation;
 };
 
 struct ViewVerification {
@@ -43,6 +49,8 @@ struct ViewVerification {
   double reward = 0;
   int iterations = 0, evaluations = 0;
   double seconds = 0;
+  bool physics = false;  // the solution's poses are settled ones
+  int simulations = 0;   // groups of hypotheses settled
 };
 
 // An object's mesh by id; null when it has none.
