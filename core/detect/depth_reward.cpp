@@ -41,16 +41,52 @@ DepthReward::DepthReward(const Renderer& renderer, const CameraIntrinsics& camer
   tableReward_ = region_.empty() ? 0.0 : tableDeltaSum_.at<double>(table_.rows, table_.cols);
 }
 
+cv::Rect DepthReward::footprint(const PlacedModel& model) const {
+  const cv::Rect all(0, 0, region_.width, region_.height);
+  const auto mesh = renderer_.mesh(model.mesh);
+  if (!mesh || mesh->empty()) return {};
+  const Eigen::Vector3f lo = mesh->minCorner(), hi = mesh->maxCorner();
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(),
+                                 c & 4 ? hi.z() : lo.z());
+    const Eigen::Vector3d p = model.pose * corner;
+    if (!(p.z() > 1e-3)) return all;  // reaches behind the camera: no bound from projecting
+    const double u = crop_.fx * p.x() / p.z() + crop_.cx, v = crop_.fy * p.y() / p.z() + crop_.cy;
+    x0 = std::min(x0, u), x1 = std::max(x1, u), y0 = std::min(y0, v), y1 = std::max(y1, v);
+  }
+  if (!(x1 - x0 < 1e5 && y1 - y0 < 1e5)) return all;
+  const cv::Rect box(int(std::floor(x0)) - 1, int(std::floor(y0)) - 1, int(std::ceil(x1 - x0)) + 3,
+                     int(std::ceil(y1 - y0)) + 3);
+  return box & all;
+}
+
+cv::Mat DepthReward::renderIn(const cv::Rect& rect, const std::vector<PlacedModel>& models) const {
+  CameraIntrinsics k = crop_;
+  k.cx -= rect.x;
+  k.cy -= rect.y;
+  k.width = rect.width;
+  k.height = rect.height;
+  std::vector<RenderInstance> instances;
+  for (const PlacedModel& m : models)
+    instances.push_back({m.mesh, m.pose});
+  RenderOptions options;
+  options.depth = true;
+  options.instanceId = false;
+  options.threads = 1;  // views are verified in parallel
+  return renderer_.render(k, instances, options).depth;
+}
+
 int DepthReward::add(const PlacedModel& model) {
   Patch p;
-  if (!region_.empty()) {
-    RenderOptions options;
-    options.instanceId = false;
-    options.threads = 1;
-    const cv::Mat depth =
-        renderer_.render(crop_, {RenderInstance{model.mesh, model.pose}}, options).depth;
+  const cv::Rect box = footprint(model);
+  if (!box.empty()) {
+    const cv::Mat depth = renderIn(box, {model});
     p.rect = cv::boundingRect(depth > 0);
-    if (!p.rect.empty()) p.depth = depth(p.rect).clone();
+    if (!p.rect.empty()) {
+      p.depth = depth(p.rect).clone();
+      p.rect += box.tl();
+    }
   }
   patches_.push_back(std::move(p));
   return int(patches_.size()) - 1;
@@ -75,6 +111,10 @@ double DepthReward::reward(const std::vector<int>& handles) const {
         if (o[x] > 0 && (d[x] <= 0 || o[x] < d[x])) d[x] = o[x];
     }
   }
+  return rewardOver(cover, depth);
+}
+
+double DepthReward::rewardOver(const cv::Rect& cover, const cv::Mat& depth) const {
   // The table's reward, with the covered rectangle's pixels compared again.
   const auto sum = [&](const cv::Rect& r) {
     return tableDeltaSum_.at<double>(r.br().y, r.br().x) -
@@ -99,36 +139,37 @@ double DepthReward::delta(float rendered, float observed, const RewardParams& p)
   return diff < p.tau ? 1.0 - diff / p.tau : 0.0;
 }
 
-cv::Mat DepthReward::render(const std::vector<PlacedModel>& models) const {
-  cv::Mat depth = table_.clone();
-  if (models.empty() || region_.empty()) return depth;
-  std::vector<RenderInstance> instances;
-  for (const PlacedModel& m : models)
-    instances.push_back({m.mesh, m.pose});
-  RenderOptions options;
-  options.depth = true;
-  options.instanceId = false;
-  options.threads = 1;  // views are verified in parallel
-  const cv::Mat objects = renderer_.render(crop_, instances, options).depth;
-  for (int y = 0; y < depth.rows; ++y) {
+cv::Mat DepthReward::composed(const std::vector<PlacedModel>& models, cv::Rect& cover) const {
+  // Only where the models can appear.
+  cover = {};
+  for (const PlacedModel& m : models) {
+    const cv::Rect box = footprint(m);
+    if (!box.empty()) cover = cover.empty() ? box : (cover | box);
+  }
+  if (cover.empty()) return {};
+  cv::Mat depth = table_(cover).clone();
+  const cv::Mat objects = renderIn(cover, models);
+  for (int y = 0; y < cover.height; ++y) {
     const float* o = objects.ptr<float>(y);
     float* d = depth.ptr<float>(y);
-    for (int x = 0; x < depth.cols; ++x)
+    for (int x = 0; x < cover.width; ++x)
       if (o[x] > 0 && (d[x] <= 0 || o[x] < d[x])) d[x] = o[x];
   }
   return depth;
 }
 
+cv::Mat DepthReward::render(const std::vector<PlacedModel>& models) const {
+  cv::Mat depth = table_.clone();
+  cv::Rect cover;
+  const cv::Mat objects = composed(models, cover);
+  if (!cover.empty()) objects.copyTo(depth(cover));
+  return depth;
+}
+
 double DepthReward::operator()(const std::vector<PlacedModel>& models) const {
-  const cv::Mat rendered = render(models);
-  double sum = 0;
-  for (int y = 0; y < rendered.rows; ++y) {
-    const float* r = rendered.ptr<float>(y);
-    const float* s = observed_.ptr<float>(y);
-    for (int x = 0; x < rendered.cols; ++x)
-      sum += delta(r[x], s[x], params_);
-  }
-  return sum;
+  cv::Rect cover;
+  const cv::Mat depth = composed(models, cover);
+  return cover.empty() ? tableReward_ : rewardOver(cover, depth);
 }
 
 }  // namespace gts::detect

@@ -20,6 +20,10 @@ namespace {
 // world is simulated in decimetres (lengths x 10, accelerations x 10) and converted back.
 constexpr double kScale = 10;
 constexpr double kMargin = 0.0005 * kScale;  // collision margin: 0.5 mm (Bullet's 4 cm is huge)
+// At rest: slower than 5 mm/s and 0.05 rad/s for this many steps in a row (a body let go above
+// the table is falling faster than that after one step; one that lands is slow for a step).
+constexpr double kRestSpeed = 0.005, kRestTurn = 0.05;
+constexpr int kRestSteps = 3;
 
 struct Welded {
   std::vector<Eigen::Vector3d> points;
@@ -153,14 +157,19 @@ std::vector<Eigen::Isometry3d> settle(const std::vector<PhysicsBody>& bodies,
     out.push_back(b.pose);
   if (bodies.empty()) return out;
 
-  btDefaultCollisionConfiguration config;
+  // Bullet's default pools (4,096 manifolds and algorithms) cost more to allocate than a handful
+  // of bodies take to simulate; what outgrows these falls back to the heap.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 64;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+  btDefaultCollisionConfiguration config(pools);
   btCollisionDispatcher dispatcher(&config);
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
   // Split impulses push intersecting bodies apart without giving them the velocity to fly off.
   world.getSolverInfo().m_splitImpulse = 1;
-  world.getSolverInfo().m_numIterations = 20;
+  world.getSolverInfo().m_numIterations = 10;
 
   // Up: the plane's normal on the camera's side (the camera, at the origin, looks at the table).
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
@@ -255,8 +264,19 @@ std::vector<Eigen::Isometry3d> settle(const std::vector<PhysicsBody>& bodies,
     }
   }
 
-  for (int step = 0; step < params.steps; ++step)
+  // Until the time is up or every body is at rest: a hypothesis already resting on the table and
+  // on its correspondences stops after a few steps.
+  const auto atRest = [&] {
+    for (const Simulated& s : sim)
+      if (s.body->getLinearVelocity().length() > btScalar(kRestSpeed * kScale) ||
+          s.body->getAngularVelocity().length() > btScalar(kRestTurn))
+        return false;
+    return true;
+  };
+  for (int step = 0, resting = 0; step < params.steps && resting < kRestSteps; ++step) {
     world.stepSimulation(btScalar(params.timeStep), 0, btScalar(params.timeStep));
+    resting = atRest() ? resting + 1 : 0;
+  }
 
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     btTransform t = sim[i].body->getWorldTransform();

@@ -19,6 +19,12 @@ Eigen::AlignedBox3d bounds(const ConvexParts& parts, const Eigen::Isometry3d& po
   return box;
 }
 
+// Poses that render the same to within a tenth of a millimetre (and about as little turn).
+bool samePose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return (a.translation() - b.translation()).norm() < 1e-4 &&
+         Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() < 1e-3;
+}
+
 }  // namespace
 
 std::vector<Anchor> anchorsFrom(
@@ -83,8 +89,14 @@ const SettledReward::Group& SettledReward::group(const std::vector<int>& ids) {
   Group g;
   g.poses = settle(bodies, plane_, params_);
   ++simulations_;
-  for (std::size_t i = 0; i < ids.size(); ++i)
-    g.patches.push_back(reward_.add({hypotheses_[std::size_t(ids[i])].mesh, g.poses[i]}));
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    // A member the others did not touch settles as it does alone: its render is reused.
+    const auto alone = ids.size() > 1 ? cache_.find({ids[i]}) : cache_.end();
+    if (alone != cache_.end() && samePose(alone->second.poses[0], g.poses[i]))
+      g.patches.push_back(alone->second.patches[0]);
+    else
+      g.patches.push_back(reward_.add({hypotheses_[std::size_t(ids[i])].mesh, g.poses[i]}));
+  }
   return cache_.emplace(ids, std::move(g)).first->second;
 }
 

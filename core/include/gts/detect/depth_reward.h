@@ -55,6 +55,14 @@ class DepthReward {
   static double delta(float rendered, float observed, const RewardParams& p);
 
  private:
+  // Where in the region a model can appear (its bounds projected), empty when nowhere.
+  cv::Rect footprint(const PlacedModel& model) const;
+  // The depth of `models` rendered over `rect` of the region.
+  cv::Mat renderIn(const cv::Rect& rect, const std::vector<PlacedModel>& models) const;
+  // The table and `models` over the rectangle they can cover (set in `cover`; empty: none).
+  cv::Mat composed(const std::vector<PlacedModel>& models, cv::Rect& cover) const;
+  // The region's reward when its depth over `cover` is `depth` and the table elsewhere.
+  double rewardOver(const cv::Rect& cover, const cv::Mat& depth) const;
   const Renderer& renderer_;
   CameraIntrinsics crop_;  // the camera cropped to the region
   cv::Mat observed_;       // the region's observed depth, 0 without a measurement

@@ -16,12 +16,12 @@ namespace gts::detect {
 
 struct PhysicsParams {
   double gravity = 9.81;  // m/s^2, towards the table (away from the camera's side of it)
-  double timeStep = 1.0 / 240.0;
-  int steps = 48;  // 0.2 s: enough for a 1 cm fall (45 ms) and the contacts to come to rest
+  double timeStep = 1.0 / 120.0;
+  int steps = 24;  // 0.2 s: enough for a 1 cm fall (45 ms) and the contacts to come to rest
   // The centre of mass is moved this fraction of the way from the object's centre to its lowest
   // point (towards the table), as the paper does against unknown mass distributions.
   double comLowering = 0.5;
-  int anchors = 20;  // the most confident correspondences used as constraints (the paper: 100)
+  int anchors = 12;  // the most confident correspondences used as constraints (the paper: 100)
   // A hypothesis's correspondences its pose explains within this are its anchors (confidence 1
   // at no residual, 0 at the tolerance): RANSAC's inlier distance.
   double anchorTolerance = 0.01;
