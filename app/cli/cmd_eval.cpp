@@ -22,6 +22,7 @@ namespace gts::cli {
 void addEvalCommand(CLI::App& app, int& exitCode) {
   struct Args {
     std::string source, results, report, models;
+    std::vector<std::string> with;
     double translationTol = 0.03, minVisible = 0.2;
     bool json = false, force = false, quiet = false, noPoseErrors = false;
   };
@@ -36,6 +37,9 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--results,-r", args->results,
                   "Results of gtstudio-cli detect (RESULTS.csv with RESULTS.json beside it)")
       ->required();
+  cmd->add_option("--with", args->with,
+                  "More runs of the same views, each evaluated as it was detected and added as "
+                  "rows (e.g. one made with --verify mcts, one with --verify mcts --physics)");
   cmd->add_option("--models,-m", args->models,
                   "Models folder whose blender.json to use (default: the run's models)");
   cmd->add_option("--report", args->report,
@@ -80,8 +84,23 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
     StderrProgress progress(args->quiet);
     const double share = args->noPoseErrors ? 1.0 : 0.3;
     SubProgress methodsPart(progress, 0.0, share);
-    const auto results = evaluateMethods(*dataset, instancesOf, run,
-                                         blenders ? &*blenders : nullptr, options, methodsPart);
+    std::vector<MethodLabelResult> results = evaluateMethods(
+        *dataset, instancesOf, run, blenders ? &*blenders : nullptr, options, methodsPart);
+    // Each further run: its rows beside the methods, label set by label set.
+    for (const std::string& other : args->with) {
+      const fs::path file = detect::breakdownFileOf(other);
+      if (!fs::exists(file))
+        throw Error(file, "does not exist: --with needs the breakdown gtstudio-cli detect writes");
+      NullProgress quiet;
+      const auto rows = evaluateAsDetected(*dataset, instancesOf,
+                                           detect::readDetectionBreakdown(file), options, quiet);
+      for (const MethodLabelResult& r : rows) {
+        auto after = results.end();
+        for (auto it = results.begin(); it != results.end(); ++it)
+          if (it->labels == r.labels) after = it + 1;
+        results.insert(after, r);
+      }
+    }
     // Pose errors per method, of its true positives under the Willow labels.
     std::vector<MethodPoseAccuracy> poses;
     if (!args->noPoseErrors) {
@@ -94,7 +113,7 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
         NullProgress quiet;
         const Evaluation e = evaluate(*dataset, instancesOf, willow[i]->hypotheses, options.match,
                                       LabelSet::Original, quiet, ViewScope::ViewsWithHypotheses);
-        poses.push_back({willow[i]->method,
+        poses.push_back({willow[i]->method, willow[i]->verify, willow[i]->physics,
                          poseAccuracy(*dataset, instancesOf, willow[i]->hypotheses, e, part)});
       }
     }

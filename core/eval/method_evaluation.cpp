@@ -5,6 +5,8 @@
 #include <limits>
 #include <map>
 
+#include "gts/detect/params.h"
+
 namespace gts {
 
 namespace {
@@ -217,6 +219,40 @@ std::vector<MethodLabelResult> evaluateMethods(const Dataset& dataset,
       }
       results.push_back(std::move(r));
     }
+  }
+  progress.report(1.0, "evaluated");
+  return results;
+}
+
+std::vector<MethodLabelResult> evaluateAsDetected(const Dataset& dataset,
+                                                  const InstancesOf& instancesOf,
+                                                  const detect::DetectionRun& run,
+                                                  const MethodEvaluationOptions& options,
+                                                  ProgressSink& progress) {
+  const detect::DetectorParams params = run.paramsJson.empty()
+                                            ? detect::DetectorParams{}
+                                            : detect::parseDetectorParams(run.paramsJson, "run");
+  ThresholdSetting setting{params.rules.rColor, params.rules.blendThreshold};
+  const HypothesisSet hyps = run.hypotheses();
+  std::vector<MethodLabelResult> results;
+  NullProgress quiet;
+  for (std::size_t l = 0; l < options.labelSets.size(); ++l) {
+    progress.throwIfCancelled();
+    progress.report(double(l) / double(options.labelSets.size()), "evaluating the run as detected");
+    const Evaluation e = evaluate(dataset, instancesOf, hyps, options.match, options.labelSets[l],
+                                  quiet, ViewScope::ViewsWithHypotheses);
+    MethodLabelResult r;
+    r.method = params.blending;
+    r.verify = params.verify.method;
+    r.physics = params.verify.method != detect::VerifyMethod::None && params.verify.physics;
+    r.labels = options.labelSets[l];
+    r.total = e.total;
+    r.bestOverall = setting;
+    r.bestOverallTotal = e.total;
+    for (const SceneEvaluation& s : e.scenes)
+      r.scenes.push_back({s.sceneId, s.name, setting, s.counts});
+    r.hypotheses = hyps;
+    results.push_back(std::move(r));
   }
   progress.report(1.0, "evaluated");
   return results;

@@ -1,5 +1,6 @@
 #include "gts/eval/method_report.h"
 
+#include <algorithm>
 #include <iomanip>
 #include <locale>
 #include <nlohmann/json.hpp>
@@ -15,7 +16,7 @@ namespace gts {
 namespace {
 
 std::string rowName(const MethodLabelResult& r) {
-  return std::string(paperName(r.labels)) + " [" + paperName(r.method) + "]";
+  return std::string(paperName(r.labels)) + " [" + methodName(r) + "]";
 }
 
 std::string settingText(const MethodLabelResult& r, const ThresholdSetting& s) {
@@ -61,8 +62,13 @@ std::string markdown(const std::vector<MethodLabelResult>& results,
   md.imbue(std::locale::classic());
   md << "# Evaluation of " << source << "\n\n"
      << "Thresholds chosen per scene by leave-one-out: each scene is scored with the setting that "
-        "has the highest F on all the other scenes.\n\n"
-     << "| Method | Precision | Recall | F-score | TP | FP | FN |\n"
+        "has the highest F on all the other scenes.\n\n";
+  if (std::any_of(results.begin(), results.end(), [](const MethodLabelResult& r) {
+        return r.verify != detect::VerifyMethod::None;
+      }))
+    md << "Rows with MCTS are runs made with the global verification, evaluated as they were "
+          "detected: the verification's decisions under the run's own thresholds.\n\n";
+  md << "| Method | Precision | Recall | F-score | TP | FP | FN |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const MethodLabelResult& r : results)
     md << "| " << rowName(r) << " | " << formatFixed(r.total.precision(), 4) << " | "
@@ -79,17 +85,18 @@ std::string markdown(const std::vector<MethodLabelResult>& results,
        << "Medians over the true positives; average recalls as BOP 2019 defines them, over every "
           "counted instance.\n\n"
        << "| Method | TP | translation mm | rotation deg | ADD mm | ADD-S mm | MSSD mm | MSPD px | "
-          "VSD (20 mm) | AR_VSD | AR_MSSD | AR_MSPD | AR |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "VSD (20 mm) | AR_VSD | AR_MSSD | AR_MSPD | AR | ADD < 0.1 d | ADD-S < 0.1 d |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const MethodPoseAccuracy& p : poses) {
       const PoseSummary m = summaryOf(p.accuracy);
-      md << "| " << paperName(p.method) << " | " << p.accuracy.truePositives.size() << " | "
+      md << "| " << methodName(p) << " | " << p.accuracy.truePositives.size() << " | "
          << formatFixed(1e3 * m.translation, 1) << " | " << formatFixed(m.rotation, 1) << " | "
          << formatFixed(1e3 * m.add, 1) << " | " << formatFixed(1e3 * m.adds, 1) << " | "
          << formatFixed(1e3 * m.mssd, 1) << " | " << formatFixed(m.mspd, 1) << " | "
          << formatFixed(m.vsd20, 3) << " | " << formatFixed(p.accuracy.arVsd, 3) << " | "
          << formatFixed(p.accuracy.arMssd, 3) << " | " << formatFixed(p.accuracy.arMspd, 3) << " | "
-         << formatFixed(p.accuracy.ar, 3) << " |\n";
+         << formatFixed(p.accuracy.ar, 3) << " | " << formatFixed(p.accuracy.addRecall, 3) << " | "
+         << formatFixed(p.accuracy.addsRecall, 3) << " |\n";
     }
   }
   md << "\n## Plots\n\n![F per scene, Willow-Vis](per_scene_f_vis.png)\n\n"
@@ -124,15 +131,34 @@ const char* paperName(detect::BlendMethod method) {
   return method == detect::BlendMethod::None ? "no blending" : detect::toString(method);
 }
 
+std::string methodName(detect::BlendMethod method, detect::VerifyMethod verify, bool physics) {
+  std::string name = paperName(method);
+  if (verify == detect::VerifyMethod::Mcts) name += physics ? " + MCTS + physics" : " + MCTS";
+  return name;
+}
+
+std::string methodName(const MethodLabelResult& r) {
+  return methodName(r.method, r.verify, r.physics);
+}
+
+std::string methodName(const MethodPoseAccuracy& p) {
+  return methodName(p.method, p.verify, p.physics);
+}
+
+std::string verificationKey(detect::VerifyMethod verify, bool physics) {
+  return std::string(detect::toString(verify)) +
+         (verify != detect::VerifyMethod::None && physics ? "+physics" : "");
+}
+
 std::string methodTableText(const std::vector<MethodLabelResult>& results) {
   std::ostringstream out;
   out.imbue(std::locale::classic());
-  out << std::left << std::setw(28) << "method" << std::right << std::setw(10) << "precision"
+  out << std::left << std::setw(44) << "method" << std::right << std::setw(10) << "precision"
       << std::setw(9) << "recall" << std::setw(9) << "F" << std::setw(7) << "TP" << std::setw(7)
       << "FP" << std::setw(7) << "FN"
       << "\n";
   for (const MethodLabelResult& r : results)
-    out << std::left << std::setw(28) << rowName(r) << std::right << std::setw(10)
+    out << std::left << std::setw(44) << rowName(r) << std::right << std::setw(10)
         << formatFixed(r.total.precision(), 4) << std::setw(9) << formatFixed(r.total.recall(), 4)
         << std::setw(9) << formatFixed(r.total.f1(), 4) << std::setw(7) << r.total.truePositives
         << std::setw(7) << r.total.falsePositives << std::setw(7) << r.total.falseNegatives << "\n";
@@ -142,19 +168,21 @@ std::string methodTableText(const std::vector<MethodLabelResult>& results) {
 std::string poseTableText(const std::vector<MethodPoseAccuracy>& poses) {
   std::ostringstream out;
   out.imbue(std::locale::classic());
-  out << std::left << std::setw(14) << "poses" << std::right << std::setw(6) << "TP" << std::setw(8)
+  out << std::left << std::setw(30) << "poses" << std::right << std::setw(6) << "TP" << std::setw(8)
       << "t mm" << std::setw(8) << "R deg" << std::setw(8) << "ADD" << std::setw(8) << "ADD-S"
       << std::setw(8) << "MSSD" << std::setw(8) << "MSPD" << std::setw(8) << "VSD20" << std::setw(8)
-      << "AR"
+      << "AR" << std::setw(9) << "ADD.1d" << std::setw(9) << "ADDS.1d"
       << "\n";
   for (const MethodPoseAccuracy& p : poses) {
     const PoseSummary m = summaryOf(p.accuracy);
-    out << std::left << std::setw(14) << paperName(p.method) << std::right << std::setw(6)
+    out << std::left << std::setw(30) << methodName(p) << std::right << std::setw(6)
         << p.accuracy.truePositives.size() << std::setw(8) << formatFixed(1e3 * m.translation, 1)
         << std::setw(8) << formatFixed(m.rotation, 1) << std::setw(8) << formatFixed(1e3 * m.add, 1)
         << std::setw(8) << formatFixed(1e3 * m.adds, 1) << std::setw(8)
         << formatFixed(1e3 * m.mssd, 1) << std::setw(8) << formatFixed(m.mspd, 1) << std::setw(8)
-        << formatFixed(m.vsd20, 3) << std::setw(8) << formatFixed(p.accuracy.ar, 3) << "\n";
+        << formatFixed(m.vsd20, 3) << std::setw(8) << formatFixed(p.accuracy.ar, 3) << std::setw(9)
+        << formatFixed(p.accuracy.addRecall, 3) << std::setw(9)
+        << formatFixed(p.accuracy.addsRecall, 3) << "\n";
   }
   return out.str();
 }
@@ -174,6 +202,7 @@ std::string methodReportJson(const std::vector<MethodLabelResult>& results,
         {{"labels", toString(r.labels)},
          {"label_set", paperName(r.labels)},
          {"method", detect::toString(r.method)},
+         {"verification", verificationKey(r.verify, r.physics)},
          {"leave_one_out", countsJson(r.total)},
          {"tuned_on_all",
           {{"setting", settingJson(r.bestOverall)}, {"counts", countsJson(r.bestOverallTotal)}}},
@@ -183,6 +212,7 @@ std::string methodReportJson(const std::vector<MethodLabelResult>& results,
   for (const MethodPoseAccuracy& p : poses) {
     const PoseSummary m = summaryOf(p.accuracy);
     poseRows.push_back({{"method", detect::toString(p.method)},
+                        {"verification", verificationKey(p.verify, p.physics)},
                         {"true_positives", p.accuracy.truePositives.size()},
                         {"targets", p.accuracy.targets},
                         {"median",
@@ -199,7 +229,9 @@ std::string methodReportJson(const std::vector<MethodLabelResult>& results,
                         {"ar_vsd", p.accuracy.arVsd},
                         {"ar_mssd", p.accuracy.arMssd},
                         {"ar_mspd", p.accuracy.arMspd},
-                        {"ar", p.accuracy.ar}});
+                        {"ar", p.accuracy.ar},
+                        {"add_recall_0.1d", p.accuracy.addRecall},
+                        {"adds_recall_0.1d", p.accuracy.addsRecall}});
   }
   return nlohmann::json{{"format", "gtstudio-evaluation"},
                         {"version", 1},
@@ -219,32 +251,35 @@ void writeMethodReport(const std::filesystem::path& folder,
   writeTextAtomically(staged.path() / "report.md", markdown(results, poses, source));
   std::ostringstream poseRows;
   poseRows.imbue(std::locale::classic());
-  poseRows << "method,scene_id,im_id,obj_id,translation_m,rotation_deg,add_m,adds_m,mssd_m,"
-              "mspd_px,vsd_20mm,diameter_m\n";
+  poseRows
+      << "method,verification,scene_id,im_id,obj_id,translation_m,rotation_deg,add_m,adds_m,mssd_m,"
+         "mspd_px,vsd_20mm,diameter_m\n";
   for (const MethodPoseAccuracy& p : poses)
     for (const TruePositivePose& t : p.accuracy.truePositives) {
       const PoseErrors& e = t.errors;
-      poseRows << detect::toString(p.method) << "," << t.sceneId << "," << t.viewId << ","
-               << t.objectId << "," << formatFixed(e.translation, 6) << ","
-               << formatFixed(e.rotationDeg, 4) << "," << formatFixed(e.add, 6) << ","
-               << formatFixed(e.adds, 6) << "," << formatFixed(e.mssd, 6) << ","
-               << formatFixed(e.mspd, 3) << "," << formatFixed(e.vsd20, 4) << ","
-               << formatFixed(e.diameter, 6) << "\n";
+      poseRows << detect::toString(p.method) << "," << verificationKey(p.verify, p.physics) << ","
+               << t.sceneId << "," << t.viewId << "," << t.objectId << ","
+               << formatFixed(e.translation, 6) << "," << formatFixed(e.rotationDeg, 4) << ","
+               << formatFixed(e.add, 6) << "," << formatFixed(e.adds, 6) << ","
+               << formatFixed(e.mssd, 6) << "," << formatFixed(e.mspd, 3) << ","
+               << formatFixed(e.vsd20, 4) << "," << formatFixed(e.diameter, 6) << "\n";
     }
   writeTextAtomically(staged.path() / "poses.csv", poseRows.str());
   std::ostringstream methods, scenes;
   methods.imbue(std::locale::classic());
   scenes.imbue(std::locale::classic());
-  methods << "label_set,method,precision,recall,f,tp,fp,fn,ignored\n";
-  scenes << "label_set,method,scene_id,r_color,blend_threshold,precision,recall,f,tp,fp,fn\n";
+  methods << "label_set,method,verification,precision,recall,f,tp,fp,fn,ignored\n";
+  scenes << "label_set,method,verification,scene_id,r_color,blend_threshold,precision,recall,f,tp,"
+            "fp,fn\n";
   for (const MethodLabelResult& r : results) {
     methods << paperName(r.labels) << "," << detect::toString(r.method) << ","
-            << formatFixed(r.total.precision(), 6) << "," << formatFixed(r.total.recall(), 6) << ","
-            << formatFixed(r.total.f1(), 6) << "," << r.total.truePositives << ","
-            << r.total.falsePositives << "," << r.total.falseNegatives << "," << r.total.ignored
-            << "\n";
+            << verificationKey(r.verify, r.physics) << "," << formatFixed(r.total.precision(), 6)
+            << "," << formatFixed(r.total.recall(), 6) << "," << formatFixed(r.total.f1(), 6) << ","
+            << r.total.truePositives << "," << r.total.falsePositives << ","
+            << r.total.falseNegatives << "," << r.total.ignored << "\n";
     for (const SceneChoice& s : r.scenes)
-      scenes << paperName(r.labels) << "," << detect::toString(r.method) << "," << s.sceneId << ","
+      scenes << paperName(r.labels) << "," << detect::toString(r.method) << ","
+             << verificationKey(r.verify, r.physics) << "," << s.sceneId << ","
              << formatFixed(s.setting.rColor, 4) << "," << formatFixed(s.setting.blendThreshold, 6)
              << "," << formatFixed(s.counts.precision(), 6) << ","
              << formatFixed(s.counts.recall(), 6) << "," << formatFixed(s.counts.f1(), 6) << ","

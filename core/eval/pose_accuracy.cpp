@@ -201,6 +201,8 @@ PoseAccuracy poseAccuracy(const Dataset& dataset, const InstancesOf& instancesOf
     vsdAll.insert(vsdAll.end(), row.begin(), row.end());
     acc.vsdRecall.push_back(std::move(row));
   }
+  acc.addRecall = recall([](const PoseErrors& e) { return e.add < 0.1 * e.diameter; });
+  acc.addsRecall = recall([](const PoseErrors& e) { return e.adds < 0.1 * e.diameter; });
   acc.arMssd = mean(acc.mssdRecall);
   acc.arMspd = mean(acc.mspdRecall);
   acc.arVsd = mean(vsdAll);
@@ -228,7 +230,8 @@ std::string poseAccuracyText(const PoseAccuracy& a) {
       formatFixed(medianOf([](const PoseErrors& e) { return e.vsd20; }), 3) + "\n";
   s += "BOP 2019 average recall over " + std::to_string(a.targets) + " counted instances: AR " +
        formatFixed(a.ar, 3) + " (VSD " + formatFixed(a.arVsd, 3) + ", MSSD " +
-       formatFixed(a.arMssd, 3) + ", MSPD " + formatFixed(a.arMspd, 3) + ")\n";
+       formatFixed(a.arMssd, 3) + ", MSPD " + formatFixed(a.arMspd, 3) + "); ADD < 0.1 d " +
+       formatFixed(a.addRecall, 3) + ", ADD-S < 0.1 d " + formatFixed(a.addsRecall, 3) + "\n";
   for (const std::string& n : a.notes)
     s += "note: " + n + "\n";
   return s;

@@ -143,10 +143,10 @@ void writeReportPlots(const std::filesystem::path& folder,
   for (const MethodLabelResult& r : results) {
     if (r.labels != LabelSet::Vis || m >= visibilityByMethod.size()) continue;
     const VisibilityHistogram& h = visibilityByMethod[m++];
-    vis.series.push_back(std::string("found, ") + paperName(r.method));
+    vis.series.push_back("found, " + methodName(r));
     vis.values.emplace_back(h.detected.begin(), h.detected.end());
   }
-  vis.series.push_back("missed, " + std::string(paperName(results.front().method)));
+  vis.series.push_back("missed, " + methodName(results.front()));
   vis.values.emplace_back(visibilityByMethod.front().missed.begin(),
                           visibilityByMethod.front().missed.end());
   writePlotPng(vis, folder / "visibility.png");
@@ -173,8 +173,8 @@ void writeLabelSetPlots(const std::filesystem::path& folder,
              1.0};
   for (const MethodLabelResult& r : results) {
     if (r.labels != labels) continue;
-    perScene.series.push_back(paperName(r.method));
-    curve.series.push_back(paperName(r.method));
+    perScene.series.push_back(methodName(r));
+    curve.series.push_back(methodName(r));
     if (perScene.categories.empty())
       for (const SceneChoice& s : r.scenes)
         perScene.categories.push_back(std::to_string(s.sceneId));
@@ -208,7 +208,7 @@ void writePosePlot(const std::filesystem::path& folder,
     pose.categories.push_back(b + 1 < kBins ? tickText((b + 1) * kBinMm)
                                             : ">" + tickText(b * kBinMm));
   for (const MethodPoseAccuracy& p : poses) {
-    pose.series.push_back(paperName(p.method));
+    pose.series.push_back(methodName(p));
     std::vector<double> counts(kBins, 0);
     for (const TruePositivePose& t : p.accuracy.truePositives)
       ++counts[std::size_t(std::min(kBins - 1, int(1e3 * t.errors.translation / kBinMm)))];

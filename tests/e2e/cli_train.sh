@@ -63,6 +63,20 @@ grep -Eq '"method": ?"mcts"' "$WORK/v.json" || fail "verification method not in 
 expect_exit 0 "$CLI" score "$D" --results "$WORK/v.csv" --quiet
 expect_exit 1 "$CLI" detect "$D" --models "$M" --out "$WORK/w.csv" --verify exhaustive --quiet
 expect_in "$WORK/err" "known: none, mcts"
+# --physics: the solutions settled on the table; refused without the verification.
+expect_exit 0 "$CLI" detect "$D" --models "$M" --out "$WORK/vp.csv" --verify mcts --physics --quiet
+grep -Eq '"physics": ?true' "$WORK/vp.json" || fail "physics not recorded in the breakdown"
+grep -Eq '"simulations": ?[1-9]' "$WORK/vp.json" || fail "no simulations recorded"
+expect_exit 1 "$CLI" detect "$D" --models "$M" --out "$WORK/w.csv" --physics --quiet
+expect_in "$WORK/err" "--verify mcts"
+# eval --with: the verified runs as rows beside the methods, with their pose accuracy.
+expect_exit 0 "$CLI" eval "$D" --results "$WORK/p.csv" --with "$WORK/v.csv" --with "$WORK/vp.csv" --report "$WORK/vreport" --quiet
+expect_in "$WORK/out" "Willow-Vis [no blending + MCTS]"
+expect_in "$WORK/out" "Willow-Vis [no blending + MCTS + physics]"
+expect_in "$WORK/out" "no blending + MCTS + physics"
+grep -q "Willow-Vis,none,mcts+physics," "$WORK/vreport/methods.csv" || fail "verified rows not in methods.csv"
+expect_exit 1 "$CLI" eval "$D" --results "$WORK/p.csv" --with "$WORK/missing.csv" --quiet
+expect_in "$WORK/err" "missing.json"
 
 # A BOP dataset trains from its train/ split: the same training views as the TUW copy of the
 # same dataset, so the same feature counts.

@@ -2,6 +2,7 @@
 
 #include <QAction>
 #include <QMenu>
+#include <algorithm>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 #include <set>
@@ -209,17 +210,29 @@ void EvaluationController::evaluate() {
           SubProgress methodsPart(job, 0.0, 0.4);
           report->methods = evaluateMethods(*dataset, instancesOf, *run,
                                             blenders ? &*blenders : nullptr, options, methodsPart);
+          // A run the global verification decided: its own decisions too, beside the methods
+          // the stored scores decide again.
+          if (std::any_of(run->views.begin(), run->views.end(),
+                          [](const auto& v) { return v.second->verification.ran; })) {
+            NullProgress quiet;
+            for (MethodLabelResult& r :
+                 evaluateAsDetected(*dataset, instancesOf, *run, options, quiet))
+              report->methods.push_back(std::move(r));
+          }
+          const double rows = double(std::max<std::ptrdiff_t>(
+              1, std::count_if(report->methods.begin(), report->methods.end(),
+                               [](const auto& r) { return r.labels == LabelSet::Original; })));
           int k = 0;
           for (const MethodLabelResult& r : report->methods) {
             if (r.labels != LabelSet::Original) continue;
-            SubProgress part(job, 0.4 + 0.1 * k, 0.4 + 0.1 * (k + 1));
+            SubProgress part(job, 0.4 + 0.5 * k / rows, 0.4 + 0.5 * (k + 1) / rows);
             ++k;
             NullProgress quiet;
             const Evaluation e =
                 gts::evaluate(*dataset, instancesOf, r.hypotheses, options.match,
                               LabelSet::Original, quiet, ViewScope::ViewsWithHypotheses);
-            report->poses.push_back(
-                {r.method, poseAccuracy(*dataset, instancesOf, r.hypotheses, e, part)});
+            report->poses.push_back({r.method, r.verify, r.physics,
+                                     poseAccuracy(*dataset, instancesOf, r.hypotheses, e, part)});
           }
         } else {
           report->methodsNote =

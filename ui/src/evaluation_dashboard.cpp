@@ -54,8 +54,9 @@ QChart* freshChart(QChartView* view, const QString& title) {
   return chart;
 }
 
-QString methodName(detect::BlendMethod m) {
-  return QString::fromLatin1(paperName(m));
+template <typename Row>
+QString methodText(const Row& r) {
+  return QString::fromStdString(methodName(r));
 }
 
 QTableWidgetItem* cell(const QString& text) {
@@ -92,10 +93,11 @@ EvaluationDashboard::EvaluationDashboard(QWidget* parent) : QWidget(parent) {
   confusion_ = new QTableWidget(this);
   confusion_->setObjectName("ConfusionTable");
   auto* posePage = new QSplitter(Qt::Horizontal, this);
-  poses_ = new QTableWidget(0, 11, posePage);
+  poses_ = new QTableWidget(0, 12, posePage);
   poses_->setObjectName("PoseTable");
   poses_->setHorizontalHeaderLabels({"Method", "TP", "t mm", "R deg", "ADD mm", "ADD-S mm",
-                                     "MSSD mm", "MSPD px", "VSD 20 mm", "AR", "AR VSD/MSSD/MSPD"});
+                                     "MSSD mm", "MSPD px", "VSD 20 mm", "AR", "AR VSD/MSSD/MSPD",
+                                     "ADD / ADD-S < 0.1 d"});
   poseChart_ = makeChartView(posePage, "PoseChart");
   posePage->addWidget(poses_);
   posePage->addWidget(poseChart_);
@@ -158,10 +160,10 @@ void EvaluationDashboard::fillMethods() {
   methods_->setRowCount(int(rows.size()));
   for (int i = 0; i < int(rows.size()); ++i) {
     const MethodLabelResult& r = *rows[std::size_t(i)];
-    methods_->setItem(i, 0,
-                      new QTableWidgetItem(QString("%1 [%2]")
-                                               .arg(QString::fromLatin1(paperName(r.labels)))
-                                               .arg(methodName(r.method))));
+    methods_->setItem(
+        i, 0,
+        new QTableWidgetItem(
+            QString("%1 [%2]").arg(QString::fromLatin1(paperName(r.labels))).arg(methodText(r))));
     methods_->setItem(i, 1, cell(decimalText(r.total.precision(), 4)));
     methods_->setItem(i, 2, cell(decimalText(r.total.recall(), 4)));
     methods_->setItem(i, 3, cell(decimalText(r.total.f1(), 4)));
@@ -178,7 +180,7 @@ void EvaluationDashboard::fillPerScene() {
   QStringList scenes;
   for (const MethodLabelResult& r : report_->methods) {
     if (int(r.labels) != labels_->currentIndex()) continue;
-    auto* set = new QBarSet(methodName(r.method));
+    auto* set = new QBarSet(methodText(r));
     if (scenes.isEmpty())
       for (const SceneChoice& s : r.scenes)
         scenes << QString::number(s.sceneId);
@@ -215,7 +217,7 @@ void EvaluationDashboard::fillCurve() {
   for (const MethodLabelResult& r : report_->methods) {
     if (int(r.labels) != labels_->currentIndex()) continue;
     auto* line = new QLineSeries;
-    line->setName(methodName(r.method));
+    line->setName(methodText(r));
     line->setPointsVisible(true);
     for (const CurvePoint& p : r.curve)
       line->append(p.counts.recall(), p.counts.precision());
@@ -280,7 +282,7 @@ void EvaluationDashboard::fillPoses() {
         v.push_back(t.errors.*field);
       return median(std::move(v));
     };
-    poses_->setItem(i, 0, new QTableWidgetItem(methodName(p.method)));
+    poses_->setItem(i, 0, new QTableWidgetItem(methodText(p)));
     poses_->setItem(i, 1, cell(QString::number(p.accuracy.truePositives.size())));
     poses_->setItem(i, 2, cell(decimalText(1e3 * medianOf(&PoseErrors::translation), 1)));
     poses_->setItem(i, 3, cell(decimalText(medianOf(&PoseErrors::rotationDeg), 1)));
@@ -295,10 +297,14 @@ void EvaluationDashboard::fillPoses() {
                              .arg(decimalText(p.accuracy.arVsd, 3))
                              .arg(decimalText(p.accuracy.arMssd, 3))
                              .arg(decimalText(p.accuracy.arMspd, 3))));
+    poses_->setItem(i, 11,
+                    cell(QString("%1 / %2")
+                             .arg(decimalText(p.accuracy.addRecall, 3))
+                             .arg(decimalText(p.accuracy.addsRecall, 3))));
     std::vector<int> counts(kBins, 0);
     for (const TruePositivePose& t : p.accuracy.truePositives)
       ++counts[std::size_t(std::min(kBins - 1, int(1e3 * t.errors.translation / kBinMm)))];
-    auto* set = new QBarSet(methodName(p.method));
+    auto* set = new QBarSet(methodText(p));
     for (int c : counts)
       *set << c;
     series->append(set);

@@ -3,11 +3,14 @@
 // method and label set adds up to what scoring those decisions directly gives.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "detect_data.h"
 #include "gts/detect/detector.h"
 #include "gts/detect/occlusions.h"
+#include "gts/detect/params.h"
 #include "gts/detect/run.h"
 #include "gts/eval/failures.h"
 #include "gts/eval/method_evaluation.h"
@@ -100,6 +103,33 @@ TEST(MethodEvaluation, StoredClustersDecidedAgainMatchTheDetectorAndAddUp) {
   EXPECT_EQ(plot.cols, 960);
   EXPECT_EQ(plot.rows, 480);
   EXPECT_THROW(writeMethodReport(dir / "report", results, {}, {}, "test", false), Error);
+
+  // A run evaluated as detected: its own decisions, named by its verification.
+  detect::DetectorParams verified = detector.params();
+  verified.verify.method = detect::VerifyMethod::Mcts;
+  verified.verify.physics = true;
+  run.paramsJson = detect::detectorParamsJson(verified);
+  const auto asDetected = evaluateAsDetected(*dataset, instancesOf, run, options, progress);
+  ASSERT_EQ(asDetected.size(), 3u);
+  for (const MethodLabelResult& r : asDetected) {
+    EXPECT_EQ(r.verify, detect::VerifyMethod::Mcts);
+    EXPECT_TRUE(r.physics);
+    EXPECT_EQ(r.total, evaluate(*dataset, run.hypotheses(), options.match, r.labels, progress,
+                                ViewScope::ViewsWithHypotheses)
+                           .total);
+    ASSERT_EQ(r.scenes.size(), 1u);
+    EXPECT_EQ(r.scenes[0].counts, r.total);
+    EXPECT_DOUBLE_EQ(r.scenes[0].setting.rColor, detector.params().rules.rColor);
+  }
+  EXPECT_NE(methodTableText(asDetected).find("Willow-Vis [no blending + MCTS + physics]"),
+            std::string::npos);
+  std::vector<MethodLabelResult> both = results;
+  both.insert(both.end(), asDetected.begin(), asDetected.end());
+  writeMethodReport(dir / "both", both, {}, {}, "test", false);
+  std::ifstream methodsCsv(dir / "both" / "methods.csv");
+  const std::string csv((std::istreambuf_iterator<char>(methodsCsv)), {});
+  EXPECT_NE(csv.find("Willow-Vis,none,mcts+physics,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("Willow-Vis,blending+mf,none,"), std::string::npos) << csv;
 }
 
 }  // namespace
@@ -150,6 +180,8 @@ TEST(PoseAccuracy, TruePosesAreRecalledAndAShiftIsMeasured) {
   const double recall = double(e.total.truePositives) / a.targets;
   EXPECT_NEAR(a.ar, recall, 1e-12);
   EXPECT_NEAR(a.arVsd, recall, 1e-12);
+  EXPECT_NEAR(a.addRecall, recall, 1e-12);
+  EXPECT_NEAR(a.addsRecall, recall, 1e-12);
 
   const HypothesisSet moved = resultsMovedBy(Eigen::Vector3d(0.01, 0, 0));
   const Evaluation m = evaluate(*dataset, instancesOf, moved, {}, LabelSet::Original, progress);
@@ -161,6 +193,12 @@ TEST(PoseAccuracy, TruePosesAreRecalledAndAShiftIsMeasured) {
     EXPECT_LE(p.errors.adds, 0.01 + 1e-9);
   }
   EXPECT_LT(b.ar, a.ar) << "a 1 cm error fails the tightest thresholds";
+  // ADD is 1 cm for every one: recalled at 0.1 d only for objects wider than 10 cm.
+  int wide = 0;
+  for (const TruePositivePose& p : b.truePositives)
+    wide += p.errors.diameter > 0.1;
+  EXPECT_NEAR(b.addRecall, double(wide) / b.targets, 1e-12);
+  EXPECT_GE(b.addsRecall, b.addRecall);
   EXPECT_NE(poseAccuracyText(b).find("translation 10.0 mm"), std::string::npos)
       << poseAccuracyText(b);
 }

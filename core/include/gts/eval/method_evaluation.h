@@ -12,6 +12,7 @@
 #include "gts/dataset/dataset.h"
 #include "gts/detect/blend.h"
 #include "gts/detect/breakdown.h"
+#include "gts/detect/global_verify.h"
 #include "gts/eval/evaluate.h"
 #include "gts/eval/leave_one_out.h"
 
@@ -37,6 +38,10 @@ struct CurvePoint {
 
 struct MethodLabelResult {
   detect::BlendMethod method = detect::BlendMethod::None;
+  // The global verification the run was made with (evaluateAsDetected); None for the rows the
+  // stored scores are decided again for.
+  detect::VerifyMethod verify = detect::VerifyMethod::None;
+  bool physics = false;
   LabelSet labels = LabelSet::Original;
   std::vector<SceneChoice> scenes;  // scenes the run covers, dataset order
   Counts total;                     // leave-one-out: each scene with its own choice
@@ -80,5 +85,15 @@ std::vector<MethodLabelResult> evaluateMethods(const Dataset& dataset,
                                                const detect::BlenderSet* blenders,
                                                const MethodEvaluationOptions& options,
                                                ProgressSink& progress);
+
+// A run evaluated as it was detected, one result per label set: its own decisions under its own
+// thresholds (the r_color it learnt from the training views, its blend threshold), nothing tuned
+// on the test views. For a run made with the global verification, whose decisions the stored
+// scores cannot remake. The result's method, verify and physics are the run's; no curve.
+std::vector<MethodLabelResult> evaluateAsDetected(const Dataset& dataset,
+                                                  const InstancesOf& instancesOf,
+                                                  const detect::DetectionRun& run,
+                                                  const MethodEvaluationOptions& options,
+                                                  ProgressSink& progress);
 
 }  // namespace gts

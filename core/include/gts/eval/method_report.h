@@ -17,6 +17,8 @@ namespace gts {
 // The pose accuracy of one method's true positives (under the Willow labels).
 struct MethodPoseAccuracy {
   detect::BlendMethod method = detect::BlendMethod::None;
+  detect::VerifyMethod verify = detect::VerifyMethod::None;
+  bool physics = false;
   PoseAccuracy accuracy;
 };
 
@@ -24,6 +26,12 @@ struct MethodPoseAccuracy {
 const char* paperName(LabelSet labels);
 // "no blending", "blending", "blending+mf".
 const char* paperName(detect::BlendMethod method);
+// The method with its verification: "blending", "blending + MCTS", "no blending + MCTS + physics".
+std::string methodName(detect::BlendMethod method, detect::VerifyMethod verify, bool physics);
+std::string methodName(const MethodLabelResult& r);
+std::string methodName(const MethodPoseAccuracy& p);
+// For files: "none", "mcts", "mcts+physics".
+std::string verificationKey(detect::VerifyMethod verify, bool physics);
 
 // Aligned rows "Willow-Vis [blending+mf]  0.9882  0.8982  0.9386  (TP FP FN)".
 std::string methodTableText(const std::vector<MethodLabelResult>& results);

@@ -43,6 +43,8 @@ struct PoseAccuracy {
   std::vector<double> mssdRecall, mspdRecall;  // per threshold
   std::vector<std::vector<double>> vsdRecall;  // [tau][threshold]
   double arMssd = 0, arMspd = 0, arVsd = 0, ar = 0;
+  // The LINEMOD convention: ADD (ADD-S) below a tenth of the object's diameter, of the counted.
+  double addRecall = 0, addsRecall = 0;
   std::vector<std::string> notes;  // objects whose true positives had no usable mesh
 };
 
