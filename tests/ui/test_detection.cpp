@@ -14,10 +14,13 @@
 #include <QTreeWidget>
 #include <QtTest>
 #include <filesystem>
+#include <opencv2/core.hpp>
 
 #include "gts/annotate/document.h"
 #include "gts/dataset/dataset.h"
 #include "gts/dataset/hypothesis.h"
+#include "gts/detect/detector.h"
+#include "gts/detect/global_verify.h"
 #include "gts/detect/models.h"
 #include "gts/detect/run.h"
 #include "gts/io/open_dataset.h"
@@ -172,7 +175,7 @@ class DetectionTest : public QObject {
     QVERIFY2(dock->summary()->text().contains(QString::fromStdString(decision.reason)),
              qPrintable(dock->summary()->text()));
     // Its rule shows in the hypotheses table too.
-    QVERIFY(w.hypothesisTable()->item(0, 5)->text().startsWith(decision.declared ? "declared"
+    QVERIFY(w.hypothesisTable()->item(0, 6)->text().startsWith(decision.declared ? "declared"
                                                                                  : "rejected"));
     // Selecting a candidate draws its pose and one line per RANSAC inlier in both views.
     dock->selectCandidate(decision.object);
@@ -193,6 +196,81 @@ class DetectionTest : public QObject {
     QTRY_COMPARE_WITH_TIMEOUT(int(w.currentBundle()->hypotheses.size()), all - rejected, 10000);
     w.detection()->setShowRejected(true);
     QTRY_COMPARE_WITH_TIMEOUT(int(w.currentBundle()->hypotheses.size()), all, 10000);
+  }
+
+  // Detection -> Verification -> Global + physics: the run verifies the view as the core does,
+  // the dock marks what it kept and gives the solution's reward, and the 2D view shows the
+  // solution's depth against the observed.
+  void theGlobalVerificationShowsInTheDockAndAsAResidual() {
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    w.detection()->setModelsFolder(models_);
+    auto* physics = w.findChild<QAction*>("actionVerifyMctsPhysics");
+    QVERIFY(physics);
+    physics->trigger();
+    QVERIFY(w.detection()->physics());
+    QVERIFY(w.detection()->verifyMethod() == gts::detect::VerifyMethod::Mcts);
+    QSignalSpy finished(w.detection(), &DetectionController::detectionFinished);
+    w.detection()->runDetection(Scope::View);
+    QVERIFY(finished.wait(120000));
+    QTRY_VERIFY_WITH_TIMEOUT(w.currentBundle() && w.currentBundle()->detections, 10000);
+    const auto bundle = w.currentBundle();
+    const gts::detect::ViewVerification& shown = bundle->detections->verification;
+    QVERIFY(shown.ran);
+    QVERIFY(shown.physics);
+
+    // The core with the same settings decides the same.
+    const auto dataset = gts::openDataset(dataset_.toStdString());
+    const gts::detect::ModelSet models = gts::detect::readModelSet(models_.toStdString());
+    gts::detect::DetectorParams params;
+    params.verify.method = gts::detect::VerifyMethod::Mcts;
+    params.verify.physics = true;
+    gts::detect::Detector detector(models, params);
+    detector.setMeshes([&](int id) { return dataset->mesh(id); });
+    const auto view =
+        dataset->view(std::size_t(bundle->sceneIndex), std::size_t(bundle->viewIndex));
+    const gts::detect::ViewDetections core =
+        detector.detect(gts::detect::detectionInput(*dataset, *view));
+    QVERIFY(core.verification.solution == shown.solution);
+
+    // The dock: a Verification column that marks the kept, and the solution's summary.
+    gts::ui::HypothesisTable* table = w.hypothesisTable();
+    QVERIFY(!table->isColumnHidden(3));
+    int kept = 0;
+    for (int r = 0; r < table->rowCount(); ++r)
+      kept += table->item(r, 3)->text() == "kept";
+    int inSolution = 0;
+    for (int k : shown.solution)
+      inSolution += k >= 0;
+    QVERIFY(inSolution > 0);
+    QCOMPARE(kept, inSolution);
+    QVERIFY(table->verificationSummary()->isVisible());
+    QVERIFY2(table->verificationSummary()->text().contains("reward") &&
+                 table->verificationSummary()->text().contains("physics"),
+             qPrintable(table->verificationSummary()->text()));
+
+    // The residual of the whole solution: the kept objects and the table rendered.
+    QVERIFY(!bundle->solutionDepth.empty());
+    QVERIFY(cv::countNonZero(bundle->solutionDepth > 0) > 1000);
+    auto* layer = w.findChild<QAction*>("actionLayerSolutionResidual");
+    QVERIFY(layer);
+    layer->trigger();
+    QVERIFY(w.imageView()->layerVisible(gts::ui::ImageLayer::SolutionResidual));
+    QVERIFY(w.imageView()->solutionResidualPixels() > 1000);
+
+    // Back to none: the next run is not verified, and the column goes.
+    w.findChild<QAction*>("actionVerifyNone")->trigger();
+    QVERIFY(w.detection()->verifyMethod() == gts::detect::VerifyMethod::None);
+    QVERIFY(!w.detection()->physics());
+    finished.clear();
+    w.detection()->runDetection(Scope::View);
+    QVERIFY(finished.wait(120000));
+    QTRY_VERIFY_WITH_TIMEOUT(w.currentBundle() && w.currentBundle()->detections &&
+                                 !w.currentBundle()->detections->verification.ran,
+                             10000);
+    QVERIFY(w.currentBundle()->solutionDepth.empty());
+    QVERIFY(table->isColumnHidden(3));
+    QVERIFY(!table->verificationSummary()->isVisible());
   }
 
   void aDatasetRunLandsViewByViewWhileTheUserBrowsesAndCancelsWithin200ms() {

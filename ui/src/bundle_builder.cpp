@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include "gts/common/error.h"
+#include "gts/detect/depth_reward.h"
 #include "gts/detect/detector.h"
 #include "gts/visibility/label_policy.h"
 #include "gts/visibility/review.h"
@@ -173,7 +174,31 @@ std::shared_ptr<ViewBundle> BundleBuilder::build(int sceneIndex, int viewIndex,
     const Eigen::Vector3d p = sceneToCamera.translation();  // scene origin lies on the table
     bundle->tablePlane = Eigen::Vector4d(n.x(), n.y(), n.z(), -n.dot(p));
   }
+  if (input.detections) bundle->solutionDepth = solutionDepth(view, *input.detections, warnings);
   return bundle;
+}
+
+cv::Mat BundleBuilder::solutionDepth(const View& view, const detect::ViewDetections& d,
+                                     std::vector<std::string>* warnings) {
+  const detect::ViewVerification& v = d.verification;
+  if (!v.ran || v.solution.size() != d.clusters.size() || view.depth.type() != CV_32F ||
+      view.depth.cols != view.intrinsics.width || view.depth.rows != view.intrinsics.height)
+    return {};
+  std::vector<detect::PlacedModel> models;
+  for (std::size_t c = 0; c < d.clusters.size(); ++c) {
+    const int k = v.solution[c];
+    if (k < 0 || k >= int(d.clusters[c].candidates.size())) continue;
+    const detect::CandidateResult& cand = d.clusters[c].candidates[std::size_t(k)];
+    std::shared_ptr<const Mesh> mesh;
+    const int handle = meshHandle(cand.objectId, &mesh, warnings);
+    if (handle >= 0) models.push_back({handle, cand.pose});
+  }
+  // The same composition the verification scored: the kept objects in front of the table.
+  const detect::DepthReward reward(
+      renderer_, view.intrinsics, view.depth,
+      d.segmentation.hasPlane ? std::optional(d.segmentation.plane) : std::nullopt,
+      cv::Rect(0, 0, view.intrinsics.width, view.intrinsics.height));
+  return reward.render(models);
 }
 
 BundleBuilder::CacheKey BundleBuilder::keyOf(int sceneIndex, int viewIndex,

@@ -15,6 +15,7 @@
 #include "gts/dataset/hypothesis.h"
 #include "gts/detect/blend.h"
 #include "gts/detect/breakdown.h"
+#include "gts/detect/global_verify.h"
 #include "gts/io/bop_results.h"
 #include "gts/ui/job_manager.h"
 #include "gts/ui/window_context.h"
@@ -75,6 +76,27 @@ void DetectionController::addActions(QMenu* menu) {
     connect(a, &QAction::triggered, this, [this, chosen] { setMethod(chosen); });
     actions_[name] = a;
   }
+  QMenu* verification = menu->addMenu("&Verification");
+  verification->setObjectName("menuDetectionVerification");
+  auto* verifyGroup = new QActionGroup(verification);
+  for (const auto& [name, text, v, physics] :
+       {std::tuple{"actionVerifyNone", "&None (each cluster decided alone)",
+                   detect::VerifyMethod::None, false},
+        std::tuple{"actionVerifyMcts", "&Global: the view's hypotheses together (MCTS)",
+                   detect::VerifyMethod::Mcts, false},
+        std::tuple{"actionVerifyMctsPhysics", "Global + &physics (poses settled on the table)",
+                   detect::VerifyMethod::Mcts, true}}) {
+    QAction* a = verification->addAction(text);
+    a->setObjectName(name);
+    a->setCheckable(true);
+    a->setChecked(v == verify_ && physics == physics_);
+    verifyGroup->addAction(a);
+    const detect::VerifyMethod chosen = v;
+    const bool settle = physics;
+    connect(a, &QAction::triggered, this,
+            [this, chosen, settle] { setVerification(chosen, settle); });
+    actions_[name] = a;
+  }
   QAction* rejected = add("actionShowRejected", "Show &rejected candidates",
                           [this](bool on) { setShowRejected(on); });
   rejected->setCheckable(true);
@@ -117,6 +139,22 @@ void DetectionController::setMethod(detect::BlendMethod method) {
     if (auto it = actions_.find(name); it != actions_.end()) it->second->setChecked(m == method);
   context_.showStatus(QString("Detection method: %1 (the next run uses it)")
                           .arg(QString::fromLatin1(detect::toString(method))),
+                      5000);
+}
+
+void DetectionController::setVerification(detect::VerifyMethod method, bool physics) {
+  verify_ = method;
+  physics_ = method != detect::VerifyMethod::None && physics;
+  for (const auto& [name, m, p] :
+       {std::tuple{"actionVerifyNone", detect::VerifyMethod::None, false},
+        std::tuple{"actionVerifyMcts", detect::VerifyMethod::Mcts, false},
+        std::tuple{"actionVerifyMctsPhysics", detect::VerifyMethod::Mcts, true}})
+    if (auto it = actions_.find(name); it != actions_.end())
+      it->second->setChecked(m == verify_ && p == physics_);
+  context_.showStatus(QString("Verification: %1 (the next run uses it)")
+                          .arg(verify_ == detect::VerifyMethod::None ? "none"
+                               : physics_                            ? "global (MCTS) with physics"
+                                                                     : "global (MCTS)"),
                       5000);
 }
 

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "detection_state.h"
+#include "gts/common/error.h"
 #include "gts/dataset/dataset.h"
 #include "gts/detect/blend.h"
 #include "gts/detect/params.h"
@@ -24,22 +25,43 @@ struct RunOutcome {
   detect::DetectViewsResult result;
 };
 
+// How a run detects: the method, and the global verification after it.
+struct RunSettings {
+  detect::BlendMethod method;
+  detect::VerifyMethod verify;
+  bool physics;
+};
+
 // The models of `folder`, checked against the dataset as it is now, and a detector on them with
-// `method` (blending reads the blender beside the models).
+// `settings` (blending reads the blender beside the models; the verification renders the
+// dataset's meshes, and leaves an object without one to the rules).
 std::shared_ptr<LoadedDetector> loadDetector(const QString& folder, const Dataset& dataset,
-                                             detect::BlendMethod method) {
+                                             const RunSettings& settings) {
+  const detect::BlendMethod method = settings.method;
   auto loaded = std::make_shared<LoadedDetector>();
   loaded->folder = folder;
   loaded->method = method;
+  loaded->verify = settings.verify;
+  loaded->physics = settings.physics;
   loaded->models = std::make_unique<detect::ModelSet>(detect::readModelSet(folder.toStdString()));
   detect::requireCurrent(*loaded->models, dataset, folder.toStdString());
   detect::DetectorParams params;
   params.blending = method;
+  params.verify.method = settings.verify;
+  params.verify.physics = settings.physics;
   std::optional<detect::BlenderSet> blenders;
   if (method != detect::BlendMethod::None)
     blenders = detect::readBlenderSet(detect::blenderFileOf(folder.toStdString()));
   loaded->detector =
       std::make_unique<detect::Detector>(*loaded->models, params, blenders ? &*blenders : nullptr);
+  if (settings.verify != detect::VerifyMethod::None)
+    loaded->detector->setMeshes([&dataset](int id) -> std::shared_ptr<const Mesh> {
+      try {
+        return dataset.mesh(id);
+      } catch (const Error&) {
+        return nullptr;
+      }
+    });
   auto info = std::make_shared<detect::DetectionRun>();
   info->models = folder.toStdString();
   info->dataset = dataset.root().string();
@@ -133,16 +155,20 @@ void DetectionController::runDetection(Scope scope) {
   inbox->requested = int(views.size());
   inbox_ = inbox;
   drainTimer_->start();
-  const detect::BlendMethod method = method_;
+  const RunSettings settings{method_, verify_, physics_};
   std::shared_ptr<LoadedDetector> cached =
-      detector_ && detector_->folder == folder && detector_->method == method ? detector_ : nullptr;
+      detector_ && detector_->folder == folder && detector_->method == settings.method &&
+              detector_->verify == settings.verify && detector_->physics == settings.physics
+          ? detector_
+          : nullptr;
   const int requested = int(views.size());
   runJob<RunOutcome>(
       this, &context_.jobManager(), job,
-      [dataset, folder, cached, views, inbox, method](Job& progress) {
+      [dataset, folder, cached, views, inbox, settings](Job& progress) {
         auto out = std::make_shared<RunOutcome>();
-        progress.report(0, "loading the models");
-        out->detector = cached ? cached : loadDetector(folder, *dataset, method);
+        progress.report(0, settings.physics ? "loading the models and their convex parts"
+                                            : "loading the models");
+        out->detector = cached ? cached : loadDetector(folder, *dataset, settings);
         {
           std::lock_guard<std::mutex> lock(inbox->mutex);
           inbox->info = out->detector->info;

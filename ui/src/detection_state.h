@@ -14,6 +14,8 @@ namespace gts::ui {
 struct LoadedDetector {
   QString folder;
   detect::BlendMethod method = detect::BlendMethod::None;
+  detect::VerifyMethod verify = detect::VerifyMethod::None;
+  bool physics = false;
   std::unique_ptr<detect::ModelSet> models;  // before the detector, which refers to it
   std::unique_ptr<detect::Detector> detector;
   std::shared_ptr<const detect::DetectionRun> info;  // models folder, parameters, tolerances

@@ -35,11 +35,41 @@ QString statusText(HypothesisStatus s) {
   }
   return {};
 }
+
+// What the global verification did with a cluster's hypothesis; empty when it did not run there.
+QString verificationText(const detect::ViewDetections& d, int cluster) {
+  const detect::ViewVerification& v = d.verification;
+  if (!v.ran || cluster < 0 || cluster >= int(v.solution.size())) return {};
+  if (v.solution[std::size_t(cluster)] >= 0) return "kept";
+  const detect::RuleDecision& dec = d.clusters[std::size_t(cluster)].decision;
+  return dec.rule == detect::Rule::VerificationLeftOut ? "left out" : "not verified";
+}
+
+// Beside the score, where a narrow dock still shows it.
+constexpr int kVerificationColumn = 3;
+
+QString summaryText(const detect::ViewVerification& v) {
+  // Non-breaking spaces keep each figure with its unit when the dock wraps the line.
+  QString s = QString::fromUtf8(
+                  "Global verification: reward %1 · %2\u00a0iterations, %3\u00a0solutions · "
+                  "%4\u00a0s")
+                  .arg(generalText(v.reward, 6))
+                  .arg(v.iterations)
+                  .arg(v.evaluations)
+                  .arg(decimalText(v.seconds, 2));
+  if (v.physics) s += QString::fromUtf8(" · physics (%1\u00a0simulations)").arg(v.simulations);
+  return s;
+}
 }  // namespace
 
 HypothesisTable::HypothesisTable(QWidget* parent) : QTableWidget(parent) {
-  setColumnCount(6);
-  setHorizontalHeaderLabels({"#", "Object", "Score", "Status", "Error (mm)", "Detector's rule"});
+  summary_ = new QLabel;
+  summary_->setObjectName("VerificationSummary");
+  summary_->setWordWrap(true);
+  summary_->hide();
+  setColumnCount(7);
+  setHorizontalHeaderLabels(
+      {"#", "Object", "Score", "Verification", "Status", "Error (mm)", "Detector's rule"});
   setSelectionBehavior(QAbstractItemView::SelectRows);
   setSelectionMode(QAbstractItemView::SingleSelection);
   setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -80,10 +110,28 @@ void HypothesisTable::setBundle(std::shared_ptr<const ViewBundle> bundle) {
       rule = d.declared ? QString("declared") : QString("rejected: ") + detect::toString(d.rule);
     }
     auto* decision = new QTableWidgetItem(rule);
-    QTableWidgetItem* items[] = {idx, obj, score, status, err, decision};
-    for (int c2 = 0; c2 < 6; ++c2)
+    const QString verdict =
+        bundle->detections ? verificationText(*bundle->detections, h.cluster) : QString();
+    auto* verified = new QTableWidgetItem(verdict);
+    if (verdict == "kept") {
+      verified->setForeground(truePositiveColor());
+      verified->setToolTip("In the solution that best explains the view's depth");
+    } else if (verdict == "left out") {
+      verified->setForeground(falsePositiveColor());
+      verified->setToolTip("The view's depth is explained better without it");
+    } else if (!verdict.isEmpty()) {
+      verified->setToolTip(
+          "No candidate of its cluster passed the colour check with a mesh to render: the "
+          "rules decided it");
+    }
+    QTableWidgetItem* items[] = {idx, obj, score, verified, status, err, decision};
+    for (int c2 = 0; c2 < 7; ++c2)
       setItem(i, c2, items[c2]);
   }
+  const bool verifiedView = bundle && bundle->detections && bundle->detections->verification.ran;
+  setColumnHidden(kVerificationColumn, !verifiedView);
+  summary_->setVisible(verifiedView);
+  summary_->setText(verifiedView ? summaryText(bundle->detections->verification) : QString());
   setSortingEnabled(true);
   resizeColumnsToContents();
   updating_ = false;

@@ -26,6 +26,7 @@ ImageView::ImageView(QWidget* parent)
   layers_.fill(true);
   layers_[layerIndex(ImageLayer::Residual)] = false;
   layers_[layerIndex(ImageLayer::Clusters)] = false;  // on demand: it covers the objects
+  layers_[layerIndex(ImageLayer::SolutionResidual)] = false;
   setMouseTracking(true);
   setFocusPolicy(Qt::StrongFocus);
   // paintView() fills every pixel, so Qt need not clear the background first.
@@ -58,6 +59,9 @@ void ImageView::setBundle(std::shared_ptr<const ViewBundle> bundle,
     o->hypothesisMasks = std::move(hypothesisMasks);
     o->fill = detail::makeFillImage(*bundle_, size);
     o->residual = detail::makeResidualImage(*bundle_, size, residualRange_, &o->residualPixels);
+    o->solutionResidual =
+        detail::makeDepthResidualImage(bundle_->solutionDepth, bundle_->view->depth, size,
+                                       residualRange_, true, &o->solutionResidualPixels);
     o->instances = detail::makeInstanceOverlays(*bundle_, size, objectNames_);
     o->labelCover = detail::makeLabelCover(*bundle_, size);
     o->hypotheses =
@@ -103,7 +107,9 @@ void ImageView::setLayerVisible(ImageLayer layer, bool visible) {
   if (on == visible) return;
   on = visible;
   // Only the raster layers live in the composite; the vector layers are just skipped in paint.
-  if (layer == ImageLayer::VisibleParts || layer == ImageLayer::Residual) rebuildComposite();
+  if (layer == ImageLayer::VisibleParts || layer == ImageLayer::Residual ||
+      layer == ImageLayer::SolutionResidual)
+    rebuildComposite();
   update();
 }
 
@@ -118,18 +124,27 @@ void ImageView::setResidualRange(double metres) {
 }
 
 void ImageView::rebuildResidual() {
-  if (bundle_ && bundle_->view)
+  if (bundle_ && bundle_->view) {
     overlays_->residual = detail::makeResidualImage(*bundle_, imageSize(), residualRange_,
                                                     &overlays_->residualPixels);
+    overlays_->solutionResidual =
+        detail::makeDepthResidualImage(bundle_->solutionDepth, bundle_->view->depth, imageSize(),
+                                       residualRange_, true, &overlays_->solutionResidualPixels);
+  }
   rebuildComposite();
   update();
+}
+
+int ImageView::solutionResidualPixels() const {
+  return overlays_->solutionResidualPixels;
 }
 
 void ImageView::rebuildComposite() {
   detail::ImageOverlays& o = *overlays_;
   const bool fill = layerVisible(ImageLayer::VisibleParts) && !o.fill.isNull();
   const bool residual = layerVisible(ImageLayer::Residual) && !o.residual.isNull();
-  if (!fill && !residual) {
+  const bool solution = layerVisible(ImageLayer::SolutionResidual) && !o.solutionResidual.isNull();
+  if (!fill && !residual && !solution) {
     o.composite = o.base;  // implicitly shared, no copy
     return;
   }
@@ -138,6 +153,7 @@ void ImageView::rebuildComposite() {
   if (fill) p.drawImage(0, 0, o.fill);
   // The residual goes on top: when asked for, it is the thing to read.
   if (residual) p.drawImage(0, 0, o.residual);
+  if (solution) p.drawImage(0, 0, o.solutionResidual);
 }
 
 void ImageView::setSelectedInstance(int index) {

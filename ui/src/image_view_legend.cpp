@@ -79,10 +79,13 @@ void ImageView::paintLegends(QPainter& p) const {
     }
   }
 
-  if (!layerVisible(ImageLayer::Residual) || overlays_->composite.isNull()) return;
-  if (overlays_->residualPixels == 0) {
+  // The verification's residual is drawn over the labels' one: its key when it is on.
+  const bool solution = layerVisible(ImageLayer::SolutionResidual);
+  if ((!layerVisible(ImageLayer::Residual) && !solution) || overlays_->composite.isNull()) return;
+  if ((solution ? overlays_->solutionResidualPixels : overlays_->residualPixels) == 0) {
     // Say why nothing shows rather than leave the user wondering whether the layer is on.
-    const QString t = tr("no residual: needs rendered and observed depth");
+    const QString t = solution ? tr("no verification residual: detect with the global verification")
+                               : tr("no residual: needs rendered and observed depth");
     QRect box(bounds.right() - fm.horizontalAdvance(t) - 2 * pad - 8,
               bounds.bottom() - fm.height() - 2 * pad - 8, fm.horizontalAdvance(t) + 2 * pad,
               fm.height() + 2 * pad);
@@ -94,11 +97,16 @@ void ImageView::paintLegends(QPainter& p) const {
     p.drawText(box, Qt::AlignCenter, t);
     return;
   }
-  const QString caption = tr("model − observed depth");
-  const int barW = std::max(170, fm.horizontalAdvance(caption) + 8), barH = 10;
+  const QString caption =
+      solution ? tr("verified solution − observed depth") : tr("model − observed depth");
+  const QString oneSided = tr("depth in only one of them");
+  const int barW = std::max({170, fm.horizontalAdvance(caption) + 8,
+                             solution ? fm.horizontalAdvance(oneSided) + 24 : 0}),
+            barH = 10;
+  const int extra = solution ? fm.height() + 2 : 0;  // the one-sided swatch's line
   QRect box(bounds.right() - barW - 2 * pad - 8,
-            bounds.bottom() - barH - 2 * fm.height() - 2 * pad - 10, barW + 2 * pad,
-            barH + 2 * fm.height() + 2 * pad + 2);
+            bounds.bottom() - barH - 2 * fm.height() - extra - 2 * pad - 10, barW + 2 * pad,
+            barH + 2 * fm.height() + extra + 2 * pad + 2);
   // On a narrow view the two keys would collide: stack this one above the other.
   if (box.intersects(fillKey)) box.moveBottom(fillKey.top() - 4);
   p.setPen(Qt::NoPen);
@@ -116,6 +124,11 @@ void ImageView::paintLegends(QPainter& p) const {
   p.drawText(ticks, Qt::AlignLeft, QStringLiteral("−") + range);
   p.drawText(ticks, Qt::AlignHCenter, QStringLiteral("0"));
   p.drawText(ticks, Qt::AlignRight, QStringLiteral("+") + range);
+  if (solution) {
+    const QRect swatch(bar.left(), ticks.bottom() + 4, 14, fm.height() - 4);
+    p.fillRect(swatch, detail::oneSidedColor());
+    p.drawText(QPoint(swatch.right() + 6, ticks.bottom() + 2 + fm.ascent()), oneSided);
+  }
 }
 
 }  // namespace gts::ui

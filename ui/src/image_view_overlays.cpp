@@ -179,12 +179,25 @@ QColor residualColor(double t) {
 }
 
 QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range, int* pixels) {
+  if (!bundle.view || !bundle.visibility) {
+    if (pixels) *pixels = 0;
+    QImage img(size, QImage::Format_ARGB32_Premultiplied);
+    img.fill(Qt::transparent);
+    return img;
+  }
+  return makeDepthResidualImage(bundle.visibility->renderedDepth, bundle.view->depth, size, range,
+                                false, pixels);
+}
+
+QColor oneSidedColor() {
+  return QColor(70, 70, 70);
+}
+
+QImage makeDepthResidualImage(const cv::Mat& rendered, const cv::Mat& observed, QSize size,
+                              double range, bool oneSided, int* pixels) {
   QImage img(size, QImage::Format_ARGB32_Premultiplied);
   img.fill(Qt::transparent);
   if (pixels) *pixels = 0;
-  if (!bundle.view || !bundle.visibility) return img;
-  const cv::Mat& rendered = bundle.visibility->renderedDepth;
-  const cv::Mat& observed = bundle.view->depth;
   auto fits = [&](const cv::Mat& m) {
     return !m.empty() && m.type() == CV_32F && m.cols == size.width() && m.rows == size.height();
   };
@@ -193,15 +206,22 @@ QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range, int
   QRgb lut[256];
   for (int k = 0; k < 256; ++k)
     lut[k] = premultiplied(residualColor(k / 127.5 - 1.0), 200);
+  const QRgb grey = premultiplied(oneSidedColor(), 170);
   const double scale = 127.5 / std::max(range, 1e-6);
   for (int v = 0; v < size.height(); ++v) {
     const float* r = rendered.ptr<float>(v);
     const float* o = observed.ptr<float>(v);
     QRgb* out = reinterpret_cast<QRgb*>(img.scanLine(v));
     for (int u = 0; u < size.width(); ++u) {
-      if (!(r[u] > 0) || !(o[u] > 0) || !std::isfinite(o[u])) continue;
-      const double k = std::clamp((r[u] - o[u]) * scale + 127.5, 0.0, 255.0);
-      out[u] = lut[static_cast<int>(k)];
+      const bool hasR = r[u] > 0, hasO = o[u] > 0 && std::isfinite(o[u]);
+      if (hasR && hasO) {
+        const double k = std::clamp((r[u] - o[u]) * scale + 127.5, 0.0, 255.0);
+        out[u] = lut[static_cast<int>(k)];
+      } else if (oneSided && (hasR || hasO)) {
+        out[u] = grey;
+      } else {
+        continue;
+      }
       if (pixels) ++*pixels;
     }
   }

@@ -51,7 +51,9 @@ struct ImageOverlays {
   QImage fill;       // Format_ARGB32_Premultiplied: visible / occluded / no-depth styles
   QImage residual;   // Format_ARGB32_Premultiplied: diverging map of rendered - observed depth
   QImage composite;  // base with the raster layers that are switched on
-  int residualPixels = 0;  // pixels with both rendered and observed depth
+  int residualPixels = 0;   // pixels with both rendered and observed depth
+  QImage solutionResidual;  // the same for the verification's solution (ViewBundle)
+  int solutionResidualPixels = 0;
   std::vector<InstanceOverlay> instances;
   std::vector<HypothesisDrawing> hypotheses;
   std::vector<cv::Mat> hypothesisMasks;
@@ -78,6 +80,13 @@ QImage makeBaseImage(const View& view);
 QImage makeFillImage(const ViewBundle& bundle, QSize size);
 // `pixels` (optional) receives the number of pixels that have a residual.
 QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range, int* pixels = nullptr);
+// The map of `rendered` minus `observed` (CV_32F, metres, 0 or NaN without depth) over `range`;
+// with `oneSided`, pixels only one of them has depth for are grey (what the verification's
+// reward counts against a solution).
+QImage makeDepthResidualImage(const cv::Mat& rendered, const cv::Mat& observed, QSize size,
+                              double range, bool oneSided, int* pixels = nullptr);
+// The colour of the one-sided pixels, shared with the legend.
+QColor oneSidedColor();
 std::vector<InstanceOverlay> makeInstanceOverlays(const ViewBundle& bundle, QSize size,
                                                   const std::map<int, QString>& names);
 // One mask per instance of the pixels its tag must not cover: the visible ones (BOP mask_visib).

@@ -8,6 +8,7 @@
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTreeWidget>
+#include <QVBoxLayout>
 
 #include "gts/ui/cloud_view.h"
 #include "gts/ui/detection_breakdown.h"
@@ -76,7 +77,12 @@ void MainWindow::buildDocks() {
   breakdown_ = new DetectionBreakdown(this);
   breakdown_->setObjectName("DetectionBreakdown");
   auto* hypothesesSplit = new QSplitter(Qt::Vertical, this);
-  hypothesesSplit->addWidget(hypothesisTable_);
+  auto* hypothesesTop = new QWidget(this);
+  auto* hypothesesColumn = new QVBoxLayout(hypothesesTop);
+  hypothesesColumn->setContentsMargins(0, 0, 0, 0);
+  hypothesesColumn->addWidget(hypothesisTable_->verificationSummary());
+  hypothesesColumn->addWidget(hypothesisTable_);
+  hypothesesSplit->addWidget(hypothesesTop);
   hypothesesSplit->addWidget(breakdown_);
   makeDock("Hypotheses", "HypothesesDock", hypothesesSplit, Qt::RightDockWidgetArea);
   scores_ = new ScorePanel(this);

@@ -117,6 +117,8 @@ void MainWindow::buildMenus() {
        true},
       {"actionLayerClusters", "2D: detector's cl&usters", ImageLayer::Clusters,
        Qt::SHIFT | Qt::Key_U, false},
+      {"actionLayerSolutionResidual", "2D: verification res&idual (the kept hypotheses' depth)",
+       ImageLayer::SolutionResidual, Qt::SHIFT | Qt::Key_I, false},
   };
   for (const auto& l : layers2) {
     QAction* a = addMenuAction(layers, l.name, l.text, l.key);

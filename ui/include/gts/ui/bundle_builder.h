@@ -15,10 +15,6 @@
 #include "gts/render/renderer.h"
 #include "gts/ui/view_bundle.h"
 
-namespace gts::detect {
-struct ViewDetections;
-}
-
 namespace gts::ui {
 
 class BundleBuilder {
@@ -65,6 +61,9 @@ class BundleBuilder {
   // The renderer handle of an object's mesh, adding it on first use; -1 when it has none.
   int meshHandle(int objectId, std::shared_ptr<const Mesh>* mesh,
                  std::vector<std::string>* warnings);
+  // ViewBundle::solutionDepth of a verified view; empty otherwise.
+  cv::Mat solutionDepth(const View& view, const detect::ViewDetections& d,
+                        std::vector<std::string>* warnings);
 
   std::shared_ptr<const Dataset> dataset_;
   Renderer renderer_;

@@ -26,6 +26,7 @@ namespace gts::detect {
 struct ViewDetections;
 struct DetectionRun;
 enum class BlendMethod;
+enum class VerifyMethod;
 }  // namespace gts::detect
 
 namespace gts::ui {
@@ -41,7 +42,8 @@ class DetectionController : public QObject {
   DetectionController(WindowContext& context, QWidget* dialogParent);
   ~DetectionController() override;
   // Train models…, Run on this view / scene / whole dataset, Method (no blending, blending,
-  // blending + metafeatures), Cancel detection, Show rejected candidates, Import results… (Ctrl+I),
+  // blending + metafeatures), Verification (none, global MCTS, global MCTS + physics), Cancel
+  // detection, Show rejected candidates, Import results… (Ctrl+I),
   // Save results as…, Score threshold…, Clear hypotheses.
   void addActions(QMenu* menu);
 
@@ -89,6 +91,12 @@ class DetectionController : public QObject {
   // models; a run without one fails and says so).
   detect::BlendMethod method() const { return method_; }
   void setMethod(detect::BlendMethod method);
+  // The global verification the next run applies after the method: none, the tree search over
+  // each view's hypotheses against its depth, or that with constrained physics (the kept poses
+  // settled on the table). It renders the dataset's meshes.
+  detect::VerifyMethod verifyMethod() const { return verify_; }
+  bool physics() const { return physics_; }
+  void setVerification(detect::VerifyMethod method, bool physics);
   // Whether best candidates the rules rejected are drawn (styled apart) or hidden.
   bool showRejected() const { return showRejected_; }
   void setShowRejected(bool show);
@@ -148,7 +156,9 @@ class DetectionController : public QObject {
   double scoreThreshold_ = -1e300;
   bool unsavedRun_ = false;
   bool showRejected_ = true;
-  detect::BlendMethod method_{};  // None, the first (declared opaque here: blend.h is not needed)
+  detect::BlendMethod method_{};   // None, the first (declared opaque here: blend.h is not needed)
+  detect::VerifyMethod verify_{};  // None, likewise
+  bool physics_ = false;
   long baseVersion_ = 1, nextVersion_ = 1;
   std::map<ViewKey, long> viewVersions_;
   QString modelsFolder_;

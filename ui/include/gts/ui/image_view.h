@@ -43,8 +43,11 @@ enum class ImageLayer {
   Hypotheses,    // hypothesis outlines by match status, missed ground truth, the selected
                  // hypothesis' tag
   Clusters,      // the detector's segmentation: each cluster's mask, tinted, numbered
+  // the global verification's solution (its kept hypotheses and the table) rendered minus
+  // observed depth, as Residual; grey where only one of them has depth (with a key)
+  SolutionResidual,
 };
-inline constexpr int kImageLayerCount = 7;
+inline constexpr int kImageLayerCount = 8;
 
 class ImageView : public QWidget {
   Q_OBJECT
@@ -132,6 +135,8 @@ class ImageView : public QWidget {
   int candidateLineCount() const { return int(candidateLines_.size()); }
   // The detector's clusters drawn by the Clusters layer (one path per cluster).
   int clusterCount() const { return int(clusterPaths_.size()); }
+  // Pixels the SolutionResidual layer colours (both depths, or one of them, known).
+  int solutionResidualPixels() const;
   const std::vector<Marker>& markers() const { return markers_; }
 
   // The instances' tags as last painted (widget coordinates): the tag, where its leader line

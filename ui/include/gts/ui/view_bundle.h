@@ -71,6 +71,9 @@ struct ViewBundle {
   // The built-in detector's explanation of the view (clusters, candidates, decisions); null for
   // imported results or a view it did not run on.
   std::shared_ptr<const detect::ViewDetections> detections;
+  // The global verification's solution rendered as it scored it - its kept hypotheses in front
+  // of the table - in metres (CV_32F, 0 where nothing); empty when the view was not verified.
+  cv::Mat solutionDepth;
 };
 
 }  // namespace gts::ui
