@@ -86,6 +86,7 @@ void GlobalVerifier::verify(const DetectionView& view, ViewDetections& d,
   cv::Rect region;
   for (std::size_t c = 0; c < d.clusters.size(); ++c) {
     const ClusterResult& r = d.clusters[c];
+    if (params_.declaredOnly && !r.decision.declared) continue;  // the rules' "no" stands
     std::vector<int> order(r.candidates.size());
     std::iota(order.begin(), order.end(), 0);
     std::vector<double> all;

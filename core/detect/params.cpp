@@ -148,6 +148,10 @@ DetectorParams parseDetectorParams(const std::string& text, const std::filesyste
             if (v != "delta1" && v != "delta2")
               throw Error("verification.reward must be \"delta1\" or \"delta2\"");
             base.verify.reward.kind = v == "delta1" ? RewardKind::Delta1 : RewardKind::Delta2;
+          } else if (name == "clusters") {
+            if (v != "all" && v != "declared")
+              throw Error("verification.clusters must be \"all\" or \"declared\"");
+            base.verify.declaredOnly = v == "declared";
           } else if (name == "physics") {
             if (!v.is_boolean()) throw Error("verification.physics must be true or false");
             base.verify.physics = v.get<bool>();
@@ -156,7 +160,7 @@ DetectorParams parseDetectorParams(const std::string& text, const std::filesyste
                                   [&](const Field& x) { return name == x.key; });
             if (f == fields.end())
               throw Error("unknown parameter \"verification." + name +
-                          "\" (known in verification: method, reward, physics, " +
+                          "\" (known in verification: method, reward, physics, clusters, " +
                           knownKeys(fields) + ")");
             assign(*f, v, source, "verification." + name);
           }
@@ -226,7 +230,8 @@ std::string detectorParamsJson(const DetectorParams& params) {
   nlohmann::json verification = {
       {"method", toString(p.verify.method)},
       {"reward", p.verify.reward.kind == RewardKind::Delta1 ? "delta1" : "delta2"},
-      {"physics", p.verify.physics}};
+      {"physics", p.verify.physics},
+      {"clusters", p.verify.declaredOnly ? "declared" : "all"}};
   for (const Field& f : verifyFields(p))
     std::visit(
         [&](auto* v) {

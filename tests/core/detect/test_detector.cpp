@@ -207,6 +207,27 @@ TEST(Detector, TheGlobalVerificationDecidesTheView) {
   EXPECT_EQ(detector.detect(in).verification.solution, r.verification.solution);
 }
 
+TEST(Detector, VerifyingOnlyTheDeclaredClustersNeverDeclaresWhatTheRulesRejected) {
+  const auto d = openDataset(test::smallDetectDataset());
+  for (std::size_t v = 0; v < 2; ++v) {
+    const DetectionView in = detectionInput(*d, *d->view(0, v));
+    const ViewDetections rules = Detector(models()).detect(in);
+    DetectorParams p;
+    p.verify.method = VerifyMethod::Mcts;
+    p.verify.declaredOnly = true;
+    Detector detector(models(), p);
+    detector.setMeshes([&](int id) { return d->mesh(id); });
+    const ViewDetections r = detector.detect(in);
+    ASSERT_TRUE(r.verification.ran);
+    ASSERT_EQ(r.clusters.size(), rules.clusters.size());
+    for (std::size_t c = 0; c < r.clusters.size(); ++c)
+      if (!rules.clusters[c].decision.declared) {
+        EXPECT_FALSE(r.clusters[c].decision.declared) << "view " << v << " cluster " << c;
+        EXPECT_EQ(r.verification.solution[c], -1);
+      }
+  }
+}
+
 TEST(Detector, WithPhysicsTheKeptHypothesesRestOnTheTable) {
   const auto d = openDataset(test::smallDetectDataset());
   const DetectionView in = detectionInput(*d, *d->view(0, 0));

@@ -57,6 +57,7 @@ TEST(DetectorParams, MistakesAreRefusedByName) {
   expectRefused(R"({"verification": {"budget": 3}})", "top_k");
   expectRefused(R"({"split": {"max_objects": 0}})", "split.max_objects");
   expectRefused(R"({"verification": {"physics": 1}})", "true or false");
+  expectRefused(R"({"verification": {"clusters": "some"}})", "\"declared\"");
   expectRefused(R"({"physics": {"steps": -1}})", "physics.steps");
   expectRefused(R"({"physics": {"mass": 1}})", "anchor_force");
 }
@@ -64,10 +65,11 @@ TEST(DetectorParams, MistakesAreRefusedByName) {
 TEST(DetectorParams, TheVerificationAndTheSplitAreParameters) {
   const DetectorParams p = parseDetectorParams(
       R"({"verification": {"method": "mcts", "reward": "delta2", "tau": 0.03, "top_k": 3,
-          "iterations": 100, "refine_passes": 0, "physics": true}, "split": {"max_objects": 1},
+          "iterations": 100, "refine_passes": 0, "physics": true, "clusters": "declared"}, "split": {"max_objects": 1},
           "physics": {"steps": 30, "anchor_force": 0.5}})",
       "P.json");
   EXPECT_TRUE(p.verify.physics);
+  EXPECT_TRUE(p.verify.declaredOnly);
   EXPECT_EQ(p.verify.simulation.steps, 30);
   EXPECT_DOUBLE_EQ(p.verify.simulation.anchorForce, 0.5);
   EXPECT_EQ(p.verify.method, VerifyMethod::Mcts);
@@ -81,6 +83,7 @@ TEST(DetectorParams, TheVerificationAndTheSplitAreParameters) {
   EXPECT_EQ(detectorParamsJson(q), detectorParamsJson(p));
   EXPECT_EQ(q.verify.reward.kind, RewardKind::Delta2);
   EXPECT_TRUE(q.verify.physics);
+  EXPECT_TRUE(q.verify.declaredOnly);
   EXPECT_EQ(q.verify.simulation.steps, 30);
   // The defaults: no verification, delta1 at 1 cm (the paper on LINEMOD), 300 iterations.
   const DetectorParams d;

@@ -37,6 +37,10 @@ struct GlobalVerifyParams {
   // to its rules' r_color): the depth tells where an object is, not which one, and an imposter
   // or look-alike explains the depth as well as the object.
   double minColorRatio = 0;
+  // Which clusters the search may decide: every one with a plausible candidate (it may declare
+  // what the rules turned down), or only those the rules or blending declared (it may only
+  // leave out or swap: precision first).
+  bool declaredOnly = false;
   // Constrained physics (physics.h): each candidate solution is settled before its reward is
   // computed, and the chosen hypotheses take their settled poses.
   bool physics = false;
