@@ -61,10 +61,12 @@ GlobalVerifier::~GlobalVerifier() = default;
 
 namespace {
 
-// How sure the detector is of a candidate, in [0, 1]: with blending the logistic of its blended
-// score, else the mean share of the cluster's features its pose confirms per modality.
+// How sure the detector is of a candidate, in [0, 1]: the mean share of the cluster's features
+// its pose confirms per modality. Not the blended score: the ranking SVM's w . phi ranks the
+// candidates of a cluster but is no probability (on the default dataset every declared one is
+// above 3.7, above 0.97 through a logistic, so the augmentation would add back all of them); with
+// blending it chooses which candidates are offered.
 double confidenceOf(const CandidateResult& c, const ClusterResult& r) {
-  if (std::isfinite(c.blended)) return 1.0 / (1.0 + std::exp(-c.blended));
   double sum = 0;
   for (int m = 0; m < kModalities; ++m)
     sum += double(c.verification[std::size_t(m)]) / std::max(1, r.features[std::size_t(m)]);
@@ -89,11 +91,13 @@ void GlobalVerifier::verify(const DetectionView& view, ViewDetections& d,
     if (params_.declaredOnly && !r.decision.declared) continue;  // the rules' "no" stands
     std::vector<int> order(r.candidates.size());
     std::iota(order.begin(), order.end(), 0);
-    std::vector<double> all;
-    for (const CandidateResult& k : r.candidates)
+    std::vector<double> all, rank;
+    for (const CandidateResult& k : r.candidates) {
       all.push_back(confidenceOf(k, r));
+      rank.push_back(std::isfinite(k.blended) ? k.blended : all.back());
+    }
     std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return all[std::size_t(a)] > all[std::size_t(b)]; });
+                     [&](int a, int b) { return rank[std::size_t(a)] > rank[std::size_t(b)]; });
     for (int k : order)
       if (int(options[c].size()) < params_.topK &&
           impl_->meshOf.count(r.candidates[std::size_t(k)].objectId) &&

@@ -11,6 +11,7 @@
 #include "detect_data.h"
 #include "gts/common/error.h"
 #include "gts/detect/detector.h"
+#include "gts/detect/global_verify.h"
 #include "gts/detect/run.h"
 #include "gts/detect/training.h"
 
@@ -205,6 +206,42 @@ TEST(Detector, TheGlobalVerificationDecidesTheView) {
   EXPECT_GT(kept, 0);
   // The same view, the same solution.
   EXPECT_EQ(detector.detect(in).verification.solution, r.verification.solution);
+}
+
+// A high blended score is no licence: the ranking SVM's scores are no probabilities, and a
+// hypothesis the depth contradicts is left out however high it ranks (the augmentation once took
+// the logistic of the blended score for a confidence and added every one of them back).
+TEST(Detector, TheVerificationLeavesOutAHighlyBlendedHypothesisTheDepthContradicts) {
+  const auto d = openDataset(test::smallDetectDataset());
+  const DetectionView in = detectionInput(*d, *d->view(0, 0));
+  const Detector rules(models());
+  ViewDetections r = rules.detect(in);
+  int moved = -1;
+  for (std::size_t c = 0; c < r.clusters.size() && moved < 0; ++c)
+    if (r.clusters[c].decision.declared) moved = int(c);
+  ASSERT_GE(moved, 0);
+  for (ClusterResult& c : r.clusters)
+    for (CandidateResult& k : c.candidates)
+      k.blended = 10;
+  // The declared candidate of one cluster, a tenth nearer the camera than the sensor saw it (the
+  // same pixels, 7-9 cm off in depth); its colour check still passes, its other scores are low
+  // (so that its own confidence is no reason to add it back).
+  ClusterResult& off = r.clusters[std::size_t(moved)];
+  CandidateResult& wrong = off.candidates[std::size_t(off.decision.object)];
+  wrong.pose.translation() *= 0.9;
+  wrong.verification[0] = wrong.verification[2] = 0;
+  for (std::size_t k = 0; k < off.candidates.size(); ++k)
+    if (int(k) != off.decision.object) off.candidates[k].verification = {};  // no alternative
+  GlobalVerifyParams p;
+  p.method = VerifyMethod::Mcts;
+  p.minColorRatio = rules.params().rules.rColor;
+  const GlobalVerifier verifier(
+      models(), [&](int id) { return d->mesh(id); }, p);
+  verifier.verify(in, r);
+  ASSERT_TRUE(r.verification.ran);
+  EXPECT_EQ(r.verification.solution[std::size_t(moved)], -1);
+  EXPECT_FALSE(off.decision.declared);
+  EXPECT_EQ(off.decision.rule, Rule::VerificationLeftOut);
 }
 
 TEST(Detector, VerifyingOnlyTheDeclaredClustersNeverDeclaresWhatTheRulesRejected) {
