@@ -113,7 +113,7 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
         NullProgress quiet;
         const Evaluation e = evaluate(*dataset, instancesOf, willow[i]->hypotheses, options.match,
                                       LabelSet::Original, quiet, ViewScope::ViewsWithHypotheses);
-        poses.push_back({willow[i]->method, willow[i]->verify, willow[i]->physics,
+        poses.push_back({willow[i]->method, willow[i]->variant,
                          poseAccuracy(*dataset, instancesOf, willow[i]->hypotheses, e, part)});
       }
     }

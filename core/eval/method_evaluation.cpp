@@ -243,8 +243,9 @@ std::vector<MethodLabelResult> evaluateAsDetected(const Dataset& dataset,
                                   quiet, ViewScope::ViewsWithHypotheses);
     MethodLabelResult r;
     r.method = params.blending;
-    r.verify = params.verify.method;
-    r.physics = params.verify.method != detect::VerifyMethod::None && params.verify.physics;
+    const bool verified = params.verify.method != detect::VerifyMethod::None;
+    r.variant = {true, params.verify.method, verified && params.verify.physics,
+                 verified && params.verify.declaredOnly};
     r.labels = options.labelSets[l];
     r.total = e.total;
     r.bestOverall = setting;

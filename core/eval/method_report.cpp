@@ -63,11 +63,11 @@ std::string markdown(const std::vector<MethodLabelResult>& results,
   md << "# Evaluation of " << source << "\n\n"
      << "Thresholds chosen per scene by leave-one-out: each scene is scored with the setting that "
         "has the highest F on all the other scenes.\n\n";
-  if (std::any_of(results.begin(), results.end(), [](const MethodLabelResult& r) {
-        return r.verify != detect::VerifyMethod::None;
-      }))
-    md << "Rows with MCTS are runs made with the global verification, evaluated as they were "
-          "detected: the verification's decisions under the run's own thresholds.\n\n";
+  if (std::any_of(results.begin(), results.end(),
+                  [](const MethodLabelResult& r) { return r.variant.asDetected; }))
+    md << "Rows with MCTS, and those marked as detected, are runs evaluated as they were "
+          "detected: their own decisions (the global verification's, where it ran) under their "
+          "own thresholds.\n\n";
   md << "| Method | Precision | Recall | F-score | TP | FP | FN |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const MethodLabelResult& r : results)
@@ -131,34 +131,41 @@ const char* paperName(detect::BlendMethod method) {
   return method == detect::BlendMethod::None ? "no blending" : detect::toString(method);
 }
 
-std::string methodName(detect::BlendMethod method, detect::VerifyMethod verify, bool physics) {
+std::string methodName(detect::BlendMethod method, const RunVariant& v) {
   std::string name = paperName(method);
-  if (verify == detect::VerifyMethod::Mcts) name += physics ? " + MCTS + physics" : " + MCTS";
-  return name;
+  if (v.verify == detect::VerifyMethod::Mcts)
+    return name + (v.declaredOnly ? " + MCTS on the declared" : " + MCTS") +
+           (v.physics ? " + physics" : "");
+  return v.asDetected ? name + ", as detected" : name;
 }
 
 std::string methodName(const MethodLabelResult& r) {
-  return methodName(r.method, r.verify, r.physics);
+  return methodName(r.method, r.variant);
 }
 
 std::string methodName(const MethodPoseAccuracy& p) {
-  return methodName(p.method, p.verify, p.physics);
+  return methodName(p.method, p.variant);
 }
 
-std::string verificationKey(detect::VerifyMethod verify, bool physics) {
-  return std::string(detect::toString(verify)) +
-         (verify != detect::VerifyMethod::None && physics ? "+physics" : "");
+std::string verificationKey(const RunVariant& v) {
+  if (v.verify == detect::VerifyMethod::None) return "none";
+  return std::string(detect::toString(v.verify)) + (v.declaredOnly ? "-declared" : "") +
+         (v.physics ? "+physics" : "");
+}
+
+const char* thresholdsKey(const RunVariant& v) {
+  return v.asDetected ? "as-detected" : "leave-one-out";
 }
 
 std::string methodTableText(const std::vector<MethodLabelResult>& results) {
   std::ostringstream out;
   out.imbue(std::locale::classic());
-  out << std::left << std::setw(44) << "method" << std::right << std::setw(10) << "precision"
+  out << std::left << std::setw(60) << "method" << std::right << std::setw(10) << "precision"
       << std::setw(9) << "recall" << std::setw(9) << "F" << std::setw(7) << "TP" << std::setw(7)
       << "FP" << std::setw(7) << "FN"
       << "\n";
   for (const MethodLabelResult& r : results)
-    out << std::left << std::setw(44) << rowName(r) << std::right << std::setw(10)
+    out << std::left << std::setw(60) << rowName(r) << std::right << std::setw(10)
         << formatFixed(r.total.precision(), 4) << std::setw(9) << formatFixed(r.total.recall(), 4)
         << std::setw(9) << formatFixed(r.total.f1(), 4) << std::setw(7) << r.total.truePositives
         << std::setw(7) << r.total.falsePositives << std::setw(7) << r.total.falseNegatives << "\n";
@@ -168,14 +175,14 @@ std::string methodTableText(const std::vector<MethodLabelResult>& results) {
 std::string poseTableText(const std::vector<MethodPoseAccuracy>& poses) {
   std::ostringstream out;
   out.imbue(std::locale::classic());
-  out << std::left << std::setw(30) << "poses" << std::right << std::setw(6) << "TP" << std::setw(8)
+  out << std::left << std::setw(46) << "poses" << std::right << std::setw(6) << "TP" << std::setw(8)
       << "t mm" << std::setw(8) << "R deg" << std::setw(8) << "ADD" << std::setw(8) << "ADD-S"
       << std::setw(8) << "MSSD" << std::setw(8) << "MSPD" << std::setw(8) << "VSD20" << std::setw(8)
       << "AR" << std::setw(9) << "ADD.1d" << std::setw(9) << "ADDS.1d"
       << "\n";
   for (const MethodPoseAccuracy& p : poses) {
     const PoseSummary m = summaryOf(p.accuracy);
-    out << std::left << std::setw(30) << methodName(p) << std::right << std::setw(6)
+    out << std::left << std::setw(46) << methodName(p) << std::right << std::setw(6)
         << p.accuracy.truePositives.size() << std::setw(8) << formatFixed(1e3 * m.translation, 1)
         << std::setw(8) << formatFixed(m.rotation, 1) << std::setw(8) << formatFixed(1e3 * m.add, 1)
         << std::setw(8) << formatFixed(1e3 * m.adds, 1) << std::setw(8)
@@ -202,7 +209,8 @@ std::string methodReportJson(const std::vector<MethodLabelResult>& results,
         {{"labels", toString(r.labels)},
          {"label_set", paperName(r.labels)},
          {"method", detect::toString(r.method)},
-         {"verification", verificationKey(r.verify, r.physics)},
+         {"verification", verificationKey(r.variant)},
+         {"thresholds", thresholdsKey(r.variant)},
          {"leave_one_out", countsJson(r.total)},
          {"tuned_on_all",
           {{"setting", settingJson(r.bestOverall)}, {"counts", countsJson(r.bestOverallTotal)}}},
@@ -212,7 +220,8 @@ std::string methodReportJson(const std::vector<MethodLabelResult>& results,
   for (const MethodPoseAccuracy& p : poses) {
     const PoseSummary m = summaryOf(p.accuracy);
     poseRows.push_back({{"method", detect::toString(p.method)},
-                        {"verification", verificationKey(p.verify, p.physics)},
+                        {"verification", verificationKey(p.variant)},
+                        {"thresholds", thresholdsKey(p.variant)},
                         {"true_positives", p.accuracy.truePositives.size()},
                         {"targets", p.accuracy.targets},
                         {"median",
@@ -251,40 +260,43 @@ void writeMethodReport(const std::filesystem::path& folder,
   writeTextAtomically(staged.path() / "report.md", markdown(results, poses, source));
   std::ostringstream poseRows;
   poseRows.imbue(std::locale::classic());
-  poseRows
-      << "method,verification,scene_id,im_id,obj_id,translation_m,rotation_deg,add_m,adds_m,mssd_m,"
-         "mspd_px,vsd_20mm,diameter_m\n";
+  poseRows << "method,verification,thresholds,scene_id,im_id,obj_id,translation_m,rotation_deg,add_"
+              "m,adds_m,mssd_m,"
+              "mspd_px,vsd_20mm,diameter_m\n";
   for (const MethodPoseAccuracy& p : poses)
     for (const TruePositivePose& t : p.accuracy.truePositives) {
       const PoseErrors& e = t.errors;
-      poseRows << detect::toString(p.method) << "," << verificationKey(p.verify, p.physics) << ","
-               << t.sceneId << "," << t.viewId << "," << t.objectId << ","
-               << formatFixed(e.translation, 6) << "," << formatFixed(e.rotationDeg, 4) << ","
-               << formatFixed(e.add, 6) << "," << formatFixed(e.adds, 6) << ","
-               << formatFixed(e.mssd, 6) << "," << formatFixed(e.mspd, 3) << ","
-               << formatFixed(e.vsd20, 4) << "," << formatFixed(e.diameter, 6) << "\n";
+      poseRows << detect::toString(p.method) << "," << verificationKey(p.variant) << ","
+               << thresholdsKey(p.variant) << "," << t.sceneId << "," << t.viewId << ","
+               << t.objectId << "," << formatFixed(e.translation, 6) << ","
+               << formatFixed(e.rotationDeg, 4) << "," << formatFixed(e.add, 6) << ","
+               << formatFixed(e.adds, 6) << "," << formatFixed(e.mssd, 6) << ","
+               << formatFixed(e.mspd, 3) << "," << formatFixed(e.vsd20, 4) << ","
+               << formatFixed(e.diameter, 6) << "\n";
     }
   writeTextAtomically(staged.path() / "poses.csv", poseRows.str());
   std::ostringstream methods, scenes;
   methods.imbue(std::locale::classic());
   scenes.imbue(std::locale::classic());
-  methods << "label_set,method,verification,precision,recall,f,tp,fp,fn,ignored\n";
-  scenes << "label_set,method,verification,scene_id,r_color,blend_threshold,precision,recall,f,tp,"
+  methods << "label_set,method,verification,thresholds,precision,recall,f,tp,fp,fn,ignored\n";
+  scenes << "label_set,method,verification,thresholds,scene_id,r_color,blend_threshold,precision,"
+            "recall,f,tp,"
             "fp,fn\n";
   for (const MethodLabelResult& r : results) {
     methods << paperName(r.labels) << "," << detect::toString(r.method) << ","
-            << verificationKey(r.verify, r.physics) << "," << formatFixed(r.total.precision(), 6)
-            << "," << formatFixed(r.total.recall(), 6) << "," << formatFixed(r.total.f1(), 6) << ","
-            << r.total.truePositives << "," << r.total.falsePositives << ","
-            << r.total.falseNegatives << "," << r.total.ignored << "\n";
+            << verificationKey(r.variant) << "," << thresholdsKey(r.variant) << ","
+            << formatFixed(r.total.precision(), 6) << "," << formatFixed(r.total.recall(), 6) << ","
+            << formatFixed(r.total.f1(), 6) << "," << r.total.truePositives << ","
+            << r.total.falsePositives << "," << r.total.falseNegatives << "," << r.total.ignored
+            << "\n";
     for (const SceneChoice& s : r.scenes)
       scenes << paperName(r.labels) << "," << detect::toString(r.method) << ","
-             << verificationKey(r.verify, r.physics) << "," << s.sceneId << ","
-             << formatFixed(s.setting.rColor, 4) << "," << formatFixed(s.setting.blendThreshold, 6)
-             << "," << formatFixed(s.counts.precision(), 6) << ","
-             << formatFixed(s.counts.recall(), 6) << "," << formatFixed(s.counts.f1(), 6) << ","
-             << s.counts.truePositives << "," << s.counts.falsePositives << ","
-             << s.counts.falseNegatives << "\n";
+             << verificationKey(r.variant) << "," << thresholdsKey(r.variant) << "," << s.sceneId
+             << "," << formatFixed(s.setting.rColor, 4) << ","
+             << formatFixed(s.setting.blendThreshold, 6) << ","
+             << formatFixed(s.counts.precision(), 6) << "," << formatFixed(s.counts.recall(), 6)
+             << "," << formatFixed(s.counts.f1(), 6) << "," << s.counts.truePositives << ","
+             << s.counts.falsePositives << "," << s.counts.falseNegatives << "\n";
   }
   writeTextAtomically(staged.path() / "methods.csv", methods.str());
   writeTextAtomically(staged.path() / "scenes.csv", scenes.str());

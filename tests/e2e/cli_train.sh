@@ -74,7 +74,7 @@ expect_exit 0 "$CLI" eval "$D" --results "$WORK/p.csv" --with "$WORK/v.csv" --wi
 expect_in "$WORK/out" "Willow-Vis [no blending + MCTS]"
 expect_in "$WORK/out" "Willow-Vis [no blending + MCTS + physics]"
 expect_in "$WORK/out" "no blending + MCTS + physics"
-grep -q "Willow-Vis,none,mcts+physics," "$WORK/vreport/methods.csv" || fail "verified rows not in methods.csv"
+grep -q "Willow-Vis,none,mcts+physics,as-detected," "$WORK/vreport/methods.csv" || fail "verified rows not in methods.csv"
 expect_exit 1 "$CLI" eval "$D" --results "$WORK/p.csv" --with "$WORK/missing.csv" --quiet
 expect_in "$WORK/err" "missing.json"
 

@@ -231,8 +231,8 @@ void EvaluationController::evaluate() {
             const Evaluation e =
                 gts::evaluate(*dataset, instancesOf, r.hypotheses, options.match,
                               LabelSet::Original, quiet, ViewScope::ViewsWithHypotheses);
-            report->poses.push_back({r.method, r.verify, r.physics,
-                                     poseAccuracy(*dataset, instancesOf, r.hypotheses, e, part)});
+            report->poses.push_back(
+                {r.method, r.variant, poseAccuracy(*dataset, instancesOf, r.hypotheses, e, part)});
           }
         } else {
           report->methodsNote =

@@ -112,8 +112,10 @@ TEST(MethodEvaluation, StoredClustersDecidedAgainMatchTheDetectorAndAddUp) {
   const auto asDetected = evaluateAsDetected(*dataset, instancesOf, run, options, progress);
   ASSERT_EQ(asDetected.size(), 3u);
   for (const MethodLabelResult& r : asDetected) {
-    EXPECT_EQ(r.verify, detect::VerifyMethod::Mcts);
-    EXPECT_TRUE(r.physics);
+    EXPECT_TRUE(r.variant.asDetected);
+    EXPECT_EQ(r.variant.verify, detect::VerifyMethod::Mcts);
+    EXPECT_TRUE(r.variant.physics);
+    EXPECT_FALSE(r.variant.declaredOnly);
     EXPECT_EQ(r.total, evaluate(*dataset, run.hypotheses(), options.match, r.labels, progress,
                                 ViewScope::ViewsWithHypotheses)
                            .total);
@@ -128,8 +130,17 @@ TEST(MethodEvaluation, StoredClustersDecidedAgainMatchTheDetectorAndAddUp) {
   writeMethodReport(dir / "both", both, {}, {}, "test", false);
   std::ifstream methodsCsv(dir / "both" / "methods.csv");
   const std::string csv((std::istreambuf_iterator<char>(methodsCsv)), {});
-  EXPECT_NE(csv.find("Willow-Vis,none,mcts+physics,"), std::string::npos) << csv;
-  EXPECT_NE(csv.find("Willow-Vis,blending+mf,none,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("Willow-Vis,none,mcts+physics,as-detected,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("Willow-Vis,blending+mf,none,leave-one-out,"), std::string::npos) << csv;
+  // A run as detected without verification, and one deciding only the declared clusters, have
+  // names of their own.
+  RunVariant plain{true, detect::VerifyMethod::None, false, false};
+  EXPECT_EQ(methodName(detect::BlendMethod::Scores, plain), "blending, as detected");
+  EXPECT_EQ(methodName(detect::BlendMethod::Scores, RunVariant{}), "blending");
+  RunVariant declared{true, detect::VerifyMethod::Mcts, true, true};
+  EXPECT_EQ(methodName(detect::BlendMethod::None, declared),
+            "no blending + MCTS on the declared + physics");
+  EXPECT_EQ(verificationKey(declared), "mcts-declared+physics");
 }
 
 }  // namespace

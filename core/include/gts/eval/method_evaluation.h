@@ -36,12 +36,19 @@ struct CurvePoint {
   Counts counts;
 };
 
+// How a row's detections were decided: the stored scores decided again under thresholds chosen
+// by leave-one-out, or a run as it was detected (evaluateAsDetected) - with the global
+// verification it was made with, if any.
+struct RunVariant {
+  bool asDetected = false;
+  detect::VerifyMethod verify = detect::VerifyMethod::None;
+  bool physics = false;       // with verify: the solutions settled
+  bool declaredOnly = false;  // with verify: only the declared clusters decided
+};
+
 struct MethodLabelResult {
   detect::BlendMethod method = detect::BlendMethod::None;
-  // The global verification the run was made with (evaluateAsDetected); None for the rows the
-  // stored scores are decided again for.
-  detect::VerifyMethod verify = detect::VerifyMethod::None;
-  bool physics = false;
+  RunVariant variant;
   LabelSet labels = LabelSet::Original;
   std::vector<SceneChoice> scenes;  // scenes the run covers, dataset order
   Counts total;                     // leave-one-out: each scene with its own choice
@@ -89,7 +96,7 @@ std::vector<MethodLabelResult> evaluateMethods(const Dataset& dataset,
 // A run evaluated as it was detected, one result per label set: its own decisions under its own
 // thresholds (the r_color it learnt from the training views, its blend threshold), nothing tuned
 // on the test views. For a run made with the global verification, whose decisions the stored
-// scores cannot remake. The result's method, verify and physics are the run's; no curve.
+// scores cannot remake. The result's method and variant are the run's; no curve.
 std::vector<MethodLabelResult> evaluateAsDetected(const Dataset& dataset,
                                                   const InstancesOf& instancesOf,
                                                   const detect::DetectionRun& run,

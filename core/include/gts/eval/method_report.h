@@ -17,8 +17,7 @@ namespace gts {
 // The pose accuracy of one method's true positives (under the Willow labels).
 struct MethodPoseAccuracy {
   detect::BlendMethod method = detect::BlendMethod::None;
-  detect::VerifyMethod verify = detect::VerifyMethod::None;
-  bool physics = false;
+  RunVariant variant;
   PoseAccuracy accuracy;
 };
 
@@ -26,12 +25,15 @@ struct MethodPoseAccuracy {
 const char* paperName(LabelSet labels);
 // "no blending", "blending", "blending+mf".
 const char* paperName(detect::BlendMethod method);
-// The method with its verification: "blending", "blending + MCTS", "no blending + MCTS + physics".
-std::string methodName(detect::BlendMethod method, detect::VerifyMethod verify, bool physics);
+// The method with how it was run: "blending", "blending + MCTS", "no blending + MCTS + physics",
+// "no blending + MCTS on the declared + physics", "blending, as detected".
+std::string methodName(detect::BlendMethod method, const RunVariant& variant);
 std::string methodName(const MethodLabelResult& r);
 std::string methodName(const MethodPoseAccuracy& p);
-// For files: "none", "mcts", "mcts+physics".
-std::string verificationKey(detect::VerifyMethod verify, bool physics);
+// For files: "none", "mcts", "mcts+physics", "mcts-declared", "mcts-declared+physics".
+std::string verificationKey(const RunVariant& variant);
+// For files: "leave-one-out" or "as-detected".
+const char* thresholdsKey(const RunVariant& variant);
 
 // Aligned rows "Willow-Vis [blending+mf]  0.9882  0.8982  0.9386  (TP FP FN)".
 std::string methodTableText(const std::vector<MethodLabelResult>& results);
