@@ -16,6 +16,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev
   libbullet-dev libbullet-extras-dev
+  parallel
   liblinear-dev
   clang libclang-rt-14-dev llvm
   xvfb xauth imagemagick

@@ -8,6 +8,7 @@
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
 #include "gts/dataset/dataset.h"
+#include "gts/dataset/shard.h"
 #include "gts/detect/blend.h"
 #include "gts/detect/breakdown.h"
 #include "gts/detect/params.h"
@@ -21,7 +22,7 @@ namespace gts::cli {
 
 void addDetectCommand(CLI::App& app, int& exitCode) {
   struct Args {
-    std::string dataset, models, out, params, blending, verify;
+    std::string dataset, models, out, params, blending, verify, shard;
     std::optional<double> blendThreshold;
     std::vector<int> scenes;
     int threads = 0;
@@ -36,6 +37,9 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--out,-o", args->out, "Results file RESULTS.csv (RESULTS.json beside it)")
       ->required();
   cmd->add_option("--scenes", args->scenes, "Only these scene ids");
+  cmd->add_option("--shard", args->shard,
+                  "K/N: only every N-th of the scenes, from the K-th (gtstudio-cli merge joins "
+                  "the N shards' results into the whole run's)");
   cmd->add_option("--params", args->params,
                   "JSON file overriding detector parameters (the paper's values are the "
                   "defaults; unknown keys are an error)");
@@ -84,14 +88,20 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
         }
       });
 
+    const Shard shard = args->shard.empty() ? Shard{} : parseShard(args->shard);
     std::vector<detect::ViewIndex> items;
     const std::set<int> wanted(args->scenes.begin(), args->scenes.end());
+    detect::DetectionRun run;
+    run.shard = shard;
     for (std::size_t s = 0; s < dataset->scenes().size(); ++s) {
       if (!wanted.empty() && !wanted.count(dataset->scenes()[s].id)) continue;
+      const bool mine = inShard(run.runSceneIds.size(), shard);
+      run.runSceneIds.push_back(dataset->scenes()[s].id);
+      if (!mine) continue;
+      run.shardSceneIds.push_back(dataset->scenes()[s].id);
       for (std::size_t v = 0; v < dataset->scenes()[s].views.size(); ++v)
         items.push_back({s, v});
     }
-    detect::DetectionRun run;
     run.models = args->models;
     run.dataset = args->dataset;
     run.paramsJson = detect::detectorParamsJson(detector.params());
@@ -124,6 +134,10 @@ void addDetectCommand(CLI::App& app, int& exitCode) {
               << " best candidates rejected) in " << formatFixed(seconds, 1) << " s ("
               << formatFixed(items.empty() ? 0.0 : seconds / double(items.size()), 2)
               << " s per view)\nwrote " << csv.string() << " and " << json.string() << "\n";
+    if (!shard.whole())
+      std::cout << "shard " << toString(shard) << ": " << run.shardSceneIds.size() << " of "
+                << run.runSceneIds.size() << " scenes (gtstudio-cli merge detect joins the "
+                << shard.count << " shards)\n";
     for (const std::string& f : failures)
       std::cerr << "error: " << f << "\n";
     exitCode = failures.empty() ? kOk : kIncomplete;

@@ -20,5 +20,6 @@ void addExportCommand(CLI::App& app, int& exitCode);
 void addSensorStatsCommand(CLI::App& app, int& exitCode);
 void addTrainCommand(CLI::App& app, int& exitCode);
 void addDetectCommand(CLI::App& app, int& exitCode);
+void addMergeCommand(CLI::App& app, int& exitCode);
 
 }  // namespace gts::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   addSensorStatsCommand(app, exitCode);
   addTrainCommand(app, exitCode);
   addDetectCommand(app, exitCode);
+  addMergeCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

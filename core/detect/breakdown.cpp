@@ -5,6 +5,7 @@
 #include <limits>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "gts/common/error.h"
 #include "gts/io/atomic_file.h"
@@ -112,7 +113,9 @@ json viewJson(int sceneId, int viewId, const ViewDetections& d) {
       candidates.push_back(candidateJson(k));
     const int best = r.decision.object;
     clusters.push_back(
-        {{"pixels", seg.pixels.size()},
+        // The mask's pixels (it closes small gaps in the cluster's points), which is what a
+        // cluster read back has: a file written again from what was read is the same file.
+        {{"pixels", seg.mask.empty() ? int(seg.pixels.size()) : cv::countNonZero(seg.mask)},
          {"mask_runs", maskRuns(seg.mask)},
          {"centroid_m", {seg.centroid.x(), seg.centroid.y(), seg.centroid.z()}},
          {"extent_m", {seg.extent.x(), seg.extent.y(), seg.extent.z()}},
@@ -280,9 +283,16 @@ void writeDetectionRun(const std::filesystem::path& csv, const DetectionRun& run
       {"tolerances",
        {{"sift", run.tolerances[0]}, {"color", run.tolerances[1]}, {"shape", run.tolerances[2]}}},
       {"views", views}};
+  json out = doc;
+  // Only a shard says so: a single run's file stays as it was.
+  if (!run.shard.whole())
+    out["shard"] = {{"index", run.shard.index},
+                    {"count", run.shard.count},
+                    {"scenes", run.shardSceneIds},
+                    {"run_scenes", run.runSceneIds}};
   writeBopResults(csv, run.hypotheses());
   // Compact: with indentation the file is twice the size (inliers and mask runs are long arrays).
-  writeTextAtomically(breakdownFileOf(csv), doc.dump() + "\n");
+  writeTextAtomically(breakdownFileOf(csv), out.dump() + "\n");
 }
 
 DetectionRun readDetectionBreakdown(const std::filesystem::path& file) {
@@ -305,12 +315,70 @@ DetectionRun readDetectionBreakdown(const std::filesystem::path& file) {
       const DetectionRun::ViewKey key{v.at("scene_id").get<int>(), v.at("im_id").get<int>()};
       run.views[key] = std::make_shared<const ViewDetections>(viewFrom(v));
     }
+    if (doc.contains("shard")) {
+      const json& sh = doc["shard"];
+      run.shard = {sh.at("index").get<int>(), sh.at("count").get<int>()};
+      if (run.shard.count < 1 || run.shard.index < 1 || run.shard.index > run.shard.count)
+        throw std::runtime_error("its shard is not K of N with 1 <= K <= N");
+      run.shardSceneIds = sh.at("scenes").get<std::vector<int>>();
+      run.runSceneIds = sh.at("run_scenes").get<std::vector<int>>();
+    }
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {
     throw Error(file, std::string("cannot read the detection breakdown: ") + e.what());
   }
   return run;
+}
+
+DetectionRun mergeDetectionShards(
+    const std::vector<std::pair<std::filesystem::path, DetectionRun>>& shards) {
+  if (shards.empty()) throw Error("merge: no shards given");
+  const auto& [firstFile, first] = shards.front();
+  const int count = first.shard.count;
+  if (first.shard.whole())
+    throw Error(firstFile, "is not a shard (detect --shard K/N writes shards)");
+  std::map<int, std::filesystem::path> seen;
+  std::map<int, int> sceneOwner;
+  DetectionRun merged;
+  merged.models = first.models;
+  merged.dataset = first.dataset;
+  merged.paramsJson = first.paramsJson;
+  merged.tolerances = first.tolerances;
+  for (const auto& [file, run] : shards) {
+    auto differs = [&](const std::string& what) {
+      throw Error(file, "is not a shard of the same run as " + firstFile.string() + " (" + what +
+                            " differ)");
+    };
+    if (run.shard.whole()) throw Error(file, "is not a shard (detect --shard K/N writes shards)");
+    if (run.shard.count != count) differs("shard counts");
+    if (run.runSceneIds != first.runSceneIds) differs("the run's scenes");
+    if (run.models != first.models) differs("models");
+    if (run.dataset != first.dataset) differs("datasets");
+    if (run.paramsJson != first.paramsJson || run.tolerances != first.tolerances)
+      differs("detector parameters");
+    if (run.shardSceneIds != shardScenes(run.runSceneIds, run.shard))
+      throw Error(file, "lists scenes that are not those of shard " + toString(run.shard));
+    const auto [at, fresh] = seen.emplace(run.shard.index, file);
+    if (!fresh)
+      throw Error(file,
+                  "is shard " + toString(run.shard) + " again (as " + at->second.string() + ")");
+    for (int id : run.shardSceneIds)
+      sceneOwner[id] = run.shard.index;
+    for (const auto& [key, d] : run.views) {
+      const auto owner = sceneOwner.find(key.first);
+      if (owner == sceneOwner.end() || owner->second != run.shard.index)
+        throw Error(file, "holds scene " + std::to_string(key.first) + ", which is not in shard " +
+                              toString(run.shard));
+      merged.views[key] = d;
+    }
+  }
+  for (int k = 1; k <= count; ++k)
+    if (!seen.count(k))
+      throw Error("merge: shard " + std::to_string(k) + "/" + std::to_string(count) +
+                  " is missing (given: " + std::to_string(seen.size()) + " of " +
+                  std::to_string(count) + ")");
+  return merged;
 }
 
 }  // namespace gts::detect

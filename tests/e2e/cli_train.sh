@@ -31,6 +31,31 @@ expect_exit 0 "$CLI" score "$D" --results "$WORK/res.csv"
 expect_in "$WORK/out" "views evaluated: 2 of 2 - the views the detection ran on"
 # A run on one scene is scored on that scene's views alone (its breakdown lists them): it used
 # to count every object of the other scene as missed, as --all-views still does.
+# --shard K/N: every N-th scene; merge joins the shards into the whole run's results (the same
+# rows and breakdown but for the measured times), and refuses a missing or repeated shard.
+expect_exit 0 "$CLI" detect "$D" --models "$M" --out "$WORK/s1.csv" --shard 1/2 --quiet
+expect_in "$WORK/out" "shard 1/2: 1 of 2 scenes"
+expect_exit 0 "$CLI" detect "$D" --models "$M" --out "$WORK/s2.csv" --shard 2/2 --quiet
+expect_exit 1 "$CLI" merge detect "$WORK/s1.csv" --out "$WORK/m.csv"
+expect_in "$WORK/err" "shard 2/2 is missing"
+expect_exit 1 "$CLI" merge detect "$WORK/s1.csv" "$WORK/s1.csv" --out "$WORK/m.csv"
+expect_in "$WORK/err" "again"
+[ ! -e "$WORK/m.csv" ] || fail "merge wrote output despite a refusal"
+expect_exit 0 "$CLI" merge detect "$WORK/s2.csv" "$WORK/s1.csv" --out "$WORK/m.csv"
+expect_in "$WORK/out" "merged 2 shards (2 views)"
+untimed_csv() { cut -d, -f1-6 "$1"; }
+untimed_json() { sed -E 's/"seconds":(\{[^}]*\}|[-0-9.e+]+)//g' "$1"; }
+[ "$(untimed_csv "$WORK/m.csv")" = "$(untimed_csv "$WORK/res.csv")" ] || fail "merged CSV differs from the whole run's"
+[ "$(untimed_json "$WORK/m.json")" = "$(untimed_json "$WORK/res.json")" ] || fail "merged breakdown differs from the whole run's"
+# The same shards run by GNU parallel, two at once (the README's one-liner), merged the same.
+command -v parallel >/dev/null || fail "GNU parallel is not installed (packaging/install-deps.sh)"
+expect_exit 0 parallel --will-cite --halt now,fail=1 -j2 "$CLI" detect "$D" --models "$M" \
+  --out "$WORK/par{}.csv" --shard {}/2 --quiet ::: 1 2
+expect_exit 0 "$CLI" merge detect "$WORK"/par*.csv --out "$WORK/pm.csv"
+[ "$(untimed_csv "$WORK/pm.csv")" = "$(untimed_csv "$WORK/res.csv")" ] || fail "parallel-merged CSV differs"
+[ "$(untimed_json "$WORK/pm.json")" = "$(untimed_json "$WORK/res.json")" ] || fail "parallel-merged breakdown differs"
+expect_exit 1 "$CLI" detect "$D" --models "$M" --out "$WORK/s3.csv" --shard 3/2 --quiet
+expect_in "$WORK/err" "1 <= K <= N"
 expect_exit 0 "$CLI" detect "$D" --models "$M" --out "$WORK/one.csv" --scenes 1 --quiet
 grep -qE '^detected [0-9]+ objects in 1 view' "$WORK/out" || fail "detect --scenes summary"
 expect_exit 0 "$CLI" score "$D" --results "$WORK/one.csv" --quiet

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "gts/dataset/hypothesis.h"
+#include "gts/dataset/shard.h"
 #include "gts/detect/detector.h"
 
 namespace gts::detect {
@@ -24,6 +25,10 @@ struct DetectionRun {
   std::array<double, kModalities> tolerances{};
   using ViewKey = std::pair<int, int>;  // (sceneId, viewId)
   std::map<ViewKey, std::shared_ptr<const ViewDetections>> views;
+  // A shard's run (detect --shard K/N): which shard, the scenes it was given and the scenes the
+  // whole run covers (in their order); shard.whole() for a run of everything.
+  Shard shard;
+  std::vector<int> shardSceneIds, runSceneIds;
 
   // The hypotheses of every view (toHypotheses), as the results CSV holds them.
   HypothesisSet hypotheses() const;
@@ -36,5 +41,12 @@ std::filesystem::path breakdownFileOf(const std::filesystem::path& csv);
 void writeDetectionRun(const std::filesystem::path& csv, const DetectionRun& run);
 // Reads a breakdown file. Throws gts::Error naming the file and what is wrong with it.
 DetectionRun readDetectionBreakdown(const std::filesystem::path& json);
+
+// The shards of one run (each read from its file) as the single run that would have detected
+// them all: the same views, models, dataset and parameters, no shard. Refuses, naming the files,
+// shards of different runs (count, scenes, models, dataset, parameters), a shard given twice, a
+// missing shard, and a shard holding views of scenes not its own.
+DetectionRun mergeDetectionShards(
+    const std::vector<std::pair<std::filesystem::path, DetectionRun>>& shards);
 
 }  // namespace gts::detect
