@@ -47,11 +47,13 @@ GlobalVerifier::GlobalVerifier(const ModelSet& models, const VerifyMeshOf& meshO
     }
     if (mesh && !mesh->triangles.empty()) {
       impl_->meshOf[o.objectId] = impl_->renderer.addMesh(mesh);
-      if (params_.physics) impl_->partsOf[o.objectId] = ConvexParts{};
-      if (params_.physics) meshes.push_back({o.objectId, mesh});
+      if (params_.physics) {
+        impl_->partsOf[o.objectId] = ConvexParts{};  // filled below, one object per task
+        meshes.push_back({o.objectId, mesh});
+      }
     }
   }
-  // The decompositions once per model set, an object per task.
+  // The decompositions once per model set.
   parallelFor(0, meshes.size(), [&](std::size_t i) {
     impl_->partsOf.at(meshes[i].first) = decompose(*meshes[i].second, params_.simulation);
   });
@@ -117,16 +119,13 @@ void GlobalVerifier::verify(const DetectionView& view, ViewDetections& d,
                     region.width + 2 * params_.margin, region.height + 2 * params_.margin);
   cv::Mat observed;  // the cloud's z; DepthReward takes NaN for no measurement
   cv::extractChannel(view.cloud, observed, 2);
-  DepthReward reward(impl_->renderer, view.camera, observed,
-                     d.segmentation.hasPlane ? std::optional(d.segmentation.plane) : std::nullopt,
-                     region, params_.reward);
+  const std::optional<Eigen::Vector4d> plane =
+      d.segmentation.hasPlane ? std::optional(d.segmentation.plane) : std::nullopt;
+  DepthReward reward(impl_->renderer, view.camera, observed, plane, region, params_.reward);
   // Without physics a hypothesis is rendered once at its pose; with it, settled (alone, and
   // with the hypotheses it can touch) before it is rendered.
   std::optional<SettledReward> settled;
-  if (params_.physics)
-    settled.emplace(reward,
-                    d.segmentation.hasPlane ? std::optional(d.segmentation.plane) : std::nullopt,
-                    params_.simulation);
+  if (params_.physics) settled.emplace(reward, plane, params_.simulation);
   std::vector<std::vector<int>> handles(d.clusters.size());
   for (std::size_t c = 0; c < d.clusters.size(); ++c)
     for (int k : options[c]) {

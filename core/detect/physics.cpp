@@ -248,15 +248,15 @@ std::vector<Eigen::Isometry3d> settle(const std::vector<PhysicsBody>& bodies,
       return x->confidence > y->confidence;
     });
     if (int(order.size()) > params.anchors) order.resize(std::size_t(params.anchors));
-    const double weight = mass * params.gravity * kScale;
+    // Without a table there is no gravity; the anchors' forces still scale with standard weight.
+    const double weight = mass * (plane ? params.gravity : 9.81) * kScale;
     for (const Anchor* a : order) {
       if (a->confidence <= 0) continue;
       const Eigen::Vector3d inBody = s.modelInBody * a->model * kScale;
       auto c = std::make_unique<btPoint2PointConstraint>(*s.body, bt(inBody));
       c->setPivotB(bt(Eigen::Vector3d(a->scene * kScale)));
       // The solver works in impulses: force x time step.
-      const double force = std::clamp(a->confidence, 0.0, 1.0) * params.anchorForce *
-                           (plane ? weight : mass * 9.81 * kScale);
+      const double force = std::clamp(a->confidence, 0.0, 1.0) * params.anchorForce * weight;
       c->m_setting.m_impulseClamp = btScalar(force * params.timeStep);
       c->m_setting.m_tau = 0.3f;
       world.addConstraint(c.get(), true);

@@ -50,6 +50,7 @@ const Setup& setup() {
     for (const ObjectSpec& o : ctx.catalogue()) {
       s->meshOf[o.id] = s->renderer.addMesh(o.mesh);
       s->meshes[o.id] = o.mesh;
+      s->partsOf[o.id] = detect::decompose(*o.mesh);  // what the verifier does once per model set
     }
     return s;
   }();
@@ -110,10 +111,7 @@ ViewHypotheses hypothesesOf(const Setup& s, const View& view, std::mt19937& rng)
 }
 
 void runVerification(benchmark::State& state, bool physics) {
-  Setup& s = const_cast<Setup&>(setup());
-  if (physics && s.partsOf.empty())
-    for (const auto& [id, mesh] : s.meshes)
-      s.partsOf[id] = detect::decompose(*mesh);
+  const Setup& s = setup();
   std::mt19937 rng(5);
   double searchSeconds = 0, evalSeconds = 0, prepareSeconds = 0, fullSeconds = 0;
   int mostConfidentTrue = 0, fullEvaluations = 0, simulations = 0;

@@ -58,10 +58,7 @@ void ImageView::setBundle(std::shared_ptr<const ViewBundle> bundle,
                             : computeHypothesisMasks(*bundle_);
     o->hypothesisMasks = std::move(hypothesisMasks);
     o->fill = detail::makeFillImage(*bundle_, size);
-    o->residual = detail::makeResidualImage(*bundle_, size, residualRange_, &o->residualPixels);
-    o->solutionResidual =
-        detail::makeDepthResidualImage(bundle_->solutionDepth, bundle_->view->depth, size,
-                                       residualRange_, true, &o->solutionResidualPixels);
+    detail::makeResidualImages(*bundle_, size, residualRange_, *o);
     o->instances = detail::makeInstanceOverlays(*bundle_, size, objectNames_);
     o->labelCover = detail::makeLabelCover(*bundle_, size);
     o->hypotheses =
@@ -124,13 +121,8 @@ void ImageView::setResidualRange(double metres) {
 }
 
 void ImageView::rebuildResidual() {
-  if (bundle_ && bundle_->view) {
-    overlays_->residual = detail::makeResidualImage(*bundle_, imageSize(), residualRange_,
-                                                    &overlays_->residualPixels);
-    overlays_->solutionResidual =
-        detail::makeDepthResidualImage(bundle_->solutionDepth, bundle_->view->depth, imageSize(),
-                                       residualRange_, true, &overlays_->solutionResidualPixels);
-  }
+  if (bundle_ && bundle_->view)
+    detail::makeResidualImages(*bundle_, imageSize(), residualRange_, *overlays_);
   rebuildComposite();
   update();
 }

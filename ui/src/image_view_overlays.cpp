@@ -189,6 +189,12 @@ QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range, int
                                 false, pixels);
 }
 
+void makeResidualImages(const ViewBundle& bundle, QSize size, double range, ImageOverlays& o) {
+  o.residual = makeResidualImage(bundle, size, range, &o.residualPixels);
+  o.solutionResidual = makeDepthResidualImage(bundle.solutionDepth, bundle.view->depth, size, range,
+                                              true, &o.solutionResidualPixels);
+}
+
 QColor oneSidedColor() {
   return QColor(70, 70, 70);
 }

@@ -85,6 +85,9 @@ QImage makeResidualImage(const ViewBundle& bundle, QSize size, double range, int
 // reward counts against a solution).
 QImage makeDepthResidualImage(const cv::Mat& rendered, const cv::Mat& observed, QSize size,
                               double range, bool oneSided, int* pixels = nullptr);
+// Both residual layers of `bundle` (the labels' and the verification's) into `o`, with their pixel
+// counts; `bundle.view` must be set.
+void makeResidualImages(const ViewBundle& bundle, QSize size, double range, ImageOverlays& o);
 // The colour of the one-sided pixels, shared with the legend.
 QColor oneSidedColor();
 std::vector<InstanceOverlay> makeInstanceOverlays(const ViewBundle& bundle, QSize size,
