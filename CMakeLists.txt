@@ -55,6 +55,7 @@ add_subdirectory(app)
 if(GTS_BUILD_GUI)
   add_subdirectory(ui)
 endif()
+include(GtsPackaging)
 
 if(GTS_BUILD_TESTS)
   enable_testing()

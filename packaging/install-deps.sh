@@ -17,9 +17,11 @@ packages=(
   libtbb-dev
   libbullet-dev libbullet-extras-dev
   parallel
+  slurm-wlm munge
   liblinear-dev
   clang libclang-rt-14-dev llvm
   xvfb xauth imagemagick
+  help2man desktop-file-utils appstream libxml2-utils dpkg-dev
   fonts-dejavu-core
   locales
 )

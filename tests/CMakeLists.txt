@@ -37,6 +37,16 @@ add_subdirectory(e2e)
 if(GTS_BUILD_GUI)
   add_subdirectory(ui)
 endif()
+# The Debian package of this build (both programs, so only with the GUI; man pages need help2man).
+if(GTS_BUILD_GUI AND HELP2MAN_PROGRAM)
+  add_test(NAME package_deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check_deb.sh
+                                    ${PROJECT_BINARY_DIR})
+  set_tests_properties(package_deb PROPERTIES LABELS package TIMEOUT 600)
+endif()
+# packaging/slurm on a single-node Slurm this test starts (root; slurm-wlm and munge).
+add_test(NAME slurm_e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_e2e.sh
+                                $<TARGET_FILE:gtstudio-cli> ${CMAKE_CURRENT_BINARY_DIR}/slurm_e2e)
+set_tests_properties(slurm_e2e PROPERTIES LABELS slurm TIMEOUT 900 RUN_SERIAL TRUE)
 if(GTS_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "gts/annotate/project.h"
 #include "gts/common/numbers.h"
+#include "gts/dataset/shard.h"
 #include "gts/export/export.h"
 #include "gts/io/open_dataset.h"
 #include "stderr_progress.h"
@@ -57,7 +58,7 @@ void printSummary(const ExportReport& r, const std::string& from) {
 
 void addExportCommand(CLI::App& app, int& exitCode) {
   struct Args {
-    std::string dataset, out, project, format = "all", rule = "occluder-aware";
+    std::string dataset, out, project, format = "all", rule = "occluder-aware", shard;
     double deltaMm = 15.0;
     bool force = false, noRecompute = false, quiet = false;
   };
@@ -85,9 +86,13 @@ void addExportCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--delta", args->deltaMm, "Depth tolerance in mm (BOP: 15)")
       ->check(CLI::Range(0.1, 1000.0))
       ->capture_default_str();
+  cmd->add_option("--shard", args->shard,
+                  "Export only shard K of N: every N-th scene from the K-th, and every model "
+                  "(merge export joins the shards' folders into the whole export)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
     ExportOptions o;
+    if (!args->shard.empty()) o.shard = parseShard(args->shard);
     o.willow = args->format != "bop";
     o.bop = args->format != "willow";
     o.force = args->force;
@@ -114,6 +119,8 @@ void addExportCommand(CLI::App& app, int& exitCode) {
     progress.done();
     printSummary(report, args->dataset + (project ? " with the corrections of " + args->project
                                                   : std::string(" (no project)")));
+    if (!o.shard.whole())
+      std::printf("shard:      %s (merge export joins the shards)\n", toString(o.shard).c_str());
     exitCode = kOk;
     if (o.recomputeVisibility && report.keptInstances > 0) {
       std::fprintf(stderr,

@@ -23,7 +23,8 @@ bool parseResolution(const std::string& text, int& w, int& h) {
 
 void addSynthCommand(CLI::App& app, int& exitCode) {
   struct Args {
-    std::string out, preset = "default", format = "willow", textures, trainRes, sensor = "kinect";
+    std::string out, preset = "default", format = "willow", textures, trainRes, sensor = "kinect",
+                     shard;
     std::uint64_t seed = 1;
     int objects = -1, scenes = -1, views = -1;
     bool force = false, quiet = false;
@@ -53,9 +54,13 @@ void addSynthCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--train-resolution", args->trainRes, "Training view size, e.g. 1280x1024");
   cmd->add_flag("--force", args->force,
                 "Replace a non-empty output folder once the new dataset is complete");
+  cmd->add_option("--shard", args->shard,
+                  "Generate only shard K of N: every N-th scene and object from the K-th, each as "
+                  "the whole run makes it (merge synth joins the shards into the whole dataset)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
     SynthOptions o = SynthOptions::preset(args->preset);
+    if (!args->shard.empty()) o.shard = parseShard(args->shard);
     o.seed = args->seed;
     if (args->objects > 0) o.objects = args->objects;
     if (args->scenes > 0) o.scenes = args->scenes;
@@ -72,6 +77,8 @@ void addSynthCommand(CLI::App& app, int& exitCode) {
     std::cout << "wrote " << args->out << " (" << toString(o.format) << "): " << s.objects
               << " objects, " << s.scenes << " scenes, " << s.views << " views, " << s.instances
               << " instances (" << s.fullyOccluded << " fully occluded)\n";
+    if (!o.shard.whole())
+      std::cout << "shard " << toString(o.shard) << " (merge synth joins the shards)\n";
     for (const std::string& n : s.notes)
       std::cout << "note: " << n << "\n";
     exitCode = kOk;

@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "gts/common/numbers.h"
+#include "gts/dataset/shard.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/open_dataset.h"
 #include "gts/visibility/accuracy.h"
@@ -96,7 +97,7 @@ void printAccuracy(const AccuracyReport& a) {
 
 void addVisibilityCommand(CLI::App& app, int& exitCode) {
   struct Args {
-    std::string dataset, rule = "occluder-aware", report;
+    std::string dataset, rule = "occluder-aware", report, shard;
     double deltaMm = 15.0;
     int threads = 0, fillRadius = 16;
     double grazingDeg = 75.0;
@@ -144,11 +145,19 @@ void addVisibilityCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--review-margin", args->margin,
                   "Also flag fractions this close to a threshold for review (0 = off)")
       ->capture_default_str();
+  cmd->add_option("--shard", args->shard,
+                  "Compute only shard K of N: every N-th scene from the K-th (merge visibility "
+                  "joins the shards' JSON reports into the whole run's report)");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   cmd->callback([args, &exitCode]() {
     const std::filesystem::path report = args->report;
     if (!report.empty() && report.extension() != ".csv" && report.extension() != ".json")
       throw Error(report, "a report must be a .csv or .json file");
+    const Shard shard = args->shard.empty() ? Shard{} : parseShard(args->shard);
+    if (!shard.whole() && report.extension() != ".json")
+      throw Error("visibility --shard " + args->shard +
+                  ": a shard needs --report FILE.json, which merge visibility reads (the merge "
+                  "writes the CSV)");
     // Checked before the (long) run, and the file is replaced atomically after it.
     if (!report.empty() && !args->force && std::filesystem::exists(report))
       throw Error(report, "exists already (use --force to replace it)");
@@ -167,19 +176,29 @@ void addVisibilityCommand(CLI::App& app, int& exitCode) {
     o.policy.validate();
 
     auto dataset = openDataset(args->dataset);
+    ReportShard part{shard, {}, {}};
+    for (const SceneInfo& s : dataset->scenes())
+      part.runScenes.push_back(s.id);
+    if (!shard.whole()) {
+      part.shardScenes = shardScenes(part.runScenes, shard);
+      o.onlyScenes = part.shardScenes;
+    }
     StderrProgress progress(args->quiet);
     const DatasetVisibility result = computeDatasetVisibility(*dataset, o, progress);
     progress.done();
     const AccuracyReport accuracy = scoreAccuracy(result);
     printSummary(*dataset, result);
+    if (!shard.whole())
+      std::cout << "shard:        " << toString(shard) << ", " << part.shardScenes.size() << " of "
+                << part.runScenes.size() << " scenes\n";
     if (accuracy.instances > 0)
       printAccuracy(accuracy);
     else
       std::cout << "accuracy:     not scored (the dataset has no visible fractions of its own)\n";
     if (!report.empty()) {
       writeTextAtomically(report, report.extension() == ".csv"
-                                      ? visibilityReportCsv(*dataset, result)
-                                      : visibilityReportJson(*dataset, result, accuracy));
+                                      ? visibilityReportCsv(sceneNamesOf(*dataset), result)
+                                      : visibilityReportJson(*dataset, result, accuracy, part));
       std::cout << "report:       " << report.string() << "\n";
     }
     exitCode = kOk;

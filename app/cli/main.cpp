@@ -8,10 +8,14 @@
 
 int main(int argc, char** argv) {
   using namespace gts::cli;
+  // Named, so that help (and the man page made from it) says gtstudio-cli, not argv[0].
   CLI::App app{
-      "GT Studio command line: synthesize, inspect and convert RGB-D object-instance "
-      "datasets (Willow/Challenge TUW layout, BOP, folders of PCD clouds)."};
-  app.set_version_flag("--version", "gtstudio-cli 0.1.0");
+      "GT Studio command line: generate, inspect, convert, relabel (visibility), score and "
+      "export RGB-D object-instance datasets (Willow/Challenge TUW layout, BOP, folders of PCD "
+      "clouds); train, run and evaluate the detector. Batch jobs split over machines with "
+      "--shard K/N and merge.",
+      "gtstudio-cli"};
+  app.set_version_flag("--version", "gtstudio-cli " GTS_VERSION);
   app.require_subcommand(1);
   int exitCode = kOk;
   addSynthCommand(app, exitCode);

@@ -26,10 +26,6 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
-const std::string& sceneName(const Dataset& d, const ViewResult& v) {
-  return d.scenes()[v.sceneIndex].name;
-}
-
 nlohmann::json ruleJson(const RuleAccuracy& a) {
   auto binary = [](const BinaryCounts& b) {
     return nlohmann::json{{"accuracy", b.accuracy()},
@@ -51,7 +47,15 @@ nlohmann::json ruleJson(const RuleAccuracy& a) {
 
 }  // namespace
 
-std::string visibilityReportCsv(const Dataset& dataset, const DatasetVisibility& result) {
+std::vector<std::string> sceneNamesOf(const Dataset& dataset) {
+  std::vector<std::string> names;
+  for (const SceneInfo& s : dataset.scenes())
+    names.push_back(s.name);
+  return names;
+}
+
+std::string visibilityReportCsv(const std::vector<std::string>& sceneNames,
+                                const DatasetVisibility& result) {
   std::ostringstream out;
   out.imbue(std::locale::classic());  // no digit grouping, whatever the global locale
   out << "scene,scene_name,view,object,k,source_fraction,bop_fraction,occluder_aware_fraction";
@@ -63,7 +67,7 @@ std::string visibilityReportCsv(const Dataset& dataset, const DatasetVisibility&
          "review_reason\n";
   for (const ViewResult& v : result.views) {
     for (const InstanceResult& i : v.instances) {
-      out << v.sceneId << "," << quoted(sceneName(dataset, v)) << "," << v.viewId << ","
+      out << v.sceneId << "," << quoted(sceneNames.at(v.sceneIndex)) << "," << v.viewId << ","
           << i.objectId << "," << i.instanceIndex << ","
           << (i.sourceFraction ? fixed(*i.sourceFraction) : "") << ",";
       if (i.computed) {
@@ -87,29 +91,55 @@ std::string visibilityReportCsv(const Dataset& dataset, const DatasetVisibility&
   return out.str();
 }
 
+nlohmann::json accuracyJson(const AccuracyReport& accuracy) {
+  return {{"instances", accuracy.instances},
+          {"bop", ruleJson(accuracy.bop)},
+          {"occluder_aware", ruleJson(accuracy.occluderAware)},
+          {"review",
+           {{"flagged", accuracy.review.flagged},
+            {"label_errors", accuracy.review.labelErrors},
+            {"flagged_errors", accuracy.review.flaggedErrors},
+            {"recall", accuracy.review.recall()},
+            {"share", accuracy.review.share()}}},
+          {"targets_met",
+           {{"mae", accuracy.maeMet()},
+            {"fully_occluded", accuracy.fullyOccludedMet()},
+            {"willow20", accuracy.willow20Met()},
+            {"review_recall", accuracy.reviewRecallMet()},
+            {"review_share", accuracy.reviewShareMet()}}}};
+}
+
 std::string visibilityReportJson(const Dataset& dataset, const DatasetVisibility& result,
-                                 const AccuracyReport& accuracy) {
+                                 const AccuracyReport& accuracy, const ReportShard& shard) {
+  const std::vector<std::string> sceneNames = sceneNamesOf(dataset);
   nlohmann::json deltas = nlohmann::json::array();
   for (double d : result.options.sensitivityDeltas)
     deltas.push_back(d * 1000);
   nlohmann::json rows = nlohmann::json::array();
   for (const ViewResult& v : result.views) {
     for (const InstanceResult& i : v.instances) {
-      nlohmann::json row = {{"scene", v.sceneId},        {"scene_name", sceneName(dataset, v)},
-                            {"view", v.viewId},          {"object", i.objectId},
-                            {"k", i.instanceIndex},      {"computed", i.computed},
-                            {"source_fraction", nullptr}};
+      nlohmann::json row = {
+          {"scene", v.sceneId},        {"scene_name", sceneNames.at(v.sceneIndex)},
+          {"view", v.viewId},          {"object", i.objectId},
+          {"k", i.instanceIndex},      {"computed", i.computed},
+          {"source_fraction", nullptr}};
       if (i.sourceFraction) row["source_fraction"] = *i.sourceFraction;
       if (i.computed) {
         row["bop_fraction"] = i.bop.visibFract;
         row["occluder_aware_fraction"] = i.occluderAwareFraction;
+        row["fraction"] = i.fraction;
         row["fraction_at_delta"] = i.fractionAtDelta;
         row["px_count_all"] = i.bop.pxCountAll;
         row["px_count_valid"] = i.bop.pxCountValid;
         row["px_count_visib"] = i.bop.pxCountVisib;
         row["px_occluded_by_labelled"] = i.pxOccludedByLabelled;
         row["px_occluded_by_unlabelled"] = i.pxOccludedByUnlabelled;
+        row["px_visible"] = i.pxVisible;
         row["px_no_depth"] = i.pxNoDepth;
+        row["px_no_depth_occluded"] = i.pxNoDepthOccluded;
+        row["px_no_depth_grazing"] = i.pxNoDepthGrazing;
+        row["px_no_depth_shadow"] = i.pxNoDepthShadow;
+        row["px_no_depth_uncertain"] = i.pxNoDepthUncertain;
         row["auto_label"] = toString(i.autoLabel);
         row["needs_review"] = i.needsReview;
         row["review_reason"] = i.reviewReason;
@@ -127,6 +157,8 @@ std::string visibilityReportJson(const Dataset& dataset, const DatasetVisibility
                       {"rule", toString(result.options.rule)},
                       {"delta_mm", result.options.delta * 1000},
                       {"sensitivity_deltas_mm", deltas},
+                      {"fill_radius", result.options.fillRadius},
+                      {"grazing_deg", result.options.grazingDeg},
                       {"policy", policy},
                       {"views", result.views.size()},
                       {"instances_computed", result.instanceCount()},
@@ -134,22 +166,13 @@ std::string visibilityReportJson(const Dataset& dataset, const DatasetVisibility
                       {"seconds", result.seconds},
                       {"notes", result.notes},
                       {"instances", rows}};
-  if (accuracy.instances > 0)
-    j["accuracy"] = {{"instances", accuracy.instances},
-                     {"bop", ruleJson(accuracy.bop)},
-                     {"occluder_aware", ruleJson(accuracy.occluderAware)},
-                     {"review",
-                      {{"flagged", accuracy.review.flagged},
-                       {"label_errors", accuracy.review.labelErrors},
-                       {"flagged_errors", accuracy.review.flaggedErrors},
-                       {"recall", accuracy.review.recall()},
-                       {"share", accuracy.review.share()}}},
-                     {"targets_met",
-                      {{"mae", accuracy.maeMet()},
-                       {"fully_occluded", accuracy.fullyOccludedMet()},
-                       {"willow20", accuracy.willow20Met()},
-                       {"review_recall", accuracy.reviewRecallMet()},
-                       {"review_share", accuracy.reviewShareMet()}}}};
+  if (accuracy.instances > 0) j["accuracy"] = accuracyJson(accuracy);
+  // Only a shard says so (and lists its scenes): a single run's report stays as it was.
+  if (!shard.shard.whole())
+    j["shard"] = {{"index", shard.shard.index},
+                  {"count", shard.shard.count},
+                  {"scenes", shard.shardScenes},
+                  {"run_scenes", shard.runScenes}};
   return j.dump(2) + "\n";
 }
 

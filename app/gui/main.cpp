@@ -5,6 +5,7 @@
 #include <QCommandLineParser>
 #include <QDir>
 #include <QFileInfo>
+#include <QIcon>
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QSurfaceFormat>
@@ -20,7 +21,10 @@ int main(int argc, char** argv) {
   gts::ui::Application app(argc, argv);
   QApplication::setApplicationName("gtstudio");
   QApplication::setOrganizationName("gtstudio");
-  QApplication::setApplicationVersion("0.1.0");
+  QApplication::setApplicationVersion(GTS_VERSION);
+  // The installed menu entry and icon (packaging/linux) are found by this id.
+  QGuiApplication::setDesktopFileName("org.gtstudio.GTStudio");
+  QApplication::setWindowIcon(QIcon::fromTheme("org.gtstudio.GTStudio"));
 
   QCommandLineParser parser;
   parser.setApplicationDescription("GT Studio: inspect and correct RGB-D dataset ground truth");

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "gts/common/error.h"
+#include "gts/common/numbers.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/bop_results.h"
 
@@ -333,51 +334,33 @@ DetectionRun readDetectionBreakdown(const std::filesystem::path& file) {
 
 DetectionRun mergeDetectionShards(
     const std::vector<std::pair<std::filesystem::path, DetectionRun>>& shards) {
-  if (shards.empty()) throw Error("merge: no shards given");
-  const auto& [firstFile, first] = shards.front();
-  const int count = first.shard.count;
-  if (first.shard.whole())
-    throw Error(firstFile, "is not a shard (detect --shard K/N writes shards)");
-  std::map<int, std::filesystem::path> seen;
-  std::map<int, int> sceneOwner;
+  std::vector<ShardRecord> records;
+  for (const auto& [file, run] : shards) {
+    std::string parameters = run.paramsJson;
+    for (double t : run.tolerances)
+      parameters += " " + formatGeneral(t, 17);
+    records.push_back(
+        {file,
+         run.shard,
+         run.runSceneIds,
+         run.shardSceneIds,
+         {{"models", run.models}, {"datasets", run.dataset}, {"detector parameters", parameters}}});
+  }
+  const std::map<int, int> owner = checkShardSet(records);
+  const DetectionRun& first = shards.front().second;
   DetectionRun merged;
   merged.models = first.models;
   merged.dataset = first.dataset;
   merged.paramsJson = first.paramsJson;
   merged.tolerances = first.tolerances;
-  for (const auto& [file, run] : shards) {
-    auto differs = [&](const std::string& what) {
-      throw Error(file, "is not a shard of the same run as " + firstFile.string() + " (" + what +
-                            " differ)");
-    };
-    if (run.shard.whole()) throw Error(file, "is not a shard (detect --shard K/N writes shards)");
-    if (run.shard.count != count) differs("shard counts");
-    if (run.runSceneIds != first.runSceneIds) differs("the run's scenes");
-    if (run.models != first.models) differs("models");
-    if (run.dataset != first.dataset) differs("datasets");
-    if (run.paramsJson != first.paramsJson || run.tolerances != first.tolerances)
-      differs("detector parameters");
-    if (run.shardSceneIds != shardScenes(run.runSceneIds, run.shard))
-      throw Error(file, "lists scenes that are not those of shard " + toString(run.shard));
-    const auto [at, fresh] = seen.emplace(run.shard.index, file);
-    if (!fresh)
-      throw Error(file,
-                  "is shard " + toString(run.shard) + " again (as " + at->second.string() + ")");
-    for (int id : run.shardSceneIds)
-      sceneOwner[id] = run.shard.index;
+  for (const auto& [file, run] : shards)
     for (const auto& [key, d] : run.views) {
-      const auto owner = sceneOwner.find(key.first);
-      if (owner == sceneOwner.end() || owner->second != run.shard.index)
+      const auto at = owner.find(key.first);
+      if (at == owner.end() || at->second != run.shard.index)
         throw Error(file, "holds scene " + std::to_string(key.first) + ", which is not in shard " +
                               toString(run.shard));
       merged.views[key] = d;
     }
-  }
-  for (int k = 1; k <= count; ++k)
-    if (!seen.count(k))
-      throw Error("merge: shard " + std::to_string(k) + "/" + std::to_string(count) +
-                  " is missing (given: " + std::to_string(seen.size()) + " of " +
-                  std::to_string(count) + ")");
   return merged;
 }
 

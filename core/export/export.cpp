@@ -9,13 +9,16 @@
 #include <memory>
 
 #include "change_recorder.h"
+#include "change_summary_json.h"
 #include "corrected_view.h"
+#include "export_facts.h"
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
 #include "gts/common/parallel.h"
 #include "gts/io/atomic_file.h"
 #include "gts/io/bop_format.h"
 #include "gts/io/convert.h"
+#include "gts/io/shard_folder.h"
 #include "gts/io/staged_folder.h"
 #include "gts/io/willow_format.h"
 #include "link_tree.h"
@@ -78,36 +81,6 @@ View groundTruthOnly(const View& v) {
   return out;
 }
 
-// What changes.md says about where the export came from and how it was made.
-std::vector<std::string> preamble(const AnnotationDocument& doc, const ExportOptions& o,
-                                  const ExportReport& r) {
-  const Dataset& d = doc.dataset();
-  const Corrections& c = doc.corrections();
-  std::vector<std::string> lines;
-  lines.push_back("Source: `" + d.root().string() + "` (" + d.format() + "), " +
-                  std::to_string(d.scenes().size()) + " scenes, " + std::to_string(r.views) +
-                  " views.");
-  lines.push_back(c.empty()
-                      ? std::string("Corrections: none (the source's ground truth).")
-                      : "Corrections: " + std::to_string(c.instances.size()) + " instance edits, " +
-                            std::to_string(c.rejected.size()) + " rejected hypotheses, " +
-                            std::to_string(c.log.size()) + " change-log entries.");
-  const LabelPolicy& p = o.visibility.policy;
-  lines.push_back(
-      o.recomputeVisibility
-          ? "Visibility: recomputed at the corrected poses, rule " +
-                std::string(toString(o.visibility.rule)) + ", delta " +
-                formatGeneral(o.visibility.delta * 1e3, 6) +
-                " mm; auto labels: fully occluded below " + formatGeneral(p.fullyOccludedBelow, 6) +
-                ", partial below " + formatGeneral(p.partialBelow, 6) + "; Willow-20 from " +
-                formatGeneral(p.twentyThreshold, 6) + "; " + std::to_string(r.computedInstances) +
-                " instances computed, " + std::to_string(r.keptInstances) + " kept as they were."
-          : std::string("Visibility: not recomputed (the document's fractions and labels)."));
-  for (const std::string& n : r.notes)
-    lines.push_back("Note: " + n);
-  return lines;
-}
-
 }  // namespace
 
 bool inExportedLabelSet(const GtInstance& instance, LabelSet set, double twentyThreshold) {
@@ -158,8 +131,19 @@ ExportReport exportCorrected(const AnnotationDocument& doc, const fs::path& out,
     full.add(bop.get());
   }
 
+  // A shard exports every N-th scene from the K-th (and every model, alike in every shard).
+  const auto& scenes = dataset.scenes();
+  std::vector<int> runScenes, shardScenes;
+  std::size_t views = 0;
+  for (std::size_t s = 0; s < scenes.size(); ++s) {
+    runScenes.push_back(scenes[s].id);
+    if (inShard(s, options.shard)) {
+      shardScenes.push_back(scenes[s].id);
+      views += scenes[s].views.size();
+    }
+  }
   // + the index files and links, + the change summary
-  const std::size_t steps = modelPartCount(dataset) + dataset.viewCount() + 2;
+  const std::size_t steps = modelPartCount(dataset) + views + 2;
   std::size_t done = 0;
   auto step = [&](const std::string& stage) {
     progress.throwIfCancelled();
@@ -169,8 +153,8 @@ ExportReport exportCorrected(const AnnotationDocument& doc, const fs::path& out,
 
   detail::ChangeRecorder recorder(doc);
   const double twentyAt = options.visibility.policy.twentyThreshold;
-  const auto& scenes = dataset.scenes();
   for (std::size_t s = 0; s < scenes.size(); ++s) {
+    if (!inShard(s, options.shard)) continue;
     for (std::size_t v = 0; v < scenes[s].views.size(); ++v) {
       step("view " + std::to_string(v + 1) + "/" + std::to_string(scenes[s].views.size()) +
            " of scene " + scenes[s].name);
@@ -222,9 +206,25 @@ ExportReport exportCorrected(const AnnotationDocument& doc, const fs::path& out,
 
   step("writing the change summary");
   report.summary = recorder.summary();
+  const detail::ExportFacts facts = detail::exportFacts(doc, options, report);
   writeTextAtomically(root / ExportLayout::kChangesMd,
-                      report.summary.toMarkdown(preamble(doc, options, report)));
+                      report.summary.toMarkdown(detail::preambleLines(facts)));
   writeTextAtomically(root / ExportLayout::kChangesCsv, report.summary.toCsv());
+  if (!options.shard.whole()) {
+    ShardManifest m;
+    m.kind = "export";
+    m.record = {{}, options.shard, runScenes, shardScenes, {}};
+    // What every shard of one export shares: its source, corrections and settings (the text of
+    // changes.md says them all) and its formats.
+    m.record.sameInEveryShard = {{"sources", facts.source},
+                                 {"corrections", facts.corrections},
+                                 {"settings", facts.visibility + (options.willow ? " willow" : "") +
+                                                  (options.bop ? " bop" : "")}};
+    m.summary = nlohmann::json{{"facts", detail::exportFactsJson(facts)},
+                               {"changes", detail::changeSummaryJson(report.summary)}}
+                    .dump();
+    writeShardManifest(root, m);
+  }
 
   // The last point at which a cancel leaves nothing behind.
   progress.throwIfCancelled();

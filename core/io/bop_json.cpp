@@ -2,6 +2,8 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <locale>
+#include <sstream>
 
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
@@ -116,6 +118,19 @@ json translationMmJson(const Eigen::Isometry3d& pose) {
   double r[9], t[3];
   poseToBop(pose, r, t);
   return json(std::vector<double>(t, t + 3));
+}
+
+std::string dumpIndex(const std::map<int, json>& entries) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());  // no digit grouping, whatever the global locale
+  out << "{";
+  bool first = true;
+  for (const auto& [id, value] : entries) {
+    out << (first ? "\n  \"" : ",\n  \"") << id << "\": " << value.dump();
+    first = false;
+  }
+  out << (first ? "}\n" : "\n}\n");
+  return out.str();
 }
 
 }  // namespace gts::bop

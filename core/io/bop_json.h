@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -39,5 +40,8 @@ Eigen::Isometry3d pose(const json& obj, const char* rKey, const char* tKey,
 // JSON arrays of a pose in BOP units (rotation row-major, translation mm).
 json rotationJson(const Eigen::Isometry3d& pose);
 json translationMmJson(const Eigen::Isometry3d& pose);
+
+// A BOP index file ({"id": value, ...} in id order, one entry per line), as BOP's own files are.
+std::string dumpIndex(const std::map<int, json>& entries);
 
 }  // namespace gts::bop

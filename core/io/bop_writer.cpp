@@ -36,19 +36,6 @@ json bboxJson(const Eigen::Vector4i& b) {
 }
 
 // BOP toolkit style: one image id per line, ids in numeric order, compact values.
-std::string dumpIndex(const std::map<int, json>& entries) {
-  std::ostringstream out;
-  out.imbue(std::locale::classic());  // no digit grouping, whatever the global locale
-  out << "{";
-  bool first = true;
-  for (const auto& [id, value] : entries) {
-    out << (first ? "\n  \"" : ",\n  \"") << id << "\": " << value.dump();
-    first = false;
-  }
-  out << (first ? "}\n" : "\n}\n");
-  return out.str();
-}
-
 // The scene_gt_info record of one instance (see the policy in bop_format.h).
 json gtInfoJson(const GtInstance& inst) {
   json info = json::object();
@@ -235,7 +222,7 @@ class BopWriter : public DatasetWriter {
     for (const auto& [id, scene] : train_)
       writeScene(root_ / "train" / id6(id), scene, false);
     if (!modelsInfo_.empty())
-      writeTextAtomically(root_ / "models" / "models_info.json", dumpIndex(modelsInfo_));
+      writeTextAtomically(root_ / "models" / "models_info.json", bop::dumpIndex(modelsInfo_));
     if (firstCamera_ && uniformSize_) {
       const CameraIntrinsics& k = *firstCamera_;
       const json camera = {{"cx", k.cx},
@@ -301,9 +288,9 @@ class BopWriter : public DatasetWriter {
   }
 
   static void writeScene(const fs::path& folder, const SceneFiles& scene, bool withInfo) {
-    writeTextAtomically(folder / "scene_camera.json", dumpIndex(scene.camera));
-    writeTextAtomically(folder / "scene_gt.json", dumpIndex(scene.gt));
-    if (withInfo) writeTextAtomically(folder / "scene_gt_info.json", dumpIndex(scene.info));
+    writeTextAtomically(folder / "scene_camera.json", bop::dumpIndex(scene.camera));
+    writeTextAtomically(folder / "scene_gt.json", bop::dumpIndex(scene.gt));
+    if (withInfo) writeTextAtomically(folder / "scene_gt_info.json", bop::dumpIndex(scene.info));
   }
 
   fs::path root_;

@@ -9,8 +9,10 @@
 
 #include "gts/common/error.h"
 #include "gts/common/parallel.h"
+#include "gts/io/shard_folder.h"
 #include "gts/io/staged_folder.h"
 #include "gts/synth/generator.h"
+#include "gts/synth/synth_shards.h"
 
 namespace gts {
 
@@ -44,6 +46,16 @@ SynthOptions SynthOptions::preset(const std::string& name) {
     return o;
   }
   throw Error("unknown synth preset \"" + name + "\" (expected default, small or demo)");
+}
+
+std::string describeSettings(const SynthOptions& o) {
+  auto n = [](auto v) { return std::to_string(v); };
+  return "seed " + n(o.seed) + ", objects " + n(o.objects) + ", imposters " + n(o.imposters) +
+         ", scenes " + n(o.scenes) + ", views " + n(o.viewsPerScene) + ", objects per scene " +
+         n(o.minObjectsPerScene) + "-" + n(o.maxObjectsPerScene) + ", training views " +
+         n(o.trainingViews) + " at " + n(o.trainWidth) + "x" + n(o.trainHeight) + ", test " +
+         n(o.testWidth) + "x" + n(o.testHeight) + ", sensor " + o.sensor + ", textures '" +
+         o.texturesDir.string() + "', format " + toString(o.format);
 }
 
 namespace synth {
@@ -93,16 +105,25 @@ SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesyste
   validate(options);
   progress.report(0.0, "making objects and textures");
   SynthContext ctx(options);
+  // A shard lays out only its scenes; each scene has its own random stream, so it is the same
+  // scene as in the whole run.
   std::vector<SceneLayout> layouts;
-  for (int s = 0; s < options.scenes; ++s)
-    layouts.push_back(layoutScene(options, ctx.catalogue(), s));
+  std::vector<int> runScenes;
+  for (int s = 0; s < options.scenes; ++s) {
+    runScenes.push_back(s + 1);  // layoutScene's scene ids
+    if (inShard(std::size_t(s), options.shard))
+      layouts.push_back(layoutScene(options, ctx.catalogue(), s));
+  }
+  std::vector<int> objects;
+  for (int i = 0; i < options.objects; ++i)
+    if (inShard(std::size_t(i), options.shard)) objects.push_back(i);
   progress.throwIfCancelled();
 
   // Progress in units of one 640 x 480 render.
   const double trainUnit = double(options.trainWidth) * options.trainHeight / (640.0 * 480.0);
   const double testUnit = 1.5 * double(options.testWidth) * options.testHeight / (640.0 * 480.0);
   double total = 0.05 * (options.objects + options.imposters) +
-                 options.objects * options.trainingViews * trainUnit;
+                 double(objects.size()) * options.trainingViews * trainUnit;
   for (const auto& l : layouts)
     total += testUnit * static_cast<double>(l.cameraToScene.size());
   double done = 0.05 * (options.objects + options.imposters);
@@ -118,7 +139,7 @@ SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesyste
   writer->setGravity(Eigen::Vector3d(0, 0, -1));
   SynthSummary summary;
 
-  for (int i = 0; i < options.objects; ++i) {
+  for (int i : objects) {
     const ObjectSpec& spec = ctx.catalogue()[i];
     ObjectModel model;
     model.id = spec.id;
@@ -174,6 +195,17 @@ SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesyste
   }
   progress.throwIfCancelled();
   writer->finish();
+  if (!options.shard.whole()) {
+    ShardManifest m;
+    m.kind = "synth";
+    m.record.shard = options.shard;
+    m.record.runScenes = runScenes;
+    for (const SceneLayout& l : layouts)
+      m.record.shardScenes.push_back(l.sceneId);
+    m.record.sameInEveryShard = {{"settings", describeSettings(options)}};
+    m.summary = synthSummaryJson(summary);
+    writeShardManifest(staged.path(), m);
+  }
   progress.throwIfCancelled();
   staged.commit();
   summary.notes = staged.notes();

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "gts/common/error.h"
@@ -198,9 +199,11 @@ DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
   progress.throwIfCancelled();
 
   std::vector<ViewTask> tasks;
+  const std::set<int> only(options.onlyScenes.begin(), options.onlyScenes.end());
   for (std::size_t s = 0; s < dataset.scenes().size(); ++s)
-    for (std::size_t v = 0; v < dataset.scenes()[s].views.size(); ++v)
-      tasks.push_back({s, v});
+    if (only.empty() || only.count(dataset.scenes()[s].id))
+      for (std::size_t v = 0; v < dataset.scenes()[s].views.size(); ++v)
+        tasks.push_back({s, v});
   out.views.resize(tasks.size());
   const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int threads = std::clamp(options.threads > 0 ? options.threads : hardware, 1,

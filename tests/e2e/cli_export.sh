@@ -50,29 +50,11 @@ expect_exit 0 "$CLI" export "$D" --out "$E" --force --format willow --quiet
 expect_exit 2 "$CLI" export "$D" --out "$WORK/x" --format png
 
 # A project: one instance of view 0 relabelled fully occluded by hand, one of view 1 removed.
-pick() {  # pick VIEW: "obj k" of an annotation of scene 1 with less than half occluded
-  for f in "$D"/annotations/T_01_*/cloud_000000000"$1"_occlusion_object_*_*.txt; do
-    if awk '{ exit !($1 < 0.5) }' "$f"; then
-      basename "$f" .txt | sed -E 's/.*_object_0*([0-9]+)_([0-9]+)$/\1 \2/'
-      return
-    fi
-  done
-}
-read -r o0 k0 <<< "$(pick 0)"
-read -r o1 k1 <<< "$(pick 1)"
+read -r o0 k0 <<< "$(pick_instance "$D" 1 0)"
+read -r o1 k1 <<< "$(pick_instance "$D" 1 1)"
 [ -n "$k0" ] && [ -n "$k1" ] || fail "no instance to correct"
 P="$WORK/corrected.gtsproj"
-cat > "$P" <<EOF
-{"format": "gtstudio-project", "version": 2, "dataset": "$D",
- "corrections": {
-  "instances": [
-   {"scene": 1, "view": 0, "obj": $o0, "k": $k0, "label": "fully_occluded", "provenance": "manual"},
-   {"scene": 1, "view": 1, "obj": $o1, "k": $k1, "removed": true}],
-  "change_log": [
-   {"time": "2024-05-01T12:00:00Z", "action": "do", "scene": 1, "view": 0, "obj": $o0,
-    "index": $k0, "field": "label", "old": "partial", "new": "fully_occluded",
-    "reason": "behind the box", "command": "Set label"}]}}
-EOF
+correction_project "$P" "$D" "1 0 $o0 $k0" "1 1 $o1 $k1"
 C="$WORK/corrected"
 expect_exit 0 "$CLI" export "$D" --out "$C" --project "$P" --quiet
 cat "$WORK/out"

@@ -45,3 +45,33 @@ gt_as_results() {
         $1, $2, $3, $5, $6, $7, $9, $10, $11, $4 * 1000, $8 * 1000, $12 * 1000 }' >> "$out"
   done
 }
+# pick_instance DATASET SCENE VIEW: "obj k" of an annotation of scene SCENE (1-9), view VIEW
+# (0-9) of a TUW dataset, with less than half of it occluded.
+pick_instance() {
+  local f
+  for f in "$1"/annotations/T_0"$2"_*/cloud_000000000"$3"_occlusion_object_*_*.txt; do
+    if awk '{ exit !($1 < 0.5) }' "$f"; then
+      basename "$f" .txt | sed -E 's/.*_object_0*([0-9]+)_([0-9]+)$/\1 \2/'
+      return
+    fi
+  done
+}
+# correction_project FILE DATASET "SCENE VIEW OBJ K" "SCENE VIEW OBJ K": a project that labels
+# the first instance fully occluded by hand (logged with the reason "behind the box") and removes
+# the second.
+correction_project() {
+  local s1 v1 o1 k1 s2 v2 o2 k2
+  read -r s1 v1 o1 k1 <<< "$3"
+  read -r s2 v2 o2 k2 <<< "$4"
+  cat > "$1" <<JSON
+{"format": "gtstudio-project", "version": 2, "dataset": "$2",
+ "corrections": {
+  "instances": [
+   {"scene": $s1, "view": $v1, "obj": $o1, "k": $k1, "label": "fully_occluded", "provenance": "manual"},
+   {"scene": $s2, "view": $v2, "obj": $o2, "k": $k2, "removed": true}],
+  "change_log": [
+   {"time": "2024-05-01T12:00:00Z", "action": "do", "scene": $s1, "view": $v1, "obj": $o1,
+    "index": $k1, "field": "label", "old": "partial", "new": "fully_occluded",
+    "reason": "behind the box", "command": "Set label"}]}}
+JSON
+}

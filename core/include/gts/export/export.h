@@ -43,6 +43,7 @@
 
 #include "gts/annotate/document.h"
 #include "gts/common/progress.h"
+#include "gts/dataset/shard.h"
 #include "gts/eval/matching.h"
 #include "gts/export/change_summary.h"
 #include "gts/visibility/dataset_visibility.h"
@@ -68,6 +69,9 @@ struct ExportOptions {
   // Rule, delta and policy; policy.twentyThreshold is also Willow-20's threshold. `threads` is
   // not used: views are exported one after the other, each view's renders on all cores.
   DatasetVisibilityOptions visibility;
+  // Export only this shard's scenes (every N-th from the K-th; every model still) with a
+  // manifest (gts/io/shard_folder.h); `merge export` joins the shards into the whole export.
+  Shard shard;
 };
 
 struct ExportReport {

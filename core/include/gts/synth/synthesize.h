@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gts/common/progress.h"
+#include "gts/dataset/shard.h"
 #include "gts/io/dataset_writer.h"
 
 namespace gts {
@@ -26,6 +27,10 @@ struct SynthOptions {
   std::string sensor = "kinect";
   DatasetFormat format = DatasetFormat::Willow;
   bool force = false;
+  // Generate only this shard's part: every N-th scene and every N-th object from the K-th, each
+  // exactly as the whole run generates it (every scene and object has its own random stream),
+  // with a manifest (gts/io/shard_folder.h); `merge synth` joins the shards.
+  Shard shard;
 
   // The "small" preset for tests: 6 objects, 3 scenes x 4 views, 320x240 training views.
   static SynthOptions small();
@@ -38,6 +43,10 @@ struct SynthSummary {
   int fullyOccluded = 0;           // instance-views with visible fraction < 1 %
   std::vector<std::string> notes;  // e.g. working folders of killed runs that were cleaned up
 };
+
+// The settings that make a dataset what it is (not force, not the shard), as text: shards of one
+// run must agree on them.
+std::string describeSettings(const SynthOptions& options);
 
 SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesystem::path& out,
                                ProgressSink& progress);
