@@ -28,16 +28,13 @@ install(PROGRAMS ${PROJECT_SOURCE_DIR}/packaging/slurm/submit.sh
                  ${PROJECT_SOURCE_DIR}/packaging/slurm/merge.sbatch
         DESTINATION ${CMAKE_INSTALL_DATADIR}/gtstudio/slurm)
 
-# Man pages, remade whenever a program is (help2man, from Debian's help2man).
+# Man pages, remade whenever a program is (help2man, from Debian's help2man); for the package,
+# which needs the GUI, so not in the sanitizer builds without it.
 find_program(HELP2MAN_PROGRAM help2man)
-if(HELP2MAN_PROGRAM)
+if(HELP2MAN_PROGRAM AND GTS_BUILD_GUI)
   set(gts_man_dir ${PROJECT_BINARY_DIR}/man)
-  set(gts_man_pages ${gts_man_dir}/gtstudio-cli.1.gz)
-  set(gts_man_programs gtstudio-cli)
-  if(GTS_BUILD_GUI)
-    list(APPEND gts_man_pages ${gts_man_dir}/gtstudio.1.gz)
-    list(APPEND gts_man_programs gtstudio)
-  endif()
+  set(gts_man_pages ${gts_man_dir}/gtstudio-cli.1.gz ${gts_man_dir}/gtstudio.1.gz)
+  set(gts_man_programs gtstudio-cli gtstudio)
   add_custom_command(
     OUTPUT ${gts_man_pages}
     COMMAND bash ${PROJECT_SOURCE_DIR}/packaging/make-man.sh $<TARGET_FILE_DIR:gtstudio-cli>
@@ -46,7 +43,7 @@ if(HELP2MAN_PROGRAM)
     COMMENT "Man pages from the programs' --help")
   add_custom_target(gts_man_pages ALL DEPENDS ${gts_man_pages})
   install(FILES ${gts_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
-else()
+elseif(NOT HELP2MAN_PROGRAM)
   message(STATUS "help2man not found: no man pages (packaging/install-deps.sh installs it)")
 endif()
 

@@ -33,7 +33,6 @@ help2man --no-info --section 1 --name "batch jobs of GT Studio: datasets, visibi
 # Compressed without a time stamp, as Debian's policy has them: the same page, the same bytes.
 gzip -n -9 -c "$work/gtstudio-cli.1" > "$out/gtstudio-cli.1.gz"
 
-[ -x "$bin/gtstudio" ] || exit 0  # built without the GUI
 cat > "$work/gui.h2m" <<'TXT'
 [FILES]
 ~/.local/share/gtstudio/demo  the demo dataset opened when no path is given
