@@ -62,7 +62,6 @@ string(CONCAT CPACK_PACKAGE_DESCRIPTION
     "- above all per-object visibility labels - and export corrected datasets (Willow, "
     "Willow-Vis, Willow-20, BOP). gtstudio-cli runs the same work in batch jobs, sharded over "
     "machines.")
-set(CPACK_PACKAGE_FILE_NAME "gtstudio_${PROJECT_VERSION}_amd64")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the Debian package build/release/deb/gtstudio_VERSION_amd64.deb: the release build of
+# Builds the Debian package build/release/deb/gtstudio_VERSION_ARCH.deb: the release build of
 # gtstudio and gtstudio-cli with their menu entry, icon, MIME type, AppStream metainfo and man
 # pages; runtime dependencies from dpkg-shlibdeps. Installs what is missing first.
 # Install it with: sudo apt-get install ./build/release/deb/gtstudio_*.deb

@@ -6,13 +6,13 @@
 # Usage: check-deb.sh [DEB] [ROOT_FOLDER] [SCREENSHOT.png]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-deb="${1:-$(ls -1 build/release/deb/gtstudio_*_amd64.deb | tail -1)}"
+deb="${1:-$(ls -1 build/release/deb/gtstudio_*.deb 2>/dev/null | tail -1 || true)}"
 root="${2:-/var/tmp/gtstudio-deb-root}"
 shot="${3:-$PWD/build/release/deb/installed-gui.png}"
 [ "$(id -u)" -eq 0 ] || { echo "check-deb: run as root (debootstrap, chroot)" >&2; exit 1; }
-[ -f "$deb" ] || { echo "check-deb: no package $deb (run packaging/build-deb.sh)" >&2; exit 1; }
+[ -n "$deb" ] && [ -f "$deb" ] || { echo "check-deb: no package $deb (run packaging/build-deb.sh)" >&2; exit 1; }
 command -v debootstrap >/dev/null || apt-get install -y debootstrap
-mirror=$(sed -n 's/^URIs: *\(http[^ ]*debian\)$/\1/p' /etc/apt/sources.list.d/debian.sources 2>/dev/null | head -1)
+mirror=$(sed -n 's/^URIs: *\(http[^ ]*debian\)$/\1/p' /etc/apt/sources.list.d/debian.sources 2>/dev/null | head -1 || true)
 mirror="${mirror:-http://deb.debian.org/debian}"
 
 umount_all() { for m in dev/pts dev proc sys; do umount -l "$root/$m" 2>/dev/null || true; done; }

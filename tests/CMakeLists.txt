@@ -46,7 +46,8 @@ endif()
 # packaging/slurm on a single-node Slurm this test starts (root; slurm-wlm and munge).
 add_test(NAME slurm_e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_e2e.sh
                                 $<TARGET_FILE:gtstudio-cli> ${CMAKE_CURRENT_BINARY_DIR}/slurm_e2e)
-set_tests_properties(slurm_e2e PROPERTIES LABELS slurm TIMEOUT 900 RUN_SERIAL TRUE)
+set_tests_properties(slurm_e2e PROPERTIES LABELS slurm TIMEOUT 900 RUN_SERIAL TRUE
+                                           SKIP_RETURN_CODE 77)
 if(GTS_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -1,5 +1,7 @@
 #include "gts/annotate/project.h"
 
+#include <cstdint>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "corrections_json.h"
@@ -79,6 +81,18 @@ void writeProject(const fs::path& file, const Project& project) {
     j["view"] = {{"scene_index", project.sceneIndex}, {"view_index", project.viewIndex}};
   j["corrections"] = detail::correctionsToJson(project.corrections);
   writeTextAtomically(file, j.dump(2) + "\n");
+}
+
+std::string correctionsFingerprint(const Corrections& corrections) {
+  // FNV-1a over the stored form: stable across runs and machines, unlike std::hash.
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : detail::correctionsToJson(corrections).dump()) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
 }
 
 }  // namespace gts

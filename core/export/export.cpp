@@ -12,6 +12,7 @@
 #include "change_summary_json.h"
 #include "corrected_view.h"
 #include "export_facts.h"
+#include "gts/annotate/project.h"
 #include "gts/common/error.h"
 #include "gts/common/numbers.h"
 #include "gts/common/parallel.h"
@@ -216,10 +217,11 @@ ExportReport exportCorrected(const AnnotationDocument& doc, const fs::path& out,
     m.record = {{}, options.shard, runScenes, shardScenes, {}};
     // What every shard of one export shares: its source, corrections and settings (the text of
     // changes.md says them all) and its formats.
-    m.record.sameInEveryShard = {{"sources", facts.source},
-                                 {"corrections", facts.corrections},
-                                 {"settings", facts.visibility + (options.willow ? " willow" : "") +
-                                                  (options.bop ? " bop" : "")}};
+    m.record.sameInEveryShard = {
+        {"sources", facts.source + ", " + std::to_string(dataset.viewCount()) + " views"},
+        {"corrections", correctionsFingerprint(doc.corrections())},
+        {"settings",
+         facts.visibility + (options.willow ? " willow" : "") + (options.bop ? " bop" : "")}};
     m.summary = nlohmann::json{{"facts", detail::exportFactsJson(facts)},
                                {"changes", detail::changeSummaryJson(report.summary)}}
                     .dump();

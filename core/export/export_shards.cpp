@@ -87,6 +87,7 @@ ExportMergeReport mergeExportShards(const std::vector<fs::path>& shards, const f
   }
   report.views = facts.views;
 
+  refuseOutputAmongShards(manifests, out);
   StagedFolder staged(out, force, "merge");
   report.cleanup = staged.notes();
   const FolderMergeCounts n = mergeShardFolders(

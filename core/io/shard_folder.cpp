@@ -4,6 +4,7 @@
 #include "gts/io/shard_folder.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include "bop_json.h"
 #include "gts/common/error.h"
 #include "gts/io/atomic_file.h"
+#include "gts/io/convert.h"
 #include "gts/io/label_sidecar.h"
 
 namespace fs = std::filesystem;
@@ -98,6 +100,16 @@ void joinSidecars(const std::vector<ShardManifest>& shards, const fs::path& rel,
         for (const ImposterPlacement& i : p.imposters)
           if (i.sceneId == scene) merged.imposters.push_back(i);
   }
+  // LabelSidecar::read normalizes the gravity vector, which may change its last bit: the whole
+  // run wrote it as it had it, so the first shard's numbers are taken as they are written.
+  if (merged.gravity) {
+    const json first =
+        bop::readJsonFile(shards.front().record.file / rel / LabelSidecar::kFileName);
+    if (first.contains("gravity") && first["gravity"].is_array() && first["gravity"].size() == 3)
+      merged.gravity =
+          Eigen::Vector3d(first["gravity"][0].get<double>(), first["gravity"][1].get<double>(),
+                          first["gravity"][2].get<double>());
+  }
   merged.write(out / rel);
 }
 
@@ -121,8 +133,9 @@ void joinModelsInfo(const std::vector<std::pair<std::size_t, fs::path>>& holders
 }
 
 // BOP's camera.json: the whole run writes its first view's camera (depth scale included) when all
-// its views have one size, and none otherwise; the shards know their own views only.
-void joinBopCamera(const std::vector<ShardManifest>& shards,
+// its views have one size, and none otherwise; each shard knows its own views only. A shard's
+// views of a scene are in test/<scene>/ under the BOP root (a scene without views has no folder).
+void joinBopCamera(const std::vector<ShardManifest>& shards, const fs::path& rel,
                    const std::vector<std::pair<std::size_t, fs::path>>& holders,
                    const fs::path& to) {
   std::map<std::size_t, json> cameras;  // by shard
@@ -130,23 +143,29 @@ void joinBopCamera(const std::vector<ShardManifest>& shards,
     cameras[shard] = bop::readJsonFile(file);
     bop::requireObject(cameras[shard], file, "camera");
   }
+  auto hasViews = [&](std::size_t shard, int scene) {
+    char id[16];
+    std::snprintf(id, sizeof id, "%06d", scene);
+    return fs::exists(shards[shard].record.file / rel.parent_path() / "test" / id /
+                      "scene_camera.json");
+  };
   for (std::size_t s = 0; s < shards.size(); ++s)
-    if (!shards[s].record.shardScenes.empty() && !cameras.count(s)) return;  // sizes differ there
+    for (int scene : shards[s].record.shardScenes)
+      if (hasViews(s, scene) && !cameras.count(s)) return;  // its views differ in size
   const json& some = cameras.begin()->second;
   for (const auto& [shard, camera] : cameras)
     if (camera.value("width", 0) != some.value("width", 0) ||
         camera.value("height", 0) != some.value("height", 0))
       return;
-  const std::vector<int>& run = shards.front().record.runScenes;
-  for (std::size_t s = 0; s < shards.size(); ++s) {
-    const auto& own = shards[s].record.shardScenes;
-    if (!run.empty() && cameras.count(s) &&
-        std::find(own.begin(), own.end(), run.front()) != own.end()) {
+  for (int scene : shards.front().record.runScenes)
+    for (std::size_t s = 0; s < shards.size(); ++s) {
+      const auto& own = shards[s].record.shardScenes;
+      if (std::find(own.begin(), own.end(), scene) == own.end() || !hasViews(s, scene)) continue;
+      if (!cameras.count(s)) return;
       writeTextAtomically(to, cameras[s].dump(2) + "\n");
       return;
     }
-  }
-  throw Error(holders.front().second, "cannot be joined: no shard holds the run's first scene");
+  throw Error(holders.front().second, "cannot be joined: no shard holds a test view");
 }
 
 }  // namespace
@@ -197,6 +216,11 @@ ShardManifest readShardManifest(const fs::path& folder, const std::string& kind)
   return m;
 }
 
+void refuseOutputAmongShards(const std::vector<ShardManifest>& shards, const fs::path& out) {
+  for (const ShardManifest& m : shards)
+    refuseOverlap(m.record.file, out);
+}
+
 FolderMergeCounts mergeShardFolders(const std::vector<ShardManifest>& shards, const fs::path& out,
                                     const std::vector<fs::path>& skip, ProgressSink& progress) {
   progress.report(0.0, "merge: listing the shards' files");
@@ -234,7 +258,7 @@ FolderMergeCounts mergeShardFolders(const std::vector<ShardManifest>& shards, co
       joinModelsInfo(holders, to);
       ++n.joined;
     } else if (rel.filename() == "camera.json") {
-      joinBopCamera(shards, holders, to);
+      joinBopCamera(shards, rel, holders, to);
       ++n.joined;
     } else {
       const fs::path& first = holders.front().second;

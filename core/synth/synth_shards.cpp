@@ -50,6 +50,7 @@ SynthSummary mergeSynthShards(const std::vector<std::filesystem::path>& shards,
     }
   }
   checkShardSet(records);
+  refuseOutputAmongShards(manifests, out);
   StagedFolder staged(out, force, "merge");
   mergeShardFolders(manifests, staged.path(), {}, progress);
   progress.throwIfCancelled();

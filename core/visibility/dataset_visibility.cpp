@@ -199,9 +199,10 @@ DatasetVisibility computeDatasetVisibility(const Dataset& dataset,
   progress.throwIfCancelled();
 
   std::vector<ViewTask> tasks;
-  const std::set<int> only(options.onlyScenes.begin(), options.onlyScenes.end());
+  std::set<int> only;
+  if (options.onlyScenes) only.insert(options.onlyScenes->begin(), options.onlyScenes->end());
   for (std::size_t s = 0; s < dataset.scenes().size(); ++s)
-    if (only.empty() || only.count(dataset.scenes()[s].id))
+    if (!options.onlyScenes || only.count(dataset.scenes()[s].id))
       for (std::size_t v = 0; v < dataset.scenes()[s].views.size(); ++v)
         tasks.push_back({s, v});
   out.views.resize(tasks.size());

@@ -6,21 +6,26 @@
 #   submit.sh [--wait] detect     N OUT DATASET MODELS [detect options]  (OUT: RESULTS.csv)
 #   submit.sh [--wait] export     N OUT DATASET [export options]
 # Prints the two job ids. --wait returns when the merge has run, with its exit code. Extra
-# sbatch options (partition, account, time) go in SBATCH_* variables, e.g. SBATCH_PARTITION.
-# GTSTUDIO_CLI names the CLI when it is not gtstudio-cli on the nodes' PATH.
+# sbatch options (partition, account, time) go in SBATCH_* variables, e.g. SBATCH_PARTITION;
+# GTS_CPUS_PER_TASK sets each shard's cores (default 2). GTSTUDIO_CLI names the CLI when it is
+# not gtstudio-cli on the nodes' PATH. One failed shard K runs again alone with
+#   sbatch --array=K KIND.sbatch OUT.parts N ARGS…   and then   sbatch merge.sbatch KIND OUT.parts N OUT
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 wait=()
 if [ "${1:-}" = "--wait" ]; then wait=(--wait); shift; fi
-[ $# -ge 3 ] || { sed -n '2,11p' "$0" >&2; exit 2; }
+[ $# -ge 3 ] || { sed -n '2,14p' "$0" >&2; exit 2; }
 kind="$1"; n="$2"; out="$3"; shift 3
 case "$kind" in synth|visibility|detect|export) ;; *) echo "submit: unknown job $kind" >&2; exit 2 ;; esac
 [[ "$n" =~ ^[1-9][0-9]*$ ]] || { echo "submit: N must be a positive number, not '$n'" >&2; exit 2; }
 out="$(realpath -m "$out")"
 parts="$out.parts"
 mkdir -p "$parts"
-array=$(sbatch --parsable --array="1-$n" --output="$parts/%x-%a.log" \
-  "$here/$kind.sbatch" "$parts" "$@")
+# GTS_CPUS_PER_TASK overrides the scripts' 2 cores per shard.
+cpus=()
+[ -n "${GTS_CPUS_PER_TASK:-}" ] && cpus=(--cpus-per-task="$GTS_CPUS_PER_TASK")
+array=$(sbatch --parsable --array="1-$n" "${cpus[@]}" --output="$parts/%x-%a.log" \
+  "$here/$kind.sbatch" "$parts" "$n" "$@")
 array="${array%%;*}"
 echo "array job $array: $n shards of $kind into $parts"
 set +e
@@ -36,6 +41,11 @@ if [ ${#wait[@]} -gt 0 ] && [ "$rc" -eq 0 ]; then
   state=$(scontrol show job -o "$merge" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | cut -d= -f2 || true)
   if [ -n "$state" ] && [ "$state" != COMPLETED ]; then
     echo "submit: the merge job $merge ended $state: a shard failed (its log is in $parts)" >&2
+    exit 1
+  fi
+  # Slurm forgets finished jobs after MinJobAge: then the merged output tells.
+  if [ -z "$state" ] && [ ! -e "$out" ]; then
+    echo "submit: the merge job $merge wrote no $out (the logs are in $parts)" >&2
     exit 1
   fi
 fi

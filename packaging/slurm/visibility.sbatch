@@ -3,9 +3,9 @@
 #SBATCH --cpus-per-task=2
 # One array task: shard K/N of `gtstudio-cli visibility` on the task's cores, its JSON report
 # written to PARTS/part-K.json. Usage (submit.sh does it):
-#   sbatch --array=1-N visibility.sbatch PARTS DATASET [visibility options]
+#   sbatch --array=1-N visibility.sbatch PARTS N DATASET [visibility options]
 set -euo pipefail
-parts="$1"; dataset="$2"; shift 2
-k="$SLURM_ARRAY_TASK_ID"; n="$SLURM_ARRAY_TASK_COUNT"
+parts="$1"; n="$2"; dataset="$3"; shift 3
+k="$SLURM_ARRAY_TASK_ID"
 exec "${GTSTUDIO_CLI:-gtstudio-cli}" visibility "$dataset" --shard "$k/$n" \
   --report "$parts/part-$k.json" --threads "${SLURM_CPUS_PER_TASK:-0}" --force --quiet "$@"

@@ -1,12 +1,12 @@
 // Scale figures for batch runs over datasets of BOP's size (tens of thousands of images).
 // - BM_VisibilityPerCore/<workers>: computeDatasetVisibility over a BOP-layout dataset written
 //   by the generator (2 scenes x 8 views of 640 x 480, 4 to 6 objects each; loading the PNGs
-//   included) with 1 worker (each view's renders on every core) and with 2 (one core each): views
-//   per second, and per core.
+//   included) with 1 worker (each view's renders on every core): views per second; and with a
+//   worker per core (0; each renders on its own core): views per second per core.
 // - BM_Open50kViews: opening a synthetic BOP tree of 50,000 views (50 scenes x 1,000 views,
 //   3 instances each, 4 x 4 images: the index is what opening reads), and the heap it keeps.
 // - The extrapolation, printed by BM_Extrapolate50kOn16Cores: 50,000 images on 16 cores from
-//   the per-core rate of the 2-worker run (every core busy, as on a loaded node) plus the
+//   the per-core rate with a worker per core (every core busy, as on a loaded node) plus the
 //   measured opening time; the target is under an hour.
 #include <benchmark/benchmark.h>
 
@@ -14,11 +14,13 @@
 
 #include <malloc.h>
 #include <unistd.h>
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <thread>
 #include <vector>
 
 #include "gts/io/open_dataset.h"
@@ -65,12 +67,14 @@ const fs::path& bopDataset() {
 
 // The measured figures the extrapolation uses (set by the benchmarks before it runs).
 struct Measured {
-  double viewsPerSecondPerCore[3] = {0, 0, 0};  // by workers
+  double viewsPerSecondPerCore = 0;  // a worker per core
   double openSeconds = 0;
 } measured;
 
 void BM_VisibilityPerCore(benchmark::State& state) {
-  const int workers = int(state.range(0));
+  // 0: a worker per core, each rendering on its own core (as a batch run on a node does).
+  const int cores = std::max(1, int(std::thread::hardware_concurrency()));
+  const int workers = state.range(0) > 0 ? int(state.range(0)) : cores;
   auto dataset = openDataset(bopDataset());
   DatasetVisibilityOptions o;
   o.threads = workers;
@@ -91,14 +95,19 @@ void BM_VisibilityPerCore(benchmark::State& state) {
                "not every instance was computed and scored");
   bench::check(state, a.occluderAware.meanAbsError < 0.01,
                "mean error " + std::to_string(a.occluderAware.meanAbsError) + " >= 0.01");
-  // One worker renders each view on every core; with two, each worker has one core of its own.
+  // One worker renders each view on every core; with a worker per core, each has one of its own.
   const double rate = double(views) / seconds;
-  measured.viewsPerSecondPerCore[workers] = rate / workers;
-  state.counters[workers == 1 ? "views_per_s" : "views_per_s_per_core"] = rate / workers;
+  if (state.range(0) == 0) {
+    measured.viewsPerSecondPerCore = rate / cores;
+    state.counters["views_per_s_per_core"] = rate / cores;
+    state.counters["cores"] = cores;
+  } else {
+    state.counters["views_per_s"] = rate;
+  }
   state.counters["views"] = double(r.views.size());
   state.counters["mean_abs_error"] = a.occluderAware.meanAbsError;
 }
-BENCHMARK(BM_VisibilityPerCore)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_VisibilityPerCore)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // 4 x 4 images hard-linked from one file each: BOP's tree of image files at 50,000 views costs
 // seconds to make this way, and opening lists the files, it does not decode them.
@@ -186,7 +195,7 @@ void BM_Open50kViews(benchmark::State& state) {
 BENCHMARK(BM_Open50kViews)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 void BM_Extrapolate50kOn16Cores(benchmark::State& state) {
-  const double perCore = measured.viewsPerSecondPerCore[2], open = measured.openSeconds;
+  const double perCore = measured.viewsPerSecondPerCore, open = measured.openSeconds;
   for (auto _ : state)
     benchmark::DoNotOptimize(perCore);
   if (!bench::check(state, perCore > 0, "no per-core rate measured before the extrapolation"))

@@ -41,6 +41,8 @@ expect_in "$WORK/err" "not a shard of the same run"
 expect_exit 1 "$CLI" merge synth "$W" "$W.part2" "$W.part3" --out "$WORK/bad"
 expect_in "$WORK/err" "is not a shard's output"
 [ ! -e "$WORK/bad" ] || fail "a refused merge wrote its output"
+expect_exit 1 "$CLI" merge synth "$W".part{1,2,3} --out "$W.part1/merged"
+expect_in "$WORK/err" "inside it"
 # An existing output needs --force, and is replaced only by a complete merge.
 expect_exit 1 "$CLI" merge synth "$W".part{1,2,3} --out "$W.merged"
 expect_exit 0 "$CLI" merge synth "$W".part{1,2,3} --out "$W.merged" --force
@@ -84,6 +86,11 @@ expect_exit 0 "$CLI" merge visibility "$WORK"/vis.part{2,3,1}.json --out "$WORK/
 untimed() { grep -v '^  "seconds": ' "$1"; }
 [ "$(untimed "$WORK/vis.json")" = "$(untimed "$WORK/vis.merged.json")" ] ||
   fail "merged visibility JSON differs from the whole run's"
+# More shards than scenes: the empty ones compute nothing, and merge all the same.
+run_shards 6 "$CLI" visibility "$W" --report "$WORK/vis6.part{}.json" --shard {}/6 --quiet
+grep -q '"instances": \[\]' "$WORK/vis6.part6.json" || fail "an empty shard computed views"
+expect_exit 0 "$CLI" merge visibility "$WORK"/vis6.part{1,2,3,4,5,6}.json --out "$WORK/vis6.csv"
+cmp "$WORK/vis.csv" "$WORK/vis6.csv" || fail "the merge of 6 shards differs"
 expect_exit 1 "$CLI" merge visibility "$WORK"/vis.part{1,3}.json --out "$WORK/bad.csv"
 expect_in "$WORK/err" "shard 2/3 is missing"
 expect_exit 1 "$CLI" merge visibility "$WORK/vis.json" --out "$WORK/bad.csv"

@@ -12,7 +12,7 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 (cd "$build" && cpack -G DEB -B "$work/out" > "$work/cpack.log" 2>&1) ||
   { cat "$work/cpack.log"; fail "cpack failed"; }
-deb=$(ls "$work"/out/gtstudio_*_amd64.deb)
+deb=$(ls "$work"/out/gtstudio_*.deb)
 dpkg-deb -f "$deb" Package | grep -qx gtstudio || fail "package name"
 # One paragraph: a CMake list would have put ';' between its pieces.
 dpkg-deb -f "$deb" Description | grep -q ';' && fail "the description holds list separators"
@@ -44,8 +44,8 @@ for page in gtstudio gtstudio-cli; do
   [ ! -s "$work/groff" ] || { cat "$work/groff"; fail "$page.1 has groff warnings"; }
 done
 "$r/bin/gtstudio-cli" --version | grep -q "^gtstudio-cli [0-9]" || fail "packaged CLI --version"
+zcat "$r/share/man/man1/gtstudio-cli.1.gz" > "$work/cli.1"
 for sub in synth info convert visibility score eval export train detect merge; do
-  zcat "$r/share/man/man1/gtstudio-cli.1.gz" | grep -q "^\.SS $sub$" ||
-    fail "gtstudio-cli.1 has no section for $sub"
+  grep -q "^\.SS $sub$" "$work/cli.1" || fail "gtstudio-cli.1 has no section for $sub"
 done
 echo "package: $(basename "$deb"), $(du -h "$deb" | cut -f1); Depends: $(wc -w <<< "$depends") words"

@@ -9,7 +9,8 @@ CLI="$(realpath "$1")"
 WORK="$2"
 SLURM="$(cd "$(dirname "$0")/../../packaging/slurm" && pwd)"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-[ "$(id -u)" -eq 0 ] || fail "needs root: it starts munged, slurmctld and slurmd"
+# Not as root: skipped (CTest's SKIP_RETURN_CODE), since it starts munged, slurmctld and slurmd.
+[ "$(id -u)" -eq 0 ] || { echo "slurm e2e: skipped, needs root" >&2; exit 77; }
 for p in munged slurmctld slurmd sbatch; do
   command -v "$p" >/dev/null || fail "$p is not installed (packaging/install-deps.sh installs slurm-wlm, munge)"
 done
@@ -75,7 +76,7 @@ done
 sinfo
 
 export GTSTUDIO_CLI="$CLI"
-export SBATCH_CPUS_PER_TASK=1  # three shards on this machine's cores at once, where they fit
+export GTS_CPUS_PER_TASK=1  # a shard per core: two of the three shards run at once here
 same_tree() {
   diff -r "$1" "$2" > "$WORK/diff" || { head -40 "$WORK/diff"; fail "$2 differs from $1"; }
 }
@@ -95,6 +96,18 @@ cmp "$WORK/vis-merged.csv" "$WORK/vis.csv" || fail "the merged visibility report
 bash "$SLURM/submit.sh" --wait export 2 "$WORK/exp-merged" "$WORK/whole" ||
   { cat "$WORK"/exp-merged.parts/*.log; fail "the export job failed"; }
 same_tree "$WORK/exp" "$WORK/exp-merged"
+
+# One shard run again alone, as submit.sh's help says, is shard 2/3 again: its part is the same
+# but for its wall time, and the merge of the parts is the same report.
+part="$WORK/vis-merged.csv.parts/part-2.json"
+untimed() { grep -v '^  "seconds": ' "$1"; }
+untimed "$part" > "$WORK/part-2.before"
+sbatch --wait --array=2 --cpus-per-task=1 --output="$WORK/rerun.log" \
+  "$SLURM/visibility.sbatch" "$WORK/vis-merged.csv.parts" 3 "$WORK/synth" > /dev/null ||
+  { cat "$WORK/rerun.log"; fail "a shard run again alone failed"; }
+untimed "$part" | cmp - "$WORK/part-2.before" || fail "the shard run again alone differs"
+"$CLI" merge visibility "$WORK"/vis-merged.csv.parts/part-{1,2,3}.json --out "$WORK/vis-again.csv" > /dev/null
+cmp "$WORK/vis-again.csv" "$WORK/vis.csv" || fail "the merge after a rerun differs"
 
 # A shard that fails (a dataset that is not there) keeps the merge from running: afterok.
 set +e

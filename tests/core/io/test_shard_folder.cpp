@@ -137,7 +137,9 @@ TEST(ShardFolder, MergeTakesFilesAsTheyAreAndJoinsTheIndexFiles) {
   fs::create_directories(dir / "s2/empty");
   // Labels of each shard's scenes; the imposters of each shard's scenes only.
   LabelSidecar a, b;
-  a.gravity = b.gravity = Eigen::Vector3d(0, 0, -1);
+  // A measured gravity, not an axis: reading normalizes it again, which may change its last bit,
+  // so the merge must keep the numbers as the shards wrote them.
+  a.gravity = b.gravity = Eigen::Vector3d(0.0123, -0.2471, -0.9689).normalized();
   a.labels[{1, 0, 4, 0}] = {VisibilityLabel::Partial, Provenance::Auto};
   a.labels[{3, 0, 4, 0}] = {VisibilityLabel::Visible, Provenance::Source};
   b.labels[{2, 1, 5, 0}] = {VisibilityLabel::FullyOccluded, Provenance::Manual};

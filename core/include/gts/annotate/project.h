@@ -35,4 +35,8 @@ Project readProject(const std::filesystem::path& file);
 // Writes atomically (temporary file, then rename).
 void writeProject(const std::filesystem::path& file, const Project& project);
 
+// A fingerprint of `corrections` (edits, rejections and change log, as a project stores them):
+// 16 hex digits, equal for equal corrections. Shards of one export must share it.
+std::string correctionsFingerprint(const Corrections& corrections);
+
 }  // namespace gts

@@ -22,6 +22,10 @@ struct ShardManifest {
 void writeShardManifest(const std::filesystem::path& folder, const ShardManifest& manifest);
 // gts::Error naming the folder when it holds no manifest of a `kind` shard, or a bad one.
 ShardManifest readShardManifest(const std::filesystem::path& folder, const std::string& kind);
+// gts::Error naming `out` when it lies in a shard's folder or holds one (a merge would read its
+// own output).
+void refuseOutputAmongShards(const std::vector<ShardManifest>& shards,
+                             const std::filesystem::path& out);
 
 struct FolderMergeCounts {
   std::size_t linked = 0, copied = 0;  // files taken from the shards as they are

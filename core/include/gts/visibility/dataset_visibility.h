@@ -32,8 +32,9 @@ struct DatasetVisibilityOptions {
   double grazingDeg = 75.0;  // VisibilityOptions::grazingDeg
   LabelPolicy policy;
   int threads = 0;  // views computed at once; 0 = hardware threads
-  // The ids of the scenes to compute (a shard's, gts/dataset/shard.h); empty = every scene.
-  std::vector<int> onlyScenes;
+  // The ids of the scenes to compute (a shard's, gts/dataset/shard.h, which may hold none);
+  // unset: every scene.
+  std::optional<std::vector<int>> onlyScenes;
 };
 
 struct InstanceResult {
