@@ -41,15 +41,11 @@ ShardPart partOf(const ShardManifest& m) {
 
 ExportMergeReport mergeExportShards(const std::vector<fs::path>& shards, const fs::path& out,
                                     bool force, ProgressSink& progress) {
-  std::vector<ShardManifest> manifests;
-  std::vector<ShardRecord> records;
+  std::map<int, int> owner;
+  const std::vector<ShardManifest> manifests = readShardSet(shards, "export", out, &owner);
   std::vector<ShardPart> parts;
-  for (const fs::path& folder : shards) {
-    manifests.push_back(readShardManifest(folder, "export"));
-    records.push_back(manifests.back().record);
-    parts.push_back(partOf(manifests.back()));
-  }
-  const std::map<int, int> owner = checkShardSet(records);
+  for (const ShardManifest& m : manifests)
+    parts.push_back(partOf(m));
   std::map<int, std::size_t> partOfShard;  // shard index -> position in `parts`
   for (std::size_t i = 0; i < manifests.size(); ++i)
     partOfShard[manifests[i].record.shard.index] = i;
@@ -87,7 +83,6 @@ ExportMergeReport mergeExportShards(const std::vector<fs::path>& shards, const f
   }
   report.views = facts.views;
 
-  refuseOutputAmongShards(manifests, out);
   StagedFolder staged(out, force, "merge");
   report.cleanup = staged.notes();
   const FolderMergeCounts n = mergeShardFolders(

@@ -216,9 +216,20 @@ ShardManifest readShardManifest(const fs::path& folder, const std::string& kind)
   return m;
 }
 
-void refuseOutputAmongShards(const std::vector<ShardManifest>& shards, const fs::path& out) {
-  for (const ShardManifest& m : shards)
+std::vector<ShardManifest> readShardSet(const std::vector<fs::path>& folders,
+                                        const std::string& kind, const fs::path& out,
+                                        std::map<int, int>* owner) {
+  std::vector<ShardManifest> manifests;
+  std::vector<ShardRecord> records;
+  for (const fs::path& folder : folders) {
+    manifests.push_back(readShardManifest(folder, kind));
+    records.push_back(manifests.back().record);
+  }
+  const std::map<int, int> owners = checkShardSet(records);
+  if (owner) *owner = owners;
+  for (const ShardManifest& m : manifests)
     refuseOverlap(m.record.file, out);
+  return manifests;
 }
 
 FolderMergeCounts mergeShardFolders(const std::vector<ShardManifest>& shards, const fs::path& out,

@@ -31,26 +31,21 @@ SynthSummary synthSummaryFromJson(const std::string& text) {
 SynthSummary mergeSynthShards(const std::vector<std::filesystem::path>& shards,
                               const std::filesystem::path& out, bool force,
                               ProgressSink& progress) {
-  std::vector<ShardManifest> manifests;
-  std::vector<ShardRecord> records;
+  const std::vector<ShardManifest> manifests = readShardSet(shards, "synth", out);
   SynthSummary total;
-  for (const auto& folder : shards) {
-    manifests.push_back(readShardManifest(folder, "synth"));
-    records.push_back(manifests.back().record);
+  for (const ShardManifest& m : manifests) {
     try {
-      const SynthSummary s = synthSummaryFromJson(manifests.back().summary);
+      const SynthSummary s = synthSummaryFromJson(m.summary);
       total.objects += s.objects;
       total.scenes += s.scenes;
       total.views += s.views;
       total.instances += s.instances;
       total.fullyOccluded += s.fullyOccluded;
     } catch (const nlohmann::json::exception& e) {
-      throw Error(folder / ShardManifest::kFileName,
+      throw Error(m.record.file / ShardManifest::kFileName,
                   std::string("has no valid synth summary: ") + e.what());
     }
   }
-  checkShardSet(records);
-  refuseOutputAmongShards(manifests, out);
   StagedFolder staged(out, force, "merge");
   mergeShardFolders(manifests, staged.path(), {}, progress);
   progress.throwIfCancelled();

@@ -48,6 +48,9 @@ SynthOptions SynthOptions::preset(const std::string& name) {
   throw Error("unknown synth preset \"" + name + "\" (expected default, small or demo)");
 }
 
+namespace {
+// The settings that make a dataset what it is (not force, not the shard), as text: shards of one
+// run must agree on them.
 std::string describeSettings(const SynthOptions& o) {
   auto n = [](auto v) { return std::to_string(v); };
   return "seed " + n(o.seed) + ", objects " + n(o.objects) + ", imposters " + n(o.imposters) +
@@ -57,6 +60,7 @@ std::string describeSettings(const SynthOptions& o) {
          n(o.testWidth) + "x" + n(o.testHeight) + ", sensor " + o.sensor + ", textures '" +
          o.texturesDir.string() + "', format " + toString(o.format);
 }
+}  // namespace
 
 namespace synth {
 

@@ -4,6 +4,7 @@
 // out, and a manifest at its root that says which shard of which run it is. `merge` joins the
 // shards' folders into the folder one run writes.
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,10 +23,12 @@ struct ShardManifest {
 void writeShardManifest(const std::filesystem::path& folder, const ShardManifest& manifest);
 // gts::Error naming the folder when it holds no manifest of a `kind` shard, or a bad one.
 ShardManifest readShardManifest(const std::filesystem::path& folder, const std::string& kind);
-// gts::Error naming `out` when it lies in a shard's folder or holds one (a merge would read its
-// own output).
-void refuseOutputAmongShards(const std::vector<ShardManifest>& shards,
-                             const std::filesystem::path& out);
+// The manifests of the `kind` shards in `folders`, checked to be every shard of one run
+// (checkShardSet, whose scene -> shard map goes to `owner` when given) with `out` neither inside
+// one nor holding one (a merge would read its own output); gts::Error naming the folder if not.
+std::vector<ShardManifest> readShardSet(const std::vector<std::filesystem::path>& folders,
+                                        const std::string& kind, const std::filesystem::path& out,
+                                        std::map<int, int>* owner = nullptr);
 
 struct FolderMergeCounts {
   std::size_t linked = 0, copied = 0;  // files taken from the shards as they are

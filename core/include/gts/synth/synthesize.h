@@ -44,10 +44,6 @@ struct SynthSummary {
   std::vector<std::string> notes;  // e.g. working folders of killed runs that were cleaned up
 };
 
-// The settings that make a dataset what it is (not force, not the shard), as text: shards of one
-// run must agree on them.
-std::string describeSettings(const SynthOptions& options);
-
 SynthSummary synthesizeDataset(const SynthOptions& options, const std::filesystem::path& out,
                                ProgressSink& progress);
 
