@@ -90,6 +90,7 @@ json candidateJson(const CandidateResult& k) {
           {"color", k.verification[1]},
           {"shape", k.verification[2]},
           {"color_on_surface", k.colorOnSurface},
+          {"sift_angle_deg", k.siftAngle},
           {"pose_model_to_camera_3x4_m", poseJson(k.pose)},
           {"ransac_pose_3x4_m", poseJson(k.ransacPose)},
           {"metafeatures", meta},
@@ -161,6 +162,7 @@ CandidateResult candidateFrom(const json& j) {
   k.ransac = j.at("ransac").get<int>();
   k.verification = {j.at("sift").get<int>(), j.at("color").get<int>(), j.at("shape").get<int>()};
   k.colorOnSurface = j.at("color_on_surface").get<int>();
+  k.siftAngle = j.value("sift_angle_deg", 0.0);  // upright before orientations were tried
   k.pose = poseFrom(j.at("pose_model_to_camera_3x4_m"));
   k.ransacPose = poseFrom(j.at("ransac_pose_3x4_m"));
   k.blended = numberOr(j.value("blended", json(nullptr)), std::numeric_limits<double>::quiet_NaN());

@@ -105,6 +105,7 @@ Detector::Detector(const ModelSet& models, DetectorParams params, const BlenderS
   params_.features.stride = sampling.stride;
   params_.features.minFeatures = sampling.minFeatures;
   params_.features.minStride = sampling.minStride;
+  params_.features.siftOrientations = sampling.siftOrientations;
   sift_ = std::make_unique<SiftIndex>(models_, params_.pose);
   verify_ = std::make_unique<VerifyIndex>(models_);
   tolerances_ = verify_->learnTolerances();
@@ -199,9 +200,54 @@ void Detector::setMetafeatures(ClusterResult& r, const Cluster& cluster,
   }
 }
 
+std::vector<PoseCandidate> Detector::candidates(ClusterResult& r, const std::vector<Features>& sift,
+                                                const std::array<Features, kModalities>& f,
+                                                const CameraIntrinsics& camera,
+                                                const Cluster& cluster,
+                                                const ImageMetafeatures& image, StageTimes& times,
+                                                const ProgressSink* cancel) const {
+  auto t = Clock::now();
+  std::vector<PoseCandidate> poses = estimatePoses(*sift_, sift, camera, params_.pose, cancel);
+  times.pose += since(t);
+  if (int(poses.size()) > params_.verifyTop) poses.resize(std::size_t(params_.verifyTop));
+
+  t = Clock::now();
+  r.candidates.clear();
+  for (const PoseCandidate& p : poses) {
+    if (cancel) cancel->throwIfCancelled();
+    const Features& siftOf = sift[std::size_t(p.orientation)];
+    const std::array<const Features*, kModalities> test{&siftOf, &f[1], &f[2]};
+    CandidateResult c;
+    c.objectId = models_.objects[std::size_t(p.object)].objectId;
+    c.ransac = p.score;
+    c.pose = c.ransacPose = p.pose;
+    std::array<int, kModalities> onSurface{};
+    c.verification =
+        verify_->verify(p.object, p.pose, test, params_.pose.eps3d, tolerances_, &onSurface);
+    c.colorOnSurface = onSurface[1];
+    c.siftAngle = 360.0 * p.orientation / double(sift.size());
+    const Features& model = models_.objects[std::size_t(p.object)].of(Modality::Sift);
+    c.inliers.reserve(p.inliers.size());
+    for (std::size_t k = 0; k < p.inliers.size(); ++k) {
+      const std::size_t i = std::size_t(p.inliers[k]);
+      const cv::Point px = siftOf.pixels[i];
+      c.inliers.push_back({Eigen::Vector2i(px.x, px.y), siftOf.points[i],
+                           model.points[std::size_t(p.modelInliers[k])]});
+    }
+    r.candidates.push_back(c);
+  }
+  times.verification += since(t);
+  // The metafeatures first: the blended score is made of them (rank metafeatures are over the
+  // verified candidates).
+  setMetafeatures(r, cluster, image, poses);
+  r.decision = decideCluster(r, params_.rules, blender());
+  return poses;
+}
+
 ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& cluster,
                                       const ImageMetafeatures& image, StageTimes& times,
-                                      const ProgressSink* cancel, Refine refine) const {
+                                      const ProgressSink* cancel, Refine refine,
+                                      Turned turned) const {
   auto checkCancel = [cancel] {
     if (cancel) cancel->throwIfCancelled();
   };
@@ -216,38 +262,25 @@ ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& 
   times.features += since(t);
   checkCancel();
 
-  t = Clock::now();
-  std::vector<PoseCandidate> poses = estimatePoses(*sift_, f[0], params_.pose, cancel);
-  times.pose += since(t);
-  if (int(poses.size()) > params_.verifyTop) poses.resize(std::size_t(params_.verifyTop));
-
-  t = Clock::now();
-  const std::array<const Features*, kModalities> test{&f[0], &f[1], &f[2]};
-  for (const PoseCandidate& p : poses) {
-    checkCancel();
-    CandidateResult c;
-    c.objectId = models_.objects[std::size_t(p.object)].objectId;
-    c.ransac = p.score;
-    c.pose = c.ransacPose = p.pose;
-    std::array<int, kModalities> onSurface{};
-    c.verification =
-        verify_->verify(p.object, p.pose, test, params_.pose.eps3d, tolerances_, &onSurface);
-    c.colorOnSurface = onSurface[1];
-    const Features& model = models_.objects[std::size_t(p.object)].of(Modality::Sift);
-    c.inliers.reserve(p.inliers.size());
-    for (std::size_t k = 0; k < p.inliers.size(); ++k) {
-      const std::size_t t = std::size_t(p.inliers[k]);
-      const cv::Point px = f[0].pixels[t];
-      c.inliers.push_back({Eigen::Vector2i(px.x, px.y), f[0].points[t],
-                           model.points[std::size_t(p.modelInliers[k])]});
+  // Upright descriptors first, as the paper does. Only a cluster they do not declare is described
+  // again at the other orientations and decided over all of them: an object lying on its side
+  // is matched there, and what the upright ones declare is not put in doubt by chance
+  // consensus at other turns (nor paid for: the turned sets cost 7 times the matching).
+  std::vector<Features> sift{f[0]};
+  std::vector<PoseCandidate> poses =
+      candidates(r, sift, f, view.camera, cluster, image, times, cancel);
+  if (turned == Turned::Tried && !r.decision.declared && params_.features.siftOrientations > 1 &&
+      f[0].size() > 0) {
+    t = Clock::now();
+    for (int k = 1; k < params_.features.siftOrientations; ++k) {
+      checkCancel();
+      FeatureParams at = params_.features;
+      at.siftAngle = 360.0 * k / params_.features.siftOrientations;
+      sift.push_back(computeFeatures(Modality::Sift, in, at));
     }
-    r.candidates.push_back(c);
+    times.features += since(t);
+    poses = candidates(r, sift, f, view.camera, cluster, image, times, cancel);
   }
-  times.verification += since(t);
-  // The metafeatures first: the blended score is made of them (rank metafeatures are over the
-  // verified candidates).
-  setMetafeatures(r, cluster, image, poses);
-  r.decision = decideCluster(r, params_.rules, blender());
   // The best candidate's pose is refined even when it is not declared: a threshold changed on
   // the stored run (decideCluster) may declare it, and the window shows its pose either way.
   if (r.decision.object >= 0 && refine == Refine::BestPose) {

@@ -85,12 +85,13 @@ Features siftFeatures(const FeatureInput& in, const FeatureParams& p) {
         std::clamp(p.siftPatchMetres * in.camera.fx / z, p.minSiftPatchPx, p.maxSiftPatchPx);
     // OpenCV's 4 x 4 descriptor cells are 1.5 keypoint sizes wide each: the window spans 6.
     const double size = patch / 6.0;
-    kps.emplace_back(cv::Point2f(float(px.x), float(px.y)), float(size), 0.f);
+    kps.emplace_back(cv::Point2f(float(px.x), float(px.y)), float(size), float(p.siftAngle));
   }
   if (kps.empty()) return f;
-  // Upright descriptors: tabletop objects turn about the vertical, which the training views
-  // cover, while the camera barely rolls. (Turning each to its dominant orientation was
-  // measured: it found fewer objects on the default dataset.)
+  // Upright descriptors (or turned by p.siftAngle): tabletop objects turn about the vertical,
+  // which the training views cover, while the camera barely rolls. (Turning each to its
+  // dominant orientation was measured: it found fewer objects on the default dataset; objects
+  // lying on their side are met by describing the test features at several fixed turns.)
   // Described on the keypoints' neighbourhood only: SIFT builds its scale pyramid (from twice
   // the image size) over whatever it is given, and per cluster of a 640 x 480 view that was
   // most of the features' time. The crop starts on a multiple of 32 pixels so that each octave

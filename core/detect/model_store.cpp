@@ -1,4 +1,5 @@
 // The models folder: models.json plus one little-endian binary file per object.
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -256,7 +257,8 @@ void writeModelSet(const ModelSet& set, const fs::path& folder, bool force) {
                        {"features",
                         {o.of(Modality::Sift).size(), o.of(Modality::Color).size(),
                          o.of(Modality::Shape).size()}},
-                       {"cloud_points", o.cloud.size()}});
+                       {"cloud_points", o.cloud.size()},
+                       {"view_up", {o.viewUp.x(), o.viewUp.y(), o.viewUp.z()}}});
   }
   const nlohmann::json j = {{"format", kFormat},
                             {"version", kModelsVersion},
@@ -299,6 +301,13 @@ ModelSet readModelSet(const fs::path& folder) {
       t.trainingViews = o.at("training_views").get<int>();
       const std::string file = o.at("file").get<std::string>();
       if (file != objectFile(t.objectId)) throw Error(index, "names an unexpected file " + file);
+      const auto up = o.at("view_up").get<std::vector<float>>();
+      if (up.size() != 3)
+        throw Error(index, "object " + std::to_string(t.objectId) + ": view_up needs 3 numbers");
+      t.viewUp = Eigen::Vector3f(up[0], up[1], up[2]);
+      if (!t.viewUp.allFinite() || (std::fabs(t.viewUp.norm() - 1) > 1e-3 && !t.viewUp.isZero()))
+        throw Error(index, "object " + std::to_string(t.objectId) +
+                               ": view_up is neither a unit vector nor zero");
       readObject(t, folder / file);
       set.objects.push_back(std::move(t));
     }

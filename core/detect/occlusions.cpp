@@ -152,8 +152,9 @@ bool simulate(const Stage& stage, const Detector& detector, const Subject& s, in
     out.visibleFraction = std::min(1.0, fraction);
     timing.render += secondsSince(start);
     const auto detectStart = std::chrono::steady_clock::now();
-    out.cluster = detector.detectCluster(view, cluster, imageMetafeatures(view.color),
-                                         timing.stages, cancel, Detector::Refine::No);
+    out.cluster =
+        detector.detectCluster(view, cluster, imageMetafeatures(view.color), timing.stages, cancel,
+                               Detector::Refine::No, Detector::Turned::No);
     timing.detect += secondsSince(detectStart);
     return true;
   }

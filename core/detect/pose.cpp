@@ -2,8 +2,10 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <mutex>
+#include <optional>
 #include <random>
 
 #include <opencv2/core.hpp>
@@ -168,6 +170,55 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features&
   std::sort(out.begin(), out.end(),
             [](const PoseCandidate& a, const PoseCandidate& b) { return a.score > b.score; });
   return out;
+}
+
+namespace {
+
+// How far (degrees, clockwise) the pose turns the image up of the object's training views
+// (`viewUp`, object frame) from the image's up, or nothing when it points nearly at the camera.
+std::optional<double> imageTurn(const Eigen::Isometry3d& pose, const Eigen::Vector3f& viewUp,
+                                const CameraIntrinsics& camera) {
+  if (viewUp.isZero()) return std::nullopt;
+  const Eigen::Vector3d origin = pose.translation();
+  const Eigen::Vector3d up = origin + 0.05 * (pose.linear() * viewUp.cast<double>());
+  if (origin.z() <= 0 || up.z() <= 0) return std::nullopt;
+  const Eigen::Vector2d d = camera.project(up) - camera.project(origin);
+  // Shorter than a third of 5 cm seen square on: mostly along the line of sight.
+  if (d.norm() < 0.05 * camera.fx / origin.z() / 3) return std::nullopt;
+  return std::atan2(d.x(), -d.y()) * 180.0 / 3.14159265358979323846;
+}
+
+}  // namespace
+
+std::vector<PoseCandidate> estimatePoses(const SiftIndex& index,
+                                         const std::vector<Features>& orientations,
+                                         const CameraIntrinsics& camera, const PoseParams& params,
+                                         const ProgressSink* cancel) {
+  const int n = int(orientations.size());
+  std::vector<PoseCandidate> best;  // per object, at most one
+  for (int k = 0; k < n; ++k)
+    for (PoseCandidate& c : estimatePoses(index, orientations[std::size_t(k)], params, cancel)) {
+      c.orientation = k;
+      if (n > 1) {
+        const std::optional<double> turn =
+            imageTurn(c.pose, index.models().objects[std::size_t(c.object)].viewUp, camera);
+        if (turn) {
+          const double off = std::remainder(*turn - 360.0 * k / n, 360.0);
+          if (std::fabs(off) > 180.0 / n + params.orientationSlackDeg) continue;
+        }
+      }
+      const auto same = std::find_if(best.begin(), best.end(),
+                                     [&](const PoseCandidate& b) { return b.object == c.object; });
+      if (same == best.end())
+        best.push_back(std::move(c));
+      else if (c.score > same->score)
+        *same = std::move(c);
+    }
+  // Equal scores in object order, as one set gives them whatever order the sets came in.
+  std::stable_sort(best.begin(), best.end(), [](const PoseCandidate& a, const PoseCandidate& b) {
+    return a.score > b.score || (a.score == b.score && a.object < b.object);
+  });
+  return best;
 }
 
 }  // namespace gts::detect

@@ -38,6 +38,7 @@ void ObjectTrainer::add(const TrainingViewData& v) {
       v.color.empty() ? cv::Mat(v.cloud.size(), CV_8UC3, cv::Scalar(128, 128, 128)) : v.color;
   const FeatureInput in{color, v.cloud, mask, v.intrinsics};
   const Eigen::Isometry3f toObject = v.cameraToObject.cast<float>();
+  viewUpSum_ += toObject.linear() * Eigen::Vector3f(0, -1, 0);
   if (params_.holdOutEvery > 0 && (object_.trainingViews - 1) % params_.holdOutEvery == 0) {
     TrainedObject::HeldOutView h;
     h.color = computeFeatures(Modality::Color, in, testFeatureParams());
@@ -65,6 +66,11 @@ void ObjectTrainer::add(const TrainingViewData& v) {
 // The model cloud on a voxel grid (PCL's, which averages each voxel's points and colours:
 // right for a cloud, unlike for descriptors).
 TrainedObject ObjectTrainer::finish() {
+  // Views rolled every way (a hand-held camera) have no common up: zero, and the detector then
+  // takes every turn of the print as possible.
+  object_.viewUp = viewUpSum_.norm() >= 0.5f * float(std::max(1, object_.trainingViews))
+                       ? viewUpSum_.normalized()
+                       : Eigen::Vector3f::Zero();
   const OrganizedCloud c = voxelGridCloud(points_, colors_, params_.leaf);
   for (int i = 0; i < c.xyz.rows; ++i) {
     const cv::Vec3f& p = c.xyz.at<cv::Vec3f>(i, 0);

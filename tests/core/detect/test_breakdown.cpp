@@ -96,6 +96,8 @@ TEST(DetectionRun, TheBreakdownReadsBackAsItWasWritten) {
       split->verification.solution.assign(split->clusters.size(), -1);
       split->verification.solution[0] = 0;
       split->clusters[0].decision.rule = Rule::VerificationKept;
+      // A candidate whose SIFT matched turned a quarter.
+      if (!split->clusters[0].candidates.empty()) split->clusters[0].candidates[0].siftAngle = 90;
       v = split;
       break;
     }
@@ -137,6 +139,7 @@ TEST(DetectionRun, TheBreakdownReadsBackAsItWasWritten) {
         const CandidateResult& q = y.candidates[k];
         EXPECT_EQ(q.objectId, p.objectId);
         EXPECT_EQ(q.ransac, p.ransac);
+        EXPECT_EQ(q.siftAngle, p.siftAngle);
         EXPECT_EQ(q.verification, p.verification);
         EXPECT_TRUE(q.pose.isApprox(p.pose, 1e-12));
         EXPECT_EQ(q.metafeatures, p.metafeatures);

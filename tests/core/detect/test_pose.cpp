@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "detect_data.h"
 #include "gts/detect/pose.h"
@@ -100,6 +101,21 @@ TEST(Pose, MatchingAsksForACancelBetweenBlocksOfFeatures) {
   }
 }
 
+// ADD-S of `pose` against `truth` over the model cloud: each point to the nearest point at the
+// truth (the generator prints a can's design twice around it, a box's front and back alike).
+double addS(const std::vector<Eigen::Vector3f>& cloud, const Eigen::Isometry3d& pose,
+            const Eigen::Isometry3d& truth) {
+  double sum = 0;
+  for (const Eigen::Vector3f& p : cloud) {
+    const Eigen::Vector3d a = pose * p.cast<double>();
+    double nearest = 1e9;
+    for (const Eigen::Vector3f& q : cloud)
+      nearest = std::min(nearest, (a - truth * q.cast<double>()).squaredNorm());
+    sum += std::sqrt(nearest);
+  }
+  return sum / double(std::max<std::size_t>(1, cloud.size()));
+}
+
 // A view not in the model, from between two trained ones: the object is found at a pose that
 // puts its model where the truth does, up to the symmetry of its shape and printed design (the
 // generator prints a can's design twice around it, a box's front and back alike), so the
@@ -127,17 +143,82 @@ TEST(Pose, AHeldOutViewIsFoundWhereItIs) {
     if (poses.size() > 1) {
       EXPECT_GT(best.score, 2 * poses[1].score) << "a clear winner";
     }
-    const std::vector<Eigen::Vector3f>& cloud = models.objects[std::size_t(object - 1)].cloud;
-    double sum = 0;
-    for (const Eigen::Vector3f& p : cloud) {
-      const Eigen::Vector3d a = best.pose * p.cast<double>();
-      double nearest = 1e9;
-      for (const Eigen::Vector3f& q : cloud)
-        nearest = std::min(nearest, (a - truth * q.cast<double>()).squaredNorm());
-      sum += std::sqrt(nearest);
-    }
-    EXPECT_LT(sum / double(cloud.size()), 0.005) << "object " << object << " ADD-S";
+    EXPECT_LT(addS(models.objects[std::size_t(object - 1)].cloud, best.pose, truth), 0.005)
+        << "object " << object << " ADD-S";
   }
+}
+
+// An object lying on its side shows its print turned in the image, which the upright training
+// views never saw: the held-out view with the camera rolled a quarter turn is found by the
+// descriptors turned a quarter, at its pose, and not by the upright ones alone.
+TEST(Pose, AViewTurnedAQuarterInTheImageIsFoundByTheTurnedDescriptors) {
+  const int object = 3;
+  TrainingViewData view;
+  const ModelSet models = trainAll(object, 5, &view);
+  // Rolled clockwise: pixel (u, v) goes to (rows - 1 - v, u), point (x, y, z) to (-y, x, z).
+  cv::Mat color, cloud, mask = cv::Mat::zeros(view.cloud.size(), CV_8U);
+  for (int i : view.objectIndices)
+    mask.data[i] = 255;
+  cv::rotate(view.color, color, cv::ROTATE_90_CLOCKWISE);
+  cv::rotate(view.cloud, cloud, cv::ROTATE_90_CLOCKWISE);
+  cv::rotate(mask, mask, cv::ROTATE_90_CLOCKWISE);
+  for (auto p = cloud.begin<cv::Vec3f>(); p != cloud.end<cv::Vec3f>(); ++p)
+    *p = cv::Vec3f(-(*p)[1], (*p)[0], (*p)[2]);
+  CameraIntrinsics k = view.intrinsics;
+  k.cx = view.cloud.rows - 1 - view.intrinsics.cy;
+  k.cy = view.intrinsics.cx;
+  std::swap(k.width, k.height);
+  ASSERT_NEAR(k.fx, k.fy, 1e-6);
+  Eigen::Isometry3d roll = Eigen::Isometry3d::Identity();
+  roll.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Isometry3d truth = roll * view.cameraToObject.inverse();
+
+  std::vector<Features> turned;
+  for (int i = 0; i < 8; ++i) {
+    FeatureParams fp;
+    fp.stride = 4;  // the small preset's training views are 320 x 240
+    fp.siftAngle = 45.0 * i;
+    turned.push_back(computeFeatures(Modality::Sift, {color, cloud, mask, k}, fp));
+  }
+  ASSERT_GT(turned[0].size(), 50);
+  const SiftIndex index(models);
+  const std::vector<Features> uprightOnly{turned[0]};
+  const std::vector<PoseCandidate> upright = estimatePoses(index, uprightOnly, k);
+  const std::vector<PoseCandidate> poses = estimatePoses(index, turned, k);
+  ASSERT_FALSE(poses.empty());
+  const PoseCandidate& best = poses.front();
+  EXPECT_EQ(models.objects[std::size_t(best.object)].objectId, object);
+  EXPECT_TRUE(best.orientation == 2 || best.orientation == 6) << best.orientation;
+  EXPECT_LT(addS(models.objects[std::size_t(object - 1)].cloud, best.pose, truth), 0.005);
+  for (const PoseCandidate& p : upright)
+    if (models.objects[std::size_t(p.object)].objectId == object) {
+      EXPECT_LT(p.score, best.score / 3) << "the upright descriptors matched the turned print";
+    }
+}
+
+// A set of descriptors turned a quarter that gives a pose showing the object upright agrees on
+// nothing but chance: it is dropped. (Here the upright view's own descriptors stand in the
+// quarter turn's place, so they give the right pose, at the wrong turn.)
+TEST(Pose, APoseThatDoesNotShowTheObjectTurnedAsItsDescriptorsIsDropped) {
+  const int object = 2;
+  TrainingViewData view;
+  const ModelSet models = trainAll(object, 5, &view);
+  cv::Mat mask = cv::Mat::zeros(view.cloud.size(), CV_8U);
+  for (int i : view.objectIndices)
+    mask.data[i] = 255;
+  FeatureParams fp;
+  fp.stride = 4;
+  const Features upright =
+      computeFeatures(Modality::Sift, {view.color, view.cloud, mask, view.intrinsics}, fp);
+  const SiftIndex index(models);
+  auto found = [&](const std::vector<Features>& sets) {
+    for (const PoseCandidate& p : estimatePoses(index, sets, view.intrinsics))
+      if (models.objects[std::size_t(p.object)].objectId == object && p.score >= 15) return true;
+    return false;
+  };
+  EXPECT_TRUE(found({upright, Features{}, Features{}, Features{}}));
+  EXPECT_FALSE(found({Features{}, upright, Features{}, Features{}}));
+  EXPECT_FALSE(found({Features{}, Features{}, Features{}, upright}));
 }
 
 TEST(Pose, FeaturesOfNoKnownObjectGiveNoConfidentPose) {

@@ -63,6 +63,9 @@ TEST(Training, EveryObjectGetsThreeFeatureModelsAndACloudInItsOwnFrame) {
       ASSERT_LT(p.norm(), 0.4f) << o.name;
     // The voxel grid: no two cloud points closer than a fraction of the leaf.
     EXPECT_EQ(o.cloud.size(), o.cloudColor.size());
+    // The training views circle the standing object, the image's up along its vertical.
+    EXPECT_GT(o.viewUp.z(), 0.9f) << o.name;
+    EXPECT_NEAR(o.viewUp.norm(), 1.0f, 1e-5f);
   }
 }
 
@@ -82,6 +85,7 @@ TEST(Training, ModelsReadBackAsWrittenAndMatchTheirDataset) {
       EXPECT_EQ(a.features[m].points, b.features[m].points);
     }
     EXPECT_EQ(a.cloud, b.cloud);
+    EXPECT_TRUE(a.viewUp.isApprox(b.viewUp, 1e-6f));
     // The held-out views (every 9th, from the first) with the colour rows their view added.
     ASSERT_EQ(a.heldOut.size(), std::size_t((a.trainingViews + 8) / 9)) << a.name;
     ASSERT_EQ(a.heldOut.size(), b.heldOut.size());
@@ -146,6 +150,13 @@ TEST(Training, DamagedOrForeignFoldersAreRefusedByName) {
   other.replace(at, current.size(), "\"version\": 99");
   writeTextAtomically(folder / "models.json", other);
   expectError([&] { readModelSet(folder); }, "models version 99");
+  // A view_up that is not a direction.
+  const auto up = index.find("\"view_up\"");
+  ASSERT_NE(up, std::string::npos);
+  other = index;
+  other.replace(up, index.find(']', up) + 1 - up, "\"view_up\": [0, 0, 2]");
+  writeTextAtomically(folder / "models.json", other);
+  expectError([&] { readModelSet(folder); }, "view_up is neither a unit vector nor zero");
   writeTextAtomically(folder / "models.json", index);
   // A truncated object file.
   const fs::path bin = folder / "object_1.bin";

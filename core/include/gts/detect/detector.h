@@ -30,8 +30,9 @@ struct DetectorParams {
   RefineParams refine;  // of the declared candidate's pose
   SplitParams split;    // further objects in the rest of a cluster
   // Candidates per cluster verified (best RANSAC scores first): a look-alike or two can push
-  // the right object down the RANSAC ranking, and verification is cheap.
-  int verifyTop = 10;
+  // the right object down the RANSAC ranking, and verification is cheap. (16 since SIFT is
+  // matched at 8 orientations, each giving the wrong objects another chance.)
+  int verifyTop = 16;
   // The paper's three methods: the hand-set rules, or a trained blender (blend.h) with its
   // threshold rules.blendThreshold.
   BlendMethod blending = BlendMethod::None;
@@ -58,6 +59,7 @@ struct CandidateResult {
   Eigen::Isometry3d ransacPose = Eigen::Isometry3d::Identity();  // as RANSAC found it
   std::array<int, kModalities> verification{};                   // sift, color, shape
   int colorOnSurface = 0;  // colour features the pose puts on the object (colorShare)
+  double siftAngle = 0;    // degrees: the orientation of the SIFT descriptors that matched
   std::array<double, kMetafeatures> metafeatures{};
   std::vector<Correspondence> inliers;  // the SIFT correspondences the RANSAC pose explains
   double blended = std::numeric_limits<double>::quiet_NaN();  // w . phi; NaN without blending
@@ -116,12 +118,18 @@ class Detector {
   // Whether detectCluster refines the best candidate's pose by ICP. Training the blender needs
   // only the scores, which do not depend on the refined pose, and skips it.
   enum class Refine { BestPose, No };
+  // Whether a cluster the upright SIFT descriptors do not declare is tried at the other
+  // orientations (features.siftOrientations). The blender's simulated occlusions are of the
+  // training views' upright poses, where the turned descriptors would only add the time of
+  // matching them (4.4 times the simulation's).
+  enum class Turned { Tried, No };
   // The stages after segmentation for one cluster of `view` (features, RANSAC, verification,
   // metafeatures, rules or blending, refinement of the best pose), adding to `times`.
   ClusterResult detectCluster(const DetectionView& view, const Cluster& cluster,
                               const ImageMetafeatures& image, StageTimes& times,
                               const ProgressSink* cancel = nullptr,
-                              Refine refine = Refine::BestPose) const;
+                              Refine refine = Refine::BestPose,
+                              Turned turned = Turned::Tried) const;
   // The objects' meshes, which the global verification renders (params.verify). Without them a
   // detection asking for it is a gts::Error.
   void setMeshes(const VerifyMeshOf& meshOf);
@@ -132,6 +140,14 @@ class Detector {
  private:
   void setMetafeatures(ClusterResult& r, const Cluster& cluster, const ImageMetafeatures& image,
                        const std::vector<PoseCandidate>& poses) const;
+  // RANSAC over the SIFT sets `sift` (orientations, upright first), the best verifyTop
+  // candidates verified into r.candidates with their metafeatures, and r.decision; returns their
+  // poses, in r.candidates' order.
+  std::vector<PoseCandidate> candidates(ClusterResult& r, const std::vector<Features>& sift,
+                                        const std::array<Features, kModalities>& f,
+                                        const CameraIntrinsics& camera, const Cluster& cluster,
+                                        const ImageMetafeatures& image, StageTimes& times,
+                                        const ProgressSink* cancel) const;
 
   const ModelSet& models_;
   DetectorParams params_;

@@ -37,6 +37,13 @@ struct FeatureParams {
   // find a consensus. 0 keeps the stride fixed.
   int minFeatures = 0;
   int minStride = 4;
+  // The SIFT descriptors' orientation in the image, degrees (0: upright, as the models are
+  // trained).
+  double siftAngle = 0;
+  // At test time, SIFT is described at this many orientations, 360 / n degrees apart, each set
+  // matched on its own (pose.h): the print of an object lying on its side is turned in the
+  // image, and its upright descriptors match nothing the upright training views hold.
+  int siftOrientations = 1;
   // Width on the surface of the patch a SIFT descriptor describes (its 4 x 4 cells span six
   // times OpenCV's keypoint size), kept within [min, max] pixels.
   double siftPatchMetres = 0.04;
@@ -47,10 +54,12 @@ struct FeatureParams {
   int edgeStride = 2;                   // keep every edgeStride-th edge pixel in each direction
 };
 
-// At test time: the paper's 20 px stride, finer where a cluster would get fewer than 150.
+// At test time: the paper's 20 px stride, finer where a cluster would get fewer than 150;
+// SIFT at 8 orientations.
 inline FeatureParams testFeatureParams() {
   FeatureParams p;
   p.minFeatures = 150;
+  p.siftOrientations = 8;
   return p;
 }
 

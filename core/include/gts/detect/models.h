@@ -19,7 +19,7 @@ class Dataset;
 
 namespace gts::detect {
 
-constexpr int kModelsVersion = 2;  // 2: descriptors on the masked image
+constexpr int kModelsVersion = 3;  // 2: descriptors on the masked image; 3: view_up
 
 struct TrainingParams {
   // Stride 4 px: the 0.5 cm voxel grid keeps at most one feature per 4-5 px at training
@@ -47,6 +47,10 @@ struct TrainedObject {
     int begin = 0, end = 0;
   };
   std::vector<HeldOutView> heldOut;
+  // The image's up direction (the camera's -y) of the training views, averaged, in the object
+  // frame: how the upright SIFT descriptors saw the object (for Willow and BOP models, their z);
+  // zero when the views' ups disagree (on average less than half aligned).
+  Eigen::Vector3f viewUp = Eigen::Vector3f::UnitZ();
   const Features& of(Modality m) const { return features[static_cast<int>(m)]; }
 };
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gts/common/progress.h"
+#include "gts/dataset/camera.h"
 #include "gts/detect/features.h"
 #include "gts/detect/models.h"
 
@@ -24,7 +25,8 @@ struct PoseParams {
   int iterations = 1000;  // RANSAC draws per object
   double eps3d = 0.01;    // metres
   int minCorrespondences = 5;
-  unsigned seed = 1;  // RANSAC's random draws (the same input gives the same pose)
+  unsigned seed = 1;                // RANSAC's random draws (the same input gives the same pose)
+  double orientationSlackDeg = 20;  // see estimatePoses over several orientations
 };
 
 struct PoseCandidate {
@@ -34,6 +36,7 @@ struct PoseCandidate {
   int correspondences = 0;
   std::vector<int> inliers;       // test feature indices
   std::vector<int> modelInliers;  // their model features (same order), of `object`'s SIFT model
+  int orientation = 0;            // which of the test feature sets (estimatePoses' overload)
 };
 
 // The SIFT models of all objects in one index.
@@ -66,6 +69,19 @@ class SiftIndex {
 // Objects with fewer than minCorrespondences correspondences are left out.
 // Throws gts::Cancelled between objects once `cancel` is cancelled.
 std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features& test,
+                                         const PoseParams& params = {},
+                                         const ProgressSink* cancel = nullptr);
+
+// The same over the cluster's SIFT features described at several orientations, set k turned by
+// 360 k / n degrees (each set matched and its RANSAC run on its own): per object the best pose
+// over the sets, best first. A pose from a set must show the object turned as the set is: the
+// image up of the object's training views (TrainedObject::viewUp), projected by `camera` at the
+// pose, within 180 / n + params.orientationSlackDeg of the set's turn (an up pointing at the
+// camera, whose image turn is unknown, passes, as does an object whose views share no up). The
+// turned sets otherwise hand every object n tries at a chance consensus.
+std::vector<PoseCandidate> estimatePoses(const SiftIndex& index,
+                                         const std::vector<Features>& orientations,
+                                         const CameraIntrinsics& camera,
                                          const PoseParams& params = {},
                                          const ProgressSink* cancel = nullptr);
 

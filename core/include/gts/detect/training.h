@@ -26,6 +26,7 @@ class ObjectTrainer {
   TrainingParams params_;
   TrainedObject object_;
   std::vector<Eigen::Vector3f> points_;  // the object's pixels with depth, object frame
+  Eigen::Vector3f viewUpSum_ = Eigen::Vector3f::Zero();  // the views' image up, object frame
   std::vector<cv::Vec3b> colors_;
 };
 
