@@ -15,11 +15,12 @@ namespace gts::detect {
 
 namespace {
 
-// One named parameter: where it lives and the smallest value that makes sense.
+// One named parameter: where it lives and the range of values that make sense.
 struct Field {
   const char* key;
   std::variant<int*, double*, unsigned*> value;
   double min;
+  double max = std::numeric_limits<double>::infinity();
 };
 struct Section {
   const char* key;
@@ -32,7 +33,8 @@ std::vector<Section> sectionsOf(DetectorParams& p) {
        {{"stride", &p.features.stride, 1},
         {"min_features", &p.features.minFeatures, 0},
         {"min_stride", &p.features.minStride, 1},
-        {"sift_orientations", &p.features.siftOrientations, 1}}},
+        // Each orientation is another SIFT description and match of a cluster.
+        {"sift_orientations", &p.features.siftOrientations, 1, 36}}},
       {"segment",
        {{"plane_threshold", &p.segment.planeThreshold, 1e-4},
         {"gravity_eps_deg", &p.segment.gravityEpsDeg, 0},
@@ -111,6 +113,8 @@ void assign(const Field& f, const nlohmann::json& v, const std::filesystem::path
   const double d = v.get<double>();
   if (!(d >= f.min))
     throw Error(source, where + " must be at least " + nlohmann::json(f.min).dump());
+  if (!(d <= f.max))
+    throw Error(source, where + " must be at most " + nlohmann::json(f.max).dump());
   std::visit(
       [&](auto* target) {
         using T = std::remove_pointer_t<decltype(target)>;

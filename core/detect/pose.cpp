@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <random>
@@ -175,13 +176,15 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features&
 namespace {
 
 // How far (degrees, clockwise) the pose turns the image up of the object's training views
-// (`viewUp`, object frame) from the image's up, or nothing when it points nearly at the camera.
+// (`viewUp`, object frame) from the image's up; nothing when that cannot be told (no common up,
+// or it points nearly at the camera); NaN, which no turn matches, for a pose that puts the
+// object behind the camera or is not finite.
 std::optional<double> imageTurn(const Eigen::Isometry3d& pose, const Eigen::Vector3f& viewUp,
                                 const CameraIntrinsics& camera) {
   if (viewUp.isZero()) return std::nullopt;
   const Eigen::Vector3d origin = pose.translation();
   const Eigen::Vector3d up = origin + 0.05 * (pose.linear() * viewUp.cast<double>());
-  if (origin.z() <= 0 || up.z() <= 0) return std::nullopt;
+  if (!(origin.z() > 0 && up.z() > 0)) return std::numeric_limits<double>::quiet_NaN();
   const Eigen::Vector2d d = camera.project(up) - camera.project(origin);
   // Shorter than a third of 5 cm seen square on: mostly along the line of sight.
   if (d.norm() < 0.05 * camera.fx / origin.z() / 3) return std::nullopt;
@@ -204,7 +207,7 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index,
             imageTurn(c.pose, index.models().objects[std::size_t(c.object)].viewUp, camera);
         if (turn) {
           const double off = std::remainder(*turn - 360.0 * k / n, 360.0);
-          if (std::fabs(off) > 180.0 / n + params.orientationSlackDeg) continue;
+          if (!(std::fabs(off) <= 180.0 / n + params.orientationSlackDeg)) continue;
         }
       }
       const auto same = std::find_if(best.begin(), best.end(),

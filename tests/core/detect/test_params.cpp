@@ -48,6 +48,8 @@ TEST(DetectorParams, MistakesAreRefusedByName) {
   expectRefused(R"({"pose": {"iterations": "many"}})", "must be a number");
   expectRefused(R"({"pose": {"iterations": 2.5}})", "whole number");
   expectRefused(R"({"pose": {"eps3d": -1}})", "at least");
+  expectRefused(R"({"features": {"sift_orientations": 8000}})",
+                "features.sift_orientations must be at most 36");
   expectRefused(R"({"rules": 1.5})", "must be an object");
   expectRefused(R"([1, 2])", "JSON object");
   expectRefused(R"({"rules": {"r_nn": 1.5})", "not valid JSON");

@@ -149,51 +149,60 @@ TEST(Pose, AHeldOutViewIsFoundWhereItIs) {
 }
 
 // An object lying on its side shows its print turned in the image, which the upright training
-// views never saw: the held-out view with the camera rolled a quarter turn is found by the
-// descriptors turned a quarter, at its pose, and not by the upright ones alone.
+// views never saw: the held-out view with the camera rolled a quarter turn, either way, is found
+// by the descriptors turned the same quarter, at its pose, and not by the upright ones alone.
 TEST(Pose, AViewTurnedAQuarterInTheImageIsFoundByTheTurnedDescriptors) {
   const int object = 3;
   TrainingViewData view;
   const ModelSet models = trainAll(object, 5, &view);
-  // Rolled clockwise: pixel (u, v) goes to (rows - 1 - v, u), point (x, y, z) to (-y, x, z).
-  cv::Mat color, cloud, mask = cv::Mat::zeros(view.cloud.size(), CV_8U);
-  for (int i : view.objectIndices)
-    mask.data[i] = 255;
-  cv::rotate(view.color, color, cv::ROTATE_90_CLOCKWISE);
-  cv::rotate(view.cloud, cloud, cv::ROTATE_90_CLOCKWISE);
-  cv::rotate(mask, mask, cv::ROTATE_90_CLOCKWISE);
-  for (auto p = cloud.begin<cv::Vec3f>(); p != cloud.end<cv::Vec3f>(); ++p)
-    *p = cv::Vec3f(-(*p)[1], (*p)[0], (*p)[2]);
-  CameraIntrinsics k = view.intrinsics;
-  k.cx = view.cloud.rows - 1 - view.intrinsics.cy;
-  k.cy = view.intrinsics.cx;
-  std::swap(k.width, k.height);
-  ASSERT_NEAR(k.fx, k.fy, 1e-6);
-  Eigen::Isometry3d roll = Eigen::Isometry3d::Identity();
-  roll.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Isometry3d truth = roll * view.cameraToObject.inverse();
-
-  std::vector<Features> turned;
-  for (int i = 0; i < 8; ++i) {
-    FeatureParams fp;
-    fp.stride = 4;  // the small preset's training views are 320 x 240
-    fp.siftAngle = 45.0 * i;
-    turned.push_back(computeFeatures(Modality::Sift, {color, cloud, mask, k}, fp));
-  }
-  ASSERT_GT(turned[0].size(), 50);
   const SiftIndex index(models);
-  const std::vector<Features> uprightOnly{turned[0]};
-  const std::vector<PoseCandidate> upright = estimatePoses(index, uprightOnly, k);
-  const std::vector<PoseCandidate> poses = estimatePoses(index, turned, k);
-  ASSERT_FALSE(poses.empty());
-  const PoseCandidate& best = poses.front();
-  EXPECT_EQ(models.objects[std::size_t(best.object)].objectId, object);
-  EXPECT_TRUE(best.orientation == 2 || best.orientation == 6) << best.orientation;
-  EXPECT_LT(addS(models.objects[std::size_t(object - 1)].cloud, best.pose, truth), 0.005);
-  for (const PoseCandidate& p : upright)
-    if (models.objects[std::size_t(p.object)].objectId == object) {
-      EXPECT_LT(p.score, best.score / 3) << "the upright descriptors matched the turned print";
+  cv::Mat mask0 = cv::Mat::zeros(view.cloud.size(), CV_8U);
+  for (int i : view.objectIndices)
+    mask0.data[i] = 255;
+  for (const bool clockwise : {true, false}) {
+    SCOPED_TRACE(clockwise ? "rolled clockwise" : "rolled anticlockwise");
+    // Clockwise: pixel (u, v) goes to (rows - 1 - v, u), point (x, y, z) to (-y, x, z);
+    // anticlockwise: (u, v) to (v, cols - 1 - u), (x, y, z) to (y, -x, z).
+    const auto code = clockwise ? cv::ROTATE_90_CLOCKWISE : cv::ROTATE_90_COUNTERCLOCKWISE;
+    cv::Mat color, cloud, mask;
+    cv::rotate(view.color, color, code);
+    cv::rotate(view.cloud, cloud, code);
+    cv::rotate(mask0, mask, code);
+    const float s = clockwise ? 1.f : -1.f;
+    for (auto p = cloud.begin<cv::Vec3f>(); p != cloud.end<cv::Vec3f>(); ++p)
+      *p = cv::Vec3f(-s * (*p)[1], s * (*p)[0], (*p)[2]);
+    CameraIntrinsics k = view.intrinsics;
+    const CameraIntrinsics& k0 = view.intrinsics;
+    k.cx = clockwise ? view.cloud.rows - 1 - k0.cy : k0.cy;
+    k.cy = clockwise ? k0.cx : view.cloud.cols - 1 - k0.cx;
+    std::swap(k.width, k.height);
+    ASSERT_NEAR(k.fx, k.fy, 1e-6);
+    Eigen::Isometry3d roll = Eigen::Isometry3d::Identity();
+    roll.linear() = Eigen::AngleAxisd(s * M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Isometry3d truth = roll * view.cameraToObject.inverse();
+
+    std::vector<Features> turned;
+    for (int i = 0; i < 8; ++i) {
+      FeatureParams fp;
+      fp.stride = 4;  // the small preset's training views are 320 x 240
+      fp.siftAngle = 45.0 * i;
+      turned.push_back(computeFeatures(Modality::Sift, {color, cloud, mask, k}, fp));
     }
+    ASSERT_GT(turned[0].size(), 50);
+    const std::vector<Features> uprightOnly{turned[0]};
+    const std::vector<PoseCandidate> upright = estimatePoses(index, uprightOnly, k);
+    const std::vector<PoseCandidate> poses = estimatePoses(index, turned, k);
+    ASSERT_FALSE(poses.empty());
+    const PoseCandidate& best = poses.front();
+    EXPECT_EQ(models.objects[std::size_t(best.object)].objectId, object);
+    // OpenCV describes a keypoint at angle a as its patch turned a degrees clockwise on screen.
+    EXPECT_EQ(best.orientation, clockwise ? 2 : 6);
+    EXPECT_LT(addS(models.objects[std::size_t(object - 1)].cloud, best.pose, truth), 0.005);
+    for (const PoseCandidate& p : upright)
+      if (models.objects[std::size_t(p.object)].objectId == object) {
+        EXPECT_LT(p.score, best.score / 3) << "the upright descriptors matched the turned print";
+      }
+  }
 }
 
 // A set of descriptors turned a quarter that gives a pose showing the object upright agrees on
