@@ -101,6 +101,14 @@ TEST(Pose, MatchingAsksForACancelBetweenBlocksOfFeatures) {
   }
 }
 
+// The view's object pixels as a mask.
+cv::Mat objectMask(const TrainingViewData& view) {
+  cv::Mat mask = cv::Mat::zeros(view.cloud.size(), CV_8U);
+  for (int i : view.objectIndices)
+    mask.data[i] = 255;
+  return mask;
+}
+
 // ADD-S of `pose` against `truth` over the model cloud: each point to the nearest point at the
 // truth (the generator prints a can's design twice around it, a box's front and back alike).
 double addS(const std::vector<Eigen::Vector3f>& cloud, const Eigen::Isometry3d& pose,
@@ -124,9 +132,7 @@ TEST(Pose, AHeldOutViewIsFoundWhereItIs) {
   for (int object : {2, 3}) {
     TrainingViewData test;
     const ModelSet models = trainAll(object, 5, &test);
-    cv::Mat mask = cv::Mat::zeros(test.cloud.size(), CV_8U);
-    for (int i : test.objectIndices)
-      mask.data[i] = 255;
+    const cv::Mat mask = objectMask(test);
     FeatureParams fp;
     fp.stride = 4;  // the small preset's training views are 320 x 240
     Features f =
@@ -156,9 +162,7 @@ TEST(Pose, AViewTurnedAQuarterInTheImageIsFoundByTheTurnedDescriptors) {
   TrainingViewData view;
   const ModelSet models = trainAll(object, 5, &view);
   const SiftIndex index(models);
-  cv::Mat mask0 = cv::Mat::zeros(view.cloud.size(), CV_8U);
-  for (int i : view.objectIndices)
-    mask0.data[i] = 255;
+  const cv::Mat mask0 = objectMask(view);
   for (const bool clockwise : {true, false}) {
     SCOPED_TRACE(clockwise ? "rolled clockwise" : "rolled anticlockwise");
     // Clockwise: pixel (u, v) goes to (rows - 1 - v, u), point (x, y, z) to (-y, x, z);
@@ -212,9 +216,7 @@ TEST(Pose, APoseThatDoesNotShowTheObjectTurnedAsItsDescriptorsIsDropped) {
   const int object = 2;
   TrainingViewData view;
   const ModelSet models = trainAll(object, 5, &view);
-  cv::Mat mask = cv::Mat::zeros(view.cloud.size(), CV_8U);
-  for (int i : view.objectIndices)
-    mask.data[i] = 255;
+  const cv::Mat mask = objectMask(view);
   FeatureParams fp;
   fp.stride = 4;
   const Features upright =
