@@ -39,6 +39,7 @@
 #include "gts/ui/failure_browser.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/main_window.h"
+#include "gts/ui/navigation_controller.h"
 #include "gts/ui/view_bundle.h"
 #include "ui_test_support.h"
 
@@ -276,6 +277,28 @@ class EvaluationTest : public QObject {
     QCOMPARE(w.cloudView()->selectedHypothesis(), w.selectedHypothesis());
     auto* hypothesesDock = w.findChild<QDockWidget*>("HypothesesDock");
     QVERIFY(hypothesesDock && hypothesesDock->isVisible());
+
+    // A failure chosen while the view's new bundle is still being built (the results were just
+    // replaced): the hypothesis is selected in the bundle that lands, not lost with the old one.
+    bool chosenWhileBuilding = false;
+    const auto chooseTheFalsePositive = [&] {
+      chosenWhileBuilding = w.navigation()->showPending();
+      browser->setKind(int(gts::Failure::Kind::FalseNegative));
+      browser->setKind(int(gts::Failure::Kind::FalsePositive));  // refilled: no row is current
+      browser->selectRow(0);
+    };
+    const auto chosen = connect(w.detection(), &DetectionController::hypothesesImported, browser,
+                                chooseTheFalsePositive);
+    QSignalSpy shown(&w, &MainWindow::viewShown);
+    imported.clear();
+    w.detection()->importResults(QString::fromStdString(csv.string()));
+    QVERIFY(imported.wait(20000));
+    disconnect(chosen);
+    QVERIFY(chosenWhileBuilding);
+    QVERIFY(shown.count() == 1 || shown.wait(20000));
+    QVERIFY(w.currentBundle() != bundle);
+    QVERIFY(w.selectedHypothesis() >= 0);
+    QCOMPARE(w.currentBundle()->hypotheses[std::size_t(w.selectedHypothesis())].setIndex, fp.index);
   }
 };
 

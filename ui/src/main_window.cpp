@@ -283,7 +283,10 @@ void MainWindow::selectPendingHypothesis() {
       selectHypothesisWhenShown_->viewId != bundle_->view->viewId)
     return;
   const int wanted = selectHypothesisWhenShown_->setIndex;
-  selectHypothesisWhenShown_.reset();
+  // While a newer bundle of the view is being built (new results or labels), the one shown may
+  // lack the hypothesis, and showing the new one drops the selection made now: the request stays
+  // for the new bundle.
+  if (!navigation_->showPending()) selectHypothesisWhenShown_.reset();
   for (std::size_t i = 0; i < bundle_->hypotheses.size(); ++i)
     if (bundle_->hypotheses[i].setIndex == wanted) {
       selectHypothesis(int(i));

@@ -240,6 +240,7 @@ void NavigationController::showView(int sceneIndex, int viewIndex) {
 
 void NavigationController::finishShow(const std::shared_ptr<const ViewBundle>& loaded,
                                       const QString& error, qint64 elapsedMs) {
+  shownSerial_ = showSerial_;  // only the newest show is delivered
   const SceneInfo& scene = dataset_->scenes()[std::size_t(currentScene_)];
   if (!loaded) {
     // The view the browser selects is the one shown, even when it cannot be loaded.

@@ -52,6 +52,9 @@ class NavigationController : public QObject {
   void reshowCurrentView();  // after an edit, an undo or new results
   void stepView(int step);   // through all views in order, wrapping
   void stepScene(int step);  // to the first view of the next scene with views
+  // A view asked for is not shown yet (its bundle is being built): what the window shows is
+  // about to be replaced.
+  bool showPending() const { return shownSerial_ != showSerial_; }
   int currentScene() const { return currentScene_; }
   int currentViewIndex() const { return currentViewIndex_; }
 
@@ -99,7 +102,8 @@ class NavigationController : public QObject {
   QString attachedModels_;
   std::shared_ptr<BundleBuilder> builder_;
   int currentScene_ = -1, currentViewIndex_ = -1;
-  long showSerial_ = 0;  // of the newest showView(): an older one's delivery is dropped
+  long showSerial_ = 0;   // of the newest showView(): an older one's delivery is dropped
+  long shownSerial_ = 0;  // of the showView() whose view (or error) was shown last
 };
 
 }  // namespace ui
