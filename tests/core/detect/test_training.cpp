@@ -214,12 +214,17 @@ TEST(Training, ObjectsWithoutTrainingViewsTrainOnViewsRenderedFromTheirMesh) {
     EXPECT_LT((mean / n - centre).norm(), 0.5 * mesh->diameter()) << "view " << v;
   }
 
-  const TrainingRun run = trainModels(*d, {}, progress);
+  // Training on 12 rendered views instead of the default 40 keeps the test quick under the
+  // sanitizers, and shows that the count asked for is the count rendered.
+  EXPECT_EQ(TrainingParams{}.renderedViews, 40);
+  TrainingParams params;
+  params.renderedViews = 12;
+  const TrainingRun run = trainModels(*d, params, progress);
   EXPECT_TRUE(run.notes.empty());
   EXPECT_EQ(run.rendered.size(), d->models().size());
   ASSERT_EQ(run.models.objects.size(), d->models().size());
   for (const TrainedObject& o : run.models.objects) {
-    EXPECT_EQ(o.trainingViews, 40);
+    EXPECT_EQ(o.trainingViews, 12);
     EXPECT_GT(o.of(Modality::Sift).size(), 1000);
     EXPECT_GT(o.cloud.size(), 500u);
   }
