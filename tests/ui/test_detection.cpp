@@ -164,6 +164,8 @@ class DetectionTest : public QObject {
       QCOMPARE(row->text(1).toInt(), candidates[std::size_t(k)].objectId);
       QCOMPARE(row->text(2).toInt(), candidates[std::size_t(k)].ransac);
       QCOMPARE(row->text(3).toInt(), candidates[std::size_t(k)].verification[0]);
+      QCOMPARE(row->text(8), QString::number(std::lround(candidates[std::size_t(k)].siftAngle)) +
+                                 QString::fromUtf8("°"));
       QCOMPARE(row->childCount(), gts::detect::kMetafeatures);
       for (int m = 0; m < gts::detect::kMetafeatures; ++m) {
         QVERIFY(row->child(m)->text(0).startsWith(gts::detect::metafeatureName(m)));

@@ -15,7 +15,19 @@
 namespace gts::ui {
 
 namespace {
-enum Column { Rank, Object, Ransac, Sift, Color, Shape, OnSurface, Inliers, Decision, Columns };
+enum Column {
+  Rank,
+  Object,
+  Ransac,
+  Sift,
+  Color,
+  Shape,
+  OnSurface,
+  Inliers,
+  Turn,
+  Decision,
+  Columns
+};
 
 QString ratioText(double r) {
   // The rules compare with the best other candidate that passes the colour check.
@@ -35,7 +47,11 @@ DetectionBreakdown::DetectionBreakdown(QWidget* parent) : QWidget(parent) {
   tree_->setObjectName("BreakdownCandidates");
   tree_->setColumnCount(Columns);
   tree_->setHeaderLabels({"#", "Object", "RANSAC", "SIFT", "Colour", "Shape", "Colour on obj.",
-                          "Inliers", "Decision"});
+                          "Inliers", "Turn", "Decision"});
+  // An object lying on its side shows its print turned: its pose came from descriptors turned
+  // as much (features.sift_orientations).
+  tree_->headerItem()->setToolTip(
+      Turn, "How far the SIFT descriptors whose matches gave this pose were turned (clockwise)");
   tree_->setRootIsDecorated(true);
   tree_->setUniformRowHeights(true);
   tree_->header()->setStretchLastSection(true);
@@ -99,7 +115,8 @@ void DetectionBreakdown::show(std::shared_ptr<const ViewBundle> bundle, int hypo
     item->setText(Shape, QString::number(cand.verification[2]));
     item->setText(OnSurface, QString::number(cand.colorOnSurface));
     item->setText(Inliers, QString::number(cand.inliers.size()));
-    for (int col = Ransac; col <= Inliers; ++col)
+    item->setText(Turn, QString::number(std::lround(cand.siftAngle)) + QString::fromUtf8("°"));
+    for (int col = Ransac; col <= Turn; ++col)
       item->setTextAlignment(col, Qt::AlignRight | Qt::AlignVCenter);
     if (int(k) == d.object) {
       item->setText(Decision,
