@@ -6,6 +6,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <QAction>
 #include <QElapsedTimer>
+#include <QFileInfo>
 #include <QLabel>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -19,6 +20,7 @@
 #include "gts/annotate/document.h"
 #include "gts/dataset/dataset.h"
 #include "gts/dataset/hypothesis.h"
+#include "gts/detect/breakdown.h"
 #include "gts/detect/detector.h"
 #include "gts/detect/global_verify.h"
 #include "gts/detect/models.h"
@@ -370,6 +372,46 @@ class DetectionTest : public QObject {
     // The export was not touched by that Cancel.
     QVERIFY(exported.wait(120000));
     QVERIFY(fs::exists(out / "willow"));
+  }
+
+  void savingResultsAsRunsInTheBackgroundAndRefusesASecondSaveMeanwhile() {
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    w.detection()->setModelsFolder(models_);
+    QSignalSpy finished(w.detection(), &DetectionController::detectionFinished);
+    w.detection()->runDetection(Scope::View);
+    QVERIFY(finished.wait(120000));
+    QVERIFY(w.detection()->hasUnsavedRun());
+    const int sceneId = w.currentBundle()->view->sceneId, viewId = w.currentBundle()->view->viewId;
+    const fs::path csv = fs::path(GTS_TEST_TMP) / "detect-ui-saved-as.csv";
+    fs::remove(csv);
+    fs::remove(gts::detect::breakdownFileOf(csv));
+
+    QSignalSpy saved(w.detection(), &DetectionController::resultsSaved);
+    QSignalSpy failed(w.detection(), &DetectionController::saveFailed);
+    w.detection()->saveResultsInBackground(QString::fromStdString(csv.string()));
+    // Back at once: a job writes the files (one row in the status bar) while the window goes on.
+    QVERIFY(w.jobs()->running(gts::ui::JobKind::SaveResults));
+    QCOMPARE(saved.count(), 0);
+    w.detection()->saveResultsInBackground(QString(GTS_TEST_TMP) + "/detect-ui-other.csv");
+    QCOMPARE(failed.count(), 1);
+    QVERIFY2(failed.first().at(0).toString().contains("being saved"),
+             qPrintable(failed.first().at(0).toString()));
+
+    QVERIFY(saved.wait(60000));
+    QVERIFY(!w.jobs()->running(gts::ui::JobKind::SaveResults));
+    QVERIFY(!w.detection()->hasUnsavedRun());
+    QCOMPARE(w.detection()->resultFiles(),
+             QStringList{QFileInfo(QString::fromStdString(csv.string())).absoluteFilePath()});
+    QVERIFY(!fs::exists(fs::path(GTS_TEST_TMP) / "detect-ui-other.csv"));
+    // What was written is the run: its breakdown reads back view for view.
+    const gts::detect::DetectionRun back =
+        gts::detect::readDetectionBreakdown(gts::detect::breakdownFileOf(csv));
+    QCOMPARE(back.views.size(), std::size_t(1));
+    const auto view = back.views.find({sceneId, viewId});
+    QVERIFY(view != back.views.end());
+    QCOMPARE(view->second->clusters.size(),
+             w.detection()->breakdown(sceneId, viewId)->clusters.size());
   }
 
   void aRunSurvivesSavingAndReopeningTheProject() {

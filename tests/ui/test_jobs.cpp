@@ -140,10 +140,18 @@ class JobsTest : public QObject {
     jobs.cancel(detect);
     QCOMPARE(asked.count(), 1);
     QVERIFY(!exporting->cancelled());
-    // A dataset open supersedes a detection.
+    // Saving results runs beside a detection and an export; a second save is refused.
+    const JobPtr save = jobs.start(JobKind::SaveResults, "Saving the results as a.csv", false);
+    QVERIFY(save && jobs.isCurrent(detect));
+    QVERIFY(jobs.lane(JobKind::SaveResults) == jobs.lane(JobKind::Export));  // a long job
+    QVERIFY(!jobs.start(JobKind::SaveResults, "save 2", false, &why));
+    QVERIFY(why.contains("a.csv"));
+    // A dataset open supersedes a detection, not an export or a save (each writes a snapshot).
     const JobPtr open3 = jobs.start(JobKind::Open, "open 3", true);
     QVERIFY(!jobs.isCurrent(detect));
     QVERIFY(jobs.isCurrent(exporting));
+    QVERIFY(jobs.isCurrent(save) && !save->cancelled());
+    QVERIFY(jobs.finish(save, JobState::Finished));
     // The review survey runs beside anything on a lane of its own, without a status bar row;
     // a newer survey supersedes it, and so does a dataset open. It does not make the manager
     // busy (it waits for a window free of every other job).

@@ -113,7 +113,7 @@ void DetectionController::addActions(QMenu* menu) {
     const QString file = QFileDialog::getSaveFileName(
         dialogParent_, "Save detection results (a .json breakdown is written beside)", {},
         "BOP results (*.csv)");
-    if (!file.isEmpty()) saveResults(file.endsWith(".csv") ? file : file + ".csv");
+    if (!file.isEmpty()) saveResultsInBackground(file.endsWith(".csv") ? file : file + ".csv");
   });
   add("actionScoreThreshold", "Score &threshold…", [this] {
     bool ok = false;
@@ -256,19 +256,28 @@ std::shared_ptr<const detect::DetectionRun> DetectionController::currentRun() co
   return run;
 }
 
+namespace {
+// What a save writes, taken on the GUI thread: the views' results are shared, never changed.
+struct ResultsSnapshot {
+  std::shared_ptr<const HypothesisSet> hypotheses;
+  std::shared_ptr<const detect::DetectionRun> run;  // null: imported results, the CSV is all
+};
+
+void writeResults(const std::filesystem::path& csv, const ResultsSnapshot& r) {
+  if (r.run)
+    detect::writeDetectionRun(csv, *r.run);
+  else
+    writeBopResults(csv, *r.hypotheses);
+}
+}  // namespace
+
 bool DetectionController::saveResults(const QString& csv) {
   if (!hypotheses_) {
     context_.reportError("No results to save: run the detector or import results first");
     return false;
   }
   try {
-    if (breakdowns_.empty()) {
-      writeBopResults(csv.toStdString(), *hypotheses_);  // imported: the CSV is all there is
-    } else {
-      detect::DetectionRun run = runInfo_ ? *runInfo_ : detect::DetectionRun{};
-      run.views = breakdowns_;
-      detect::writeDetectionRun(csv.toStdString(), run);
-    }
+    writeResults(csv.toStdString(), {hypotheses_, currentRun()});
   } catch (const std::exception& e) {
     context_.reportError("Cannot save the results: " + QString::fromUtf8(e.what()));
     return false;
@@ -277,6 +286,46 @@ bool DetectionController::saveResults(const QString& csv) {
   unsavedRun_ = false;
   context_.showStatus("Saved the results as " + csv, 5000);
   return true;
+}
+
+void DetectionController::saveResultsInBackground(const QString& csv) {
+  if (!hypotheses_) {
+    const QString why = "No results to save: run the detector or import results first";
+    context_.reportError(why);
+    Q_EMIT saveFailed(why);
+    return;
+  }
+  QString refusal;
+  const JobPtr job = context_.jobManager().start(
+      JobKind::SaveResults, "Saving the results as " + QFileInfo(csv).fileName(), false, &refusal);
+  if (!job) {
+    const QString why = "Cannot save the results now: " + refusal;
+    context_.reportError(why);
+    Q_EMIT saveFailed(why);
+    return;
+  }
+  const ResultsSnapshot snapshot{hypotheses_, currentRun()};
+  const long savedAt = nextVersion_;
+  runJob<bool>(
+      this, &context_.jobManager(), job,
+      [csv, snapshot](Job&) {
+        writeResults(csv.toStdString(), snapshot);
+        return std::make_shared<bool>(true);
+      },
+      [this, csv, savedAt](const Outcome<bool>& result) {
+        if (!result.value) {
+          context_.reportError("Cannot save the results: " + result.error);
+          Q_EMIT saveFailed(result.error);
+          return;
+        }
+        // A run that landed meanwhile is not in the file.
+        if (nextVersion_ == savedAt) {
+          resultFiles_ = QStringList{QFileInfo(csv).absoluteFilePath()};
+          unsavedRun_ = false;
+        }
+        context_.showStatus("Saved the results as " + csv, 5000);
+        Q_EMIT resultsSaved(csv);
+      });
 }
 
 bool DetectionController::storeWithProject(const QString& projectFile) {

@@ -42,6 +42,7 @@ bool JobManager::isLong(JobKind kind) {
     case JobKind::Train:
     case JobKind::Detect:
     case JobKind::Evaluate:
+    case JobKind::SaveResults:
       return true;
     default:
       return false;
@@ -55,7 +56,8 @@ JobManager::~JobManager() {
 JobManager::Meeting JobManager::meet(JobKind incoming, JobKind running) {
   switch (incoming) {
     case JobKind::Open:
-      return running == JobKind::Export ? Meeting::Alongside : Meeting::Supersedes;
+      return running == JobKind::Export || running == JobKind::SaveResults ? Meeting::Alongside
+                                                                           : Meeting::Supersedes;
     case JobKind::ViewLoad:
     case JobKind::Prefetch:
     case JobKind::Import:
@@ -68,7 +70,8 @@ JobManager::Meeting JobManager::meet(JobKind incoming, JobKind running) {
       return running == JobKind::Export || running == JobKind::AutoLabel ? Meeting::RefusedBy
                                                                          : Meeting::Alongside;
     case JobKind::Snap:
-      return running == JobKind::Snap ? Meeting::RefusedBy : Meeting::Alongside;
+    case JobKind::SaveResults:
+      return running == incoming ? Meeting::RefusedBy : Meeting::Alongside;
     case JobKind::Train:
     case JobKind::Detect:
       return running == JobKind::Train || running == JobKind::Detect ? Meeting::RefusedBy
@@ -86,6 +89,8 @@ QString refusalText(const Job& running) {
       return "the automatic labels are being computed";
     case JobKind::Snap:
       return "a snap is running";
+    case JobKind::SaveResults:
+      return "results are being saved (" + running.name() + ")";
     case JobKind::Train:
       return "the models are being trained";
     case JobKind::Detect:

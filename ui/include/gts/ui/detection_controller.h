@@ -71,8 +71,14 @@ class DetectionController : public QObject {
   void cancelDetection();
   bool isDetecting() const;
   // Writes the loaded run (built-in results) as `csv` and its breakdown beside it; false with
-  // the error reported when it fails or there is no run.
+  // the error reported when it fails or there is no run. On this thread: for a project being
+  // saved, which names the file only once it is written.
   bool saveResults(const QString& csv);
+  // The same in the background (SaveResults job; "Save results as…"): a whole dataset's
+  // breakdown is tens of megabytes, seconds of writing the window must not freeze for. The
+  // results as they are now are written; resultsSaved or saveFailed follows. The loaded results
+  // count as saved in `csv` only if nothing replaced them meanwhile.
+  void saveResultsInBackground(const QString& csv);
   // Whether the loaded results are a run not yet written to a file.
   bool hasUnsavedRun() const { return unsavedRun_; }
   // For a project being saved as `projectFile`: writes an unsaved run beside it
@@ -133,6 +139,8 @@ class DetectionController : public QObject {
   void detectionFinished(int views, int requested, bool cancelled);
   void detectionFailed(const QString& message);
   void standingsChanged();  // some view's standing() changed
+  void resultsSaved(const QString& csv);
+  void saveFailed(const QString& message);
 
  private:
   using ViewKey = std::pair<int, int>;

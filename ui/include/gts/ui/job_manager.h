@@ -8,8 +8,10 @@
 //
 // Rules (JobManager::meet):
 // - opening a dataset supersedes everything that works on the open one (view loads, prefetch,
-//   import, labels, scoring, snap) and an older open, but not an export: an export writes a
-//   snapshot taken when it started and is the user's to cancel;
+//   import, labels, scoring, snap) and an older open, but not an export or a save of results:
+//   they write a snapshot taken when they started, and an export is the user's to cancel;
+// - saving results is refused while another save runs (both would write the same kind of
+//   file, perhaps the same one);
 // - a view load, an import, a prefetch or a scoring run supersedes an older one of its kind;
 // - an export is refused while another export or the whole-dataset labels run (it would write
 //   the labels as they were before those land), and the labels are refused during an export;
@@ -54,7 +56,8 @@ enum class JobKind {
   Train,
   Detect,
   Evaluate,
-  Survey
+  Survey,
+  SaveResults
 };
 enum class JobState { Running, Finished, Failed, Cancelled, Superseded };
 
