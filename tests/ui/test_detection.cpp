@@ -65,6 +65,16 @@ class DetectionTest : public QObject {
     return trained.wait(240000);
   }
 
+  // Opens the dataset in `w` and runs the detector on its first view with the trained models.
+  bool detectTheFirstView(MainWindow& w) const {
+    if (!gts::uitest::openInWindow(w, dataset_)) return false;
+    w.detection()->setModelsFolder(models_);
+    QSignalSpy finished(w.detection(), &DetectionController::detectionFinished);
+    w.detection()->runDetection(Scope::View);
+    return finished.wait(120000) && finished.first().at(0).toInt() == 1 &&
+           !finished.first().at(2).toBool();
+  }
+
  private Q_SLOTS:
   // How many views' Detected column (Dataset dock) reads `text` ("" counts views with none).
   static int countDetected(MainWindow& w, const QString& text) {
@@ -116,13 +126,7 @@ class DetectionTest : public QObject {
 
   void aViewsBreakdownMatchesTheCoreAndACandidateDrawsItsInliers() {
     MainWindow w;
-    QVERIFY(gts::uitest::openInWindow(w, dataset_));
-    w.detection()->setModelsFolder(models_);
-    QSignalSpy finished(w.detection(), &DetectionController::detectionFinished);
-    w.detection()->runDetection(Scope::View);
-    QVERIFY(finished.wait(120000));
-    QCOMPARE(finished.first().at(0).toInt(), 1);
-    QVERIFY(!finished.first().at(2).toBool());
+    QVERIFY(detectTheFirstView(w));
     QVERIFY(w.detection()->hasUnsavedRun());
     QTRY_VERIFY_WITH_TIMEOUT(w.currentBundle() && w.currentBundle()->detections, 10000);
     const auto bundle = w.currentBundle();
@@ -376,11 +380,7 @@ class DetectionTest : public QObject {
 
   void savingResultsAsRunsInTheBackgroundAndRefusesASecondSaveMeanwhile() {
     MainWindow w;
-    QVERIFY(gts::uitest::openInWindow(w, dataset_));
-    w.detection()->setModelsFolder(models_);
-    QSignalSpy finished(w.detection(), &DetectionController::detectionFinished);
-    w.detection()->runDetection(Scope::View);
-    QVERIFY(finished.wait(120000));
+    QVERIFY(detectTheFirstView(w));
     QVERIFY(w.detection()->hasUnsavedRun());
     const int sceneId = w.currentBundle()->view->sceneId, viewId = w.currentBundle()->view->viewId;
     const fs::path csv = fs::path(GTS_TEST_TMP) / "detect-ui-saved-as.csv";
@@ -420,11 +420,7 @@ class DetectionTest : public QObject {
     std::size_t clusters = 0;
     {
       MainWindow w;
-      QVERIFY(gts::uitest::openInWindow(w, dataset_));
-      w.detection()->setModelsFolder(models_);
-      QSignalSpy finished(w.detection(), &DetectionController::detectionFinished);
-      w.detection()->runDetection(Scope::View);
-      QVERIFY(finished.wait(120000));
+      QVERIFY(detectTheFirstView(w));
       sceneId = w.currentBundle()->view->sceneId;
       viewId = w.currentBundle()->view->viewId;
       clusters = w.detection()->breakdown(sceneId, viewId)->clusters.size();
