@@ -395,7 +395,7 @@ class DetectionTest : public QObject {
     QCOMPARE(saved.count(), 0);
     w.detection()->saveResultsInBackground(QString(GTS_TEST_TMP) + "/detect-ui-other.csv");
     QCOMPARE(failed.count(), 1);
-    QVERIFY2(failed.first().at(0).toString().contains("being saved"),
+    QVERIFY2(failed.first().at(0).toString().contains("another save is running"),
              qPrintable(failed.first().at(0).toString()));
 
     QVERIFY(saved.wait(60000));

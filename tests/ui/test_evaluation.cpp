@@ -282,7 +282,8 @@ class EvaluationTest : public QObject {
     // replaced): the hypothesis is selected in the bundle that lands, not lost with the old one.
     bool chosenWhileBuilding = false;
     const auto chooseTheFalsePositive = [&] {
-      chosenWhileBuilding = w.navigation()->showPending();
+      chosenWhileBuilding =
+          w.navigation()->showPending(w.currentBundle()->sceneIndex, w.currentBundle()->viewIndex);
       browser->setKind(int(gts::Failure::Kind::FalseNegative));
       browser->setKind(int(gts::Failure::Kind::FalsePositive));  // refilled: no row is current
       browser->selectRow(0);
@@ -299,6 +300,23 @@ class EvaluationTest : public QObject {
     QVERIFY(w.currentBundle() != bundle);
     QVERIFY(w.selectedHypothesis() >= 0);
     QCOMPARE(w.currentBundle()->hypotheses[std::size_t(w.selectedHypothesis())].setIndex, fp.index);
+
+    // Chosen while the user is on the way to another view: selected in this one at once, and the
+    // request does not outlive it (coming back later selects nothing by itself).
+    const int scene = w.currentBundle()->sceneIndex, view = w.currentBundle()->viewIndex;
+    w.selectHypothesis(-1);
+    shown.clear();
+    w.navigation()->stepView(+1);
+    QVERIFY(w.navigation()->showPending(w.navigation()->currentScene(),
+                                        w.navigation()->currentViewIndex()));
+    chooseTheFalsePositive();
+    QVERIFY(!w.navigation()->showPending(scene, view));
+    QVERIFY(shown.count() == 1 || shown.wait(20000));
+    QVERIFY(w.currentBundle()->sceneIndex != scene || w.currentBundle()->viewIndex != view);
+    shown.clear();
+    w.navigation()->showView(scene, view);
+    QVERIFY(shown.count() == 1 || shown.wait(20000));
+    QCOMPARE(w.selectedHypothesis(), -1);
   }
 };
 

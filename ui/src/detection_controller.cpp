@@ -318,12 +318,15 @@ void DetectionController::saveResultsInBackground(const QString& csv) {
           Q_EMIT saveFailed(result.error);
           return;
         }
-        // A run that landed meanwhile is not in the file.
-        if (nextVersion_ == savedAt) {
+        // Results that landed meanwhile are not in the file.
+        const bool current = nextVersion_ == savedAt;
+        if (current) {
           resultFiles_ = QStringList{QFileInfo(csv).absoluteFilePath()};
           unsavedRun_ = false;
         }
-        context_.showStatus("Saved the results as " + csv, 5000);
+        context_.showStatus("Saved the results as " + csv +
+                                (current ? QString() : " (without the results that came since)"),
+                            current ? 5000 : 10000);
         Q_EMIT resultsSaved(csv);
       });
 }

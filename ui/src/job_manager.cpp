@@ -90,7 +90,7 @@ QString refusalText(const Job& running) {
     case JobKind::Snap:
       return "a snap is running";
     case JobKind::SaveResults:
-      return "results are being saved (" + running.name() + ")";
+      return "another save is running (" + running.name() + ")";
     case JobKind::Train:
       return "the models are being trained";
     case JobKind::Detect:

@@ -164,12 +164,17 @@ void MainWindow::connectSelection() {
   connect(imageView_, &ImageView::instanceClicked, this, [this](int i) {
     if (!isPlacing() && !instanceEdits_->isAdding() && !measure_->isMeasuring()) selectInstance(i);
   });
-  connect(imageView_, &ImageView::hypothesisClicked, this, [this](int i) {
-    if (!isPlacing() && !measure_->isMeasuring()) selectHypothesis(i);
+  // A hypothesis the user picks replaces one the failure browser asked for.
+  const auto userSelectsHypothesis = [this](int i) {
+    selectHypothesisWhenShown_.reset();
+    selectHypothesis(i);
+  };
+  connect(imageView_, &ImageView::hypothesisClicked, this, [this, userSelectsHypothesis](int i) {
+    if (!isPlacing() && !measure_->isMeasuring()) userSelectsHypothesis(i);
   });
   connect(imageView_, &ImageView::hovered, this, &MainWindow::onHover);
   connect(imageView_, &ImageView::left, this, [this] { cursorLabel_->clear(); });
-  connect(cloudView_, &CloudView::hypothesisPicked, this, &MainWindow::selectHypothesis);
+  connect(cloudView_, &CloudView::hypothesisPicked, this, userSelectsHypothesis);
   connect(cloudView_, &CloudView::pointPicked, this, [this](const Eigen::Vector3d& p) {
     cursorLabel_->setText(QString("point (%1, %2, %3) m")
                               .arg(decimalText(p.x(), 3))
@@ -181,8 +186,7 @@ void MainWindow::connectSelection() {
     selectInstance(index);
     annotation_->setSelectedLabel(label);
   });
-  connect(hypothesisTable_, &HypothesisTable::hypothesisSelected, this,
-          &MainWindow::selectHypothesis);
+  connect(hypothesisTable_, &HypothesisTable::hypothesisSelected, this, userSelectsHypothesis);
   connect(breakdown_, &DetectionBreakdown::candidateSelected, this, [this](int cluster, int k) {
     const auto dataset = openDatasetPtr();
     const auto candidate =
@@ -244,7 +248,10 @@ void MainWindow::showUnexpectedError(const QString& message) {
 void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
   // The very bundle shown (the cache had it: say a running detection landed other views) changes
   // nothing, and showing it again would drop the selection the user is working with.
-  if (bundle == bundle_) return;
+  if (bundle == bundle_) {
+    selectPendingHypothesis();  // a request kept for this load ends here
+    return;
+  }
   const bool otherView = !bundle_ || bundle_->sceneIndex != bundle->sceneIndex ||
                          bundle_->viewIndex != bundle->viewIndex;
   if (otherView) {
@@ -278,15 +285,18 @@ void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
 
 void MainWindow::selectPendingHypothesis() {
   // A hypothesis asked for (the failure browser): select it, its breakdown in view.
-  if (!bundle_ || !selectHypothesisWhenShown_ ||
-      selectHypothesisWhenShown_->sceneId != bundle_->view->sceneId ||
-      selectHypothesisWhenShown_->viewId != bundle_->view->viewId)
+  if (!bundle_ || !selectHypothesisWhenShown_) return;
+  if (selectHypothesisWhenShown_->sceneId != bundle_->view->sceneId ||
+      selectHypothesisWhenShown_->viewId != bundle_->view->viewId) {
+    selectHypothesisWhenShown_.reset();  // another view is shown: the user moved on
     return;
+  }
   const int wanted = selectHypothesisWhenShown_->setIndex;
-  // While a newer bundle of the view is being built (new results or labels), the one shown may
+  // While a newer bundle of this view is being built (new results or labels), the one shown may
   // lack the hypothesis, and showing the new one drops the selection made now: the request stays
   // for the new bundle.
-  if (!navigation_->showPending()) selectHypothesisWhenShown_.reset();
+  if (!navigation_->showPending(bundle_->sceneIndex, bundle_->viewIndex))
+    selectHypothesisWhenShown_.reset();
   for (std::size_t i = 0; i < bundle_->hypotheses.size(); ++i)
     if (bundle_->hypotheses[i].setIndex == wanted) {
       selectHypothesis(int(i));

@@ -184,6 +184,14 @@ void NavigationController::reshowCurrentView() {
   if (currentScene_ >= 0) showView(currentScene_, currentViewIndex_);
 }
 
+bool NavigationController::showPending(int sceneIndex, int viewIndex) const {
+  // A load superseded by something other than a newer show (a dataset open, the review's
+  // search) is never delivered: only a load still running or a show still queued counts.
+  return shownSerial_ != showSerial_ && currentScene_ == sceneIndex &&
+         currentViewIndex_ == viewIndex &&
+         (queuedShows_ > 0 || context_.jobManager().running(JobKind::ViewLoad));
+}
+
 void NavigationController::showView(int sceneIndex, int viewIndex) {
   if (!builder_) return;
   currentScene_ = sceneIndex;
@@ -212,9 +220,11 @@ void NavigationController::showView(int sceneIndex, int viewIndex) {
   // OpenGL every repaint of the window costs tens of milliseconds.
   if (auto ready = builder->ready(sceneIndex, viewIndex, input)) {
     jobs.supersede(JobKind::ViewLoad);  // an older load would overwrite this view
+    ++queuedShows_;
     QMetaObject::invokeMethod(
         this,
         [this, ready, timer, serial] {
+          --queuedShows_;
           if (serial == showSerial_) finishShow(ready, QString(), timer->elapsed());
         },
         Qt::QueuedConnection);
@@ -240,7 +250,7 @@ void NavigationController::showView(int sceneIndex, int viewIndex) {
 
 void NavigationController::finishShow(const std::shared_ptr<const ViewBundle>& loaded,
                                       const QString& error, qint64 elapsedMs) {
-  shownSerial_ = showSerial_;  // only the newest show is delivered
+  shownSerial_ = showSerial_;  // older shows' deliveries are dropped before they get here
   const SceneInfo& scene = dataset_->scenes()[std::size_t(currentScene_)];
   if (!loaded) {
     // The view the browser selects is the one shown, even when it cannot be loaded.

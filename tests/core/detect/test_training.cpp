@@ -182,8 +182,8 @@ namespace gts::detect {
 namespace {
 
 // A dataset with meshes but no training views (a BOP dataset without train/): every object
-// whose mesh has colour is trained on 40 views rendered around it, each showing the object
-// where its pose says; a mesh without colour is named in a note and not trained.
+// whose mesh has colour is trained on views rendered around it (40 by default), each showing the
+// object where its pose says; a mesh without colour is named in a note and not trained.
 TEST(Training, ObjectsWithoutTrainingViewsTrainOnViewsRenderedFromTheirMesh) {
   const auto source = openDataset(test::smallDetectDataset());
   const auto bop = test::freshDir("detect_no_train");

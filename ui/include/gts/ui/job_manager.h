@@ -1,10 +1,10 @@
 #pragma once
 // Every background job of the window (opening a dataset, loading a view, importing results,
-// exporting, whole-dataset labels, scoring, snapping, training, detecting) is a Job with its own
-// name, progress, cancel and state, started through one JobManager. The manager holds the rules of
-// which jobs run together: a new job may supersede older ones (cancelled at once; whatever they
-// deliver later is dropped) or be refused while a conflicting one runs. The status bar shows one
-// row per active job (JobsBar).
+// exporting, whole-dataset labels, scoring, snapping, training, detecting, evaluating, saving
+// results) is a Job with its own name, progress, cancel and state, started through one
+// JobManager. The manager holds the rules of which jobs run together: a new job may supersede
+// older ones (cancelled at once; whatever they deliver later is dropped) or be refused while a
+// conflicting one runs. The status bar shows one row per active job (JobsBar).
 //
 // Rules (JobManager::meet):
 // - opening a dataset supersedes everything that works on the open one (view loads, prefetch,
@@ -24,12 +24,13 @@
 //   while no other job is active (ReviewSurvey).
 //
 // Lanes: the work of a job runs on one of the manager's thread pools. Long jobs (export,
-// whole-dataset labels, training, detection) hold a thread each for as long as they run; with one
-// pool of one thread per core, two of them left every view load waiting until one ended. The
-// jobs a user waits for at once (open, view load, prefetch, import, scoring, snap) therefore have
-// a lane of their own that long jobs never fill. The survey has a third lane, one thread at a lower
-// CPU priority (nice 10): it uses time that nothing else wants, and no other job runs on that
-// thread (a thread's priority, once lowered, cannot be raised again without privileges).
+// whole-dataset labels, training, detection, evaluation, saving results) hold a thread each for as
+// long as they run; with one pool of one thread per core, two of them left every view load waiting
+// until one ended. The jobs a user waits for at once (open, view load, prefetch, import, scoring,
+// snap) therefore have a lane of their own that long jobs never fill. The survey has a third lane,
+// one thread at a lower CPU priority (nice 10): it uses time that nothing else wants, and no other
+// job runs on that thread (a thread's priority, once lowered, cannot be raised again without
+// privileges).
 #include <QElapsedTimer>
 #include <QObject>
 #include <QString>

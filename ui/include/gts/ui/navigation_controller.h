@@ -52,9 +52,9 @@ class NavigationController : public QObject {
   void reshowCurrentView();  // after an edit, an undo or new results
   void stepView(int step);   // through all views in order, wrapping
   void stepScene(int step);  // to the first view of the next scene with views
-  // A view asked for is not shown yet (its bundle is being built): what the window shows is
-  // about to be replaced.
-  bool showPending() const { return shownSerial_ != showSerial_; }
+  // The view at (sceneIndex, viewIndex) was asked for last and its bundle is still on its way
+  // (being built, or built and about to be shown): what the window shows of it will be replaced.
+  bool showPending(int sceneIndex, int viewIndex) const;
   int currentScene() const { return currentScene_; }
   int currentViewIndex() const { return currentViewIndex_; }
 
@@ -104,6 +104,7 @@ class NavigationController : public QObject {
   int currentScene_ = -1, currentViewIndex_ = -1;
   long showSerial_ = 0;   // of the newest showView(): an older one's delivery is dropped
   long shownSerial_ = 0;  // of the showView() whose view (or error) was shown last
+  int queuedShows_ = 0;   // views built ahead whose showing is queued on the event loop
 };
 
 }  // namespace ui
