@@ -13,8 +13,8 @@
 #include <QTabWidget>
 #include <QTimer>
 #include <QTreeWidget>
-#include <algorithm>
 
+#include "cursor_readout.h"
 #include "gts/annotate/document.h"
 #include "gts/annotate/history.h"
 #include "gts/dataset/dataset.h"
@@ -41,7 +41,8 @@
 #include "gts/ui/score_panel.h"
 #include "gts/ui/split_layout.h"
 #include "gts/ui/view_bundle.h"
-#include "number_text.h"
+#include "gts/ui/view_layers_controller.h"
+#include "pending_selection.h"
 
 namespace gts::ui {
 
@@ -49,6 +50,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setWindowTitle("GT Studio");
   setObjectName("MainWindow");
   jobs_ = new JobManager(this);
+  pending_ = std::make_unique<PendingSelection>();
 
   cloudView_ = new CloudView(this);
   cloudView_->setObjectName("CloudView");
@@ -133,6 +135,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
             selectWhenShown(
                 {bundle_->view->sceneId, bundle_->view->viewId, objectId, instanceIndex}, snap);
           });
+  layers_ = new ViewLayersController(cloudView_, imageView_, this);
   buildMenus();
   connectSelection();
 
@@ -166,7 +169,7 @@ void MainWindow::connectSelection() {
   });
   // A hypothesis the user picks replaces one the failure browser asked for.
   const auto userSelectsHypothesis = [this](int i) {
-    selectHypothesisWhenShown_.reset();
+    pending_->dropHypothesis();
     selectHypothesis(i);
   };
   connect(imageView_, &ImageView::hypothesisClicked, this, [this, userSelectsHypothesis](int i) {
@@ -175,12 +178,8 @@ void MainWindow::connectSelection() {
   connect(imageView_, &ImageView::hovered, this, &MainWindow::onHover);
   connect(imageView_, &ImageView::left, this, [this] { cursorLabel_->clear(); });
   connect(cloudView_, &CloudView::hypothesisPicked, this, userSelectsHypothesis);
-  connect(cloudView_, &CloudView::pointPicked, this, [this](const Eigen::Vector3d& p) {
-    cursorLabel_->setText(QString("point (%1, %2, %3) m")
-                              .arg(decimalText(p.x(), 3))
-                              .arg(decimalText(p.y(), 3))
-                              .arg(decimalText(p.z(), 3)));
-  });
+  connect(cloudView_, &CloudView::pointPicked, this,
+          [this](const Eigen::Vector3d& p) { cursorLabel_->setText(pointReadout(p)); });
   connect(instances_, &InstanceTable::instanceSelected, this, &MainWindow::selectInstance);
   connect(instances_, &InstanceTable::labelEdited, this, [this](int index, VisibilityLabel label) {
     selectInstance(index);
@@ -202,8 +201,7 @@ void MainWindow::onDatasetOpened(const QString& path) {
   annotation_->reset(dataset, projects_->datasetReplaced(path));
   bundle_.reset();
   selectedInstance_ = selectedHypothesis_ = -1;
-  selectWhenShown_.reset();
-  selectHypothesisWhenShown_.reset();
+  pending_->clear();
   std::map<int, QString> names;
   for (const ObjectModel& m : dataset->models())
     names[m.id] = QString::fromStdString(m.name);
@@ -268,44 +266,28 @@ void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
   hypothesisTable_->setBundle(bundle_);
   breakdown_->show(bundle_, -1);
   // An instance just added: select it (and snap it) now that the view shows it.
-  if (selectWhenShown_ && annotation_->document()) {
-    const auto keys = annotation_->document()->keys(bundle_->sceneIndex, bundle_->viewIndex);
-    const auto it = std::find(keys.begin(), keys.end(), selectWhenShown_->first);
-    if (it != keys.end()) {
-      const bool snap = selectWhenShown_->second;
-      selectWhenShown_.reset();
-      selectInstance(int(it - keys.begin()));
-      if (snap) align_->snapSelected();
+  if (const AnnotationDocument* document = annotation_->document())
+    if (const auto asked =
+            pending_->takeInstance(document->keys(bundle_->sceneIndex, bundle_->viewIndex))) {
+      selectInstance(asked->first);
+      if (asked->second) align_->snapSelected();
       return;
     }
-  }
   selectInstance(selectedInstance_);
   selectPendingHypothesis();
 }
 
 void MainWindow::selectPendingHypothesis() {
   // A hypothesis asked for (the failure browser): select it, its breakdown in view.
-  if (!bundle_ || !selectHypothesisWhenShown_) return;
-  if (selectHypothesisWhenShown_->sceneId != bundle_->view->sceneId ||
-      selectHypothesisWhenShown_->viewId != bundle_->view->viewId) {
-    selectHypothesisWhenShown_.reset();  // another view is shown: the user moved on
-    return;
+  if (!bundle_) return;
+  const int index = pending_->takeHypothesis(
+      *bundle_, navigation_->showPending(bundle_->sceneIndex, bundle_->viewIndex));
+  if (index < 0) return;
+  selectHypothesis(index);
+  if (auto* dock = findChild<QDockWidget*>("HypothesesDock")) {
+    dock->show();
+    dock->raise();
   }
-  const int wanted = selectHypothesisWhenShown_->setIndex;
-  // While a newer bundle of this view is being built (new results or labels), the one shown may
-  // lack the hypothesis, and showing the new one drops the selection made now: the request stays
-  // for the new bundle.
-  if (!navigation_->showPending(bundle_->sceneIndex, bundle_->viewIndex))
-    selectHypothesisWhenShown_.reset();
-  for (std::size_t i = 0; i < bundle_->hypotheses.size(); ++i)
-    if (bundle_->hypotheses[i].setIndex == wanted) {
-      selectHypothesis(int(i));
-      if (auto* dock = findChild<QDockWidget*>("HypothesesDock")) {
-        dock->show();
-        dock->raise();
-      }
-      return;
-    }
 }
 
 void MainWindow::showEmptyView(const QString& error) {
@@ -350,24 +332,10 @@ void MainWindow::selectHypothesis(int index) {
 }
 
 void MainWindow::onHover(int u, int v, double depth, int instance) {
-  if (u < 0) {
+  if (u < 0)
     cursorLabel_->clear();
-    return;
-  }
-  QString text = QString("pixel (%1, %2)").arg(u).arg(v);
-  if (depth > 0 && bundle_) {
-    const Eigen::Vector3d p = bundle_->view->intrinsics.backproject(u, v, depth);
-    text += QString("  depth %1 m  point (%2, %3, %4)")
-                .arg(decimalText(depth, 3))
-                .arg(decimalText(p.x(), 3))
-                .arg(decimalText(p.y(), 3))
-                .arg(decimalText(p.z(), 3));
-  } else {
-    text += "  no depth";
-  }
-  if (instance >= 0 && bundle_)
-    text += QString("  object %1").arg(bundle_->view->instances[instance].objectId);
-  cursorLabel_->setText(text);
+  else
+    cursorLabel_->setText(pixelReadout(bundle_.get(), u, v, depth, instance));
 }
 
 }  // namespace gts::ui

@@ -18,6 +18,7 @@
 #include "gts/ui/project_controller.h"
 #include "gts/ui/score_controller.h"
 #include "gts/ui/view_bundle.h"
+#include "pending_selection.h"
 
 namespace gts::ui {
 
@@ -187,11 +188,11 @@ Eigen::Isometry3d MainWindow::selectedPose() const {
 }
 
 void MainWindow::selectWhenShown(const InstanceKey& key, bool snap) {
-  selectWhenShown_ = std::make_pair(key, snap);
+  pending_->instanceWhenShown(key, snap);
 }
 
 void MainWindow::selectHypothesisWhenShown(int sceneId, int viewId, int setIndex) {
-  selectHypothesisWhenShown_ = PendingHypothesis{sceneId, viewId, setIndex};
+  pending_->hypothesisWhenShown(sceneId, viewId, setIndex);
   if (bundle_ && bundle_->view->sceneId == sceneId && bundle_->view->viewId == viewId)
     selectPendingHypothesis();  // shown already
 }

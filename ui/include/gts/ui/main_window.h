@@ -48,9 +48,11 @@ class JobManager;
 class JobsBar;
 class MeasureController;
 class NavigationController;
+class PendingSelection;
 class PoseEditController;
 class ProjectController;
 class PropertiesPanel;
+class ViewLayersController;
 class ScoreController;
 class EvaluationController;
 class EvaluationDashboard;
@@ -208,13 +210,8 @@ class MainWindow : public QMainWindow, private WindowContext {
   // The view shown and the selection in it.
   std::shared_ptr<const ViewBundle> bundle_;
   int selectedInstance_ = -1, selectedHypothesis_ = -1;
-  // An instance just added or promoted, or found for review: selected (and snapped, with the
-  // flag) once the view shows it.
-  std::optional<std::pair<InstanceKey, bool>> selectWhenShown_;
-  struct PendingHypothesis {
-    int sceneId, viewId, setIndex;
-  };
-  std::optional<PendingHypothesis> selectHypothesisWhenShown_;
+  // What to select once a view shows it (pending_selection.h).
+  std::unique_ptr<PendingSelection> pending_;
   void selectPendingHypothesis();
 
   // Widgets.
@@ -243,7 +240,8 @@ class MainWindow : public QMainWindow, private WindowContext {
   ExportController* exports_ = nullptr;
   AutoLabelController* autoLabels_ = nullptr;
   AlignController* align_ = nullptr;
-  MeasureController* measure_ = nullptr;  // View -> Measure distance
+  MeasureController* measure_ = nullptr;    // View -> Measure distance
+  ViewLayersController* layers_ = nullptr;  // View -> Layers, Cloud colour
   ScoreController* scoring_ = nullptr;
   EvaluationController* evaluation_ = nullptr;
   DetectionController* detection_ = nullptr;
