@@ -201,13 +201,16 @@ void Detector::setMetafeatures(ClusterResult& r, const Cluster& cluster,
 }
 
 std::vector<PoseCandidate> Detector::candidates(ClusterResult& r, const std::vector<Features>& sift,
+                                                std::vector<std::vector<PoseCandidate>>& perSet,
                                                 const std::array<Features, kModalities>& f,
                                                 const CameraIntrinsics& camera,
                                                 const Cluster& cluster,
                                                 const ImageMetafeatures& image, StageTimes& times,
                                                 const ProgressSink* cancel) const {
   auto t = Clock::now();
-  std::vector<PoseCandidate> poses = estimatePoses(*sift_, sift, camera, params_.pose, cancel);
+  while (perSet.size() < sift.size())
+    perSet.push_back(estimatePoses(*sift_, sift[perSet.size()], params_.pose, cancel));
+  std::vector<PoseCandidate> poses = bestOverOrientations(*sift_, perSet, camera, params_.pose);
   times.pose += since(t);
   if (int(poses.size()) > params_.verifyTop) poses.resize(std::size_t(params_.verifyTop));
 
@@ -267,8 +270,9 @@ ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& 
   // is matched there, and what the upright ones declare is not put in doubt by chance
   // consensus at other turns (nor paid for: the turned sets cost 7 times the matching).
   std::vector<Features> sift{f[0]};
+  std::vector<std::vector<PoseCandidate>> perSet;  // the upright set's RANSAC serves both passes
   std::vector<PoseCandidate> poses =
-      candidates(r, sift, f, view.camera, cluster, image, times, cancel);
+      candidates(r, sift, perSet, f, view.camera, cluster, image, times, cancel);
   if (turned == Turned::Tried && !r.decision.declared && params_.features.siftOrientations > 1 &&
       f[0].size() > 0) {
     t = Clock::now();
@@ -279,7 +283,7 @@ ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& 
       sift.push_back(computeFeatures(Modality::Sift, in, at));
     }
     times.features += since(t);
-    poses = candidates(r, sift, f, view.camera, cluster, image, times, cancel);
+    poses = candidates(r, sift, perSet, f, view.camera, cluster, image, times, cancel);
   }
   // The best candidate's pose is refined even when it is not declared: a threshold changed on
   // the stored run (decideCluster) may declare it, and the window shows its pose either way.

@@ -197,10 +197,19 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index,
                                          const std::vector<Features>& orientations,
                                          const CameraIntrinsics& camera, const PoseParams& params,
                                          const ProgressSink* cancel) {
-  const int n = int(orientations.size());
+  std::vector<std::vector<PoseCandidate>> perSet;
+  for (const Features& set : orientations)
+    perSet.push_back(estimatePoses(index, set, params, cancel));
+  return bestOverOrientations(index, perSet, camera, params);
+}
+
+std::vector<PoseCandidate> bestOverOrientations(
+    const SiftIndex& index, const std::vector<std::vector<PoseCandidate>>& perSet,
+    const CameraIntrinsics& camera, const PoseParams& params) {
+  const int n = int(perSet.size());
   std::vector<PoseCandidate> best;  // per object, at most one
   for (int k = 0; k < n; ++k)
-    for (PoseCandidate& c : estimatePoses(index, orientations[std::size_t(k)], params, cancel)) {
+    for (PoseCandidate c : perSet[std::size_t(k)]) {
       c.orientation = k;
       if (n > 1) {
         const std::optional<double> turn =

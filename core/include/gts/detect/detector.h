@@ -140,10 +140,12 @@ class Detector {
  private:
   void setMetafeatures(ClusterResult& r, const Cluster& cluster, const ImageMetafeatures& image,
                        const std::vector<PoseCandidate>& poses) const;
-  // RANSAC over the SIFT sets `sift` (orientations, upright first), the best verifyTop
+  // RANSAC over the SIFT sets `sift` (orientations, upright first; `perSet` holds the
+  // candidates of the sets estimated already and gets the others'), the best verifyTop
   // candidates verified into r.candidates with their metafeatures, and r.decision; returns their
   // poses, in r.candidates' order.
   std::vector<PoseCandidate> candidates(ClusterResult& r, const std::vector<Features>& sift,
+                                        std::vector<std::vector<PoseCandidate>>& perSet,
                                         const std::array<Features, kModalities>& f,
                                         const CameraIntrinsics& camera, const Cluster& cluster,
                                         const ImageMetafeatures& image, StageTimes& times,

@@ -85,4 +85,10 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index,
                                          const PoseParams& params = {},
                                          const ProgressSink* cancel = nullptr);
 
+// That overload's merge, for sets whose estimatePoses is known already: perSet[k] is set k's
+// (RANSAC is seeded per call, so a set's candidates need not be estimated twice).
+std::vector<PoseCandidate> bestOverOrientations(
+    const SiftIndex& index, const std::vector<std::vector<PoseCandidate>>& perSet,
+    const CameraIntrinsics& camera, const PoseParams& params = {});
+
 }  // namespace gts::detect
