@@ -276,13 +276,13 @@ ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& 
   if (turned == Turned::Tried && !r.decision.declared && params_.features.siftOrientations > 1 &&
       f[0].size() > 0) {
     t = Clock::now();
-    for (int k = 1; k < params_.features.siftOrientations; ++k) {
-      checkCancel();
-      FeatureParams at = params_.features;
-      at.siftAngle = 360.0 * k / params_.features.siftOrientations;
-      sift.push_back(computeFeatures(Modality::Sift, in, at));
-    }
+    std::vector<double> angles;
+    for (int k = 1; k < params_.features.siftOrientations; ++k)
+      angles.push_back(360.0 * k / params_.features.siftOrientations);
+    for (Features& turned : siftFeaturesAt(in, params_.features, angles))
+      sift.push_back(std::move(turned));
     times.features += since(t);
+    checkCancel();
     poses = candidates(r, sift, perSet, f, view.camera, cluster, image, times, cancel);
   }
   // The best candidate's pose is refined even when it is not declared: a threshold changed on

@@ -76,8 +76,9 @@ cv::Rect neighbourhood(const cv::Mat& mask, int margin, int align = 1) {
          cv::Rect(0, 0, mask.cols, mask.rows);
 }
 
-Features siftFeatures(const FeatureInput& in, const FeatureParams& p) {
-  Features f;
+std::vector<Features> describeSift(const FeatureInput& in, const FeatureParams& p,
+                                   const std::vector<double>& angles) {
+  std::vector<Features> out(angles.size());
   std::vector<cv::KeyPoint> kps;
   for (const cv::Point& px : gridPixels(in, p)) {
     const double z = in.cloud.at<cv::Vec3f>(px)[2];
@@ -85,9 +86,12 @@ Features siftFeatures(const FeatureInput& in, const FeatureParams& p) {
         std::clamp(p.siftPatchMetres * in.camera.fx / z, p.minSiftPatchPx, p.maxSiftPatchPx);
     // OpenCV's 4 x 4 descriptor cells are 1.5 keypoint sizes wide each: the window spans 6.
     const double size = patch / 6.0;
-    kps.emplace_back(cv::Point2f(float(px.x), float(px.y)), float(size), float(p.siftAngle));
+    // class_id names the angle's set: the sets share the pixels and their scale pyramid.
+    for (std::size_t a = 0; a < angles.size(); ++a)
+      kps.emplace_back(cv::Point2f(float(px.x), float(px.y)), float(size), float(angles[a]), 0.f, 0,
+                       int(a));
   }
-  if (kps.empty()) return f;
+  if (kps.empty()) return out;
   // Upright descriptors (or turned by p.siftAngle): tabletop objects turn about the vertical,
   // which the training views cover, while the camera barely rolls. (Turning each to its
   // dominant orientation was measured: it found fewer objects on the default dataset; objects
@@ -104,16 +108,27 @@ Features siftFeatures(const FeatureInput& in, const FeatureParams& p) {
   cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
   cv::Mat desc;
   sift->compute(grey, kps, desc);
-  for (cv::KeyPoint& k : kps)
-    k.pt += cv::Point2f(float(around.x), float(around.y));
   // compute() may drop keypoints it cannot describe; the survivors keep their positions.
-  f.descriptors = desc;
-  for (const cv::KeyPoint& k : kps) {
-    const cv::Point px(cvRound(k.pt.x), cvRound(k.pt.y));
-    f.pixels.push_back(px);
-    f.points.push_back(pointAt(in.cloud, px));
+  std::vector<std::vector<int>> rows(angles.size());
+  for (int i = 0; i < int(kps.size()); ++i)
+    rows[std::size_t(kps[std::size_t(i)].class_id)].push_back(i);
+  for (std::size_t a = 0; a < angles.size(); ++a) {
+    Features& f = out[a];
+    f.descriptors.create(int(rows[a].size()), desc.cols, desc.type());
+    for (std::size_t r = 0; r < rows[a].size(); ++r) {
+      const int i = rows[a][r];
+      desc.row(i).copyTo(f.descriptors.row(int(r)));
+      const cv::Point2f at = kps[std::size_t(i)].pt + cv::Point2f(float(around.x), float(around.y));
+      const cv::Point px(cvRound(at.x), cvRound(at.y));
+      f.pixels.push_back(px);
+      f.points.push_back(pointAt(in.cloud, px));
+    }
   }
-  return f;
+  return out;
+}
+
+Features siftFeatures(const FeatureInput& in, const FeatureParams& p) {
+  return std::move(describeSift(in, p, {p.siftAngle})[0]);
 }
 
 Features colorFeatures(const FeatureInput& in, const FeatureParams& p) {
@@ -207,12 +222,24 @@ void Features::append(const Features& other) {
   pixels.insert(pixels.end(), other.pixels.begin(), other.pixels.end());
 }
 
-Features computeFeatures(Modality m, const FeatureInput& in, const FeatureParams& p) {
+namespace {
+void checkInput(const FeatureInput& in) {
   if (in.color.type() != CV_8UC3 || in.cloud.type() != CV_32FC3 || in.mask.type() != CV_8U ||
       in.color.size() != in.cloud.size() || in.mask.size() != in.cloud.size())
     throw Error(
         "features: colour, cloud and mask must be BGR8, XYZ float and 8-bit images of "
         "one size");
+}
+}  // namespace
+
+std::vector<Features> siftFeaturesAt(const FeatureInput& in, const FeatureParams& p,
+                                     const std::vector<double>& angles) {
+  checkInput(in);
+  return describeSift(in, p, angles);
+}
+
+Features computeFeatures(Modality m, const FeatureInput& in, const FeatureParams& p) {
+  checkInput(in);
   switch (m) {
     case Modality::Sift:
       return siftFeatures(in, p);

@@ -76,6 +76,12 @@ struct FeatureInput {
 // mask that have depth. Throws gts::Error when the images do not match in size.
 Features computeFeatures(Modality m, const FeatureInput& in, const FeatureParams& p);
 
+// SIFT features described at each of `angles` (degrees; p.siftAngle is not used), one set per
+// angle, as computeFeatures would give each. One description builds the scale pyramid once for
+// all of them.
+std::vector<Features> siftFeaturesAt(const FeatureInput& in, const FeatureParams& p,
+                                     const std::vector<double>& angles);
+
 // Keeps one feature per cubic voxel of `leaf` metres (the first met), as the paper's training
 // does with a leaf size of 0.5 cm. (PCL's VoxelGrid averages the points of a voxel; a descriptor
 // must stay one that was really observed, so this keeps a representative instead.)
