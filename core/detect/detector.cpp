@@ -209,7 +209,8 @@ std::vector<PoseCandidate> Detector::candidates(ClusterResult& r, const std::vec
                                                 const ProgressSink* cancel) const {
   auto t = Clock::now();
   while (perSet.size() < sift.size())
-    perSet.push_back(estimatePoses(*sift_, sift[perSet.size()], params_.pose, cancel));
+    perSet.push_back(estimatePoses(*sift_, sift[perSet.size()], params_.pose, cancel,
+                                   cluster.plane.head<3>().isZero() ? nullptr : &cluster.plane));
   std::vector<PoseCandidate> poses = bestOverOrientations(*sift_, perSet, camera, params_.pose);
   times.pose += since(t);
   if (int(poses.size()) > params_.verifyTop) poses.resize(std::size_t(params_.verifyTop));

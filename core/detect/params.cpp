@@ -58,6 +58,8 @@ std::vector<Section> sectionsOf(DetectorParams& p) {
         {"eps3d", &p.pose.eps3d, 1e-4},
         {"min_correspondences", &p.pose.minCorrespondences, 3},
         {"orientation_slack_deg", &p.pose.orientationSlackDeg, 0},
+        {"resting_iterations", &p.pose.restingIterations, 0},
+        {"resting_gap", &p.pose.restingGap, 1e-4},
         {"seed", &p.pose.seed, 0}}},
       {"refine",
        {{"max_distance", &p.refine.maxDistance, 1e-4},

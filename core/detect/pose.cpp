@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -87,8 +88,68 @@ Eigen::Isometry3d rigid(const Eigen::Matrix3Xd& model, const Eigen::Matrix3Xd& t
 
 }  // namespace
 
+namespace {
+
+// Poses of an object resting on the support plane on one of its six faces (a model axis, + or
+// -, along the plane's normal): only the turn about the normal and the place on the plane are
+// free, so two correspondences fix a pose where the general case needs three. Drawing pairs
+// finds a pose among few right correspondences far more often (a share p of right ones gives a
+// right pair with p^2, a right triple with p^3): an object with little texture, or mostly
+// hidden, has few. Written here because PCL's and OpenCV's estimators have no plane prior.
+class RestingPoses {
+ public:
+  RestingPoses(const Eigen::Vector4d& plane, const std::vector<Eigen::Vector3f>& cloud,
+               const PoseParams& params)
+      : n_(plane.head<3>().normalized()), d_(plane[3] / plane.head<3>().norm()), params_(params) {
+    for (int k = 0; k < 6; ++k) {
+      const Eigen::Vector3d axis = (k % 2 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(k / 2);
+      up_[k] = Eigen::Quaterniond::FromTwoVectors(axis, n_).toRotationMatrix();
+      // How far the model reaches below its origin along the axis: its face on the plane.
+      double low = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector3f& p : cloud)
+        low = std::min(low, axis.dot(p.cast<double>()));
+      bottom_[k] = std::isfinite(low) ? low : 0.0;
+    }
+  }
+
+  // Calls `use` with each resting pose that takes model points m1, m2 to test points s1, s2.
+  template <class Use>
+  void fromPair(const Eigen::Vector3d& m1, const Eigen::Vector3d& m2, const Eigen::Vector3d& s1,
+                const Eigen::Vector3d& s2, Use&& use) const {
+    const double tol = 2 * params_.eps3d;
+    const Eigen::Vector3d ds = s2 - s1;
+    const Eigen::Vector3d ps = ds - ds.dot(n_) * n_;
+    // Too short a step along the plane tells the turn poorly.
+    if (ps.norm() < 3 * params_.eps3d) return;
+    for (int k = 0; k < 6; ++k) {
+      const Eigen::Vector3d dm = up_[k] * (m2 - m1);
+      if (std::fabs(dm.dot(n_) - ds.dot(n_)) > tol) continue;
+      const Eigen::Vector3d pm = dm - dm.dot(n_) * n_;
+      if (std::fabs(pm.norm() - ps.norm()) > tol) continue;
+      const double turn = std::atan2(n_.dot(pm.cross(ps)), pm.dot(ps));
+      Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+      t.linear() = Eigen::AngleAxisd(turn, n_).toRotationMatrix() * up_[k];
+      t.translation() = 0.5 * (s1 + s2 - t.linear() * (m1 + m2));
+      // Resting on the plane: the face the axis points away from lies on it.
+      const double gap = bottom_[k] + n_.dot(t.translation()) + d_;
+      if (std::fabs(gap) > params_.restingGap) continue;
+      use(t);
+    }
+  }
+
+ private:
+  Eigen::Vector3d n_;
+  double d_;
+  const PoseParams& params_;
+  std::array<Eigen::Matrix3d, 6> up_;
+  std::array<double, 6> bottom_{};
+};
+
+}  // namespace
+
 std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features& test,
-                                         const PoseParams& params, const ProgressSink* cancel) {
+                                         const PoseParams& params, const ProgressSink* cancel,
+                                         const Eigen::Vector4d* support) {
   const ModelSet& models = index.models();
   const auto matches = index.match(test, cancel);
   // Correspondences per object: (test feature, model feature).
@@ -146,6 +207,21 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features&
       const Eigen::Isometry3d t = rigid(mp, tp);
       const int n = countInliers(t, nullptr);
       if (n > best.score) best.score = n, best.pose = t;
+    }
+    if (support) {
+      const RestingPoses resting(*support, models.objects[o].cloud, params);
+      for (int it = 0; it < params.restingIterations; ++it) {
+        const std::size_t a = pick(rng), b = pick(rng);
+        if (a == b) continue;
+        resting.fromPair(modelPts[std::size_t(c[a].second)].cast<double>(),
+                         modelPts[std::size_t(c[b].second)].cast<double>(),
+                         test.points[std::size_t(c[a].first)].cast<double>(),
+                         test.points[std::size_t(c[b].first)].cast<double>(),
+                         [&](const Eigen::Isometry3d& t) {
+                           const int n = countInliers(t, nullptr);
+                           if (n > best.score) best.score = n, best.pose = t;
+                         });
+      }
     }
     if (best.score < 3) continue;
     // Refit on the inliers, then count them again with the refined pose.

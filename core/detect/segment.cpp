@@ -148,6 +148,7 @@ Cluster makeCluster(const DetectionView& view, const Eigen::Vector4d& plane,
   Eigen::Vector3d u, v;
   planeBasis(n, u, v);
   Cluster c;
+  c.plane = plane;
   c.pixels = std::move(pixels);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);

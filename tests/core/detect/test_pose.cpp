@@ -232,6 +232,71 @@ TEST(Pose, APoseThatDoesNotShowTheObjectTurnedAsItsDescriptorsIsDropped) {
   EXPECT_FALSE(found({Features{}, Features{}, Features{}, upright}));
 }
 
+// An object resting on the table, upright or on its side, among so many wrong correspondences
+// that triples of right ones are rare: pairs drawn for poses resting on the support plane find
+// it, where the same seed's triples alone do not; a plane the object does not rest on gives no
+// such pose.
+TEST(Pose, PairsForPosesRestingOnTheSupportFindAnObjectAmongFewRightCorrespondences) {
+  const ModelSet models = trainAll();
+  const SiftIndex index(models);
+  const TrainedObject& target = models.objects[2];
+  const Features& m = target.of(Modality::Sift);
+  const Eigen::Vector3d up = Eigen::Vector3d(0, -0.8, -0.6);  // the table's normal, to the camera
+  for (const int axis : {2, 0}) {
+    SCOPED_TRACE(axis == 2 ? "upright" : "on its side");
+    const Eigen::Vector3d face = Eigen::Vector3d::Unit(axis);
+    Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+    truth.translate(Eigen::Vector3d(0.05, 0.1, 0.9));
+    truth.rotate(Eigen::AngleAxisd(40 * M_PI / 180, up));
+    truth.rotate(Eigen::Quaterniond::FromTwoVectors(face, up));
+    // The plane through the model's lowest point along `face`.
+    double low = 1e9;
+    for (const Eigen::Vector3f& p : target.cloud)
+      low = std::min(low, face.dot(p.cast<double>()));
+    const Eigen::Vector4d plane(up.x(), up.y(), up.z(), -(low + up.dot(truth.translation())));
+    // One right correspondence in 16: every 8th model feature where the pose puts it, and 15 of
+    // its features at random places on and around it beside each (a surface of repeated print
+    // or none matches like that).
+    Features f;
+    cv::RNG rng(11);
+    int right = 0;
+    for (int i = 0; i < m.size(); i += 8, ++right) {
+      f.descriptors.push_back(m.descriptors.row(i));
+      f.points.push_back((truth * m.points[std::size_t(i)].cast<double>()).cast<float>());
+      f.pixels.emplace_back(0, 0);
+      for (int k = 0; k < 15; ++k) {
+        f.descriptors.push_back(m.descriptors.row(rng.uniform(0, m.size())));
+        f.points.push_back(
+            (truth * Eigen::Vector3d(rng.uniform(-0.06, 0.06), rng.uniform(-0.06, 0.06),
+                                     rng.uniform(0.0, 0.12)))
+                .cast<float>());
+        f.pixels.emplace_back(0, 0);
+      }
+    }
+    ASSERT_GT(right, 20);
+    auto foundAt = [&](const std::vector<PoseCandidate>& poses) {
+      for (const PoseCandidate& p : poses)
+        if (p.object == 2 && (p.pose.translation() - truth.translation()).norm() < 0.005 &&
+            Eigen::AngleAxisd(p.pose.linear().transpose() * truth.linear()).angle() <
+                2 * M_PI / 180)
+          return p.score;
+      return 0;
+    };
+    PoseParams params;
+    params.iterations = 300;
+    params.restingIterations = 0;
+    EXPECT_EQ(foundAt(estimatePoses(index, f, params, nullptr, &plane)), 0)
+        << "the triples alone found it: the test no longer tells the pairs apart";
+    params.restingIterations = 2000;
+    EXPECT_GE(foundAt(estimatePoses(index, f, params, nullptr, &plane)), right * 8 / 10);
+    EXPECT_EQ(foundAt(estimatePoses(index, f, params)), 0) << "no support plane, no pairs";
+    Eigen::Vector4d above = plane;
+    above[3] -= 0.05;  // 5 cm above where the object stands
+    EXPECT_EQ(foundAt(estimatePoses(index, f, params, nullptr, &above)), 0)
+        << "a pose floating over its plane";
+  }
+}
+
 TEST(Pose, FeaturesOfNoKnownObjectGiveNoConfidentPose) {
   const ModelSet models = trainAll();
   // Random descriptors at random points: correspondences exist but agree on no rigid motion.

@@ -27,6 +27,13 @@ struct PoseParams {
   int minCorrespondences = 5;
   unsigned seed = 1;                // RANSAC's random draws (the same input gives the same pose)
   double orientationSlackDeg = 20;  // see estimatePoses over several orientations
+  // With a support plane: pairs drawn per object for poses resting on it (after the
+  // `iterations` triples), and how far the face on the plane may be off it (metres: the
+  // sensor's noise at range and the plane fit's error). On a quarter of the default dataset,
+  // Willow-Vis F went 0.720 -> 0.736 / 0.742 / 0.745 / 0.743 with 500 / 1000 / 2000 / 4000
+  // pairs, for 1 / 6 / 7 / 14 % more time per view; a gap of 1 or 2.5 cm found as many.
+  int restingIterations = 2000;
+  double restingGap = 0.015;
 };
 
 struct PoseCandidate {
@@ -66,11 +73,15 @@ class SiftIndex {
 };
 
 // RANSAC per object for one cluster's SIFT features (points in the camera frame), best first.
-// Objects with fewer than minCorrespondences correspondences are left out.
+// Objects with fewer than minCorrespondences correspondences are left out. With `support`, the
+// plane the cluster stands on (n.p + d = 0, camera frame), RANSAC also draws pairs for poses
+// of the object resting on it on one of its faces (a model axis along the plane's normal, the
+// model's extent along that axis on the plane): two right correspondences fix such a pose.
 // Throws gts::Cancelled between objects once `cancel` is cancelled.
 std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features& test,
                                          const PoseParams& params = {},
-                                         const ProgressSink* cancel = nullptr);
+                                         const ProgressSink* cancel = nullptr,
+                                         const Eigen::Vector4d* support = nullptr);
 
 // The same over the cluster's SIFT features described at several orientations, set k turned by
 // 360 k / n degrees (each set matched and its RANSAC run on its own): per object the best pose

@@ -55,6 +55,7 @@ struct Cluster {
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
   Eigen::Vector3f extent = Eigen::Vector3f::Zero();  // box sides in the plane frame
   float height = 0;                                  // top above the plane
+  Eigen::Vector4d plane = Eigen::Vector4d::Zero();   // the plane it stands on (Segmentation's)
 };
 
 struct Segmentation {
