@@ -3,6 +3,7 @@
 
 #include <QAction>
 #include <QActionGroup>
+#include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QInputDialog>
@@ -45,6 +46,10 @@ void DetectionController::addActions(QMenu* menu) {
     return a;
   };
   add("actionTrainModels", "&Train models…", [this] {
+    // The dialog picks existing folders only: without this it opened in the working directory
+    // with the cache folder's bare name typed in, and Choose stayed disabled.
+    if (modelsFolder() == defaultModelsFolder() && !modelsFolder().isEmpty())
+      QDir().mkpath(modelsFolder());
     const QString folder = QFileDialog::getExistingDirectory(
         dialogParent_, "Train models into (the dataset's cache folder by default)", modelsFolder());
     if (!folder.isEmpty()) trainModels(folder);
