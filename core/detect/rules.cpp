@@ -34,6 +34,15 @@ const char* toString(Rule r) {
 
 namespace {
 
+// Decimals enough (from `decimals`, up to 6) to show `value` and the threshold it missed as
+// different numbers: "79.3 % ... not more than 79.3 %" told a user nothing.
+int decimalsApart(double value, double threshold, int decimals) {
+  while (decimals < 6 && value != threshold &&
+         formatFixed(value, decimals) == formatFixed(threshold, decimals))
+    ++decimals;
+  return decimals;
+}
+
 double colorRatioOf(const CandidateScores& c, int colorFeatures) {
   return colorShare(c.verification[1], c.colorOnSurface >= 0 ? c.colorOnSurface : colorFeatures,
                     colorFeatures);
@@ -75,16 +84,18 @@ RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colo
 
   if (!(d.colorRatio > p.rColor)) {
     d.rule = Rule::ColorCheck;
-    d.reason = "colour confirms " + formatFixed(100 * d.colorRatio, 1) + " % of the cluster, " +
-               "not more than " + formatFixed(100 * p.rColor, 1) + " %";
+    const int n = decimalsApart(100 * d.colorRatio, 100 * p.rColor, 1);
+    d.reason = "colour confirms " + formatFixed(100 * d.colorRatio, n) + " % of the cluster, " +
+               "not more than " + formatFixed(100 * p.rColor, n) + " %";
   } else if (best.ransac < p.minRansac) {
     d.rule = Rule::TooFewInliers;
     d.reason =
         "RANSAC score " + std::to_string(best.ransac) + " is below " + std::to_string(p.minRansac);
   } else if (d.ratio < p.rNN) {
     d.rule = Rule::RatioTest;
-    d.reason = "ratio to the best other plausible candidate " + formatFixed(d.ratio, 2) +
-               " is below " + formatFixed(p.rNN, 2);
+    const int n = decimalsApart(d.ratio, p.rNN, 2);
+    d.reason = "ratio to the best other plausible candidate " + formatFixed(d.ratio, n) +
+               " is below " + formatFixed(p.rNN, n);
   } else if (d.firstIn < 2) {
     d.rule = Rule::HalfOfScores;
     d.reason = "first in " + std::to_string(d.firstIn) + " of the 4 model scores, not half";
@@ -136,12 +147,14 @@ RuleDecision applyBlendedRules(const std::vector<CandidateScores>& candidates, i
         }));
   if (!(d.colorRatio > p.rColor)) {
     d.rule = Rule::ColorCheck;
-    d.reason = "colour confirms " + formatFixed(100 * d.colorRatio, 1) + " % of the cluster, " +
-               "not more than " + formatFixed(100 * p.rColor, 1) + " %";
+    const int n = decimalsApart(100 * d.colorRatio, 100 * p.rColor, 1);
+    d.reason = "colour confirms " + formatFixed(100 * d.colorRatio, n) + " % of the cluster, " +
+               "not more than " + formatFixed(100 * p.rColor, n) + " %";
   } else if (!(d.blended >= p.blendThreshold)) {
     d.rule = Rule::BlendThreshold;
-    d.reason = "blended score " + formatFixed(d.blended, 3) + " is below " +
-               formatFixed(p.blendThreshold, 3);
+    const int n = decimalsApart(d.blended, p.blendThreshold, 3);
+    d.reason = "blended score " + formatFixed(d.blended, n) + " is below " +
+               formatFixed(p.blendThreshold, n);
   } else {
     d.declared = true;
     d.rule = Rule::Declared;

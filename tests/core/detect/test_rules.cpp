@@ -55,6 +55,23 @@ TEST(Rules, ColourCheckRejectsAnotherFlavour) {
       applyRules({cand(0, 90, 80, 20, 60), cand(1, 30, 20, 10, 10)}, 100, rules(0.1)).declared);
 }
 
+// A figure just short of its threshold is shown with the decimals that tell them apart.
+TEST(Rules, AFigureJustShortOfItsThresholdIsShownApartFromIt) {
+  // 79.29 % of 1000 colour features against r_color 79.31 %.
+  RuleDecision d = applyRules({cand(0, 90, 80, 793, 60)}, 1000, rules(0.7931));
+  EXPECT_EQ(d.rule, Rule::ColorCheck);
+  EXPECT_NE(d.reason.find("79.30 % of the cluster, not more than 79.31 %"), std::string::npos)
+      << d.reason;
+  // Far apart, one decimal still does.
+  d = applyRules({cand(0, 90, 80, 200, 60)}, 1000, rules(0.7931));
+  EXPECT_NE(d.reason.find("20.0 % of the cluster, not more than 79.3 %"), std::string::npos)
+      << d.reason;
+  // The ratio test likewise: 1.4995 against 1.5.
+  d = applyRules({cand(0, 2999, 80, 700, 60), cand(1, 2000, 20, 400, 10)}, 1000, rules());
+  EXPECT_EQ(d.rule, Rule::RatioTest);
+  EXPECT_NE(d.reason.find("1.4995 is below 1.5000"), std::string::npos) << d.reason;
+}
+
 TEST(Rules, ALookAlikeThatColourRulesOutIsNoRival) {
   // Same shape and print in another colour: RANSAC scores 80 and 70 (ratio 1.14), but the
   // look-alike's colour confirms 10 % of the cluster. The right flavour is declared.
