@@ -138,6 +138,10 @@ bool simulate(const Stage& stage, const Detector& detector, const Subject& s, in
     view.cloud = cloudFromDepth(depth, camera);
     view.gravity = objectToCamera.linear() * Eigen::Vector3d(0, 0, -1);
     Cluster cluster;
+    // The table it stands on, as segmentation would give it at test time (RANSAC then also
+    // draws poses resting on it).
+    const Eigen::Vector3d up = objectToCamera.linear() * Eigen::Vector3d::UnitZ();
+    cluster.plane << up, -up.dot(objectToCamera * Eigen::Vector3d(target.x(), target.y(), base));
     cluster.mask = cv::Mat(depth.size(), CV_8U, cv::Scalar(0));
     for (int y = 0; y < depth.rows; ++y) {
       const int* id = clean.instanceId.ptr<int>(y);
