@@ -5,16 +5,22 @@
 // and a run surviving a project's save and reopen.
 #include <QVTKOpenGLNativeWidget.h>
 #include <QAction>
+#include <QApplication>
+#include <QDir>
 #include <QElapsedTimer>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QStatusBar>
 #include <QSurfaceFormat>
+#include <QThreadPool>
+#include <QTimer>
 #include <QTreeWidget>
 #include <QtTest>
 #include <filesystem>
+#include <map>
 #include <opencv2/core.hpp>
 
 #include "gts/annotate/document.h"
@@ -122,6 +128,36 @@ class DetectionTest : public QObject {
     QVERIFY(fs::exists(fs::path(models_.toStdString()) / "models.json"));
     QCOMPARE(w.detection()->modelsFolder(), models_);
     QVERIFY(!rowNamed(*w.jobsBar(), "Training models"));
+  }
+
+  // Train models… opens its folder dialog in the dataset's cache folder, ready to choose (the
+  // dialog shows existing folders only, and used to open in the working directory).
+  void theTrainDialogOpensInTheDatasetsCacheFolder() {
+    const QByteArray cacheBefore = qgetenv("XDG_CACHE_HOME");
+    const fs::path cache = fs::path(GTS_TEST_TMP) / "detect-ui-cache";
+    fs::remove_all(cache);
+    qputenv("XDG_CACHE_HOME", QByteArray::fromStdString(cache.string()));
+    MainWindow w;
+    QVERIFY(gts::uitest::openInWindow(w, dataset_));
+    const QString folder = w.detection()->defaultModelsFolder();
+    QVERIFY(folder.startsWith(QString::fromStdString(cache.string())));
+    QString opened;
+    QTimer poll;
+    connect(&poll, &QTimer::timeout, [&] {
+      if (auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget())) {
+        opened = dialog->directory().absolutePath();
+        dialog->reject();
+      }
+    });
+    poll.start(50);
+    w.action("actionTrainModels")->trigger();  // returns once the dialog is rejected
+    poll.stop();
+    if (cacheBefore.isNull())
+      qunsetenv("XDG_CACHE_HOME");
+    else
+      qputenv("XDG_CACHE_HOME", cacheBefore);
+    QCOMPARE(opened, QDir(folder).absolutePath());
+    QVERIFY(!w.jobs()->running(JobKind::Train));  // rejected: nothing trained
   }
 
   void aViewsBreakdownMatchesTheCoreAndACandidateDrawsItsInliers() {
@@ -314,6 +350,12 @@ class DetectionTest : public QObject {
     const qint64 ms = clock.elapsed();
     qInfo("cancel took %lld ms", ms);
     QVERIFY2(ms <= 200, qPrintable(QString("cancel took %1 ms").arg(ms)));
+    // The job ends at once in the window; its worker stops at its next cancel check, at most
+    // the detector's longest stretch without one later (bench_detect measures it: 0.16 s). Here
+    // it must at least not run on to the end of the dataset (sanitizer builds run many times
+    // slower, hence the wide bound).
+    QTRY_COMPARE_WITH_TIMEOUT(w.jobs()->lane(JobKind::Detect)->activeThreadCount(), 0, 5000);
+    qInfo("the worker stopped %lld ms after Cancel", clock.elapsed());
     const int done = finished.first().at(0).toInt();
     QCOMPARE(finished.first().at(1).toInt(), total);
     if (done < total) {
@@ -343,15 +385,29 @@ class DetectionTest : public QObject {
     QVERIFY(!w.detection()->isDetecting());
     QVERIFY(!w.action("actionCancelDetection")->isEnabled());
 
-    // A scene run replaces just that scene's views.
+    // A scene run replaces just that scene's views: the other views keep what the cancelled
+    // run gave them (the same breakdowns, not copies), and scene 0's are all new.
+    std::map<std::pair<int, int>, const gts::detect::ViewDetections*> before;
+    for (const auto& scene : w.dataset()->scenes())
+      for (const auto& v : scene.views)
+        before[{scene.id, v.id}] = w.detection()->breakdown(scene.id, v.id).get();
     finished.clear();
     w.showView(0, 0);
     QVERIFY(shown.wait(5000));
     w.detection()->runDetection(Scope::Scene);
     QVERIFY(finished.wait(240000));
     QCOMPARE(finished.first().at(0).toInt(), int(w.dataset()->scenes()[0].views.size()));
-    for (const auto& v : w.dataset()->scenes()[0].views)
-      QVERIFY(w.detection()->breakdown(w.dataset()->scenes()[0].id, v.id));
+    for (const auto& scene : w.dataset()->scenes())
+      for (const auto& v : scene.views) {
+        const auto* now = w.detection()->breakdown(scene.id, v.id).get();
+        const auto* was = before[std::make_pair(scene.id, v.id)];
+        if (scene.id == w.dataset()->scenes()[0].id) {
+          QVERIFY(now);
+          QVERIFY(now != was);
+        } else {
+          QCOMPARE(now, was);
+        }
+      }
     // The scene run reached every view of its scene: none of them is marked cancelled now.
     for (int v = 0; v < w.browser()->topLevelItem(0)->childCount(); ++v)
       QVERIFY(w.browser()->topLevelItem(0)->child(v)->text(4) != "cancelled");
@@ -370,12 +426,36 @@ class DetectionTest : public QObject {
     QWidget* detecting = rowNamed(*w.jobsBar(), "Detecting");
     QVERIFY(detecting);
     QVERIFY(w.jobs()->running(JobKind::Export));
+    QWidget* exporting = rowNamed(*w.jobsBar(), "Exporting");
+    QVERIFY(exporting);
+    QVERIFY(exporting->findChild<QPushButton*>("JobCancel"));
     detecting->findChild<QPushButton*>("JobCancel")->click();
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 5000);
     QVERIFY(finished.first().at(2).toBool());
     // The export was not touched by that Cancel.
     QVERIFY(exported.wait(120000));
     QVERIFY(fs::exists(out / "willow"));
+
+    // The other way round: cancelling the export on its own row leaves the detection running,
+    // and the run ends complete.
+    finished.clear();
+    QSignalSpy exportFailed(&w, &MainWindow::exportFailed);
+    const fs::path second = fs::path(GTS_TEST_TMP) / "detect-ui-export-cancelled";
+    fs::remove_all(second);
+    w.detection()->runDetection(Scope::Dataset);
+    w.exportCorrected(QString::fromStdString(second.string()), true, false, false);
+    exporting = rowNamed(*w.jobsBar(), "Exporting");
+    QVERIFY(exporting);
+    exporting->findChild<QPushButton*>("JobCancel")->click();
+    QVERIFY(exportFailed.wait(60000));
+    QVERIFY2(exportFailed.first().at(0).toString().contains("cancelled"),
+             qPrintable(exportFailed.first().at(0).toString()));
+    QVERIFY(!fs::exists(second));
+    QVERIFY(w.detection()->isDetecting());
+    QVERIFY(rowNamed(*w.jobsBar(), "Detecting"));
+    QVERIFY(finished.wait(240000));
+    QCOMPARE(finished.first().at(0).toInt(), int(w.dataset()->viewCount()));
+    QVERIFY(!finished.first().at(2).toBool());
   }
 
   void savingResultsAsRunsInTheBackgroundAndRefusesASecondSaveMeanwhile() {

@@ -29,6 +29,7 @@
 #include "gts/io/open_dataset.h"
 #include "gts/synth/synthesize.h"
 #include "gts/ui/cloud_view.h"
+#include "gts/ui/detection_breakdown.h"
 #include "gts/ui/hypothesis_table.h"
 #include "gts/ui/image_view.h"
 #include "gts/ui/instance_table.h"
@@ -601,10 +602,27 @@ class MainWindowTest : public QObject {
         20000);
     QCOMPARE(w.scorePanel()->totals()[0].falseNegatives, int(gt.size()) - 1);
     QCOMPARE(w.hypothesisTable()->rowCount(), 3);
+    // Imported results keep the columns they have in the Hypotheses dock: object, score and
+    // status from the file and the labels; no detector's rule, which only a run gives.
+    std::map<int, std::pair<QString, QString>> rows;  // hypothesis -> score, status
+    for (int r = 0; r < 3; ++r) {
+      const auto* table = w.hypothesisTable();
+      rows[table->item(r, 0)->text().toInt()] = {table->item(r, 2)->text(),
+                                                 table->item(r, 4)->text()};
+      QVERIFY(table->item(r, 6)->text().isEmpty());
+    }
+    QCOMPARE(rows[0].first, QString("0.9"));
+    QCOMPARE(rows[1].first, QString("0.8"));
+    QCOMPARE(rows[2].first, QString("0.7"));
+    QVERIFY(rows[0].second != rows[1].second);
+    QCOMPARE(rows[1].second, rows[2].second);
     // Selecting the true positive selects its instance in every view.
     w.selectHypothesis(0);
     QCOMPARE(w.selectedInstance(), 0);
     QCOMPARE(w.imageView()->selectedHypothesis(), 0);
+    // The breakdown dock says there is none for an imported result, rather than nothing.
+    QVERIFY2(w.detectionBreakdown()->summary()->text().startsWith("Imported result"),
+             qPrintable(w.detectionBreakdown()->summary()->text()));
     w.imageView()->grab().save(out("main_window_hypotheses_2d.png"));
     w.cloudView()->renderNow();
     w.cloudView()->grabFramebuffer().save(out("main_window_hypotheses_3d.png"));
