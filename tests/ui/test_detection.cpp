@@ -1,9 +1,11 @@
 // Detection in the window, on real widgets: training and running the built-in detector as
-// background jobs (progress, Cancel), results landing view by view while the user browses and
-// edits, the Hypotheses dock's breakdown matching the core's output for the same view, a
+// background jobs (progress, Cancel), results landing view by view while the user browses, orbits
+// and edits, the Hypotheses dock's breakdown matching the core's output for the same view, a
 // candidate's inliers drawn in both views, an export and a detection each with its own Cancel,
 // and a run surviving a project's save and reopen.
 #include <QVTKOpenGLNativeWidget.h>
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
 #include <QAction>
 #include <QApplication>
 #include <QDir>
@@ -11,6 +13,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
+#include <QMouseEvent>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QStatusBar>
@@ -341,6 +344,26 @@ class DetectionTest : public QObject {
     w.selectInstance(0);
     w.setSelectedLabel(gts::VisibilityLabel::Partial);
     QVERIFY(w.document()->instances(1, 1)[0].label == gts::VisibilityLabel::Partial);
+    // Orbiting the 3D view too: a drag turns its camera and a frame is drawn.
+    {
+      gts::ui::CloudView* view = w.cloudView();
+      double before[3], after[3];
+      view->renderer()->GetActiveCamera()->GetPosition(before);
+      const QPoint at(view->width() / 2, view->height() / 2);
+      auto send = [view](QEvent::Type type, QPoint pos, Qt::MouseButtons buttons) {
+        QMouseEvent e(type, pos, view->mapToGlobal(pos), Qt::LeftButton, buttons, Qt::NoModifier);
+        QApplication::sendEvent(view, &e);
+      };
+      send(QEvent::MouseButtonPress, at, Qt::LeftButton);
+      for (int dx = 10; dx <= 80; dx += 10)
+        send(QEvent::MouseMove, at + QPoint(dx, dx / 4), Qt::LeftButton);
+      send(QEvent::MouseButtonRelease, at + QPoint(80, 20), Qt::NoButton);
+      view->renderNow();
+      view->renderer()->GetActiveCamera()->GetPosition(after);
+      QVERIFY(
+          Eigen::Vector3d(after[0] - before[0], after[1] - before[1], after[2] - before[2]).norm() >
+          1e-3);
+    }
     // Cancel on the job's own row: the job ends within 200 ms, and the views done stay.
     QVERIFY(finished.isEmpty());
     QElapsedTimer clock;
