@@ -43,7 +43,7 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--models,-m", args->models,
                   "Models folder whose blender.json to use (default: the run's models)");
   cmd->add_option("--report", args->report,
-                  "Write report.md, methods.csv, scenes.csv and "
+                  "Write report.md, methods.csv, scenes.csv, failures.csv and "
                   "report.json into this folder");
   cmd->add_flag("--json", args->json, "Print the report as JSON instead of the table");
   cmd->add_flag("--force", args->force,
@@ -127,7 +127,14 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
           visibility.push_back(visibilityHistogram(
               instancesOf, evaluate(*dataset, instancesOf, r.hypotheses, options.match,
                                     LabelSet::Vis, quiet, ViewScope::ViewsWithHypotheses)));
-      writeMethodReport(args->report, results, poses, visibility, args->results, args->force);
+      // Every row's false positives and negatives, for failures.csv.
+      std::vector<std::vector<Failure>> failures;
+      for (const MethodLabelResult& r : results)
+        failures.push_back(listFailures(*dataset, instancesOf, r.hypotheses,
+                                        evaluate(*dataset, instancesOf, r.hypotheses, options.match,
+                                                 r.labels, quiet, ViewScope::ViewsWithHypotheses)));
+      writeMethodReport(args->report, results, poses, visibility, failures, args->results,
+                        args->force);
     }
     if (args->json) {
       std::cout << methodReportJson(results, poses, args->results);

@@ -1,6 +1,7 @@
 #include "gts/eval/method_report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <locale>
 #include <nlohmann/json.hpp>
@@ -251,12 +252,48 @@ std::string methodReportJson(const std::vector<MethodLabelResult>& results,
          "\n";
 }
 
+namespace {
+
+// A CSV field: quoted when it holds a comma, a quote or a line break (RFC 4180).
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text)
+    out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string failuresCsv(const std::vector<MethodLabelResult>& results,
+                        const std::vector<std::vector<Failure>>& failures) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << "label_set,method,verification,thresholds,kind,scene_id,im_id,obj_id,true_obj_id,"
+         "on_imposter,visible_fraction,score,why\n";
+  for (std::size_t r = 0; r < results.size() && r < failures.size(); ++r)
+    for (const Failure& f : failures[r]) {
+      const bool fp = f.kind == Failure::Kind::FalsePositive;
+      out << paperName(results[r].labels) << "," << detect::toString(results[r].method) << ","
+          << verificationKey(results[r].variant) << "," << thresholdsKey(results[r].variant) << ","
+          << (fp ? "fp" : "fn") << "," << f.sceneId << "," << f.viewId << "," << f.objectId << ","
+          << f.trueObjectId << "," << (f.onImposter ? 1 : 0) << ","
+          << (std::isfinite(f.visibleFraction) ? formatFixed(f.visibleFraction, 4) : "") << ","
+          << (fp && std::isfinite(f.score) ? formatFixed(f.score, 6) : "") << "," << csvField(f.why)
+          << "\n";
+    }
+  return out.str();
+}
+
+}  // namespace
+
 void writeMethodReport(const std::filesystem::path& folder,
                        const std::vector<MethodLabelResult>& results,
                        const std::vector<MethodPoseAccuracy>& poses,
                        const std::vector<VisibilityHistogram>& visibility,
-                       const std::string& source, bool force) {
+                       const std::vector<std::vector<Failure>>& failures, const std::string& source,
+                       bool force) {
   StagedFolder staged(folder, force, "report");
+  if (!failures.empty())
+    writeTextAtomically(staged.path() / "failures.csv", failuresCsv(results, failures));
   writeTextAtomically(staged.path() / "report.md", markdown(results, poses, source));
   std::ostringstream poseRows;
   poseRows.imbue(std::locale::classic());

@@ -93,7 +93,32 @@ TEST(MethodEvaluation, StoredClustersDecidedAgainMatchTheDetectorAndAddUp) {
   const std::string table = methodTableText(results);
   EXPECT_NE(table.find("Willow-Vis [blending+mf]"), std::string::npos) << table;
   const auto dir = test::freshDir("method_report");
-  writeMethodReport(dir / "report", results, {}, {}, "test", false);
+  std::vector<std::vector<Failure>> failures;
+  std::size_t failureRows = 0;
+  for (const MethodLabelResult& r : results) {
+    const Evaluation e = evaluate(*dataset, r.hypotheses, options.match, r.labels, progress,
+                                  ViewScope::ViewsWithHypotheses);
+    failures.push_back(listFailures(*dataset, instancesOf, r.hypotheses, e));
+    EXPECT_EQ(failures.back().size(), std::size_t(r.total.falsePositives + r.total.falseNegatives));
+    failureRows += failures.back().size();
+  }
+  ASSERT_GT(failureRows, 0u);
+  writeMethodReport(dir / "report", results, {}, {}, failures, "test", false);
+  {
+    // One row per failure of every result, under a header; "missed, 45 % visible" quoted.
+    std::ifstream in(dir / "report" / "failures.csv");
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line.rfind("label_set,method,verification,thresholds,kind,", 0), 0u) << line;
+    std::size_t rows = 0;
+    bool quoted = false;
+    while (std::getline(in, line)) {
+      ++rows;
+      quoted = quoted || line.find(",\"missed, ") != std::string::npos;
+    }
+    EXPECT_EQ(rows, failureRows);
+    EXPECT_TRUE(quoted || failureRows == 0);
+  }
   for (const char* f : {"report.md", "methods.csv", "scenes.csv", "poses.csv", "report.json",
                         "per_scene_f_vis.png", "precision_recall_twenty.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "report" / f)) << f;
@@ -102,7 +127,7 @@ TEST(MethodEvaluation, StoredClustersDecidedAgainMatchTheDetectorAndAddUp) {
   const cv::Mat plot = cv::imread((dir / "report" / "per_scene_f_vis.png").string());
   EXPECT_EQ(plot.cols, 960);
   EXPECT_EQ(plot.rows, 480);
-  EXPECT_THROW(writeMethodReport(dir / "report", results, {}, {}, "test", false), Error);
+  EXPECT_THROW(writeMethodReport(dir / "report", results, {}, {}, {}, "test", false), Error);
 
   // A run evaluated as detected: its own decisions, named by its verification.
   detect::DetectorParams verified = detector.params();
@@ -127,7 +152,7 @@ TEST(MethodEvaluation, StoredClustersDecidedAgainMatchTheDetectorAndAddUp) {
             std::string::npos);
   std::vector<MethodLabelResult> both = results;
   both.insert(both.end(), asDetected.begin(), asDetected.end());
-  writeMethodReport(dir / "both", both, {}, {}, "test", false);
+  writeMethodReport(dir / "both", both, {}, {}, {}, "test", false);
   std::ifstream methodsCsv(dir / "both" / "methods.csv");
   const std::string csv((std::istreambuf_iterator<char>(methodsCsv)), {});
   EXPECT_NE(csv.find("Willow-Vis,none,mcts+physics,as-detected,"), std::string::npos) << csv;

@@ -2,8 +2,8 @@
 // The methods' figures as the paper lays them out (Tables V and IX: one row per label set and
 // method, precision / recall / F), with the thresholds leave-one-out chose per scene, as text for
 // a terminal and as a report folder: report.md (the tables), methods.csv, scenes.csv, poses.csv
-// (every true positive's pose errors), report.json (everything, for machines) and the plots as
-// PNG (report_plots.h).
+// (every true positive's pose errors), failures.csv (every false positive and negative),
+// report.json (everything, for machines) and the plots as PNG (report_plots.h).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -46,11 +46,14 @@ std::string methodReportJson(const std::vector<MethodLabelResult>& results,
 // Writes the report folder, staged and renamed into place (an existing non-empty folder only
 // with `force`). Throws gts::Error naming the folder.
 // With each method's visibility histogram under the Willow-Vis labels (results' order; may be
-// empty), the plots of report_plots.h too.
+// empty), the plots of report_plots.h too. With `failures` (one list per result, in results'
+// order; may be empty), failures.csv: every false positive and false negative of every row,
+// what the GUI's failure browser lists.
 void writeMethodReport(const std::filesystem::path& folder,
                        const std::vector<MethodLabelResult>& results,
                        const std::vector<MethodPoseAccuracy>& poses,
                        const std::vector<VisibilityHistogram>& visibility,
-                       const std::string& source, bool force);
+                       const std::vector<std::vector<Failure>>& failures, const std::string& source,
+                       bool force);
 
 }  // namespace gts
