@@ -3,18 +3,9 @@
 #include <algorithm>
 #include <ctime>
 
-namespace gts {
+#include "gts/common/csv.h"
 
-namespace {
-// RFC 4180: a field with a comma, quote or line break is quoted, quotes doubled.
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s)
-    out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-}  // namespace
+namespace gts {
 
 long ChangeLog::nextStep() const {
   long last = 0;

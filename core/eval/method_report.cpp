@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "gts/common/csv.h"
 #include "gts/common/numbers.h"
 #include "gts/eval/report_plots.h"
 #include "gts/io/atomic_file.h"
@@ -253,15 +254,6 @@ std::string methodReportJson(const std::vector<MethodLabelResult>& results,
 }
 
 namespace {
-
-// A CSV field: quoted when it holds a comma, a quote or a line break (RFC 4180).
-std::string csvField(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text)
-    out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 std::string failuresCsv(const std::vector<MethodLabelResult>& results,
                         const std::vector<std::vector<Failure>>& failures) {
