@@ -491,6 +491,27 @@ class MainWindowTest : public QObject {
     const double fill = std::max(w.imageView()->zoom() * image.width() / w.imageView()->width(),
                                  w.imageView()->zoom() * image.height() / w.imageView()->height());
     QVERIFY2(fill > 0.95, qPrintable(QString::number(fill)));
+    // The Instances dock shows its Visible and Computed columns whole (they used to be cut off:
+    // the left docks were 400 px wide whatever their columns needed).
+    const gts::ui::InstanceTable* table = w.instanceTable();
+    for (const int c :
+         {int(gts::ui::InstanceTableModel::Fraction), int(gts::ui::InstanceTableModel::Rendered)}) {
+      QVERIFY(!table->isColumnHidden(c));
+      QTRY_VERIFY2_WITH_TIMEOUT(
+          table->columnViewportPosition(c) >= 0 &&
+              table->columnViewportPosition(c) + table->columnWidth(c) <=
+                  table->viewport()->width(),
+          qPrintable(QString("column %1 ends at %2 of %3")
+                         .arg(c)
+                         .arg(table->columnViewportPosition(c) + table->columnWidth(c))
+                         .arg(table->viewport()->width())),
+          5000);
+    }
+    // And the image still fills its view with the docks that wide.
+    QTRY_VERIFY_WITH_TIMEOUT(
+        std::max(w.imageView()->zoom() * image.width() / w.imageView()->width(),
+                 w.imageView()->zoom() * image.height() / w.imageView()->height()) > 0.95,
+        5000);
     w.resize(2400, 700);
     QTRY_COMPARE(w.splitOrientation(), Qt::Horizontal);
   }

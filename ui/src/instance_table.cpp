@@ -1,5 +1,7 @@
 #include "gts/ui/instance_table.h"
 
+#include <QScrollBar>
+
 #include <QComboBox>
 #include <QHeaderView>
 #include <QItemSelectionModel>
@@ -245,6 +247,13 @@ void InstanceTable::setBundle(std::shared_ptr<const ViewBundle> bundle,
   model_->setBundle(std::move(bundle), std::move(dataset));
   resizeColumnsToContents();
   updating_ = false;
+}
+
+int InstanceTable::widthShowing(int column) const {
+  int width = 2 * frameWidth() + verticalScrollBar()->sizeHint().width();
+  for (int c = 0; c <= column && c < model_->columnCount(); ++c)
+    if (!isColumnHidden(c)) width += columnWidth(c);
+  return width;
 }
 
 void InstanceTable::selectInstance(int index) {

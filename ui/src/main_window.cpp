@@ -145,10 +145,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   const bool restored = restoreState(settings.value("window/state").toByteArray());
   setTabbedViews(settings.value("window/tabbedViews", false).toBool());
   // Equal halves, whatever the views' size hints; sizes only stick once the window is laid out.
+  sizeDocksToColumns_ = !restored;
   QTimer::singleShot(0, this, [this, restored] {
     // The first time, the left docks get the width their columns need (the Dataset dock's
     // Review and Detected, the Instances dock's Visible and Computed): the stacked views are
-    // bound by their height, so the image loses nothing by it.
+    // bound by their height, so the image loses nothing by it. 400 px until the first view's
+    // rows say how wide the Instances dock's columns are (applyBundle).
     if (!restored) resizeDocks({findChild<QDockWidget*>("DatasetDock")}, {400}, Qt::Horizontal);
     const int half =
         (splitter_->orientation() == Qt::Horizontal ? splitter_->width() : splitter_->height()) / 2;
@@ -263,6 +265,16 @@ void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
   cloudView_->setBundle(bundle_);
   imageView_->setBundle(bundle_, bundle_->hypothesisMasks);
   instances_->setBundle(bundle_, navigation_->dataset());
+  if (sizeDocksToColumns_ && bundle_ && bundle_->view && !bundle_->view->instances.empty()) {
+    // Once, for a window whose layout was not restored: wide enough for the Computed column,
+    // at most a third of the window.
+    sizeDocksToColumns_ = false;
+    auto* dock = findChild<QDockWidget*>("DatasetDock");
+    const int needed = instances_->widthShowing(InstanceTableModel::Rendered) +
+                       (dock->width() - instances_->width());
+    if (needed > dock->width())
+      resizeDocks({dock}, {std::min(needed, width() / 3)}, Qt::Horizontal);
+  }
   hypothesisTable_->setBundle(bundle_);
   breakdown_->show(bundle_, -1);
   // An instance just added: select it (and snap it) now that the view shows it.

@@ -61,6 +61,9 @@ class InstanceTable : public QTableView {
   void selectInstance(int index);
   int selectedInstance() const;
   InstanceTableModel* tableModel() const { return model_; }
+  // The width (frame and scroll bar included) that shows every column up to and including
+  // `column` whole, at the columns' present widths.
+  int widthShowing(int column) const;
 
  Q_SIGNALS:
   void instanceSelected(int index);

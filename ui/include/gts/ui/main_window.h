@@ -249,6 +249,7 @@ class MainWindow : public QMainWindow, private WindowContext {
 
   QString lastError_;
   bool errorDialogs_ = true;
+  bool sizeDocksToColumns_ = false;  // the first view's Instances columns size the left docks
 };
 
 }  // namespace ui
