@@ -73,6 +73,7 @@ std::vector<Section> sectionsOf(DetectorParams& p) {
        {{"r_nn", &p.rules.rNN, 0},
         {"r_color", &p.rules.rColor, 0},
         {"min_ransac", &p.rules.minRansac, 0},
+        {"lead_over_ratio", &p.rules.leadOverRatio, 0},
         {"blend_threshold", &p.rules.blendThreshold, -std::numeric_limits<double>::infinity()}}},
       // The constrained physics of the global verification (switched by verification.physics).
       {"physics",

@@ -48,6 +48,49 @@ double colorRatioOf(const CandidateScores& c, int colorFeatures) {
                     colorFeatures);
 }
 
+// First places of `c` among `candidates` in the four model scores (ties count for each).
+int firstPlaces(const std::vector<CandidateScores>& candidates, const CandidateScores& c) {
+  auto first = [&](auto score) {
+    return std::none_of(candidates.begin(), candidates.end(),
+                        [&](const CandidateScores& o) { return score(o) > score(c); });
+  };
+  int n = first([](const CandidateScores& o) { return o.ransac; });
+  for (int m = 0; m < 3; ++m)
+    n += first([m](const CandidateScores& o) { return o.verification[std::size_t(m)]; });
+  return n;
+}
+
+// When the best (RANSAC score `bestRansac`) fails the ratio test or the half-of-scores rule:
+// the plausible candidate leading at least leadOverRatio of the scores, declared (else an
+// undeclared decision). Only a candidate RANSAC cannot tell from the best (within r_NN of its
+// score) qualifies: a clear RANSAC winner is not overruled.
+RuleDecision leaderOverRules(const std::vector<CandidateScores>& candidates, int colorFeatures,
+                             const RuleParams& p, const RuleDecision& best, int bestRansac) {
+  RuleDecision d;
+  if (best.ratio >= p.rNN && best.firstIn >= 2) return d;  // the rules declare it anyway
+  for (const CandidateScores& c : candidates) {
+    const double ratio = colorRatioOf(c, colorFeatures);
+    if (!(ratio > p.rColor) || c.ransac < p.minRansac || c.ransac * p.rNN < bestRansac) continue;
+    const int lead = firstPlaces(candidates, c);
+    if (lead < p.leadOverRatio || lead <= d.firstIn) continue;
+    d.declared = true;
+    d.rule = Rule::Declared;
+    d.object = c.object;
+    d.colorRatio = ratio;
+    d.firstIn = lead;
+    d.ratio = best.ratio;
+  }
+  if (d.declared) {
+    const int n = decimalsApart(best.ratio, p.rNN, 2);
+    d.reason = "first in " + std::to_string(d.firstIn) + " of 4 scores, colour " +
+               formatFixed(100 * d.colorRatio, 1) + " %: the verification outweighs " +
+               (best.ratio < p.rNN ? "the ratio test (" + formatFixed(best.ratio, n) + " below " +
+                                         formatFixed(p.rNN, n) + ")"
+                                   : std::string("the half-of-scores rule"));
+  }
+  return d;
+}
+
 }  // namespace
 
 RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colorFeatures,
@@ -74,13 +117,7 @@ RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colo
   const int second = rival ? byRansac[1]->ransac : 0;
   d.ratio = second > 0 ? double(best.ransac) / second : std::numeric_limits<double>::infinity();
   // First in a score: no other candidate scores higher (ties count for each).
-  auto firstIn = [&](auto score) {
-    return std::none_of(candidates.begin(), candidates.end(),
-                        [&](const CandidateScores& c) { return score(c) > score(best); });
-  };
-  d.firstIn = firstIn([](const CandidateScores& c) { return c.ransac; });
-  for (int m = 0; m < 3; ++m)
-    d.firstIn += firstIn([m](const CandidateScores& c) { return c.verification[std::size_t(m)]; });
+  d.firstIn = firstPlaces(candidates, best);
 
   if (!(d.colorRatio > p.rColor)) {
     d.rule = Rule::ColorCheck;
@@ -91,6 +128,10 @@ RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colo
     d.rule = Rule::TooFewInliers;
     d.reason =
         "RANSAC score " + std::to_string(best.ransac) + " is below " + std::to_string(p.minRansac);
+  } else if (const RuleDecision lead =
+                 leaderOverRules(candidates, colorFeatures, p, d, best.ransac);
+             lead.declared) {
+    d = lead;
   } else if (d.ratio < p.rNN) {
     d.rule = Rule::RatioTest;
     const int n = decimalsApart(d.ratio, p.rNN, 2);

@@ -38,12 +38,13 @@ TEST(Rules, AClearWinnerIsDeclared) {
 }
 
 TEST(Rules, RatioTestRejectsTwoObjectsThatFitAlike) {
-  // 1.4 < 1.5: too close to call; at exactly 1.5 it passes.
-  RuleDecision d = decide({cand(0, 70, 80, 70, 60), cand(1, 50, 20, 40, 10)}, 100);
+  // 1.4 < 1.5: too close to call (the runner-up leads SIFT and shape, so the verification does
+  // not tell them apart either); at exactly 1.5 it passes.
+  RuleDecision d = decide({cand(0, 70, 80, 70, 60), cand(1, 50, 90, 40, 70)}, 100);
   EXPECT_FALSE(d.declared);
   EXPECT_EQ(d.rule, Rule::RatioTest);
   EXPECT_NE(d.reason.find("1.40"), std::string::npos) << d.reason;
-  EXPECT_TRUE(decide({cand(0, 75, 80, 70, 60), cand(1, 50, 20, 40, 10)}, 100).declared);
+  EXPECT_TRUE(decide({cand(0, 75, 80, 70, 60), cand(1, 50, 90, 40, 70)}, 100).declared);
 }
 
 TEST(Rules, ColourCheckRejectsAnotherFlavour) {
@@ -67,7 +68,7 @@ TEST(Rules, AFigureJustShortOfItsThresholdIsShownApartFromIt) {
   EXPECT_NE(d.reason.find("20.0 % of the cluster, not more than 79.3 %"), std::string::npos)
       << d.reason;
   // The ratio test likewise: 1.4995 against 1.5.
-  d = applyRules({cand(0, 2999, 80, 700, 60), cand(1, 2000, 20, 400, 10)}, 1000, rules());
+  d = applyRules({cand(0, 2999, 80, 700, 60), cand(1, 2000, 90, 400, 70)}, 1000, rules());
   EXPECT_EQ(d.rule, Rule::RatioTest);
   EXPECT_NE(d.reason.find("1.4995 is below 1.5000"), std::string::npos) << d.reason;
 }
@@ -84,7 +85,7 @@ TEST(Rules, ALookAlikeThatColourRulesOutIsNoRival) {
   EXPECT_TRUE(d.declared) << d.reason;
   EXPECT_EQ(d.object, 0);
   // Two candidates colour cannot tell apart are still rivals for the ratio test.
-  d = decide({cand(0, 80, 90, 95, 90), cand(1, 70, 88, 90, 90)}, 100);
+  d = decide({cand(0, 80, 90, 95, 90), cand(1, 70, 92, 90, 91)}, 100);
   EXPECT_EQ(d.rule, Rule::RatioTest);
 }
 
@@ -117,6 +118,37 @@ TEST(Rules, TheBestMustLeadAtLeastHalfOfTheScores) {
   d = decide({cand(0, 90, 10, 95, 10), cand(1, 30, 80, 90, 60)}, 100);
   EXPECT_TRUE(d.declared);
   EXPECT_EQ(d.firstIn, 2);
+}
+
+// Few texture cues: RANSAC scores low and alike fail the ratio test, but a plausible candidate
+// that leads three of the four scores is declared; leading two is not enough, and a candidate
+// the colour check rules out never is.
+TEST(Rules, LeadingThreeScoresOutweighsTheRatioTest) {
+  // Object 1 is ahead in SIFT, colour and shape; RANSAC gives 20 and 19 (ratio 1.05).
+  RuleDecision d =
+      decide({cand(0, 20, 129, 80, 125), cand(1, 19, 165, 95, 163), cand(2, 15, 158, 10, 126)},
+             100);
+  EXPECT_TRUE(d.declared) << d.reason;
+  EXPECT_EQ(d.object, 1);
+  EXPECT_EQ(d.firstIn, 3);
+  EXPECT_NE(d.reason.find("outweighs the ratio test (1.05 below 1.50)"), std::string::npos)
+      << d.reason;
+  // A clear RANSAC winner is not overruled by a candidate leading the verification scores.
+  d = decide({cand(0, 90, 10, 40, 10), cand(1, 30, 80, 90, 60)}, 100);
+  EXPECT_EQ(d.rule, Rule::HalfOfScores);
+  // Leading two (colour and shape) only: the ratio test stands.
+  d = decide({cand(0, 20, 170, 80, 125), cand(1, 19, 165, 95, 163)}, 100);
+  EXPECT_FALSE(d.declared);
+  EXPECT_EQ(d.rule, Rule::RatioTest);
+  // The leader fails the colour check (20 % of the cluster): not plausible, not declared.
+  d = decide({cand(0, 20, 129, 40, 125), cand(1, 19, 165, 20, 163), cand(2, 18, 100, 60, 100)},
+             100);
+  EXPECT_FALSE(d.declared);
+  // Turned off.
+  RuleParams off = rules();
+  off.leadOverRatio = 5;
+  EXPECT_FALSE(
+      applyRules({cand(0, 20, 129, 80, 125), cand(1, 19, 165, 95, 163)}, 100, off).declared);
 }
 
 TEST(Rules, NothingToDeclare) {

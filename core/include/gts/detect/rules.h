@@ -13,6 +13,11 @@
 //   brings colour in for exactly these (its Odwalla flavours), so a rival colour rules out is no
 //   rival;
 // - it ranks first in at least half of the model scores (RANSAC, SIFT, colour, shape).
+// When the ratio test or the half-of-scores rule turns the best down, a plausible candidate
+// whose RANSAC score is within r_NN of the best's (RANSAC cannot tell them apart) and that
+// ranks first in at least leadOverRatio of the four scores is declared instead: with few
+// texture cues RANSAC scores are low and alike, "rendering the ratio test unreliable", and the
+// verification scores are what the paper adds for exactly that case (section V-B).
 // The decision says which rule declared or rejected it, for the GUI and the breakdown.
 //
 // With blending (blend.h) the ratio test and the half-of-scores rule give way to the blended
@@ -43,6 +48,10 @@ struct RuleParams {
   // held-out training views (learnColorRatio), which the Detector does on construction.
   double rColor = std::numeric_limits<double>::quiet_NaN();
   int minRansac = 5;  // fewer consistent features are no pose at all
+  // First places in the four model scores that declare a plausible candidate the ratio test or
+  // the half-of-scores rule turned down (5: never). On the default dataset 3 found 27 more
+  // objects for 11 more false positives (Willow-Vis F 0.709 -> 0.716, imposters 43 -> 44).
+  int leadOverRatio = 3;
   // With blending: the blended score a cluster's best candidate needs to be declared.
   double blendThreshold = 0.0;
 };
@@ -62,7 +71,7 @@ enum class Rule {
 const char* toString(Rule r);
 
 struct RuleDecision {
-  int object = -1;  // the best candidate (by RANSAC score), -1 when none
+  int object = -1;  // the best candidate (by RANSAC score, or by leadOverRatio), -1 when none
   bool declared = false;
   Rule rule = Rule::NoCandidate;  // Declared, or the first rule that rejected it
   double ratio = 0;               // best / runner-up RANSAC score (inf without a runner-up)
