@@ -80,7 +80,7 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
     options.match.minVisibleFraction = args->minVisible;
     options.match.modelCentres = modelCentresOf(*dataset);
     if (!run.paramsJson.empty())
-      options.rules = detect::parseDetectorParams(run.paramsJson, breakdown).rules;
+      options.rules = detect::storedRunParams(run.paramsJson, breakdown).rules;
     StderrProgress progress(args->quiet);
     const double share = args->noPoseErrors ? 1.0 : 0.3;
     SubProgress methodsPart(progress, 0.0, share);

@@ -288,12 +288,18 @@ ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& 
   }
   // The best candidate's pose is refined even when it is not declared: a threshold changed on
   // the stored run (decideCluster) may declare it, and the window shows its pose either way.
+  // With the verification over the ratio test, the candidate RANSAC ranked best is refined
+  // too, for the same reason.
   if (r.decision.object >= 0 && refine == Refine::BestPose) {
-    checkCancel();
     t = Clock::now();
-    CandidateResult& d = r.candidates[std::size_t(r.decision.object)];
-    d.pose = refine_->refine(poses[std::size_t(r.decision.object)].object, d.ransacPose,
-                             clusterPoints(view, cluster), params_.refine, cancel);
+    const int passedOver = r.decision.passedOver != r.decision.object ? r.decision.passedOver : -1;
+    for (const int i : {r.decision.object, passedOver}) {
+      if (i < 0) continue;
+      checkCancel();
+      CandidateResult& d = r.candidates[std::size_t(i)];
+      d.pose = refine_->refine(poses[std::size_t(i)].object, d.ransacPose,
+                               clusterPoints(view, cluster), params_.refine, cancel);
+    }
     times.pose += since(t);
   }
   return r;

@@ -130,6 +130,12 @@ void assign(const Field& f, const nlohmann::json& v, const std::filesystem::path
 
 }  // namespace
 
+DetectorParams storedRunParams(const std::string& text, const std::filesystem::path& source) {
+  DetectorParams before;
+  before.rules.leadOverRatio = 5;  // runs made before the rule existed
+  return parseDetectorParams(text, source, before);
+}
+
 DetectorParams parseDetectorParams(const std::string& text, const std::filesystem::path& source,
                                    DetectorParams base) {
   nlohmann::json doc;

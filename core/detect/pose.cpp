@@ -120,19 +120,19 @@ class RestingPoses {
     const Eigen::Vector3d ds = s2 - s1;
     const Eigen::Vector3d ps = ds - ds.dot(n_) * n_;
     // Too short a step along the plane tells the turn poorly.
-    if (ps.norm() < 3 * params_.eps3d) return;
+    if (!(ps.norm() >= 3 * params_.eps3d)) return;  // NaN too
     for (int k = 0; k < 6; ++k) {
       const Eigen::Vector3d dm = up_[k] * (m2 - m1);
-      if (std::fabs(dm.dot(n_) - ds.dot(n_)) > tol) continue;
+      if (!(std::fabs(dm.dot(n_) - ds.dot(n_)) <= tol)) continue;
       const Eigen::Vector3d pm = dm - dm.dot(n_) * n_;
-      if (std::fabs(pm.norm() - ps.norm()) > tol) continue;
+      if (!(std::fabs(pm.norm() - ps.norm()) <= tol)) continue;
       const double turn = std::atan2(n_.dot(pm.cross(ps)), pm.dot(ps));
       Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
       t.linear() = Eigen::AngleAxisd(turn, n_).toRotationMatrix() * up_[k];
       t.translation() = 0.5 * (s1 + s2 - t.linear() * (m1 + m2));
       // Resting on the plane: the face the axis points away from lies on it.
       const double gap = bottom_[k] + n_.dot(t.translation()) + d_;
-      if (std::fabs(gap) > params_.restingGap) continue;
+      if (!(std::fabs(gap) <= params_.restingGap)) continue;
       use(t);
     }
   }
@@ -208,7 +208,8 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features&
       const int n = countInliers(t, nullptr);
       if (n > best.score) best.score = n, best.pose = t;
     }
-    if (support) {
+    if (support && params.restingIterations > 0 && support->allFinite() &&
+        support->head<3>().norm() > 0) {
       const RestingPoses resting(*support, models.objects[o].cloud, params);
       for (int it = 0; it < params.restingIterations; ++it) {
         const std::size_t a = pick(rng), b = pick(rng);

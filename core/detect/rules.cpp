@@ -132,6 +132,7 @@ RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colo
                  leaderOverRules(candidates, colorFeatures, p, d, best.ransac);
              lead.declared) {
     d = lead;
+    if (lead.object != best.object) d.passedOver = best.object;
   } else if (d.ratio < p.rNN) {
     d.rule = Rule::RatioTest;
     const int n = decimalsApart(d.ratio, p.rNN, 2);

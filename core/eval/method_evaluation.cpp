@@ -231,7 +231,7 @@ std::vector<MethodLabelResult> evaluateAsDetected(const Dataset& dataset,
                                                   ProgressSink& progress) {
   const detect::DetectorParams params = run.paramsJson.empty()
                                             ? detect::DetectorParams{}
-                                            : detect::parseDetectorParams(run.paramsJson, "run");
+                                            : detect::storedRunParams(run.paramsJson, "run");
   ThresholdSetting setting{params.rules.rColor, params.rules.blendThreshold};
   const HypothesisSet hyps = run.hypotheses();
   std::vector<MethodLabelResult> results;

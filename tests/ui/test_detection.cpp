@@ -139,28 +139,35 @@ class DetectionTest : public QObject {
     const QByteArray cacheBefore = qgetenv("XDG_CACHE_HOME");
     const fs::path cache = fs::path(GTS_TEST_TMP) / "detect-ui-cache";
     fs::remove_all(cache);
+    // Set and restored while no window (and so no worker thread) exists.
     qputenv("XDG_CACHE_HOME", QByteArray::fromStdString(cache.string()));
-    MainWindow w;
-    QVERIFY(gts::uitest::openInWindow(w, dataset_));
-    const QString folder = w.detection()->defaultModelsFolder();
-    QVERIFY(folder.startsWith(QString::fromStdString(cache.string())));
-    QString opened;
-    QTimer poll;
-    connect(&poll, &QTimer::timeout, [&] {
-      if (auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget())) {
-        opened = dialog->directory().absolutePath();
-        dialog->reject();
-      }
-    });
-    poll.start(50);
-    w.action("actionTrainModels")->trigger();  // returns once the dialog is rejected
-    poll.stop();
+    QString folder, opened;
+    {
+      MainWindow w;
+      QVERIFY(gts::uitest::openInWindow(w, dataset_));
+      folder = w.detection()->defaultModelsFolder();
+      QVERIFY(folder.startsWith(QString::fromStdString(cache.string())));
+      QTimer poll;
+      int ticks = 0;
+      connect(&poll, &QTimer::timeout, [&] {
+        QWidget* modal = QApplication::activeModalWidget();
+        if (auto* dialog = qobject_cast<QFileDialog*>(modal)) {
+          opened = dialog->directory().absolutePath();
+          dialog->reject();
+        } else if (++ticks > 200 && modal) {
+          modal->close();  // not Qt's own dialog (a platform theme's): give up after 10 s
+        }
+      });
+      poll.start(50);
+      w.action("actionTrainModels")->trigger();  // returns once the dialog is closed
+      poll.stop();
+      QVERIFY(!w.jobs()->running(JobKind::Train));  // rejected: nothing trained
+    }
     if (cacheBefore.isNull())
       qunsetenv("XDG_CACHE_HOME");
     else
       qputenv("XDG_CACHE_HOME", cacheBefore);
     QCOMPARE(opened, QDir(folder).absolutePath());
-    QVERIFY(!w.jobs()->running(JobKind::Train));  // rejected: nothing trained
   }
 
   void aViewsBreakdownMatchesTheCoreAndACandidateDrawsItsInliers() {
@@ -377,7 +384,7 @@ class DetectionTest : public QObject {
     // the detector's longest stretch without one later (bench_detect measures it: 0.16 s). Here
     // it must at least not run on to the end of the dataset (sanitizer builds run many times
     // slower, hence the wide bound).
-    QTRY_COMPARE_WITH_TIMEOUT(w.jobs()->lane(JobKind::Detect)->activeThreadCount(), 0, 5000);
+    QTRY_COMPARE_WITH_TIMEOUT(w.jobs()->lane(JobKind::Detect)->activeThreadCount(), 0, 30000);
     qInfo("the worker stopped %lld ms after Cancel", clock.elapsed());
     const int done = finished.first().at(0).toInt();
     QCOMPARE(finished.first().at(1).toInt(), total);

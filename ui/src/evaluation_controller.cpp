@@ -197,7 +197,7 @@ void EvaluationController::evaluate() {
           MethodEvaluationOptions options;
           options.match = match;
           if (!run->paramsJson.empty())
-            options.rules = detect::parseDetectorParams(run->paramsJson, "the run").rules;
+            options.rules = detect::storedRunParams(run->paramsJson, "the run").rules;
           std::optional<detect::BlenderSet> blenders;
           const auto file = detect::blenderFileOf(run->models);
           std::error_code ec;

@@ -265,7 +265,8 @@ void MainWindow::applyBundle(std::shared_ptr<const ViewBundle> bundle) {
   cloudView_->setBundle(bundle_);
   imageView_->setBundle(bundle_, bundle_->hypothesisMasks);
   instances_->setBundle(bundle_, navigation_->dataset());
-  if (sizeDocksToColumns_ && bundle_ && bundle_->view && !bundle_->view->instances.empty()) {
+  if (sizeDocksToColumns_ && isVisible() && bundle_ && bundle_->view &&
+      !bundle_->view->instances.empty()) {
     // Once, for a window whose layout was not restored: wide enough for the Computed column,
     // at most a third of the window.
     sizeDocksToColumns_ = false;

@@ -109,5 +109,18 @@ TEST(DetectorParams, EveryParameterRoundTrips) {
   EXPECT_TRUE(std::isnan(parseDetectorParams(detectorParamsJson({}), "P.json").rules.rColor));
 }
 
+// A stored run is decided again with the rules it was detected with: one written before
+// lead_over_ratio existed has the rule off, one written since keeps its value.
+TEST(DetectorParams, AStoredRunWithoutARuleOfLaterVersionsHasItOff) {
+  const std::string now = detectorParamsJson(DetectorParams{});
+  EXPECT_EQ(storedRunParams(now, "run").rules.leadOverRatio, DetectorParams{}.rules.leadOverRatio);
+  EXPECT_EQ(storedRunParams(R"({"rules": {"r_nn": 1.5, "min_ransac": 5}})", "old run")
+                .rules.leadOverRatio,
+            5);
+  EXPECT_EQ(storedRunParams(R"({"rules": {"lead_over_ratio": 4}})", "run").rules.leadOverRatio, 4);
+  // A user's parameters keep the default.
+  EXPECT_EQ(parseDetectorParams(R"({"rules": {"r_nn": 1.5}})", "P.json").rules.leadOverRatio, 3);
+}
+
 }  // namespace
 }  // namespace gts::detect

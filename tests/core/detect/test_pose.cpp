@@ -293,7 +293,7 @@ TEST(Pose, PairsForPosesRestingOnTheSupportFindAnObjectAmongFewRightCorresponden
     Eigen::Vector4d above = plane;
     above[3] -= 0.05;  // 5 cm above where the object stands
     EXPECT_EQ(foundAt(estimatePoses(index, f, params, nullptr, &above)), 0)
-        << "a pose floating over its plane";
+        << "a pose sunk 5 cm into its plane";
   }
 }
 

@@ -125,11 +125,11 @@ TEST(Rules, TheBestMustLeadAtLeastHalfOfTheScores) {
 // the colour check rules out never is.
 TEST(Rules, LeadingThreeScoresOutweighsTheRatioTest) {
   // Object 1 is ahead in SIFT, colour and shape; RANSAC gives 20 and 19 (ratio 1.05).
-  RuleDecision d =
-      decide({cand(0, 20, 129, 80, 125), cand(1, 19, 165, 95, 163), cand(2, 15, 158, 10, 126)},
-             100);
+  RuleDecision d = decide(
+      {cand(0, 20, 129, 80, 125), cand(1, 19, 165, 95, 163), cand(2, 15, 158, 10, 126)}, 100);
   EXPECT_TRUE(d.declared) << d.reason;
   EXPECT_EQ(d.object, 1);
+  EXPECT_EQ(d.passedOver, 0);  // the RANSAC-best, whose pose the detector refines too
   EXPECT_EQ(d.firstIn, 3);
   EXPECT_NE(d.reason.find("outweighs the ratio test (1.05 below 1.50)"), std::string::npos)
       << d.reason;

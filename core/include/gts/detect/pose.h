@@ -74,7 +74,8 @@ class SiftIndex {
 
 // RANSAC per object for one cluster's SIFT features (points in the camera frame), best first.
 // Objects with fewer than minCorrespondences correspondences are left out. With `support`, the
-// plane the cluster stands on (n.p + d = 0, camera frame), RANSAC also draws pairs for poses
+// plane the cluster stands on (n.p + d = 0, camera frame, n pointing up from the table, as
+// segmentTabletop gives it), RANSAC also draws pairs for poses
 // of the object resting on it on one of its faces (a model axis along the plane's normal, the
 // model's extent along that axis on the plane): two right correspondences fix such a pose.
 // Throws gts::Cancelled between objects once `cancel` is cancelled.

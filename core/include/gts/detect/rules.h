@@ -33,7 +33,7 @@ namespace gts::detect {
 
 // One candidate object's scores for one cluster.
 struct CandidateScores {
-  int object = -1;                    // index into the model set
+  int object = -1;                    // its index among the cluster's candidates
   int ransac = 0;                     // s_NN
   std::array<int, 3> verification{};  // s_sift, s_color, s_shape
   // Colour features the pose puts on the object's surface (see colorShare); -1: all of them.
@@ -78,7 +78,10 @@ struct RuleDecision {
   double blended = std::numeric_limits<double>::quiet_NaN();  // the best's, with blending
   double colorRatio = 0;  // s_color / colour features of the cluster
   int firstIn = 0;        // model scores in which the best ranks first (of 4)
-  std::string reason;     // in words
+  // Declared by leadOverRatio: the candidate RANSAC ranked best, which the ratio test or the
+  // half-of-scores rule turned down (its pose is refined too: other thresholds may pick it).
+  int passedOver = -1;
+  std::string reason;  // in words
 };
 
 RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colorFeatures,
