@@ -119,20 +119,17 @@ void addEvalCommand(CLI::App& app, int& exitCode) {
     }
     progress.done();
     if (!args->report.empty()) {
-      // The visible fractions of found and missed per method, under the Willow-Vis labels.
+      // Per row: its false positives and negatives (failures.csv) and, under the Willow-Vis
+      // labels, the visible fractions of found and missed (the plots); one evaluation each.
       std::vector<VisibilityHistogram> visibility;
-      NullProgress quiet;
-      for (const MethodLabelResult& r : results)
-        if (r.labels == LabelSet::Vis)
-          visibility.push_back(visibilityHistogram(
-              instancesOf, evaluate(*dataset, instancesOf, r.hypotheses, options.match,
-                                    LabelSet::Vis, quiet, ViewScope::ViewsWithHypotheses)));
-      // Every row's false positives and negatives, for failures.csv.
       std::vector<std::vector<Failure>> failures;
-      for (const MethodLabelResult& r : results)
-        failures.push_back(listFailures(*dataset, instancesOf, r.hypotheses,
-                                        evaluate(*dataset, instancesOf, r.hypotheses, options.match,
-                                                 r.labels, quiet, ViewScope::ViewsWithHypotheses)));
+      NullProgress quiet;
+      for (const MethodLabelResult& r : results) {
+        const Evaluation e = evaluate(*dataset, instancesOf, r.hypotheses, options.match, r.labels,
+                                      quiet, ViewScope::ViewsWithHypotheses);
+        if (r.labels == LabelSet::Vis) visibility.push_back(visibilityHistogram(instancesOf, e));
+        failures.push_back(listFailures(*dataset, instancesOf, r.hypotheses, e));
+      }
       writeMethodReport(args->report, results, poses, visibility, failures, args->results,
                         args->force);
     }

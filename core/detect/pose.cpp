@@ -15,14 +15,36 @@
 
 namespace gts::detect {
 
+namespace {
+
+// Face k of a model (RestingPoses): the model axis +x, -x, +y, -y, +z, -z.
+Eigen::Vector3d faceAxis(int k) {
+  return (k % 2 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(k / 2);
+}
+
+}  // namespace
+
 struct SiftIndex::Impl {
   cv::Mat descriptors;           // all objects' SIFT descriptors, stacked
   std::vector<int> object, row;  // per stacked row: object index and its row in that object
   std::unique_ptr<cv::flann::Index> index;
+  // Per object and face: how far its model cloud reaches below its origin along the face's
+  // axis (found once here, not per cluster).
+  std::vector<std::array<double, 6>> faceLows;
 };
 
 SiftIndex::SiftIndex(const ModelSet& models, const PoseParams& params)
     : models_(models), params_(params), impl_(std::make_unique<Impl>()) {
+  for (const TrainedObject& object : models.objects) {
+    std::array<double, 6> lows{};
+    for (int k = 0; k < 6; ++k) {
+      double low = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector3f& p : object.cloud)
+        low = std::min(low, faceAxis(k).dot(p.cast<double>()));
+      lows[std::size_t(k)] = std::isfinite(low) ? low : 0.0;
+    }
+    impl_->faceLows.push_back(lows);
+  }
   for (std::size_t o = 0; o < models.objects.size(); ++o) {
     const Features& f = models.objects[o].of(Modality::Sift);
     if (f.size() == 0) continue;
@@ -48,6 +70,10 @@ SiftIndex::SiftIndex(const ModelSet& models, const PoseParams& params)
 }
 
 SiftIndex::~SiftIndex() = default;
+
+const std::array<double, 6>& SiftIndex::faceLows(int object) const {
+  return impl_->faceLows.at(std::size_t(object));
+}
 
 std::vector<std::vector<SiftIndex::Match>> SiftIndex::match(const Features& test,
                                                             const ProgressSink* cancel) const {
@@ -98,18 +124,16 @@ namespace {
 // hidden, has few. Written here because PCL's and OpenCV's estimators have no plane prior.
 class RestingPoses {
  public:
-  RestingPoses(const Eigen::Vector4d& plane, const std::vector<Eigen::Vector3f>& cloud,
+  // `bottom`: per face, how far the model reaches below its origin along its axis (the face
+  // that lies on the plane).
+  RestingPoses(const Eigen::Vector4d& plane, const std::array<double, 6>& bottom,
                const PoseParams& params)
-      : n_(plane.head<3>().normalized()), d_(plane[3] / plane.head<3>().norm()), params_(params) {
-    for (int k = 0; k < 6; ++k) {
-      const Eigen::Vector3d axis = (k % 2 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(k / 2);
-      up_[k] = Eigen::Quaterniond::FromTwoVectors(axis, n_).toRotationMatrix();
-      // How far the model reaches below its origin along the axis: its face on the plane.
-      double low = std::numeric_limits<double>::infinity();
-      for (const Eigen::Vector3f& p : cloud)
-        low = std::min(low, axis.dot(p.cast<double>()));
-      bottom_[k] = std::isfinite(low) ? low : 0.0;
-    }
+      : n_(plane.head<3>().normalized()),
+        d_(plane[3] / plane.head<3>().norm()),
+        params_(params),
+        bottom_(bottom) {
+    for (int k = 0; k < 6; ++k)
+      up_[k] = Eigen::Quaterniond::FromTwoVectors(faceAxis(k), n_).toRotationMatrix();
   }
 
   // Calls `use` with each resting pose that takes model points m1, m2 to test points s1, s2.
@@ -142,7 +166,7 @@ class RestingPoses {
   double d_;
   const PoseParams& params_;
   std::array<Eigen::Matrix3d, 6> up_;
-  std::array<double, 6> bottom_{};
+  std::array<double, 6> bottom_;
 };
 
 }  // namespace
@@ -210,7 +234,7 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features&
     }
     if (support && params.restingIterations > 0 && support->allFinite() &&
         support->head<3>().norm() > 0) {
-      const RestingPoses resting(*support, models.objects[o].cloud, params);
+      const RestingPoses resting(*support, index.faceLows(int(o)), params);
       for (int it = 0; it < params.restingIterations; ++it) {
         const std::size_t a = pick(rng), b = pick(rng);
         if (a == b) continue;

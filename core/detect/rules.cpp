@@ -180,13 +180,7 @@ RuleDecision applyBlendedRules(const std::vector<CandidateScores>& candidates, i
   d.colorRatio = colorRatioOf(*best, colorFeatures);
   d.ratio = second && second->ransac > 0 ? double(best->ransac) / second->ransac
                                          : std::numeric_limits<double>::infinity();
-  d.firstIn = int(std::none_of(candidates.begin(), candidates.end(),
-                               [&](const CandidateScores& c) { return c.ransac > best->ransac; }));
-  for (int m = 0; m < 3; ++m)
-    d.firstIn +=
-        int(std::none_of(candidates.begin(), candidates.end(), [&](const CandidateScores& c) {
-          return c.verification[std::size_t(m)] > best->verification[std::size_t(m)];
-        }));
+  d.firstIn = firstPlaces(candidates, *best);
   if (!(d.colorRatio > p.rColor)) {
     d.rule = Rule::ColorCheck;
     const int n = decimalsApart(100 * d.colorRatio, 100 * p.rColor, 1);

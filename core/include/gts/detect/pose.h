@@ -6,6 +6,7 @@
 // three, fits the rigid motion (Eigen's Umeyama), and scores it by the test features whose
 // correspondent lands within eps3d of them; the best pose is refitted on its inliers.
 #include <Eigen/Geometry>
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -64,6 +65,9 @@ class SiftIndex {
   std::vector<std::vector<Match>> match(const Features& test,
                                         const ProgressSink* cancel = nullptr) const;
   const ModelSet& models() const { return models_; }
+  // Per face (model axis +x, -x, +y, -y, +z, -z), how far object `object`'s model cloud reaches
+  // below its origin along that axis: what rests on a plane when it lies on that face.
+  const std::array<double, 6>& faceLows(int object) const;
 
  private:
   struct Impl;
