@@ -22,12 +22,7 @@
 #include "gts/ui/view_bundle.h"
 #include "ui_test_support.h"
 
-namespace {
-void sendMouse(QWidget* w, QEvent::Type type, QPoint pos, Qt::MouseButtons buttons) {
-  QMouseEvent e(type, pos, w->mapToGlobal(pos), Qt::LeftButton, buttons, Qt::NoModifier);
-  QApplication::sendEvent(w, &e);
-}
-}  // namespace
+using gts::uitest::sendMouse;
 
 int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());

@@ -24,6 +24,7 @@
 #include "gts/ui/object_palette.h"
 #include "gts/ui/pose_gizmo.h"
 #include "gts/ui/view_bundle.h"
+#include "ui_test_support.h"
 
 using gts::ui::CloudColorMode;
 using gts::ui::CloudPick;
@@ -89,11 +90,7 @@ int changedPixels(const QImage& a, const QImage& b) {
   return n;
 }
 
-void sendMouse(QWidget* w, QEvent::Type type, QPoint pos, Qt::MouseButtons buttons,
-               Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
-  QMouseEvent e(type, pos, w->mapToGlobal(pos), Qt::LeftButton, buttons, modifiers);
-  QApplication::sendEvent(w, &e);
-}
+using gts::uitest::sendMouse;
 
 // A hover: a move with no button down.
 void hover(QWidget* w, QPoint pos) {

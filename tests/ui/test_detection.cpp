@@ -357,14 +357,11 @@ class DetectionTest : public QObject {
       double before[3], after[3];
       view->renderer()->GetActiveCamera()->GetPosition(before);
       const QPoint at(view->width() / 2, view->height() / 2);
-      auto send = [view](QEvent::Type type, QPoint pos, Qt::MouseButtons buttons) {
-        QMouseEvent e(type, pos, view->mapToGlobal(pos), Qt::LeftButton, buttons, Qt::NoModifier);
-        QApplication::sendEvent(view, &e);
-      };
-      send(QEvent::MouseButtonPress, at, Qt::LeftButton);
+      using gts::uitest::sendMouse;
+      sendMouse(view, QEvent::MouseButtonPress, at, Qt::LeftButton);
       for (int dx = 10; dx <= 80; dx += 10)
-        send(QEvent::MouseMove, at + QPoint(dx, dx / 4), Qt::LeftButton);
-      send(QEvent::MouseButtonRelease, at + QPoint(80, 20), Qt::NoButton);
+        sendMouse(view, QEvent::MouseMove, at + QPoint(dx, dx / 4), Qt::LeftButton);
+      sendMouse(view, QEvent::MouseButtonRelease, at + QPoint(80, 20), Qt::NoButton);
       view->renderNow();
       view->renderer()->GetActiveCamera()->GetPosition(after);
       QVERIFY(

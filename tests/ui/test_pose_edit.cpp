@@ -42,10 +42,7 @@ double angleDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 double distanceMm(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return (a.translation() - b.translation()).norm() * 1000.0;
 }
-void sendMouse(QWidget* w, QEvent::Type type, QPoint pos, Qt::MouseButtons buttons) {
-  QMouseEvent e(type, pos, w->mapToGlobal(pos), Qt::LeftButton, buttons, Qt::NoModifier);
-  QApplication::sendEvent(w, &e);
-}
+using gts::uitest::sendMouse;
 
 // The instance of the view the tests align: the most visible box (12 triangles; a box's pose
 // is fully fixed by its shape, unlike a can's turn about its axis).

@@ -2,6 +2,7 @@
 // Shared by the GUI tests and benchmarks: the generated dataset they open. Each binary names its
 // own folder, so tests that CTest runs in parallel never generate into the same one.
 #include <QApplication>
+#include <QMouseEvent>
 #include <QSignalSpy>
 #include <QString>
 #include <QTest>
@@ -41,6 +42,14 @@ inline bool openInWindow(gts::ui::MainWindow& w, const QString& dataset) {
   std::fprintf(stderr, "the first view of %s did not show: %s\n", qPrintable(dataset),
                qPrintable(w.lastError()));
   return false;
+}
+
+// A mouse event sent straight to `w` (the button that changed is the left one), as a drag or a
+// click on a real widget gets it.
+inline void sendMouse(QWidget* w, QEvent::Type type, QPoint pos, Qt::MouseButtons buttons,
+                      Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
+  QMouseEvent e(type, pos, w->mapToGlobal(pos), Qt::LeftButton, buttons, modifiers);
+  QApplication::sendEvent(w, &e);
 }
 
 }  // namespace gts::uitest
