@@ -31,6 +31,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d flan
 find_package(embree 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nanoflann REQUIRED)
 # liblinear (Debian's liblinear-dev) solves the blending ranking SVM; it ships no CMake config.
 find_path(LIBLINEAR_INCLUDE_DIR linear.h REQUIRED)
 find_library(LIBLINEAR_LIBRARY linear REQUIRED)

@@ -34,10 +34,11 @@ gts_core_module(visibility PUBLIC_DEPS gts_render gts_dataset)
 # pipeline's stages. PCL (plane, clusters) and OpenCV's SIFT and FLANN stay private; the
 # generator's camera rings and sensor model render training views for objects with a mesh only,
 # and the simulated occlusions blending learns from; liblinear solves blending's ranking SVM;
-# Bullet, in physics.cpp alone, settles the global verification's hypotheses.
+# Bullet, in physics.cpp alone, settles the global verification's hypotheses; nanoflann answers
+# the single-point nearest-neighbour queries of refine.cpp.
 gts_core_module(detect PUBLIC_DEPS gts_dataset gts_io opencv_core
   PRIVATE_DEPS gts_pcl gts_synth opencv_imgproc opencv_features2d opencv_flann
-  nlohmann_json::nlohmann_json gts_liblinear gts_bullet)
+  nlohmann_json::nlohmann_json gts_liblinear gts_bullet nanoflann::nanoflann)
 # PCL's ICP templates inline Eigen's SSE loads, which GCC 12 flags as reading past a 3-vector
 # (-Warray-bounds, a known false positive for Eigen's unaligned packet loads); only there.
 set_source_files_properties(detect/refine.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)

@@ -15,6 +15,7 @@ packages=(
   libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev
+  libnanoflann-dev
   libbullet-dev libbullet-extras-dev
   parallel
   slurm-wlm munge

@@ -95,6 +95,9 @@ json candidateJson(const CandidateResult& k) {
           {"ransac_pose_3x4_m", poseJson(k.ransacPose)},
           {"metafeatures", meta},
           {"blended", number(k.blended)},
+          {"resting_fit", std::isfinite(k.fitExplained) ? json{{"explained", k.fitExplained},
+                                                               {"seen_through", k.fitSeenThrough}}
+                                                        : json(nullptr)},
           {"inliers_px_camera_model_m", inliers}};
 }
 
@@ -166,6 +169,10 @@ CandidateResult candidateFrom(const json& j) {
   k.pose = poseFrom(j.at("pose_model_to_camera_3x4_m"));
   k.ransacPose = poseFrom(j.at("ransac_pose_3x4_m"));
   k.blended = numberOr(j.value("blended", json(nullptr)), std::numeric_limits<double>::quiet_NaN());
+  if (const json fit = j.value("resting_fit", json(nullptr)); fit.is_object()) {
+    k.fitExplained = fit.at("explained").get<double>();
+    k.fitSeenThrough = fit.at("seen_through").get<double>();
+  }
   const json& meta = j.at("metafeatures");
   for (int i = 0; i < kMetafeatures; ++i)
     k.metafeatures[std::size_t(i)] = meta.at(metafeatureName(i)).get<double>();

@@ -214,8 +214,16 @@ std::vector<PoseCandidate> Detector::candidates(ClusterResult& r, const std::vec
   std::vector<PoseCandidate> poses = bestOverOrientations(*sift_, perSet, camera, params_.pose);
   times.pose += since(t);
   if (int(poses.size()) > params_.verifyTop) poses.resize(std::size_t(params_.verifyTop));
+  verifyCandidates(r, poses, sift, f, cluster, image, times, cancel);
+  return poses;
+}
 
-  t = Clock::now();
+void Detector::verifyCandidates(ClusterResult& r, const std::vector<PoseCandidate>& poses,
+                                const std::vector<Features>& sift,
+                                const std::array<Features, kModalities>& f, const Cluster& cluster,
+                                const ImageMetafeatures& image, StageTimes& times,
+                                const ProgressSink* cancel) const {
+  const auto t = Clock::now();
   r.candidates.clear();
   for (const PoseCandidate& p : poses) {
     if (cancel) cancel->throwIfCancelled();
@@ -230,6 +238,8 @@ std::vector<PoseCandidate> Detector::candidates(ClusterResult& r, const std::vec
         verify_->verify(p.object, p.pose, test, params_.pose.eps3d, tolerances_, &onSurface);
     c.colorOnSurface = onSurface[1];
     c.siftAngle = 360.0 * p.orientation / double(sift.size());
+    c.fitExplained = p.fitExplained;
+    c.fitSeenThrough = p.fitSeenThrough;
     const Features& model = models_.objects[std::size_t(p.object)].of(Modality::Sift);
     c.inliers.reserve(p.inliers.size());
     for (std::size_t k = 0; k < p.inliers.size(); ++k) {
@@ -245,7 +255,49 @@ std::vector<PoseCandidate> Detector::candidates(ClusterResult& r, const std::vec
   // verified candidates).
   setMetafeatures(r, cluster, image, poses);
   r.decision = decideCluster(r, params_.rules, blender());
-  return poses;
+}
+
+bool Detector::withRestingFits(const DetectionView& view, const Cluster& cluster,
+                               std::vector<PoseCandidate>& poses,
+                               const std::vector<std::vector<PoseCandidate>>& perSet,
+                               StageTimes& times, const ProgressSink* cancel) const {
+  const auto t = Clock::now();
+  const std::vector<Eigen::Vector3f> sample =
+      restingFitSample(clusterPoints(view, cluster), params_.restingFit.points);
+  const std::vector<RestingFit> fits =
+      fitResting(view, cluster, sample, *sift_, *refine_, params_.restingFit, cancel);
+  const std::vector<PoseCandidate> ranked =
+      bestOverOrientations(*sift_, perSet, view.camera, params_.pose);
+  bool changed = false;
+  for (const RestingFit& fit : fits) {
+    auto same = std::find_if(poses.begin(), poses.end(),
+                             [&](const PoseCandidate& p) { return p.object == fit.object; });
+    if (same != poses.end()) {
+      const RestingFit now =
+          judgeFit(view, models_, *refine_, same->object, same->pose, sample, params_.restingFit);
+      if (!(fit.score() > now.score() + params_.restingFit.margin)) continue;
+    } else {
+      // Left out of the ranking: its RANSAC score stays what Algorithm 1 gave it.
+      const auto ranking = std::find_if(ranked.begin(), ranked.end(), [&](const PoseCandidate& p) {
+        return p.object == fit.object;
+      });
+      PoseCandidate c;
+      if (ranking != ranked.end()) c = *ranking;
+      c.object = fit.object;
+      poses.push_back(c);
+      same = poses.end() - 1;
+    }
+    // The fit's pose, whose consensus is the shape's: RANSAC's inliers are not its.
+    same->pose = fit.pose;
+    same->inliers.clear();
+    same->modelInliers.clear();
+    same->orientation = 0;
+    same->fitExplained = fit.explained;
+    same->fitSeenThrough = fit.seenThrough;
+    changed = true;
+  }
+  times.pose += since(t);
+  return changed;
 }
 
 ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& cluster,
@@ -286,6 +338,10 @@ ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& 
     checkCancel();
     poses = candidates(r, sift, perSet, f, view.camera, cluster, image, times, cancel);
   }
+  // Shape alone, for what no descriptor placed (resting_fit.h).
+  if (!r.decision.declared && params_.restingFit.enabled &&
+      withRestingFits(view, cluster, poses, perSet, times, cancel))
+    verifyCandidates(r, poses, sift, f, cluster, image, times, cancel);
   // The best candidate's pose is refined even when it is not declared: a threshold changed on
   // the stored run (decideCluster) may declare it, and the window shows its pose either way.
   // With the verification over the ratio test, the candidate RANSAC ranked best is refined

@@ -65,6 +65,19 @@ std::vector<Section> sectionsOf(DetectorParams& p) {
        {{"max_distance", &p.refine.maxDistance, 1e-4},
         {"iterations", &p.refine.iterations, 0},
         {"max_points", &p.refine.maxPoints, 10}}},
+      {"resting_fit",
+       {{"enabled", &p.restingFit.enabled, 0, 1},
+        {"height_tolerance", &p.restingFit.heightTolerance, 1e-4},
+        {"turns", &p.restingFit.turns, 1},
+        {"points", &p.restingFit.points, 10},
+        {"coarse_points", &p.restingFit.coarsePoints, 3},
+        {"coarse_iterations", &p.restingFit.coarseIterations, 1},
+        {"capture_distance", &p.restingFit.captureDistance, 1e-4},
+        {"radius", &p.restingFit.radius, 1e-4},
+        {"through_depth", &p.restingFit.throughDepth, 1e-4},
+        {"min_explained", &p.restingFit.minExplained, 0, 1},
+        {"max_seen_through", &p.restingFit.maxSeenThrough, 0, 1},
+        {"margin", &p.restingFit.margin, 0}}},
       {"split",
        {{"max_objects", &p.split.maxObjects, 1},
         {"radius", &p.split.radius, 1e-4},
@@ -133,6 +146,7 @@ void assign(const Field& f, const nlohmann::json& v, const std::filesystem::path
 DetectorParams storedRunParams(const std::string& text, const std::filesystem::path& source) {
   DetectorParams before;
   before.rules.leadOverRatio = 5;  // runs made before the rule existed
+  before.restingFit.enabled = 0;   // and before the resting fits
   return parseDetectorParams(text, source, before);
 }
 

@@ -1,19 +1,50 @@
 #include "gts/detect/refine.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
 #include <pcl/search/kdtree.h>
+#include <nanoflann.hpp>
 
 namespace gts::detect {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using Tree = pcl::search::KdTree<pcl::PointXYZ>;
 
+namespace {
+
+// An object's model cloud as nanoflann reads it.
+struct ModelPoints {
+  const std::vector<Eigen::Vector3f>* points;
+  std::size_t kdtree_get_point_count() const { return points->size(); }
+  float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*points)[i][Eigen::Index(d)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+using PointTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, ModelPoints>,
+                                        ModelPoints, 3>;
+
+}  // namespace
+
+// PCL's kd-trees serve its ICP; the single-point queries of nearModel and alignOnPlane go to
+// nanoflann's: PCL's (FLANN's) enters an OpenMP parallel region for every query, and a cluster's
+// resting fits make hundreds of thousands of them.
 struct RefineIndex::Impl {
   std::vector<Cloud::Ptr> clouds;
   std::vector<Tree::Ptr> trees;
+  std::vector<std::vector<Eigen::Vector3f>> clouds3;  // the model clouds, for nanoflann
+  std::vector<ModelPoints> points;
+  std::vector<std::unique_ptr<PointTree>> pointTrees;
+  // The nearest model point to q (model frame) and its squared distance; false when none.
+  bool nearest(std::size_t o, const Eigen::Vector3f& q, std::uint32_t& index, float& d2) const {
+    if (!pointTrees[o] || !q.allFinite()) return false;
+    return pointTrees[o]->knnSearch(q.data(), 1, &index, &d2) == 1;
+  }
 };
 
 RefineIndex::RefineIndex(const ModelSet& models) : impl_(std::make_unique<Impl>()) {
@@ -28,7 +59,13 @@ RefineIndex::RefineIndex(const ModelSet& models) : impl_(std::make_unique<Impl>(
     }
     impl_->clouds.push_back(c);
     impl_->trees.push_back(tree);
+    impl_->clouds3.push_back(o.cloud);
   }
+  // After the loop: the clouds' and adaptors' addresses are final once they stop growing.
+  for (const std::vector<Eigen::Vector3f>& c : impl_->clouds3)
+    impl_->points.push_back({&c});
+  for (const ModelPoints& p : impl_->points)
+    impl_->pointTrees.push_back(p.points->empty() ? nullptr : std::make_unique<PointTree>(3, p));
 }
 
 RefineIndex::~RefineIndex() = default;
@@ -82,6 +119,58 @@ Eigen::Isometry3d RefineIndex::refine(int object, const Eigen::Isometry3d& pose,
   return pose * m.inverse();
 }
 
+Eigen::Isometry3d RefineIndex::alignOnPlane(int object, const Eigen::Isometry3d& pose,
+                                            const std::vector<Eigen::Vector3f>& points,
+                                            const Eigen::Vector3d& normal,
+                                            const RefineParams& params) const {
+  // Written here rather than with PCL's ICP: a fit is a few hundred points aligned a few
+  // hundred times per cluster, and PCL's ICP, which enters OpenMP regions on every call, spent
+  // most of that time waking its threads; nor has it a motion restricted to a plane.
+  const auto o = std::size_t(object);
+  if (o >= impl_->trees.size() || !impl_->trees[o] || points.size() < 3) return pose;
+  const Eigen::Vector3d n = normal.normalized();
+  const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  const std::vector<Eigen::Vector3f>& model = *impl_->points[o].points;
+  const float r2 = float(params.maxDistance * params.maxDistance);
+  Eigen::Isometry3d now = pose;
+  for (int it = 0; it < params.iterations; ++it) {
+    // Pairs (model point posed, cluster point), in the plane's coordinates.
+    const Eigen::Isometry3f toModel = now.inverse().cast<float>();
+    Eigen::Vector2d ms = Eigen::Vector2d::Zero(), ss = Eigen::Vector2d::Zero();
+    std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> pairs;
+    for (const Eigen::Vector3f& s : points) {
+      std::uint32_t index = 0;
+      float d2 = 0;
+      if (!impl_->nearest(o, toModel * s, index, d2) || !(d2 <= r2)) continue;
+      const Eigen::Vector3d m = now * model[index].cast<double>();
+      const Eigen::Vector3d sd = s.cast<double>();
+      pairs.emplace_back(Eigen::Vector2d(e1.dot(m), e2.dot(m)),
+                         Eigen::Vector2d(e1.dot(sd), e2.dot(sd)));
+      ms += pairs.back().first;
+      ss += pairs.back().second;
+    }
+    if (pairs.size() < 3) break;
+    ms /= double(pairs.size());
+    ss /= double(pairs.size());
+    // The turn that best takes the centred model points onto the centred cluster points.
+    double sin = 0, cos = 0;
+    for (const auto& [m, s] : pairs) {
+      const Eigen::Vector2d a = m - ms, b = s - ss;
+      cos += a.dot(b);
+      sin += a.x() * b.y() - a.y() * b.x();
+    }
+    const double turn = std::atan2(sin, cos);
+    const Eigen::Rotation2Dd r2d(turn);
+    const Eigen::Vector2d shift = ss - r2d * ms;
+    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+    step.linear() = Eigen::AngleAxisd(turn, n).toRotationMatrix();
+    step.translation() = shift.x() * e1 + shift.y() * e2;
+    now = step * now;
+    if (std::fabs(turn) < 1e-4 && shift.norm() < 1e-5) break;
+  }
+  return now;
+}
+
 std::vector<char> RefineIndex::nearModel(int object, const Eigen::Isometry3d& pose,
                                          const std::vector<Eigen::Vector3f>& points,
                                          double radius) const {
@@ -90,13 +179,10 @@ std::vector<char> RefineIndex::nearModel(int object, const Eigen::Isometry3d& po
   if (o >= impl_->trees.size() || !impl_->trees[o]) return near;
   const Eigen::Isometry3f toModel = pose.inverse().cast<float>();
   const float r2 = float(radius * radius);
-  std::vector<int> index(1);
-  std::vector<float> d2(1);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3f p = toModel * points[i];
-    near[i] =
-        impl_->trees[o]->nearestKSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), 1, index, d2) > 0 &&
-        d2[0] <= r2;
+    std::uint32_t index = 0;
+    float d2 = 0;
+    near[i] = impl_->nearest(o, toModel * points[i], index, d2) && d2 <= r2;
   }
   return near;
 }

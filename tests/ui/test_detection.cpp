@@ -22,6 +22,7 @@
 #include <QTimer>
 #include <QTreeWidget>
 #include <QtTest>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <opencv2/core.hpp>
@@ -216,8 +217,14 @@ class DetectionTest : public QObject {
       QCOMPARE(row->text(1).toInt(), candidates[std::size_t(k)].objectId);
       QCOMPARE(row->text(2).toInt(), candidates[std::size_t(k)].ransac);
       QCOMPARE(row->text(3).toInt(), candidates[std::size_t(k)].verification[0]);
-      QCOMPARE(row->text(8), QString::number(std::lround(candidates[std::size_t(k)].siftAngle)) +
-                                 QString::fromUtf8("°"));
+      if (std::isfinite(candidates[std::size_t(k)].fitExplained)) {
+        // Posed by its resting fit: said so, with the fit's shares.
+        QCOMPARE(row->text(8), QString("fit"));
+        QVERIFY(row->toolTip(8).contains("explains"));
+      } else {
+        QCOMPARE(row->text(8), QString::number(std::lround(candidates[std::size_t(k)].siftAngle)) +
+                                   QString::fromUtf8("°"));
+      }
       QCOMPARE(row->childCount(), gts::detect::kMetafeatures);
       for (int m = 0; m < gts::detect::kMetafeatures; ++m) {
         QVERIFY(row->child(m)->text(0).startsWith(gts::detect::metafeatureName(m)));

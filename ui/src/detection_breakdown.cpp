@@ -115,7 +115,17 @@ void DetectionBreakdown::show(std::shared_ptr<const ViewBundle> bundle, int hypo
     item->setText(Shape, QString::number(cand.verification[2]));
     item->setText(OnSurface, QString::number(cand.colorOnSurface));
     item->setText(Inliers, QString::number(cand.inliers.size()));
-    item->setText(Turn, QString::number(std::lround(cand.siftAngle)) + QString::fromUtf8("°"));
+    if (std::isfinite(cand.fitExplained)) {
+      // Posed by the cluster's shape, not by its descriptors (core resting_fit.h).
+      item->setText(Turn, "fit");
+      item->setToolTip(Turn, QString("Pose from the cluster's shape (resting on the table): it "
+                                     "explains %1 % of the cluster's points; the sensor sees "
+                                     "through %2 % of the posed model.")
+                                 .arg(decimalText(100 * cand.fitExplained, 1))
+                                 .arg(decimalText(100 * cand.fitSeenThrough, 1)));
+    } else {
+      item->setText(Turn, QString::number(std::lround(cand.siftAngle)) + QString::fromUtf8("°"));
+    }
     for (int col = Ransac; col <= Turn; ++col)
       item->setTextAlignment(col, Qt::AlignRight | Qt::AlignVCenter);
     if (int(k) == d.object) {

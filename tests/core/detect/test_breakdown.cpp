@@ -2,6 +2,8 @@
 // breakdown JSON read back to the same clusters, masks, candidates, inliers and decisions.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <fstream>
 
 #include <opencv2/core.hpp>
@@ -41,6 +43,11 @@ TEST(DetectViews, EveryViewArrivesOnceAndInliersLieOnTheirPose) {
   for (const auto& [key, v] : got)
     for (const ClusterResult& c : v.clusters)
       for (const CandidateResult& k : c.candidates) {
+        if (std::isfinite(k.fitExplained)) {
+          // Posed by its resting fit: RANSAC's inliers were of another pose.
+          EXPECT_TRUE(k.inliers.empty());
+          continue;
+        }
         EXPECT_GE(int(k.inliers.size()), k.ransac) << "every inlier the score counts is kept";
         withInliers += !k.inliers.empty();
         for (const Correspondence& x : k.inliers) {

@@ -120,6 +120,16 @@ TEST(DetectorParams, AStoredRunWithoutARuleOfLaterVersionsHasItOff) {
   EXPECT_EQ(storedRunParams(R"({"rules": {"lead_over_ratio": 4}})", "run").rules.leadOverRatio, 4);
   // A user's parameters keep the default.
   EXPECT_EQ(parseDetectorParams(R"({"rules": {"r_nn": 1.5}})", "P.json").rules.leadOverRatio, 3);
+  // Likewise the resting fits: a run from before them was detected without.
+  EXPECT_EQ(storedRunParams(now, "run").restingFit.enabled, DetectorParams{}.restingFit.enabled);
+  EXPECT_EQ(storedRunParams(R"({"rules": {"r_nn": 1.5}})", "old run").restingFit.enabled, 0);
+  EXPECT_EQ(storedRunParams(R"({"resting_fit": {"enabled": 1}})", "run").restingFit.enabled, 1);
+  const DetectorParams fit =
+      parseDetectorParams(R"({"resting_fit": {"turns": 12, "min_explained": 0.5}})", "P.json");
+  EXPECT_EQ(fit.restingFit.turns, 12);
+  EXPECT_DOUBLE_EQ(fit.restingFit.minExplained, 0.5);
+  EXPECT_THROW(parseDetectorParams(R"({"resting_fit": {"min_explained": 1.5}})", "P.json"), Error);
+  EXPECT_THROW(parseDetectorParams(R"({"resting_fit": {"enabled": 2}})", "P.json"), Error);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "gts/detect/models.h"
 #include "gts/detect/pose.h"
 #include "gts/detect/refine.h"
+#include "gts/detect/resting_fit.h"
 #include "gts/detect/rules.h"
 #include "gts/detect/segment.h"
 #include "gts/detect/split.h"
@@ -27,8 +28,9 @@ struct DetectorParams {
   SegmentParams segment;
   PoseParams pose;
   RuleParams rules;
-  RefineParams refine;  // of the declared candidate's pose
-  SplitParams split;    // further objects in the rest of a cluster
+  RefineParams refine;          // of the declared candidate's pose
+  SplitParams split;            // further objects in the rest of a cluster
+  RestingFitParams restingFit;  // poses from the cluster's shape, for clusters left undeclared
   // Candidates per cluster verified (best RANSAC scores first): a look-alike or two can push
   // the right object down the RANSAC ranking, and verification is cheap. (16 since SIFT is
   // matched at 8 orientations, each giving the wrong objects another chance.)
@@ -54,14 +56,21 @@ struct Correspondence {
 
 struct CandidateResult {
   int objectId = 0;
+  // s_NN of Algorithm 1: the object's best RANSAC consensus in the cluster (kept when the pose
+  // is its resting fit's: the texture's evidence for the object, which the rules compare).
   int ransac = 0;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> camera (refined if declared)
-  Eigen::Isometry3d ransacPose = Eigen::Isometry3d::Identity();  // as RANSAC found it
-  std::array<int, kModalities> verification{};                   // sift, color, shape
+  // As RANSAC found it, or the resting fit (fitExplained finite) before refinement.
+  Eigen::Isometry3d ransacPose = Eigen::Isometry3d::Identity();
+  std::array<int, kModalities> verification{};  // sift, color, shape
   int colorOnSurface = 0;  // colour features the pose puts on the object (colorShare)
   double siftAngle = 0;    // degrees: the orientation of the SIFT descriptors that matched
   std::array<double, kMetafeatures> metafeatures{};
   std::vector<Correspondence> inliers;  // the SIFT correspondences the RANSAC pose explains
+  // When the pose is a resting fit's (resting_fit.h): the share of the cluster it explains and
+  // the share of the model the sensor sees through; NaN for RANSAC's pose.
+  double fitExplained = std::numeric_limits<double>::quiet_NaN();
+  double fitSeenThrough = std::numeric_limits<double>::quiet_NaN();
   double blended = std::numeric_limits<double>::quiet_NaN();  // w . phi; NaN without blending
 };
 
@@ -150,6 +159,19 @@ class Detector {
                                         const CameraIntrinsics& camera, const Cluster& cluster,
                                         const ImageMetafeatures& image, StageTimes& times,
                                         const ProgressSink* cancel) const;
+  // `poses` verified into r.candidates (in that order) with their metafeatures, and r.decision.
+  void verifyCandidates(ClusterResult& r, const std::vector<PoseCandidate>& poses,
+                        const std::vector<Features>& sift,
+                        const std::array<Features, kModalities>& f, const Cluster& cluster,
+                        const ImageMetafeatures& image, StageTimes& times,
+                        const ProgressSink* cancel) const;
+  // The resting fits of the cluster's shape (resting_fit.h) into `poses`: an object's pose is
+  // replaced where its fit explains the cluster better, and objects the ranking left out are
+  // added with their fits. Whether any was.
+  bool withRestingFits(const DetectionView& view, const Cluster& cluster,
+                       std::vector<PoseCandidate>& poses,
+                       const std::vector<std::vector<PoseCandidate>>& perSet, StageTimes& times,
+                       const ProgressSink* cancel) const;
 
   const ModelSet& models_;
   DetectorParams params_;

@@ -23,7 +23,8 @@ DetectorParams parseDetectorParams(const std::string& text, const std::filesyste
 DetectorParams readDetectorParams(const std::filesystem::path& file, DetectorParams base = {});
 // The parameters a stored run (its breakdown's "params") was detected with, for deciding its
 // clusters again. A run lists every parameter it had, so one it lacks did not exist then and
-// is taken as off where it changes a decision (rules.lead_over_ratio: 5, never).
+// is taken as off where it changes a decision or the candidates (rules.lead_over_ratio: 5,
+// never; resting_fit.enabled: 0).
 DetectorParams storedRunParams(const std::string& text, const std::filesystem::path& source);
 
 // Every parameter, as the document parseDetectorParams reads (for the results' JSON and docs).

@@ -7,6 +7,7 @@
 // correspondent lands within eps3d of them; the best pose is refitted on its inliers.
 #include <Eigen/Geometry>
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -45,6 +46,9 @@ struct PoseCandidate {
   std::vector<int> inliers;       // test feature indices
   std::vector<int> modelInliers;  // their model features (same order), of `object`'s SIFT model
   int orientation = 0;            // which of the test feature sets (estimatePoses' overload)
+  // When `pose` is a resting fit's (resting_fit.h) rather than RANSAC's: its two shares.
+  double fitExplained = std::numeric_limits<double>::quiet_NaN();
+  double fitSeenThrough = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The SIFT models of all objects in one index.

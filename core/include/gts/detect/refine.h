@@ -36,6 +36,14 @@ class RefineIndex {
   Eigen::Isometry3d refine(int object, const Eigen::Isometry3d& pose,
                            const std::vector<Eigen::Vector3f>& points, const RefineParams& params,
                            const ProgressSink* cancel = nullptr) const;
+  // `pose` moved along the plane with unit normal `normal` (camera frame) and turned about it
+  // (three of its six degrees of freedom) to bring the object's model cloud onto `points` by
+  // ICP: each point paired with its nearest model point within maxDistance, the motion in the
+  // plane fitted to the pairs in closed form, params.iterations times. What stands on a table
+  // stays on it, which a free ICP from a rough start does not keep. Thread-safe.
+  Eigen::Isometry3d alignOnPlane(int object, const Eigen::Isometry3d& pose,
+                                 const std::vector<Eigen::Vector3f>& points,
+                                 const Eigen::Vector3d& normal, const RefineParams& params) const;
   // For each of `points` (camera frame), whether it lies within `radius` of the object's model
   // cloud placed at `pose`: what a detection of the object explains of a cluster. Thread-safe.
   std::vector<char> nearModel(int object, const Eigen::Isometry3d& pose,

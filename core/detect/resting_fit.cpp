@@ -1,0 +1,144 @@
+#include "gts/detect/resting_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace gts::detect {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Face k of a model, as in pose.cpp: the model axis +x, -x, +y, -y, +z, -z.
+Eigen::Vector3d faceAxis(int k) {
+  return (k % 2 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(k / 2);
+}
+
+struct Box {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), half = Eigen::Vector3d::Zero();
+};
+
+Box boxOf(const std::vector<Eigen::Vector3f>& cloud) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const Eigen::Vector3f& p : cloud) {
+    lo = lo.cwiseMin(p.cast<double>());
+    hi = hi.cwiseMax(p.cast<double>());
+  }
+  if (cloud.empty()) return {};
+  return {0.5 * (lo + hi), 0.5 * (hi - lo)};
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3f> restingFitSample(const std::vector<Eigen::Vector3f>& points,
+                                              int count) {
+  const std::size_t step =
+      std::max<std::size_t>(1, points.size() / std::size_t(std::max(1, count)));
+  std::vector<Eigen::Vector3f> out;
+  for (std::size_t i = 0; i < points.size(); i += step)
+    out.push_back(points[i]);
+  return out;
+}
+
+RestingFit judgeFit(const DetectionView& view, const ModelSet& models, const RefineIndex& refine,
+                    int object, const Eigen::Isometry3d& pose,
+                    const std::vector<Eigen::Vector3f>& points, const RestingFitParams& params) {
+  RestingFit fit;
+  fit.object = object;
+  fit.pose = pose;
+  if (points.empty()) return fit;
+  const std::vector<char> near = refine.nearModel(object, pose, points, params.radius);
+  fit.explained = double(std::count(near.begin(), near.end(), 1)) / double(points.size());
+  // The model's nearest point per pixel (a z-buffer of its cloud): the sensor should see that
+  // point or something in front of it, never something well behind it.
+  std::unordered_map<int, float> front;
+  const int w = view.cloud.cols, h = view.cloud.rows;
+  for (const Eigen::Vector3f& m : models.objects[std::size_t(object)].cloud) {
+    const Eigen::Vector3d p = pose * m.cast<double>();
+    if (!(p.z() > 0)) continue;
+    const Eigen::Vector2d uv = view.camera.project(p);
+    const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
+    if (u < 0 || v < 0 || u >= w || v >= h) continue;
+    auto [at, fresh] = front.emplace(v * w + u, float(p.z()));
+    if (!fresh) at->second = std::min(at->second, float(p.z()));
+  }
+  int through = 0;
+  for (const auto& [px, z] : front) {
+    const float seen = view.cloud.at<cv::Vec3f>(px / w, px % w)[2];
+    through += std::isfinite(seen) && seen > z + float(params.throughDepth);
+  }
+  fit.seenThrough = front.empty() ? 1.0 : double(through) / double(front.size());
+  return fit;
+}
+
+std::vector<RestingFit> fitResting(const DetectionView& view, const Cluster& cluster,
+                                   const std::vector<Eigen::Vector3f>& points,
+                                   const SiftIndex& index, const RefineIndex& refine,
+                                   const RestingFitParams& params, const ProgressSink* cancel) {
+  std::vector<RestingFit> out;
+  const double norm = cluster.plane.head<3>().norm();
+  if (!params.enabled || !(norm > 0) || !cluster.plane.allFinite() || points.size() < 10)
+    return out;
+  const Eigen::Vector3d n = cluster.plane.head<3>() / norm;
+  const double d = cluster.plane[3] / norm;
+  const std::vector<Eigen::Vector3f>& sample = points;
+  auto horizontal = [&](const Eigen::Vector3d& v) -> Eigen::Vector3d { return v - v.dot(n) * n; };
+  Eigen::Vector3d foot = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& p : sample)
+    foot += p.cast<double>();
+  foot /= double(sample.size());
+  // The camera looks at the cluster along `toward` (on the plane): the points it sees are the
+  // near side, so the object's centre lies beyond their centroid.
+  Eigen::Vector3d toward = horizontal(foot);
+  if (!(toward.norm() > 1e-6)) toward = horizontal(Eigen::Vector3d::UnitZ());
+  toward.normalize();
+  // Every start is first aligned coarsely on a few points; only each object's best start is
+  // aligned on all of them and judged (aligning every start fully cost 8 times as much).
+  const std::vector<Eigen::Vector3f> coarse = restingFitSample(sample, params.coarsePoints);
+  const RefineParams capture{params.captureDistance, params.coarseIterations, params.points};
+  const RefineParams settle{params.radius, 10, params.points};
+  const ModelSet& models = index.models();
+  for (std::size_t o = 0; o < models.objects.size(); ++o) {
+    if (cancel) cancel->throwIfCancelled();
+    const std::array<double, 6>& lows = index.faceLows(int(o));
+    const Box box = boxOf(models.objects[o].cloud);
+    Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+    long bestNear = -1;
+    for (int k = 0; k < 6; ++k) {
+      const double height = -(lows[std::size_t(k)] + lows[std::size_t(k ^ 1)]);
+      if (!(std::fabs(height - double(cluster.height)) <= params.heightTolerance)) continue;
+      const Eigen::Matrix3d up =
+          Eigen::Quaterniond::FromTwoVectors(faceAxis(k), n).toRotationMatrix();
+      for (int j = 0; j < std::max(1, params.turns); ++j) {
+        const Eigen::Matrix3d r =
+            Eigen::AngleAxisd(2 * kPi * j / std::max(1, params.turns), n).toRotationMatrix() * up;
+        // Half the model's depth along the line of sight; the near side's centroid is about
+        // 0.7 of it in front of the centre (a box's front face: all of it, a can's: 0.64).
+        double depth = 0;
+        for (int a = 0; a < 3; ++a)
+          depth += std::fabs(toward.dot(r.col(a))) * box.half[a];
+        const Eigen::Vector3d centre = horizontal(foot) + 0.7 * depth * toward;
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.linear() = r;
+        pose.translation() = centre - horizontal(r * box.centre) - (d + lows[std::size_t(k)]) * n;
+        pose = refine.alignOnPlane(int(o), pose, coarse, n, capture);
+        const std::vector<char> near = refine.nearModel(int(o), pose, coarse, params.radius);
+        const long count = std::count(near.begin(), near.end(), 1);
+        if (count > bestNear) bestNear = count, start = pose;
+      }
+    }
+    if (bestNear < 0) continue;
+    const RestingFit best =
+        judgeFit(view, models, refine, int(o),
+                 refine.alignOnPlane(int(o), start, sample, n, settle), sample, params);
+    if (best.explained >= params.minExplained && best.seenThrough <= params.maxSeenThrough)
+      out.push_back(best);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const RestingFit& a, const RestingFit& b) { return a.score() > b.score(); });
+  return out;
+}
+
+}  // namespace gts::detect

@@ -1,0 +1,232 @@
+// Resting fits, poses from a cluster's shape alone, on a view of the shared generated dataset
+// (realistic sensor): an object's own fit lands where it stands; the in-plane ICP brings a
+// start centimetres and degrees off back without leaving the plane; a pose in front of the
+// object is seen through; the detector uses fits only on clusters the descriptors leave
+// undeclared.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "detect_data.h"
+#include "gts/detect/breakdown.h"
+#include "gts/detect/detector.h"
+#include "gts/detect/resting_fit.h"
+#include "gts/detect/run.h"
+
+namespace gts::detect {
+namespace {
+
+const ModelSet& models() {
+  return test::smallDetectModels();
+}
+
+int modelIndex(int objectId) {
+  for (std::size_t o = 0; o < models().objects.size(); ++o)
+    if (models().objects[o].objectId == objectId) return int(o);
+  return -1;
+}
+
+// The centre of object o's model cloud's box, model frame.
+Eigen::Vector3d modelCentre(int o) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+  for (const Eigen::Vector3f& p : models().objects[std::size_t(o)].cloud) {
+    lo = lo.cwiseMin(p.cast<double>());
+    hi = hi.cwiseMax(p.cast<double>());
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::vector<Eigen::Vector3f> pointsOf(const DetectionView& view, const Cluster& c) {
+  std::vector<Eigen::Vector3f> out;
+  for (int px : c.pixels) {
+    const cv::Vec3f& q = view.cloud.at<cv::Vec3f>(px / view.cloud.cols, px % view.cloud.cols);
+    if (std::isfinite(q[2])) out.emplace_back(q[0], q[1], q[2]);
+  }
+  return out;
+}
+
+// An instance standing alone in its cluster, well visible, with that cluster.
+struct Alone {
+  GtInstance instance;
+  int object = -1;  // model index
+  const Cluster* cluster = nullptr;
+};
+
+struct FitView {
+  decltype(openDataset(std::filesystem::path())) dataset = openDataset(test::smallDetectDataset());
+  DetectionView in = detectionInput(*dataset, *dataset->view(0, 0));
+  Segmentation seg = segmentTabletop(in);
+  std::vector<GtInstance> instances = dataset->instances(0, 0);
+
+  // The cluster that the projection of the instance's model centre falls in, or null.
+  const Cluster* clusterOf(const GtInstance& g) const {
+    const int o = modelIndex(g.objectId);
+    if (o < 0) return nullptr;
+    const Eigen::Vector2d uv = in.camera.project(g.pose * modelCentre(o));
+    const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
+    if (u < 0 || v < 0 || u >= in.cloud.cols || v >= in.cloud.rows) return nullptr;
+    for (const Cluster& c : seg.clusters)
+      if (c.mask.at<uchar>(v, u)) return &c;
+    return nullptr;
+  }
+  std::vector<Alone> alone() const {
+    std::vector<Alone> out;
+    for (const GtInstance& g : instances) {
+      const Cluster* c = clusterOf(g);
+      if (!c || !(g.visibleFraction.value_or(0) >= 0.9)) continue;
+      int sharing = 0;
+      for (const GtInstance& h : instances)
+        sharing += clusterOf(h) == c;
+      if (sharing == 1) out.push_back({g, modelIndex(g.objectId), c});
+    }
+    return out;
+  }
+};
+
+RestingFitParams on() {
+  RestingFitParams p;
+  p.enabled = 1;
+  return p;
+}
+
+TEST(RestingFit, AnObjectsOwnFitLandsWhereItStands) {
+  const FitView v;
+  ASSERT_TRUE(v.seg.hasPlane);
+  const SiftIndex index(models());
+  const RefineIndex refine(models());
+  const std::vector<Alone> alone = v.alone();
+  ASSERT_FALSE(alone.empty()) << "no well visible object stands alone in view 0";
+  for (const Alone& a : alone) {
+    const auto sample = restingFitSample(pointsOf(v.in, *a.cluster), on().points);
+    test::CountingCancel count;
+    const std::vector<RestingFit> fits =
+        fitResting(v.in, *a.cluster, sample, index, refine, on(), &count);
+    EXPECT_GE(count.checks(), int(models().objects.size()));
+    const auto own = std::find_if(fits.begin(), fits.end(),
+                                  [&](const RestingFit& f) { return f.object == a.object; });
+    ASSERT_NE(own, fits.end()) << "object " << a.instance.objectId << " has no fit";
+    const Eigen::Vector3d centre = modelCentre(a.object);
+    const double off = (own->pose * centre - a.instance.pose * centre).norm();
+    std::cout << "object " << a.instance.objectId << ": fit " << off * 1000 << " mm off, explains "
+              << own->explained * 100 << " %, seen through " << own->seenThrough * 100 << " %, "
+              << fits.size() << " objects fit\n";
+    EXPECT_LT(off, 0.015);
+    EXPECT_GE(own->explained, on().minExplained);
+    EXPECT_LE(own->seenThrough, on().maxSeenThrough);
+    for (std::size_t i = 1; i < fits.size(); ++i)
+      EXPECT_GE(fits[i - 1].score(), fits[i].score());
+  }
+  // Switched off, or without a plane, there are none.
+  const auto sample = restingFitSample(pointsOf(v.in, *alone[0].cluster), on().points);
+  RestingFitParams off;
+  off.enabled = 0;
+  EXPECT_TRUE(fitResting(v.in, *alone[0].cluster, sample, index, refine, off).empty());
+  Cluster floating = *alone[0].cluster;
+  floating.plane = Eigen::Vector4d::Zero();
+  EXPECT_TRUE(fitResting(v.in, floating, sample, index, refine, on()).empty());
+  test::CountingCancel stop(0);
+  EXPECT_THROW(fitResting(v.in, *alone[0].cluster, sample, index, refine, on(), &stop), Cancelled);
+}
+
+TEST(RestingFit, TheInPlaneIcpBringsAStartOffBackAndStaysOnThePlane) {
+  const FitView v;
+  const RefineIndex refine(models());
+  const std::vector<Alone> alone = v.alone();
+  ASSERT_FALSE(alone.empty());
+  const Alone& a = alone[0];
+  const Eigen::Vector3d n = v.seg.plane.head<3>().normalized();
+  const Eigen::Vector3d centre = a.instance.pose * modelCentre(a.object);
+  // 2 cm along the plane and 15 degrees about the normal through the object's centre.
+  Eigen::Isometry3d off = Eigen::Isometry3d::Identity();
+  off.translate(0.02 * n.unitOrthogonal() + centre);
+  off.rotate(Eigen::AngleAxisd(15 * M_PI / 180, n));
+  off.translate(-centre);
+  const Eigen::Isometry3d start = off * a.instance.pose;
+  const auto points = restingFitSample(pointsOf(v.in, *a.cluster), 300);
+  Eigen::Isometry3d pose = refine.alignOnPlane(a.object, start, points, n, {0.03, 10, 300});
+  pose = refine.alignOnPlane(a.object, pose, points, n, {0.01, 10, 300});
+  const double before = (start * modelCentre(a.object) - centre).norm();
+  const double after = (pose * modelCentre(a.object) - centre).norm();
+  std::cout << "centre " << before * 1000 << " mm -> " << after * 1000 << " mm off\n";
+  EXPECT_LT(after, 0.01);
+  EXPECT_LT(after, 0.5 * before);
+  // Moved only along the plane and turned only about its normal.
+  EXPECT_NEAR(n.dot(pose.translation() - start.translation()), 0.0, 1e-9);
+  EXPECT_NEAR((pose.linear() * start.linear().transpose() * n - n).norm(), 0.0, 1e-9);
+}
+
+TEST(RestingFit, APoseInFrontOfTheObjectIsSeenThrough) {
+  const FitView v;
+  const RefineIndex refine(models());
+  const std::vector<Alone> alone = v.alone();
+  ASSERT_FALSE(alone.empty());
+  const Alone& a = alone[0];
+  const auto points = restingFitSample(pointsOf(v.in, *a.cluster), 300);
+  const RestingFit truth =
+      judgeFit(v.in, models(), refine, a.object, a.instance.pose, points, on());
+  // 4 cm nearer the camera: the sensor sees the object's surface behind it.
+  Eigen::Isometry3d nearer = a.instance.pose;
+  nearer.pretranslate(-0.04 * a.instance.pose.translation().normalized());
+  const RestingFit front = judgeFit(v.in, models(), refine, a.object, nearer, points, on());
+  std::cout << "at the truth: explains " << truth.explained * 100 << " %, seen through "
+            << truth.seenThrough * 100 << " %; 4 cm in front: " << front.explained * 100 << " %, "
+            << front.seenThrough * 100 << " %\n";
+  EXPECT_GT(truth.explained, 0.8);
+  EXPECT_LT(truth.seenThrough, 0.1);
+  EXPECT_GT(front.seenThrough, 0.3);
+  EXPECT_GT(truth.score(), front.score() + 0.3);
+}
+
+TEST(RestingFit, TheDetectorFitsOnlyWhatTheDescriptorsLeaveUndeclared) {
+  const FitView v;
+  DetectorParams without, with;
+  without.restingFit.enabled = 0;
+  EXPECT_EQ(with.restingFit.enabled, 1) << "on by default";
+  const ViewDetections a = Detector(models(), without).detect(v.in);
+  const ViewDetections b = Detector(models(), with).detect(v.in);
+  ASSERT_EQ(a.segmentation.clusters.size(), b.segmentation.clusters.size());
+  int fitted = 0;
+  for (std::size_t i = 0; i < a.segmentation.clusters.size(); ++i) {
+    const ClusterResult& x = a.clusters[i];
+    const ClusterResult& y = b.clusters[i];
+    for (const CandidateResult& c : x.candidates)
+      EXPECT_FALSE(std::isfinite(c.fitExplained));
+    if (x.decision.declared) {
+      // Decided by the descriptors: the same decision, and no fit was made.
+      EXPECT_EQ(y.decision.object, x.decision.object);
+      EXPECT_TRUE(y.decision.declared);
+      for (const CandidateResult& c : y.candidates)
+        EXPECT_FALSE(std::isfinite(c.fitExplained));
+      continue;
+    }
+    for (const CandidateResult& c : y.candidates) {
+      if (!std::isfinite(c.fitExplained)) continue;
+      ++fitted;
+      EXPECT_GE(c.fitExplained, with.restingFit.minExplained);
+      EXPECT_LE(c.fitSeenThrough, with.restingFit.maxSeenThrough);
+      EXPECT_TRUE(c.inliers.empty()) << "RANSAC's inliers are not the fit's";
+    }
+  }
+  std::cout << fitted << " candidates posed by their fit\n";
+  // The breakdown keeps a fit's shares.
+  DetectionRun run;
+  run.views[{1, 0}] = std::make_shared<const ViewDetections>(b);
+  const auto dir = test::freshDir("resting_fit_breakdown");
+  writeDetectionRun(dir / "run.csv", run);
+  const DetectionRun back = readDetectionBreakdown(dir / "run.json");
+  const ViewDetections& r = *back.views.at({1, 0});
+  ASSERT_EQ(r.clusters.size(), b.clusters.size());
+  for (std::size_t i = 0; i < b.clusters.size(); ++i)
+    for (std::size_t k = 0; k < b.clusters[i].candidates.size(); ++k) {
+      const CandidateResult& c = b.clusters[i].candidates[k];
+      const CandidateResult& g = r.clusters[i].candidates[k];
+      EXPECT_EQ(std::isfinite(c.fitExplained), std::isfinite(g.fitExplained));
+      if (std::isfinite(c.fitExplained)) {
+        EXPECT_NEAR(g.fitSeenThrough, c.fitSeenThrough, 1e-9);
+      }
+    }
+}
+
+}  // namespace
+}  // namespace gts::detect
