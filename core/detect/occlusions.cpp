@@ -137,21 +137,20 @@ bool simulate(const Stage& stage, const Detector& detector, const Subject& s, in
                                    cv::Vec3b(52, 45, 40), true, rng);
     view.cloud = cloudFromDepth(depth, camera);
     view.gravity = objectToCamera.linear() * Eigen::Vector3d(0, 0, -1);
-    Cluster cluster;
     // The table it stands on, as segmentation would give it at test time (RANSAC then also
-    // draws poses resting on it).
+    // draws poses resting on it), and the cluster made as segmentation makes one: its height
+    // above the table, which the resting fits compare with the objects', included.
     const Eigen::Vector3d up = objectToCamera.linear() * Eigen::Vector3d::UnitZ();
-    cluster.plane << up, -up.dot(objectToCamera * Eigen::Vector3d(target.x(), target.y(), base));
-    cluster.mask = cv::Mat(depth.size(), CV_8U, cv::Scalar(0));
+    Eigen::Vector4d plane;
+    plane << up, -up.dot(objectToCamera * Eigen::Vector3d(target.x(), target.y(), base));
+    std::vector<int> pixels;
     for (int y = 0; y < depth.rows; ++y) {
       const int* id = clean.instanceId.ptr<int>(y);
       const float* d = depth.ptr<float>(y);
       for (int x = 0; x < depth.cols; ++x)
-        if (id[x] == 0 && d[x] > 0) {
-          cluster.pixels.push_back(y * depth.cols + x);
-          cluster.mask.at<std::uint8_t>(y, x) = 255;
-        }
+        if (id[x] == 0 && d[x] > 0) pixels.push_back(y * depth.cols + x);
     }
+    const Cluster cluster = makeCluster(view, plane, std::move(pixels));
     if (cluster.pixels.empty()) continue;
     out.visibleFraction = std::min(1.0, fraction);
     timing.render += secondsSince(start);

@@ -15,14 +15,9 @@
 
 namespace gts::detect {
 
-namespace {
-
-// Face k of a model (RestingPoses): the model axis +x, -x, +y, -y, +z, -z.
 Eigen::Vector3d faceAxis(int k) {
   return (k % 2 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(k / 2);
 }
-
-}  // namespace
 
 struct SiftIndex::Impl {
   cv::Mat descriptors;           // all objects' SIFT descriptors, stacked

@@ -10,11 +10,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Face k of a model, as in pose.cpp: the model axis +x, -x, +y, -y, +z, -z.
-Eigen::Vector3d faceAxis(int k) {
-  return (k % 2 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(k / 2);
-}
-
 struct Box {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero(), half = Eigen::Vector3d::Zero();
 };

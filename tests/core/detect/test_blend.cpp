@@ -220,13 +220,18 @@ TEST(Blend, SimulatedOcclusionsTrainABlenderThatTheDetectorUses) {
   NullProgress progress;
   const OcclusionRun run = simulateOcclusions(*dataset, plain, op, progress);
   ASSERT_GE(run.samples.size(), 20u) << "4 objects x 3 views x 2 occlusions, few redrawn";
-  int withTruth = 0;
+  int withTruth = 0, fitted = 0;
   for (const OcclusionSample& s : run.samples) {
     EXPECT_GE(s.visibleFraction, op.minVisible);
     EXPECT_LE(s.visibleFraction, 1.0);
     EXPECT_GT(s.cluster.features[0], 0);
     withTruth += s.truth() >= 0;
+    fitted += std::any_of(s.cluster.candidates.begin(), s.cluster.candidates.end(),
+                          [](const CandidateResult& c) { return std::isfinite(c.fitExplained); });
   }
+  // The blender learns from the detector as it runs on test views, resting fits included (a
+  // simulated cluster without its height above the table had none).
+  EXPECT_GT(fitted, 0);
   EXPECT_GE(withTruth, int(run.samples.size()) * 3 / 4)
       << "the true object should be among the candidates of most occluded views";
   // Deterministic: the same seed gives the same samples.

@@ -51,6 +51,9 @@ struct PoseCandidate {
   double fitSeenThrough = std::numeric_limits<double>::quiet_NaN();
 };
 
+// Face k of a model (SiftIndex::faceLows, resting poses): the model axis +x, -x, +y, -y, +z, -z.
+Eigen::Vector3d faceAxis(int k);
+
 // The SIFT models of all objects in one index.
 class SiftIndex {
  public:
