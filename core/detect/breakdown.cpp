@@ -95,9 +95,10 @@ json candidateJson(const CandidateResult& k) {
           {"ransac_pose_3x4_m", poseJson(k.ransacPose)},
           {"metafeatures", meta},
           {"blended", number(k.blended)},
-          {"resting_fit", std::isfinite(k.fitExplained) ? json{{"explained", k.fitExplained},
-                                                               {"seen_through", k.fitSeenThrough}}
-                                                        : json(nullptr)},
+          {"resting_fit", std::isfinite(k.fitExplained)
+                              ? json{{"explained", number(k.fitExplained)},
+                                     {"seen_through", number(k.fitSeenThrough)}}
+                              : json(nullptr)},
           {"inliers_px_camera_model_m", inliers}};
 }
 
@@ -170,8 +171,8 @@ CandidateResult candidateFrom(const json& j) {
   k.ransacPose = poseFrom(j.at("ransac_pose_3x4_m"));
   k.blended = numberOr(j.value("blended", json(nullptr)), std::numeric_limits<double>::quiet_NaN());
   if (const json fit = j.value("resting_fit", json(nullptr)); fit.is_object()) {
-    k.fitExplained = fit.at("explained").get<double>();
-    k.fitSeenThrough = fit.at("seen_through").get<double>();
+    k.fitExplained = numberOr(fit.at("explained"), std::numeric_limits<double>::quiet_NaN());
+    k.fitSeenThrough = numberOr(fit.at("seen_through"), std::numeric_limits<double>::quiet_NaN());
   }
   const json& meta = j.at("metafeatures");
   for (int i = 0; i < kMetafeatures; ++i)

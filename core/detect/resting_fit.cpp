@@ -92,8 +92,9 @@ std::vector<RestingFit> fitResting(const DetectionView& view, const Cluster& clu
   // Every start is first aligned coarsely on a few points; only each object's best start is
   // aligned on all of them and judged (aligning every start fully cost 8 times as much).
   const std::vector<Eigen::Vector3f> coarse = restingFitSample(sample, params.coarsePoints);
-  const RefineParams capture{params.captureDistance, params.coarseIterations, params.points};
-  const RefineParams settle{params.radius, 10, params.points};
+  // alignOnPlane aligns every point it is given (RefineParams::maxPoints is PCL ICP's).
+  const RefineParams capture{params.captureDistance, params.coarseIterations, 0};
+  const RefineParams settle{params.radius, params.settleIterations, 0};
   const ModelSet& models = index.models();
   for (std::size_t o = 0; o < models.objects.size(); ++o) {
     if (cancel) cancel->throwIfCancelled();
@@ -104,6 +105,7 @@ std::vector<RestingFit> fitResting(const DetectionView& view, const Cluster& clu
     for (int k = 0; k < 6; ++k) {
       const double height = -(lows[std::size_t(k)] + lows[std::size_t(k ^ 1)]);
       if (!(std::fabs(height - double(cluster.height)) <= params.heightTolerance)) continue;
+      if (cancel) cancel->throwIfCancelled();
       const Eigen::Matrix3d up =
           Eigen::Quaterniond::FromTwoVectors(faceAxis(k), n).toRotationMatrix();
       for (int j = 0; j < std::max(1, params.turns); ++j) {

@@ -108,6 +108,45 @@ class DetectionTest : public QObject {
     models_ = QString::fromStdString(models.string());
   }
 
+  // A candidate posed by its resting fit says so in the breakdown (Turn column "fit", its
+  // shares in the tooltip); one posed by RANSAC gives the turn of its descriptors.
+  void theBreakdownSaysWhichCandidateIsPosedByItsFit() {
+    auto detections = std::make_shared<gts::detect::ViewDetections>();
+    gts::detect::Cluster seg;
+    seg.pixels = {0, 1, 2};
+    seg.height = 0.1f;
+    detections->segmentation.clusters.push_back(seg);
+    gts::detect::ClusterResult r;
+    gts::detect::CandidateResult byRansac, byFit;
+    byRansac.objectId = 3;
+    byRansac.ransac = 20;
+    byRansac.siftAngle = 90;
+    byFit.objectId = 5;
+    byFit.ransac = 7;
+    byFit.fitExplained = 0.9712;
+    byFit.fitSeenThrough = 0.0126;
+    r.candidates = {byRansac, byFit};
+    r.decision.object = 0;
+    r.decision.reason = "hand-made";
+    detections->clusters.push_back(r);
+    auto bundle = std::make_shared<gts::ui::ViewBundle>();
+    bundle->detections = detections;
+    gts::ui::HypothesisOverlay h;
+    h.cluster = 0;
+    h.objectId = 3;
+    bundle->hypotheses.push_back(h);
+    gts::ui::DetectionBreakdown dock;
+    dock.show(bundle, 0);
+    QCOMPARE(dock.tree()->topLevelItemCount(), 2);
+    QCOMPARE(dock.tree()->topLevelItem(0)->text(8), QString::fromUtf8("90°"));
+    QVERIFY(dock.tree()->topLevelItem(0)->toolTip(8).isEmpty());
+    QCOMPARE(dock.tree()->topLevelItem(1)->text(8), QString("fit"));
+    const QString tip = dock.tree()->topLevelItem(1)->toolTip(8);
+    QVERIFY2(tip.contains(QLocale().toString(97.1, 'f', 1)) &&
+                 tip.contains(QLocale().toString(1.3, 'f', 1)),
+             qPrintable(tip));
+  }
+
   void trainingIsAJobIntoAFolderOutsideTheDataset() {
     MainWindow w;
     QVERIFY(gts::uitest::openInWindow(w, dataset_));

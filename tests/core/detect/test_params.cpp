@@ -130,6 +130,9 @@ TEST(DetectorParams, AStoredRunWithoutARuleOfLaterVersionsHasItOff) {
   EXPECT_DOUBLE_EQ(fit.restingFit.minExplained, 0.5);
   EXPECT_THROW(parseDetectorParams(R"({"resting_fit": {"min_explained": 1.5}})", "P.json"), Error);
   EXPECT_THROW(parseDetectorParams(R"({"resting_fit": {"enabled": 2}})", "P.json"), Error);
+  // Bounded, so that a Cancel never waits for more than one object's faces.
+  EXPECT_THROW(parseDetectorParams(R"({"resting_fit": {"turns": 1000}})", "P.json"), Error);
+  EXPECT_THROW(parseDetectorParams(R"({"resting_fit": {"points": 100000}})", "P.json"), Error);
 }
 
 }  // namespace

@@ -185,9 +185,15 @@ TEST(RestingFit, TheDetectorFitsOnlyWhatTheDescriptorsLeaveUndeclared) {
   EXPECT_EQ(with.restingFit.enabled, 1) << "on by default";
   const ViewDetections a = Detector(models(), without).detect(v.in);
   const ViewDetections b = Detector(models(), with).detect(v.in);
-  ASSERT_EQ(a.segmentation.clusters.size(), b.segmentation.clusters.size());
+  // The segmentation's clusters come first in both; the rests of clusters split after a
+  // declaration follow, and more declarations make more of them.
+  const auto segmented = [](const ViewDetections& d) {
+    return std::count_if(d.clusters.begin(), d.clusters.end(),
+                         [](const ClusterResult& r) { return r.splitFrom < 0; });
+  };
+  ASSERT_EQ(segmented(a), segmented(b));
   int fitted = 0;
-  for (std::size_t i = 0; i < a.segmentation.clusters.size(); ++i) {
+  for (std::size_t i = 0; i < std::size_t(segmented(a)); ++i) {
     const ClusterResult& x = a.clusters[i];
     const ClusterResult& y = b.clusters[i];
     for (const CandidateResult& c : x.candidates)
@@ -209,6 +215,7 @@ TEST(RestingFit, TheDetectorFitsOnlyWhatTheDescriptorsLeaveUndeclared) {
     }
   }
   std::cout << fitted << " candidates posed by their fit\n";
+  EXPECT_GT(fitted, 0) << "view 0 has a cluster the descriptors leave undeclared and a fit for it";
   // The breakdown keeps a fit's shares.
   DetectionRun run;
   run.views[{1, 0}] = std::make_shared<const ViewDetections>(b);
@@ -223,6 +230,7 @@ TEST(RestingFit, TheDetectorFitsOnlyWhatTheDescriptorsLeaveUndeclared) {
       const CandidateResult& g = r.clusters[i].candidates[k];
       EXPECT_EQ(std::isfinite(c.fitExplained), std::isfinite(g.fitExplained));
       if (std::isfinite(c.fitExplained)) {
+        EXPECT_NEAR(g.fitExplained, c.fitExplained, 1e-9);
         EXPECT_NEAR(g.fitSeenThrough, c.fitSeenThrough, 1e-9);
       }
     }

@@ -26,6 +26,7 @@ struct RestingFitParams {
   int points = 300;               // cluster points aligned (an even subsample)
   int coarsePoints = 60;          // of them, to choose each object's start
   int coarseIterations = 5;       // of ICP, per start
+  int settleIterations = 10;      // of ICP, for each object's best start
   double captureDistance = 0.03;  // ICP's pairing distance in its first round, then `radius`
   double radius = 0.01;           // a cluster point within this of the model is explained
   double throughDepth = 0.02;     // the sensor sees this far behind a model point: seen through
@@ -43,8 +44,8 @@ struct RestingFit {
   double score() const { return explained - seenThrough; }
 };
 
-// An even subsample of about `count` of `points` (RestingFitParams::points: what a fit is
-// made and judged on).
+// An even subsample of `points`: every (size / count)-th, so between `count` and twice as many
+// (all of them when fewer); RestingFitParams::points is what a fit is made and judged on.
 std::vector<Eigen::Vector3f> restingFitSample(const std::vector<Eigen::Vector3f>& points,
                                               int count);
 
