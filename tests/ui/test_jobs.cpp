@@ -226,7 +226,10 @@ class JobsTest : public QObject {
     const QString load = "Loading T_01_synth, view 3";
     QVERIFY(!rowOf(*w.jobsBar(), load));  // not yet: most loads are over before it would help
     QTRY_VERIFY_WITH_TIMEOUT(rowOf(*w.jobsBar(), load), 3000);
-    QVERIFY(w.statusBar()->findChild<QLabel*>("StatusLabel")->text().startsWith(load));
+    // The status line and the row each appear after Job::kQuietMs, on timers of their own
+    // (under TSan the row's fired first once: the line followed a moment later).
+    QTRY_VERIFY_WITH_TIMEOUT(
+        w.statusBar()->findChild<QLabel*>("StatusLabel")->text().startsWith(load), 3000);
     QWidget* row = rowOf(*w.jobsBar(), name);
     QVERIFY(row);
     for (int i = 0; i < w.jobsBar()->rowCount(); ++i)  // only the newest view load has a row
