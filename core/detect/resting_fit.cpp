@@ -11,17 +11,13 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 struct Box {
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), half = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centre, half;
 };
 
-Box boxOf(const std::vector<Eigen::Vector3f>& cloud) {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  for (const Eigen::Vector3f& p : cloud) {
-    lo = lo.cwiseMin(p.cast<double>());
-    hi = hi.cwiseMax(p.cast<double>());
-  }
-  if (cloud.empty()) return {};
+// The model cloud's box, from SiftIndex::faceLows: face 2a is axis a's low end, face 2a + 1 the
+// high end (negated).
+Box boxOf(const std::array<double, 6>& lows) {
+  const Eigen::Vector3d lo(lows[0], lows[2], lows[4]), hi(-lows[1], -lows[3], -lows[5]);
   return {0.5 * (lo + hi), 0.5 * (hi - lo)};
 }
 
@@ -78,12 +74,11 @@ std::vector<RestingFit> fitResting(const DetectionView& view, const Cluster& clu
     return out;
   const Eigen::Vector3d n = cluster.plane.head<3>() / norm;
   const double d = cluster.plane[3] / norm;
-  const std::vector<Eigen::Vector3f>& sample = points;
   auto horizontal = [&](const Eigen::Vector3d& v) -> Eigen::Vector3d { return v - v.dot(n) * n; };
   Eigen::Vector3d foot = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3f& p : sample)
+  for (const Eigen::Vector3f& p : points)
     foot += p.cast<double>();
-  foot /= double(sample.size());
+  foot /= double(points.size());
   // The camera looks at the cluster along `toward` (on the plane): the points it sees are the
   // near side, so the object's centre lies beyond their centroid.
   Eigen::Vector3d toward = horizontal(foot);
@@ -91,7 +86,7 @@ std::vector<RestingFit> fitResting(const DetectionView& view, const Cluster& clu
   toward.normalize();
   // Every start is first aligned coarsely on a few points; only each object's best start is
   // aligned on all of them and judged (aligning every start fully cost 8 times as much).
-  const std::vector<Eigen::Vector3f> coarse = restingFitSample(sample, params.coarsePoints);
+  const std::vector<Eigen::Vector3f> coarse = restingFitSample(points, params.coarsePoints);
   // alignOnPlane aligns every point it is given (RefineParams::maxPoints is PCL ICP's).
   const RefineParams capture{params.captureDistance, params.coarseIterations, 0};
   const RefineParams settle{params.radius, params.settleIterations, 0};
@@ -99,7 +94,7 @@ std::vector<RestingFit> fitResting(const DetectionView& view, const Cluster& clu
   for (std::size_t o = 0; o < models.objects.size(); ++o) {
     if (cancel) cancel->throwIfCancelled();
     const std::array<double, 6>& lows = index.faceLows(int(o));
-    const Box box = boxOf(models.objects[o].cloud);
+    const Box box = boxOf(lows);
     Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
     long bestNear = -1;
     for (int k = 0; k < 6; ++k) {
@@ -129,7 +124,7 @@ std::vector<RestingFit> fitResting(const DetectionView& view, const Cluster& clu
     if (bestNear < 0) continue;
     const RestingFit best =
         judgeFit(view, models, refine, int(o),
-                 refine.alignOnPlane(int(o), start, sample, n, settle), sample, params);
+                 refine.alignOnPlane(int(o), start, points, n, settle), points, params);
     if (best.explained >= params.minExplained && best.seenThrough <= params.maxSeenThrough)
       out.push_back(best);
   }
