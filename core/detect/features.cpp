@@ -1,5 +1,6 @@
 #include "gts/detect/features.h"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -131,6 +132,36 @@ Features siftFeatures(const FeatureInput& in, const FeatureParams& p) {
   return std::move(describeSift(in, p, {p.siftAngle})[0]);
 }
 
+// Light on a surface (its shading, the exposure) scales its RGB by one factor, and so, through
+// the camera's gamma curve (close to a power), its encoded RGB too. The shading-invariant
+// descriptor removes that factor before L*a*b*: a* and b* are those of the colour scaled until
+// its largest channel is 1 (its hue and saturation at full light), and lightness is kept only as
+// the logarithm of L* + 16, which the factor shifts by a constant (L*'s cube root makes L* + 16
+// scale with it, for all but the darkest colours). The logarithm's weight, 5, makes a face in
+// shadow (a third of the light of a lit face, as in a room lit from one side, and as the
+// generator's scenes are) move by about the colour tolerance the detector learns in this space
+// (3 to 4 units); white and black still differ by 10.
+cv::Mat shadingInvariantLab(const cv::Mat& bgr, const cv::Mat& lab) {
+  constexpr float kLightnessWeight = 5.0f;
+  cv::Mat full(bgr.size(), CV_32FC3), fullLab;
+  for (int i = 0; i < bgr.rows; ++i) {
+    const cv::Vec3f& c = bgr.at<cv::Vec3f>(i);
+    const float top = std::max({c[0], c[1], c[2]});
+    // Black has no hue: grey at full light.
+    full.at<cv::Vec3f>(i) = top > 1.0f / 255 ? c / top : cv::Vec3f(1, 1, 1);
+  }
+  cv::cvtColor(full, fullLab, cv::COLOR_BGR2Lab);
+  cv::Mat out(bgr.rows, 3, CV_32F);
+  for (int i = 0; i < bgr.rows; ++i) {
+    const cv::Vec3f& l = lab.at<cv::Vec3f>(i);
+    const cv::Vec3f& f = fullLab.at<cv::Vec3f>(i);
+    float* d = out.ptr<float>(i);
+    d[0] = kLightnessWeight * std::log((std::max(l[0], 0.0f) + 16.0f) / 100.0f);
+    d[1] = f[1], d[2] = f[2];
+  }
+  return out;
+}
+
 Features colorFeatures(const FeatureInput& in, const FeatureParams& p) {
   Features f;
   const std::vector<cv::Point> px = gridPixels(in, p);
@@ -138,18 +169,18 @@ Features colorFeatures(const FeatureInput& in, const FeatureParams& p) {
   // The 3 x 3 blur of the mask's pixels needs one pixel around them; the crop's own border is
   // then never read, except at the image's border, where it is the image's.
   const cv::Rect around = neighbourhood(in.mask, 2);
-  cv::Mat smooth, lab;
+  cv::Mat smooth;
   cv::blur(in.color(around), smooth, cv::Size(3, 3));
-  smooth.convertTo(smooth, CV_32FC3, 1.0 / 255.0);
-  cv::cvtColor(smooth, lab, cv::COLOR_BGR2Lab);  // L in [0, 100], a and b about [-127, 127]
-  f.descriptors.create(int(px.size()), 3, CV_32F);
+  cv::Mat bgr(int(px.size()), 1, CV_32FC3), lab;  // the grid pixels' colours, in [0, 1]
   for (std::size_t i = 0; i < px.size(); ++i) {
-    const cv::Vec3f& v = lab.at<cv::Vec3f>(px[i] - around.tl());
-    float* d = f.descriptors.ptr<float>(int(i));
-    d[0] = v[0], d[1] = v[1], d[2] = v[2];
+    bgr.at<cv::Vec3f>(int(i)) = cv::Vec3f(smooth.at<cv::Vec3b>(px[i] - around.tl())) / 255.0f;
     f.pixels.push_back(px[i]);
     f.points.push_back(pointAt(in.cloud, px[i]));
   }
+  cv::cvtColor(bgr, lab, cv::COLOR_BGR2Lab);  // L in [0, 100], a and b about [-127, 127]
+  f.descriptors = p.colorSpace == FeatureParams::ColorSpace::Lab
+                      ? lab.reshape(1, int(px.size())).clone()
+                      : shadingInvariantLab(bgr, lab);
   return f;
 }
 
@@ -236,6 +267,18 @@ std::vector<Features> siftFeaturesAt(const FeatureInput& in, const FeatureParams
                                      const std::vector<double>& angles) {
   checkInput(in);
   return describeSift(in, p, angles);
+}
+
+const char* toString(FeatureParams::ColorSpace c) {
+  return c == FeatureParams::ColorSpace::Lab ? "lab" : "lab_shading_invariant";
+}
+
+FeatureParams::ColorSpace colorSpaceFromString(const std::string& s) {
+  for (const auto c :
+       {FeatureParams::ColorSpace::Lab, FeatureParams::ColorSpace::ShadingInvariantLab})
+    if (s == toString(c)) return c;
+  throw std::invalid_argument("unknown colour space \"" + s +
+                              "\" (known: lab, lab_shading_invariant)");
 }
 
 Features computeFeatures(Modality m, const FeatureInput& in, const FeatureParams& p) {

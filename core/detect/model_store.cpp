@@ -56,16 +56,20 @@ struct Fnv {
 
 nlohmann::json paramsJson(const TrainingParams& p) {
   const FeatureParams& f = p.features;
-  return {{"leaf", p.leaf},
-          {"hold_out_every", p.holdOutEvery},
-          {"hold_out_eps3d", p.holdOutEps3d},
-          {"rendered_views", p.renderedViews},
-          {"stride", f.stride},
-          {"sift_patch_m", f.siftPatchMetres},
-          {"sift_patch_px", {f.minSiftPatchPx, f.maxSiftPatchPx}},
-          {"shape_radius_m", f.shapeRadiusMetres},
-          {"shape_bins", {f.shapeRadialBins, f.shapeAngularBins}},
-          {"edges", {f.edgeLow, f.edgeHigh, f.edgeStride}}};
+  nlohmann::json j = {{"leaf", p.leaf},
+                      {"hold_out_every", p.holdOutEvery},
+                      {"hold_out_eps3d", p.holdOutEps3d},
+                      {"rendered_views", p.renderedViews},
+                      {"stride", f.stride},
+                      {"sift_patch_m", f.siftPatchMetres},
+                      {"sift_patch_px", {f.minSiftPatchPx, f.maxSiftPatchPx}},
+                      {"shape_radius_m", f.shapeRadiusMetres},
+                      {"shape_bins", {f.shapeRadialBins, f.shapeAngularBins}},
+                      {"edges", {f.edgeLow, f.edgeHigh, f.edgeStride}}};
+  // Written only when it is not the paper's L*a*b*, the one colour space before the key: models
+  // trained then keep their input hash, and so stay current.
+  if (f.colorSpace != FeatureParams::ColorSpace::Lab) j["color_space"] = toString(f.colorSpace);
+  return j;
 }
 
 TrainingParams paramsFrom(const nlohmann::json& j) {
@@ -85,6 +89,8 @@ TrainingParams paramsFrom(const nlohmann::json& j) {
   f.edgeLow = j.at("edges").at(0).get<double>();
   f.edgeHigh = j.at("edges").at(1).get<double>();
   f.edgeStride = j.at("edges").at(2).get<int>();
+  // Models from before the key have the paper's L*a*b* colour.
+  f.colorSpace = colorSpaceFromString(j.value("color_space", std::string("lab")));
   return p;
 }
 
@@ -313,6 +319,8 @@ ModelSet readModelSet(const fs::path& folder) {
     }
   } catch (const nlohmann::json::exception& e) {
     throw Error(index, std::string("is missing a field or has a wrong one: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw Error(index, e.what());
   }
   return set;
 }

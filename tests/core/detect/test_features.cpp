@@ -59,8 +59,10 @@ TEST(Features, OnTheGridInsideTheMaskWhereThereIsDepth) {
 TEST(Features, ColourIsLabAndShapeContextsAreHistograms) {
   const View v = trainingView(2, 3);
   cv::Mat red(v.data.color.size(), CV_8UC3, cv::Scalar(0, 0, 255));
+  FeatureParams lab;
+  lab.colorSpace = FeatureParams::ColorSpace::Lab;
   const Features c =
-      computeFeatures(Modality::Color, {red, v.data.cloud, v.mask, v.data.intrinsics}, {});
+      computeFeatures(Modality::Color, {red, v.data.cloud, v.mask, v.data.intrinsics}, lab);
   ASSERT_GT(c.size(), 0);
   EXPECT_NEAR(c.descriptors.at<float>(0, 0), 53.2, 0.5);  // L* of sRGB red
   EXPECT_NEAR(c.descriptors.at<float>(0, 1), 80.1, 1.0);  // a*
@@ -77,6 +79,34 @@ TEST(Features, ColourIsLabAndShapeContextsAreHistograms) {
     }
   }
   EXPECT_GT(nonEmpty, s.size() / 2) << "most points have edges within 6 cm";
+}
+
+// A face in shadow: the same red at half its sRGB values (a fifth of the light). Its L*a*b*
+// moves by tens of units, its shading-invariant colour by less than the tolerance the detector
+// learns (3 to 4 units); green stays far from red in both.
+TEST(Features, ShadingInvariantColourBarelyMovesInShadow) {
+  const View v = trainingView(2, 3);
+  auto colourOf = [&](const cv::Scalar& bgr, FeatureParams::ColorSpace space) {
+    const cv::Mat image(v.data.color.size(), CV_8UC3, bgr);
+    FeatureParams p;
+    p.colorSpace = space;
+    const Features f =
+        computeFeatures(Modality::Color, {image, v.data.cloud, v.mask, v.data.intrinsics}, p);
+    EXPECT_GT(f.size(), 0);
+    return f.size() > 0 ? cv::Vec3f(f.descriptors.ptr<float>(0)) : cv::Vec3f();
+  };
+  using Space = FeatureParams::ColorSpace;
+  const cv::Scalar lit(40, 30, 220), shadow(20, 15, 110), green(40, 200, 30);
+  EXPECT_GT(cv::norm(colourOf(lit, Space::Lab) - colourOf(shadow, Space::Lab)), 20.0);
+  EXPECT_LT(cv::norm(colourOf(lit, Space::ShadingInvariantLab) -
+                     colourOf(shadow, Space::ShadingInvariantLab)),
+            3.0);
+  EXPECT_GT(cv::norm(colourOf(lit, Space::ShadingInvariantLab) -
+                     colourOf(green, Space::ShadingInvariantLab)),
+            50.0);
+  EXPECT_EQ(colorSpaceFromString(toString(Space::Lab)), Space::Lab);
+  EXPECT_EQ(colorSpaceFromString("lab_shading_invariant"), Space::ShadingInvariantLab);
+  EXPECT_THROW(colorSpaceFromString("hsv"), std::invalid_argument);
 }
 
 TEST(Features, SiftDescriptorsFindThemselvesUnderOtherLight) {

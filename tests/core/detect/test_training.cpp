@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 
 #include <opencv2/core.hpp>
@@ -97,10 +98,32 @@ TEST(Training, ModelsReadBackAsWrittenAndMatchTheirDataset) {
       EXPECT_EQ(a.heldOut[h].color.points, b.heldOut[h].color.points);
     }
   }
+  EXPECT_EQ(back.params.features.colorSpace, FeatureParams::ColorSpace::ShadingInvariantLab);
   EXPECT_NO_THROW(requireCurrent(back, *d, folder));
   // Written again without force: refused; with force: replaced.
   EXPECT_THROW(writeModelSet(trained().models, folder, false), Error);
   EXPECT_NO_THROW(writeModelSet(trained().models, folder, true));
+}
+
+// Models trained before the colour space was a parameter have L*a*b* colour and no key for it:
+// they read back as L*a*b* and are still current.
+TEST(Training, ModelsWithoutAColourSpaceAreLabAndStayCurrent) {
+  const auto d = openDataset(test::smallDetectDataset());
+  ModelSet lab = trained().models;
+  lab.params.features.colorSpace = FeatureParams::ColorSpace::Lab;
+  lab.inputHash = trainingInputHash(*d, lab.params);
+  EXPECT_NE(lab.inputHash, trained().models.inputHash) << "the colour space is an input";
+  const fs::path folder = test::freshDir("models_lab") / "m";
+  writeModelSet(lab, folder, false);
+  std::string index;
+  {
+    std::ifstream in(folder / "models.json");
+    std::getline(in, index, '\0');
+  }
+  EXPECT_EQ(index.find("color_space"), std::string::npos);
+  const ModelSet back = readModelSet(folder);
+  EXPECT_EQ(back.params.features.colorSpace, FeatureParams::ColorSpace::Lab);
+  EXPECT_NO_THROW(requireCurrent(back, *d, folder));
 }
 
 TEST(Training, StaleAndForeignModelsAreRefused) {
@@ -157,6 +180,13 @@ TEST(Training, DamagedOrForeignFoldersAreRefusedByName) {
   other.replace(up, index.find(']', up) + 1 - up, "\"view_up\": [0, 0, 2]");
   writeTextAtomically(folder / "models.json", other);
   expectError([&] { readModelSet(folder); }, "view_up is neither a unit vector nor zero");
+  // A colour space this GT Studio does not know.
+  const auto space = index.find("\"lab_shading_invariant\"");
+  ASSERT_NE(space, std::string::npos);
+  other = index;
+  other.replace(space, std::strlen("\"lab_shading_invariant\""), "\"hsv\"");
+  writeTextAtomically(folder / "models.json", other);
+  expectError([&] { readModelSet(folder); }, "unknown colour space \"hsv\"");
   writeTextAtomically(folder / "models.json", index);
   // A truncated object file.
   const fs::path bin = folder / "object_1.bin";

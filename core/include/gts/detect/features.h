@@ -4,11 +4,13 @@
 // - SIFT descriptors on a regular grid of keypoints (OpenCV's SIFT), upright, their patch
 //   scaled by the pixel's depth so that a patch covers the same few centimetres of surface near
 //   and far;
-// - L*a*b* colour (OpenCV's conversion), averaged over a 3x3 neighbourhood against sensor noise;
+// - colour (OpenCV's L*a*b* conversion), averaged over a 3x3 neighbourhood against sensor
+//   noise: the paper's L*a*b*, or by default the same with the light's strength divided out;
 // - shape context (Belongie et al.): a log-polar histogram of the edge points around a point,
 //   with distances measured in metres (pixel distance times depth over focal length), so the
 //   histogram does not depend on how far the object is.
 #include <Eigen/Geometry>
+#include <string>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -52,7 +54,17 @@ struct FeatureParams {
   int shapeRadialBins = 5, shapeAngularBins = 12;
   double edgeLow = 40, edgeHigh = 120;  // Canny thresholds on the grey image
   int edgeStride = 2;                   // keep every edgeStride-th edge pixel in each direction
+  // The colour descriptor. Lab: the paper's L*a*b* values. Shading-invariant Lab: the a* and b*
+  // of the colour at full light, and the logarithm of its lightness, which shading only shifts
+  // (shadingInvariantLab in features.cpp); the default for new models. Models trained before
+  // it have Lab.
+  enum class ColorSpace { Lab, ShadingInvariantLab };
+  ColorSpace colorSpace = ColorSpace::ShadingInvariantLab;
 };
+
+// "lab" or "lab_shading_invariant", as models.json writes them; fromString throws on others.
+const char* toString(FeatureParams::ColorSpace c);
+FeatureParams::ColorSpace colorSpaceFromString(const std::string& s);
 
 // At test time: the paper's 20 px stride, finer where a cluster would get fewer than 150;
 // SIFT at 8 orientations.
