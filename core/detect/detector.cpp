@@ -70,17 +70,22 @@ const char* metafeatureName(int i) {
   return i >= 0 && i < kMetafeatures ? names[i] : "?";
 }
 
+CandidateScores candidateScores(const CandidateResult& c, int index, double blended) {
+  return {index,
+          c.ransac,
+          {c.verification[0], c.verification[1], c.verification[2]},
+          c.colorOnSurface,
+          blended,
+          std::isfinite(c.fitExplained)};
+}
+
 RuleDecision decideCluster(ClusterResult& r, const RuleParams& rules, const Blender* blender) {
   std::vector<CandidateScores> scores;
   for (std::size_t i = 0; i < r.candidates.size(); ++i) {
     CandidateResult& c = r.candidates[i];
     c.blended = blender ? blender->score(blendFeatures(blender->method, c, r.features))
                         : std::numeric_limits<double>::quiet_NaN();
-    scores.push_back({int(i),
-                      c.ransac,
-                      {c.verification[0], c.verification[1], c.verification[2]},
-                      c.colorOnSurface,
-                      c.blended});
+    scores.push_back(candidateScores(c, int(i), c.blended));
   }
   return blender ? applyBlendedRules(scores, r.features[1], rules)
                  : applyRules(scores, r.features[1], rules);

@@ -124,7 +124,7 @@ RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colo
     const int n = decimalsApart(100 * d.colorRatio, 100 * p.rColor, 1);
     d.reason = "colour confirms " + formatFixed(100 * d.colorRatio, n) + " % of the cluster, " +
                "not more than " + formatFixed(100 * p.rColor, n) + " %";
-  } else if (best.ransac < p.minRansac) {
+  } else if (best.ransac < p.minRansac && !best.restingFit) {
     d.rule = Rule::TooFewInliers;
     d.reason =
         "RANSAC score " + std::to_string(best.ransac) + " is below " + std::to_string(p.minRansac);

@@ -37,13 +37,10 @@ std::vector<StoredView> storedViews(const detect::DetectionRun& run,
       c.result = &r;
       for (std::size_t i = 0; i < r.candidates.size(); ++i) {
         const detect::CandidateResult& k = r.candidates[i];
-        c.scores.push_back(
-            {int(i),
-             k.ransac,
-             {k.verification[0], k.verification[1], k.verification[2]},
-             k.colorOnSurface,
-             blender ? blender->score(detect::blendFeatures(blender->method, k, r.features))
-                     : std::numeric_limits<double>::quiet_NaN()});
+        c.scores.push_back(detect::candidateScores(
+            k, int(i),
+            blender ? blender->score(detect::blendFeatures(blender->method, k, r.features))
+                    : std::numeric_limits<double>::quiet_NaN()));
       }
       v.clusters.push_back(std::move(c));
     }

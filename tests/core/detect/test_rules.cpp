@@ -157,5 +157,25 @@ TEST(Rules, NothingToDeclare) {
   EXPECT_EQ(decide({cand(0, 3, 3, 3, 3)}, 100).rule, Rule::ColorCheck);
 }
 
+// A plain can gives RANSAC nothing to count; a resting fit placed it by its shape. The fit needs
+// no RANSAC consensus, but the colour check and the half-of-scores rule still judge it.
+TEST(Rules, AFitNeedsNoRansacConsensus) {
+  auto fitted = [](CandidateScores c) {
+    c.restingFit = true;
+    return c;
+  };
+  const RuleDecision d = decide({fitted(cand(0, 0, 40, 90, 50)), cand(1, 3, 10, 20, 20)}, 100);
+  EXPECT_TRUE(d.declared) << d.reason;
+  EXPECT_EQ(d.object, 0);
+  // Not fitted: too few inliers.
+  EXPECT_EQ(decide({cand(0, 0, 40, 90, 50), cand(1, 3, 10, 20, 20)}, 100).rule,
+            Rule::TooFewInliers);
+  // Fitted, but its colour is not the object's.
+  EXPECT_EQ(decide({fitted(cand(0, 0, 40, 20, 50))}, 100).rule, Rule::ColorCheck);
+  // Fitted and plausible, but first only in the colour score.
+  EXPECT_EQ(decide({fitted(cand(0, 0, 5, 90, 5)), cand(1, 3, 10, 20, 20)}, 100).rule,
+            Rule::HalfOfScores);
+}
+
 }  // namespace
 }  // namespace gts::detect

@@ -95,6 +95,9 @@ struct ImageMetafeatures {
 };
 ImageMetafeatures imageMetafeatures(const cv::Mat& bgr);
 
+// What the rules see of candidate `index` of a cluster, with its blended score (NaN: none).
+CandidateScores candidateScores(const CandidateResult& c, int index, double blended);
+
 // Sets every candidate's blended score (with a blender) and decides the cluster by the rules or
 // the blended rules, from its scores alone: a threshold can be changed on a stored run without
 // detecting again.

@@ -40,6 +40,9 @@ struct CandidateScores {
   int colorOnSurface = -1;
   // w . phi of the blender in use (blend.h); NaN without blending.
   double blended = std::numeric_limits<double>::quiet_NaN();
+  // Its pose is a resting fit (resting_fit.h): the cluster's shape, not RANSAC's consensus,
+  // placed it, so minRansac does not apply to it.
+  bool restingFit = false;
 };
 
 struct RuleParams {
@@ -47,7 +50,11 @@ struct RuleParams {
   // Share of the cluster's colour features the pose must confirm. NaN: learnt from the models'
   // held-out training views (learnColorRatio), which the Detector does on construction.
   double rColor = std::numeric_limits<double>::quiet_NaN();
-  int minRansac = 5;  // fewer consistent features are no pose at all
+  // Fewer consistent features are no pose at all. A resting fit needs none: it is accepted only
+  // when it explains most of the cluster and the sensor does not see through it, and a plain
+  // object gives RANSAC nothing to count (on the default dataset all 41 right-pose candidates
+  // this rule turned down were fits, 27 of them plain cans).
+  int minRansac = 5;
   // First places in the four model scores that declare a plausible candidate the ratio test or
   // the half-of-scores rule turned down (5: never). On the default dataset 3 found 27 more
   // objects for 11 more false positives (Willow-Vis F 0.709 -> 0.716, imposters 43 -> 44).
