@@ -140,15 +140,17 @@ Features siftFeatures(const FeatureInput& in, const FeatureParams& p) {
 // scale with it, for all but the darkest colours). The logarithm's weight, 5, makes a face in
 // shadow (a third of the light of a lit face, as in a room lit from one side, and as the
 // generator's scenes are) move by about the colour tolerance the detector learns in this space
-// (3 to 4 units); white and black still differ by 10.
+// (2.5 units); white and black still differ by 10. A colour darker than a quarter of full light
+// is scaled up only 4 times (black stays black, without hue): beyond that the sensor's noise, not
+// the light, makes its hue (and a dark object's features matched the wrong objects' more often:
+// with 10 models in bench_detect, 8 of 27 declarations were wrong, 6 of 26 with the limit).
 cv::Mat shadingInvariantLab(const cv::Mat& bgr, const cv::Mat& lab) {
   constexpr float kLightnessWeight = 5.0f;
+  constexpr float kDarkest = 0.25f;
   cv::Mat full(bgr.size(), CV_32FC3), fullLab;
   for (int i = 0; i < bgr.rows; ++i) {
     const cv::Vec3f& c = bgr.at<cv::Vec3f>(i);
-    const float top = std::max({c[0], c[1], c[2]});
-    // Black has no hue: grey at full light.
-    full.at<cv::Vec3f>(i) = top > 1.0f / 255 ? c / top : cv::Vec3f(1, 1, 1);
+    full.at<cv::Vec3f>(i) = c / std::max({c[0], c[1], c[2], kDarkest});
   }
   cv::cvtColor(full, fullLab, cv::COLOR_BGR2Lab);
   cv::Mat out(bgr.rows, 3, CV_32F);
