@@ -105,12 +105,7 @@ Detector::Detector(const ModelSet& models, DetectorParams params, const BlenderS
   }
   // Test features must be described as the models' were: only where they are sampled is the
   // detector's own choice.
-  const FeatureParams sampling = params_.features;
-  params_.features = models_.params.features;
-  params_.features.stride = sampling.stride;
-  params_.features.minFeatures = sampling.minFeatures;
-  params_.features.minStride = sampling.minStride;
-  params_.features.siftOrientations = sampling.siftOrientations;
+  params_.features = sampledAs(models_.params.features, params_.features);
   sift_ = std::make_unique<SiftIndex>(models_, params_.pose);
   verify_ = std::make_unique<VerifyIndex>(models_);
   tolerances_ = verify_->learnTolerances();

@@ -41,9 +41,8 @@ void ObjectTrainer::add(const TrainingViewData& v) {
   viewUpSum_ += toObject.linear() * Eigen::Vector3f(0, -1, 0);
   if (params_.holdOutEvery > 0 && (object_.trainingViews - 1) % params_.holdOutEvery == 0) {
     TrainedObject::HeldOutView h;
-    FeatureParams asTested = testFeatureParams();
-    asTested.colorSpace = params_.features.colorSpace;
-    h.color = computeFeatures(Modality::Color, in, asTested);
+    h.color =
+        computeFeatures(Modality::Color, in, sampledAs(params_.features, testFeatureParams()));
     transformPoints(h.color, toObject);
     h.begin = object_.features[int(Modality::Color)].size();
     object_.heldOut.push_back(std::move(h));

@@ -83,7 +83,7 @@ TEST(Features, ColourIsLabAndShapeContextsAreHistograms) {
 
 // A face in shadow: the same red at half its sRGB values (a fifth of the light). Its L*a*b*
 // moves by tens of units, its shading-invariant colour by less than the tolerance the detector
-// learns (3 to 4 units); green stays far from red in both.
+// learns (about 2.5 units); green stays far from red in both.
 TEST(Features, ShadingInvariantColourBarelyMovesInShadow) {
   const View v = trainingView(2, 3);
   auto colourOf = [&](const cv::Scalar& bgr, FeatureParams::ColorSpace space) {

@@ -75,6 +75,17 @@ inline FeatureParams testFeatureParams() {
   return p;
 }
 
+// Features described as `described` says (descriptors, colour space), sampled where `sampling`
+// says (stride, minimum count, SIFT orientations): a test view's, against models trained with
+// `described`.
+inline FeatureParams sampledAs(FeatureParams described, const FeatureParams& sampling) {
+  described.stride = sampling.stride;
+  described.minFeatures = sampling.minFeatures;
+  described.minStride = sampling.minStride;
+  described.siftOrientations = sampling.siftOrientations;
+  return described;
+}
+
 // One view's input: colour, organized cloud (camera frame, NaN = no depth), a mask of the pixels
 // that belong to the object or cluster (CV_8U, non-zero = in), and the camera.
 struct FeatureInput {
