@@ -18,7 +18,8 @@ function(gts_core_tests module)
     opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json ${ARGN})
   target_compile_definitions(gts_${module}_tests PRIVATE GTS_SHARED_DIR="${GTS_SHARED_DIR}"
     GTS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-  gtest_discover_tests(gts_${module}_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(gts_${module}_tests PROPERTIES LABELS core ${GTS_TEST_PROPERTIES_${module}}
+                       DISCOVERY_TIMEOUT 60)
   # The modules that read or write files run every test again under a comma-decimal locale
   # (test_support.h), where strtod and printf would read and write "0,5".
   if(module IN_LIST GTS_LOCALE_TESTED_MODULES)
@@ -28,6 +29,11 @@ function(gts_core_tests module)
 endfunction()
 
 set(GTS_LOCALE_TESTED_MODULES common io annotate export)
+# The detector's tests read one shared small dataset and its models, which the fixture below makes
+# once for the whole run (tests/core/detect/detect_data.h says why).
+set(GTS_DETECT_SHARED_DIR ${CMAKE_CURRENT_BINARY_DIR}/tmp/detect_shared)
+set(GTS_TEST_PROPERTIES_detect FIXTURES_REQUIRED detect_shared
+                               ENVIRONMENT GTS_DETECT_SHARED=${GTS_DETECT_SHARED_DIR})
 
 foreach(m common dataset io render visibility synth detect eval annotate align export)
   gts_core_tests(${m})
@@ -59,6 +65,15 @@ endif()
 # The detector's tests train on generated datasets (and evaluate the methods of a run).
 if(TARGET gts_detect_tests)
   target_link_libraries(gts_detect_tests PRIVATE gts_synth gts_eval)
+  add_test(NAME detect_shared_data
+    COMMAND gts_detect_tests --gtest_also_run_disabled_tests
+            --gtest_filter=SharedDetectData.DISABLED_WrittenForTheOtherTestProcesses)
+  set_tests_properties(detect_shared_data PROPERTIES LABELS core TIMEOUT 600
+    FIXTURES_SETUP detect_shared ENVIRONMENT GTS_DETECT_SHARED=${GTS_DETECT_SHARED_DIR})
+  add_test(NAME detect_shared_data_cleanup
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${GTS_DETECT_SHARED_DIR})
+  set_tests_properties(detect_shared_data_cleanup PROPERTIES LABELS core
+    FIXTURES_CLEANUP detect_shared)
 endif()
 if(TARGET gts_export_tests)
   target_link_libraries(gts_export_tests PRIVATE gts_synth)

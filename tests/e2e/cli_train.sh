@@ -9,6 +9,7 @@ expect_exit 0 "$CLI" synth --preset small --objects 3 --scenes 2 --views 1 --out
 expect_exit 0 "$CLI" train "$D" --out "$M" --quiet
 grep -qE '^trained 3 objects from [0-9]+ views in [0-9.]+ s \([0-9.]+ s per object\)$' \
   "$WORK/out" || fail "summary line"
+tuw_features="$(grep '^features:' "$WORK/out")"
 expect_in "$WORK/out" "features: sift "
 [ -f "$M/models.json" ] || fail "no models.json"
 for i in 1 2 3; do [ -s "$M/object_$i.bin" ] || fail "no object_$i.bin"; done
@@ -106,10 +107,10 @@ expect_in "$WORK/err" "missing.json"
 # A BOP dataset trains from its train/ split: the same training views as the TUW copy of the
 # same dataset, so the same feature counts.
 expect_exit 0 "$CLI" convert "$D" --to bop --out "$WORK/bop" --quiet
-expect_exit 0 "$CLI" train "$WORK/bop" --out "$WORK/bop_models" --quiet
+# (Paths relative to the working folder, as a user types them.)
+(cd "$WORK" && expect_exit 0 "$CLI" train bop --out bop_models --quiet)
 grep -qE '^trained 3 objects from [0-9]+ views' "$WORK/out" || fail "BOP training views not read"
-expect_exit 0 "$CLI" train "$D" --out "$WORK/tuw_models" --quiet
-[ "$(grep '^features:' "$WORK/out")" = "$(cd "$WORK" && "$CLI" train bop --out bop_models2 --quiet | grep '^features:')" ] ||
+[ -n "$tuw_features" ] && [ "$(grep '^features:' "$WORK/out")" = "$tuw_features" ] ||
   fail "BOP and TUW training views give different features"
 expect_exit 0 "$CLI" detect "$WORK/bop" --models "$WORK/bop_models" --out "$WORK/bop.csv" --quiet
 # Without train/, every object (textured meshes) trains on 40 views rendered from its mesh.

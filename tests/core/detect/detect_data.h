@@ -1,13 +1,21 @@
 #pragma once
-// A small generated dataset shared by the detector's tests (made once per test binary: the
-// generator's small preset with 4 objects and 1 scene), opened with the real reader.
+// A small generated dataset shared by the detector's tests (the generator's small preset with 4
+// objects and 1 scene), opened with the real reader, and its models.
+//
+// CTest runs every test in a process of its own, and making the dataset and training its models
+// took most of each detector test's time (10 of 17 s under ThreadSanitizer). So under CTest the
+// fixture test detect_shared_data (tests/CMakeLists.txt) makes them once, in $GTS_DETECT_SHARED,
+// and the other processes read them there; a test binary run by hand makes its own, once.
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 
 #include "gts/common/progress.h"
 #include "gts/dataset/dataset.h"
+#include "gts/detect/models.h"
 #include "gts/detect/training.h"
 #include "gts/io/open_dataset.h"
 #include "gts/synth/synthesize.h"
@@ -24,9 +32,20 @@ inline SynthOptions smallDetectOptions() {
   return o;
 }
 
-// The folder of the shared small dataset (generated on first use).
+// $GTS_DETECT_SHARED/<part> when the fixture wrote it completely (`marker` is the file written
+// last), else empty.
+inline std::filesystem::path sharedDetectPart(const char* part, const char* marker) {
+  const char* root = std::getenv("GTS_DETECT_SHARED");
+  if (!root || !*root) return {};
+  const auto dir = std::filesystem::path(root) / part;
+  return std::filesystem::exists(dir / marker) ? dir : std::filesystem::path();
+}
+
+// The folder of the shared small dataset (the fixture's, or generated on first use).
 inline const std::filesystem::path& smallDetectDataset() {
   static const std::filesystem::path dir = [] {
+    if (auto shared = sharedDetectPart("dataset", "gtstudio_dataset.json"); !shared.empty())
+      return shared;
     const auto d = freshDir("detect_small");
     NullProgress progress;
     synthesizeDataset(smallDetectOptions(), d, progress);
@@ -35,10 +54,16 @@ inline const std::filesystem::path& smallDetectDataset() {
   return dir;
 }
 
-// The shared dataset's models with default training (trained once per test binary).
+// The shared dataset's models with default training (the fixture's, read back and checked
+// current for the dataset, or trained on first use).
 inline const detect::ModelSet& smallDetectModels() {
   static const detect::ModelSet m = [] {
     const auto d = openDataset(smallDetectDataset());
+    if (auto shared = sharedDetectPart("models", "models.json"); !shared.empty()) {
+      detect::ModelSet set = detect::readModelSet(shared);
+      detect::requireCurrent(set, *d, shared);
+      return set;
+    }
     NullProgress progress;
     return detect::trainModels(*d, {}, progress).models;
   }();

@@ -37,6 +37,8 @@ fs::path copyOfDataset(const std::string& name) {
   return dir;
 }
 
+// Trained in this process, for the tests of what training itself gives (the shared models of
+// detect_data.h may have been read back from the fixture's folder).
 const TrainingRun& trained() {
   static const TrainingRun run = [] {
     const auto d = openDataset(test::smallDetectDataset());
@@ -109,10 +111,10 @@ TEST(Training, ModelsReadBackAsWrittenAndMatchTheirDataset) {
 // they read back as L*a*b* and are still current.
 TEST(Training, ModelsWithoutAColourSpaceAreLabAndStayCurrent) {
   const auto d = openDataset(test::smallDetectDataset());
-  ModelSet lab = trained().models;
+  ModelSet lab = test::smallDetectModels();
   lab.params.features.colorSpace = FeatureParams::ColorSpace::Lab;
   lab.inputHash = trainingInputHash(*d, lab.params);
-  EXPECT_NE(lab.inputHash, trained().models.inputHash) << "the colour space is an input";
+  EXPECT_NE(lab.inputHash, test::smallDetectModels().inputHash) << "the colour space is an input";
   const fs::path folder = test::freshDir("models_lab") / "m";
   writeModelSet(lab, folder, false);
   std::string index;
@@ -128,7 +130,7 @@ TEST(Training, ModelsWithoutAColourSpaceAreLabAndStayCurrent) {
 
 TEST(Training, StaleAndForeignModelsAreRefused) {
   const fs::path folder = test::freshDir("models_stale") / "m";
-  writeModelSet(trained().models, folder, false);
+  writeModelSet(test::smallDetectModels(), folder, false);
   const ModelSet set = readModelSet(folder);
   // Another dataset (other objects): foreign.
   const fs::path other = test::freshDir("detect_other");
@@ -159,7 +161,7 @@ TEST(Training, DamagedOrForeignFoldersAreRefusedByName) {
   fs::create_directories(root / "empty");
   expectError([&] { readModelSet(root / "empty"); }, "no models.json");
   const fs::path folder = root / "m";
-  writeModelSet(trained().models, folder, false);
+  writeModelSet(test::smallDetectModels(), folder, false);
   // Another version.
   std::string index;
   {
