@@ -260,7 +260,9 @@ void Detector::verifyCandidates(ClusterResult& r, const std::vector<PoseCandidat
 bool Detector::withRestingFits(const DetectionView& view, const Cluster& cluster,
                                std::vector<PoseCandidate>& poses,
                                const std::vector<std::vector<PoseCandidate>>& perSet,
-                               StageTimes& times, const ProgressSink* cancel) const {
+                               const std::vector<Features>& sift,
+                               const std::array<Features, kModalities>& f, StageTimes& times,
+                               const ProgressSink* cancel) const {
   const auto t = Clock::now();
   const std::vector<Eigen::Vector3f> sample =
       restingFitSample(clusterPoints(view, cluster), params_.restingFit.points);
@@ -268,8 +270,20 @@ bool Detector::withRestingFits(const DetectionView& view, const Cluster& cluster
       fitResting(view, cluster, sample, *sift_, *refine_, params_.restingFit, cancel);
   const std::vector<PoseCandidate> ranked =
       bestOverOrientations(*sift_, perSet, view.camera, params_.pose);
+  // What the object looks like at a pose: the upright SIFT and the colour features Algorithm 2
+  // confirms there (the shape's own score is the fit's).
+  const std::array<const Features*, kModalities> test{&sift[0], &f[1], &f[2]};
+  const Eigen::Vector3d up = cluster.plane.head<3>().normalized();
   bool changed = false;
-  for (const RestingFit& fit : fits) {
+  for (const RestingFit& shaped : fits) {
+    if (cancel) cancel->throwIfCancelled();
+    const RestingFit fit =
+        turnedByAppearance(shaped, view, sample, *sift_, *refine_, up, params_.restingFit,
+                           [&](const Eigen::Isometry3d& pose) {
+                             const std::array<int, kModalities> v = verify_->verify(
+                                 shaped.object, pose, test, params_.pose.eps3d, tolerances_);
+                             return double(v[0] + v[1]);
+                           });
     auto same = std::find_if(poses.begin(), poses.end(),
                              [&](const PoseCandidate& p) { return p.object == fit.object; });
     if (same != poses.end()) {
@@ -340,7 +354,7 @@ ClusterResult Detector::detectCluster(const DetectionView& view, const Cluster& 
   }
   // Shape alone, for what no descriptor placed (resting_fit.h).
   if (!r.decision.declared && params_.restingFit.enabled &&
-      withRestingFits(view, cluster, poses, perSet, times, cancel))
+      withRestingFits(view, cluster, poses, perSet, sift, f, times, cancel))
     verifyCandidates(r, poses, sift, f, cluster, image, times, cancel);
   // The best candidate's pose is refined even when it is not declared: a threshold changed on
   // the stored run (decideCluster) may declare it, and the window shows its pose either way.

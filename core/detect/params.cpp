@@ -79,7 +79,9 @@ std::vector<Section> sectionsOf(DetectorParams& p) {
         {"through_depth", &p.restingFit.throughDepth, 1e-4},
         {"min_explained", &p.restingFit.minExplained, 0, 1},
         {"max_seen_through", &p.restingFit.maxSeenThrough, 0, 1},
-        {"margin", &p.restingFit.margin, 0}}},
+        {"margin", &p.restingFit.margin, 0},
+        {"twins", &p.restingFit.twins, 0, 1},
+        {"twin_margin", &p.restingFit.twinMargin, 0, 1}}},
       {"split",
        {{"max_objects", &p.split.maxObjects, 1},
         {"radius", &p.split.radius, 1e-4},
@@ -89,6 +91,7 @@ std::vector<Section> sectionsOf(DetectorParams& p) {
         {"r_color", &p.rules.rColor, 0},
         {"min_ransac", &p.rules.minRansac, 0},
         {"lead_over_ratio", &p.rules.leadOverRatio, 0},
+        {"score_tie", &p.rules.scoreTie, 0, 1},
         {"blend_threshold", &p.rules.blendThreshold, -std::numeric_limits<double>::infinity()}}},
       // The constrained physics of the global verification (switched by verification.physics).
       {"physics",
@@ -149,6 +152,8 @@ DetectorParams storedRunParams(const std::string& text, const std::filesystem::p
   DetectorParams before;
   before.rules.leadOverRatio = 5;  // runs made before the rule existed
   before.restingFit.enabled = 0;   // and before the resting fits
+  before.restingFit.twins = 0;     // and their twins
+  before.rules.scoreTie = 0;       // and before scores a few features apart tied
   return parseDetectorParams(text, source, before);
 }
 

@@ -64,6 +64,62 @@ RestingFit judgeFit(const DetectionView& view, const ModelSet& models, const Ref
   return fit;
 }
 
+std::vector<Eigen::Isometry3d> boxTwins(const Eigen::Isometry3d& pose,
+                                        const std::array<double, 6>& lows,
+                                        const Eigen::Vector3d& up, double square) {
+  const Box box = boxOf(lows);
+  // A turn `turn` (model frame) about the box's centre: pose * (centre) turn (-centre).
+  auto about = [&](const Eigen::Matrix3d& turn) {
+    Eigen::Isometry3d twin = pose;
+    twin.linear() = pose.linear() * turn;
+    twin.translation() = pose * box.centre - twin.linear() * box.centre;
+    return twin;
+  };
+  std::vector<Eigen::Matrix3d> turns{Eigen::Matrix3d::Identity()};
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Vector3d flip = -Eigen::Vector3d::Ones();
+    flip[a] = 1;  // half round about axis a
+    turns.push_back(flip.asDiagonal());
+  }
+  // The model axis most nearly upright, and whether the box is square across it.
+  int upright = 0;
+  for (int a = 1; a < 3; ++a)
+    if (std::fabs(pose.linear().col(a).dot(up)) > std::fabs(pose.linear().col(upright).dot(up)))
+      upright = a;
+  const double u = box.half[(upright + 1) % 3], v = box.half[(upright + 2) % 3];
+  if (std::fabs(u - v) <= square * std::max(u, v)) {
+    const Eigen::Matrix3d quarter =
+        Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::Unit(upright)).toRotationMatrix();
+    for (std::size_t i = 0, n = turns.size(); i < n; ++i)
+      turns.push_back(quarter * turns[i]);
+  }
+  std::vector<Eigen::Isometry3d> out;
+  for (const Eigen::Matrix3d& t : turns)
+    out.push_back(about(t));
+  return out;
+}
+
+RestingFit turnedByAppearance(const RestingFit& fit, const DetectionView& view,
+                              const std::vector<Eigen::Vector3f>& points, const SiftIndex& index,
+                              const RefineIndex& refine, const Eigen::Vector3d& up,
+                              const RestingFitParams& params,
+                              const std::function<double(const Eigen::Isometry3d&)>& appearance) {
+  if (!params.twins) return fit;
+  RestingFit best = fit;
+  double bestLook = appearance(fit.pose);
+  const std::vector<Eigen::Isometry3d> twins = boxTwins(fit.pose, index.faceLows(fit.object), up);
+  for (std::size_t i = 1; i < twins.size(); ++i) {
+    const RestingFit twin =
+        judgeFit(view, index.models(), refine, fit.object, twins[i], points, params);
+    if (twin.score() < fit.score() - params.twinMargin || twin.explained < params.minExplained ||
+        twin.seenThrough > params.maxSeenThrough)
+      continue;
+    const double look = appearance(twin.pose);
+    if (look > bestLook) best = twin, bestLook = look;
+  }
+  return best;
+}
+
 std::vector<RestingFit> fitResting(const DetectionView& view, const Cluster& cluster,
                                    const std::vector<Eigen::Vector3f>& points,
                                    const SiftIndex& index, const RefineIndex& refine,

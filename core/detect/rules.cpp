@@ -48,11 +48,14 @@ double colorRatioOf(const CandidateScores& c, int colorFeatures) {
                     colorFeatures);
 }
 
-// First places of `c` among `candidates` in the four model scores (ties count for each).
-int firstPlaces(const std::vector<CandidateScores>& candidates, const CandidateScores& c) {
+// First places of `c` among `candidates` in the four model scores (ties, within `tie` of the
+// higher, count for each).
+int firstPlaces(const std::vector<CandidateScores>& candidates, const CandidateScores& c,
+                double tie) {
   auto first = [&](auto score) {
-    return std::none_of(candidates.begin(), candidates.end(),
-                        [&](const CandidateScores& o) { return score(o) > score(c); });
+    return std::none_of(candidates.begin(), candidates.end(), [&](const CandidateScores& o) {
+      return double(score(o)) > double(score(c)) * (1 + tie);
+    });
   };
   int n = first([](const CandidateScores& o) { return o.ransac; });
   for (int m = 0; m < 3; ++m)
@@ -71,7 +74,9 @@ RuleDecision leaderOverRules(const std::vector<CandidateScores>& candidates, int
   for (const CandidateScores& c : candidates) {
     const double ratio = colorRatioOf(c, colorFeatures);
     if (!(ratio > p.rColor) || c.ransac < p.minRansac || c.ransac * p.rNN < bestRansac) continue;
-    const int lead = firstPlaces(candidates, c);
+    // Strictly first: two candidates the scores cannot tell apart would both lead within a tie,
+    // and a tie is no evidence to overrule the ratio test with.
+    const int lead = firstPlaces(candidates, c, 0.0);
     if (lead < p.leadOverRatio || lead <= d.firstIn) continue;
     d.declared = true;
     d.rule = Rule::Declared;
@@ -117,7 +122,7 @@ RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colo
   const int second = rival ? byRansac[1]->ransac : 0;
   d.ratio = second > 0 ? double(best.ransac) / second : std::numeric_limits<double>::infinity();
   // First in a score: no other candidate scores higher (ties count for each).
-  d.firstIn = firstPlaces(candidates, best);
+  d.firstIn = firstPlaces(candidates, best, p.scoreTie);
 
   if (!(d.colorRatio > p.rColor)) {
     d.rule = Rule::ColorCheck;
@@ -180,7 +185,7 @@ RuleDecision applyBlendedRules(const std::vector<CandidateScores>& candidates, i
   d.colorRatio = colorRatioOf(*best, colorFeatures);
   d.ratio = second && second->ransac > 0 ? double(best->ransac) / second->ransac
                                          : std::numeric_limits<double>::infinity();
-  d.firstIn = firstPlaces(candidates, *best);
+  d.firstIn = firstPlaces(candidates, *best, p.scoreTie);
   if (!(d.colorRatio > p.rColor)) {
     d.rule = Rule::ColorCheck;
     const int n = decimalsApart(100 * d.colorRatio, 100 * p.rColor, 1);

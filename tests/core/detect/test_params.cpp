@@ -133,6 +133,16 @@ TEST(DetectorParams, AStoredRunWithoutARuleOfLaterVersionsHasItOff) {
   // Bounded, so that a Cancel never waits for more than one object's faces.
   EXPECT_THROW(parseDetectorParams(R"({"resting_fit": {"turns": 1000}})", "P.json"), Error);
   EXPECT_THROW(parseDetectorParams(R"({"resting_fit": {"points": 100000}})", "P.json"), Error);
+  // And the fits' twins and the tied scores: an older run is decided again as it was made.
+  const DetectorParams old = storedRunParams(R"({"rules": {"r_nn": 1.5}})", "old run");
+  EXPECT_EQ(old.restingFit.twins, 0);
+  EXPECT_EQ(old.rules.scoreTie, 0.0);
+  EXPECT_EQ(storedRunParams(now, "run").restingFit.twins, DetectorParams{}.restingFit.twins);
+  EXPECT_EQ(storedRunParams(now, "run").rules.scoreTie, DetectorParams{}.rules.scoreTie);
+  EXPECT_GT(DetectorParams{}.rules.scoreTie, 0.0);
+  EXPECT_DOUBLE_EQ(parseDetectorParams(R"({"rules": {"score_tie": 0.1}})", "P.json").rules.scoreTie,
+                   0.1);
+  EXPECT_THROW(parseDetectorParams(R"({"rules": {"score_tie": 2}})", "P.json"), Error);
 }
 
 }  // namespace

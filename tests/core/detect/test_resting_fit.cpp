@@ -13,6 +13,7 @@
 #include "gts/detect/detector.h"
 #include "gts/detect/resting_fit.h"
 #include "gts/detect/run.h"
+#include "gts/detect/verify.h"
 
 namespace gts::detect {
 namespace {
@@ -176,6 +177,102 @@ TEST(RestingFit, APoseInFrontOfTheObjectIsSeenThrough) {
   EXPECT_LT(truth.seenThrough, 0.1);
   EXPECT_GT(front.seenThrough, 0.3);
   EXPECT_GT(truth.score(), front.score() + 0.3);
+}
+
+// The twins of a box resting on its face keep its corners where they were, each a different
+// turn; a box square across the upright axis has the quarter turns too.
+TEST(RestingFit, BoxTwinsPutTheBoxWhereItIsEachTurnedOtherwise) {
+  const Eigen::Vector3d up = Eigen::Vector3d(0.1, -0.8, 0.6).normalized();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), up).toRotationMatrix() *
+      Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(0.1, 0.05, 0.9);
+  // faceLows: -x, +x, -y, +y, -z, +z ends as SiftIndex gives them (the high ends negated).
+  auto lows = [](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    return std::array<double, 6>{lo.x(), -hi.x(), lo.y(), -hi.y(), lo.z(), -hi.z()};
+  };
+  for (const bool square : {false, true}) {
+    const Eigen::Vector3d lo(-0.03, square ? -0.03 : -0.05, 0.0);
+    const Eigen::Vector3d hi(0.03, square ? 0.031 : 0.05, 0.14);
+    const std::vector<Eigen::Isometry3d> twins = boxTwins(pose, lows(lo, hi), up);
+    ASSERT_EQ(twins.size(), square ? 8u : 4u);
+    EXPECT_TRUE(twins[0].isApprox(pose));
+    std::vector<Eigen::Vector3d> corners;
+    for (int c = 0; c < 8; ++c)
+      corners.push_back(pose * Eigen::Vector3d(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(),
+                                               c & 4 ? hi.z() : lo.z()));
+    for (std::size_t i = 0; i < twins.size(); ++i) {
+      // A square box's quarter turns put its corners within its 1 mm of unevenness.
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d q =
+            twins[i] * Eigen::Vector3d(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(),
+                                       c & 4 ? hi.z() : lo.z());
+        double nearest = 1e9;
+        for (const Eigen::Vector3d& p : corners)
+          nearest = std::min(nearest, (p - q).norm());
+        EXPECT_LT(nearest, 1.1e-3) << "twin " << i << " corner " << c;
+      }
+      for (std::size_t j = 0; j < i; ++j)
+        EXPECT_GT(Eigen::AngleAxisd(twins[i].linear().transpose() * twins[j].linear()).angle(), 1.5)
+            << "twins " << i << " and " << j;
+    }
+  }
+}
+
+// A fit that put an object upside down, or turned half or a quarter round, is turned back by
+// what the view's SIFT and colour features confirm: the object's shape explains the cluster
+// about as well at each of those turns.
+TEST(RestingFit, AFitTurnedOverIsTurnedBackByWhatTheObjectLooksLike) {
+  const FitView v;
+  const SiftIndex index(models());
+  const RefineIndex refine(models());
+  const VerifyIndex verifier(models());
+  const Detector detector(models());
+  const FeatureParams fp = sampledAs(models().params.features, detector.params().features);
+  const Eigen::Vector3d up = v.seg.plane.head<3>().normalized();
+  const std::vector<Alone> alone = v.alone();
+  ASSERT_FALSE(alone.empty());
+  int turnedBack = 0, sameShape = 0;
+  for (const Alone& a : alone) {
+    const FeatureInput in{v.in.color, v.in.cloud, a.cluster->mask, v.in.camera};
+    const Features sift = computeFeatures(Modality::Sift, in, fp);
+    const Features color = computeFeatures(Modality::Color, in, fp);
+    const Features shape = computeFeatures(Modality::Shape, in, fp);
+    const std::array<const Features*, kModalities> test{&sift, &color, &shape};
+    const auto appearance = [&](const Eigen::Isometry3d& pose) {
+      const auto c = verifier.verify(a.object, pose, test, detector.params().pose.eps3d,
+                                     detector.tolerances());
+      return double(c[0] + c[1]);
+    };
+    const auto points = restingFitSample(pointsOf(v.in, *a.cluster), on().points);
+    const RestingFit truth =
+        judgeFit(v.in, models(), refine, a.object, a.instance.pose, points, on());
+    const std::vector<Eigen::Isometry3d> twins =
+        boxTwins(a.instance.pose, index.faceLows(a.object), up);
+    for (std::size_t i = 1; i < twins.size(); ++i) {
+      const RestingFit turned = judgeFit(v.in, models(), refine, a.object, twins[i], points, on());
+      if (turned.score() < truth.score() - on().twinMargin) continue;  // the shape tells already
+      ++sameShape;
+      const RestingFit back =
+          turnedByAppearance(turned, v.in, points, index, refine, up, on(), appearance);
+      const double angle =
+          Eigen::AngleAxisd(back.pose.linear().transpose() * a.instance.pose.linear()).angle();
+      std::cout << "object " << a.instance.objectId << ", twin " << i << ": turned back to "
+                << angle * 180 / M_PI << " degrees from its pose (appearance "
+                << appearance(twins[i]) << " turned, " << appearance(a.instance.pose)
+                << " at its pose)\n";
+      EXPECT_LT(angle, 10 * M_PI / 180) << "object " << a.instance.objectId << " twin " << i;
+      turnedBack += angle < 10 * M_PI / 180;
+      // Switched off, the fit keeps its pose.
+      RestingFitParams off = on();
+      off.twins = 0;
+      EXPECT_TRUE(turnedByAppearance(turned, v.in, points, index, refine, up, off, appearance)
+                      .pose.isApprox(turned.pose));
+    }
+  }
+  EXPECT_GT(sameShape, 0) << "no object of view 0 has a twin its shape cannot tell";
+  std::cout << turnedBack << " of " << sameShape << " twins turned back\n";
 }
 
 TEST(RestingFit, TheDetectorFitsOnlyWhatTheDescriptorsLeaveUndeclared) {

@@ -120,6 +120,30 @@ TEST(Rules, TheBestMustLeadAtLeastHalfOfTheScores) {
   EXPECT_EQ(d.firstIn, 2);
 }
 
+// The SIFT and shape verification scores count the features a pose confirms, nearly all of the
+// cluster's for any pose that covers it: a candidate a feature or two behind is tied for first.
+// On the default dataset the right candidate, the only one the colour check let through, lost
+// SIFT by 76 to 77 and was turned down by the half-of-scores rule.
+TEST(Rules, ScoresAFewFeaturesApartAreTiedForFirst) {
+  // Colour alone leads; SIFT 76 against the rival's 77 (1.3 % behind).
+  const std::vector<CandidateScores> c{cand(0, 13, 76, 72, 50), cand(1, 15, 77, 0, 68)};
+  RuleDecision d = decide(c, 77);
+  EXPECT_TRUE(d.declared) << d.reason;
+  EXPECT_EQ(d.object, 0);
+  EXPECT_EQ(d.firstIn, 2);
+  // Exact ties only: first in colour alone, not half.
+  RuleParams exact = rules();
+  exact.scoreTie = 0;
+  d = applyRules(c, 77, exact);
+  EXPECT_FALSE(d.declared);
+  EXPECT_EQ(d.rule, Rule::HalfOfScores);
+  EXPECT_EQ(d.firstIn, 1);
+  // Further behind than the tie (76 against 81, 6 %) is behind.
+  d = decide({cand(0, 13, 76, 72, 50), cand(1, 15, 81, 0, 68)}, 77);
+  EXPECT_FALSE(d.declared);
+  EXPECT_EQ(d.firstIn, 1);
+}
+
 // Few texture cues: RANSAC scores low and alike fail the ratio test, but a plausible candidate
 // that leads three of the four scores is declared; leading two is not enough, and a candidate
 // the colour check rules out never is.

@@ -170,10 +170,13 @@ class Detector {
                         const ProgressSink* cancel) const;
   // The resting fits of the cluster's shape (resting_fit.h) into `poses`: an object's pose is
   // replaced where its fit explains the cluster better, and objects the ranking left out are
-  // added with their fits. Whether any was.
+  // added with their fits. A fit's box twins compete on the test features `sift` (upright
+  // first) and `f` (turnedByAppearance). Whether any was.
   bool withRestingFits(const DetectionView& view, const Cluster& cluster,
                        std::vector<PoseCandidate>& poses,
-                       const std::vector<std::vector<PoseCandidate>>& perSet, StageTimes& times,
+                       const std::vector<std::vector<PoseCandidate>>& perSet,
+                       const std::vector<Features>& sift,
+                       const std::array<Features, kModalities>& f, StageTimes& times,
                        const ProgressSink* cancel) const;
 
   const ModelSet& models_;

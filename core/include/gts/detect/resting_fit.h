@@ -8,6 +8,8 @@
 // judged by the share of the cluster it explains against the share of itself the sensor sees
 // through (model points in front of which the sensor measured something farther away).
 #include <Eigen/Geometry>
+#include <array>
+#include <functional>
 #include <vector>
 
 #include "gts/common/progress.h"
@@ -34,6 +36,11 @@ struct RestingFitParams {
   double maxSeenThrough = 0.15;   // and show at most this share of its pixels seen through
   // A fit replaces an object's RANSAC pose when its score is this much higher.
   double margin = 0.05;
+  // 1 = a fit's box twins (boxTwins) compete on appearance: a can or a box explains the cluster
+  // as well upside down, turned half round or (square across) a quarter, and the shape alone
+  // chose among them by chance. 0 = the fit's own pose.
+  int twins = 1;
+  double twinMargin = 0.02;  // a twin's score may be this much below the fit's
 };
 
 struct RestingFit {
@@ -54,6 +61,24 @@ std::vector<Eigen::Vector3f> restingFitSample(const std::vector<Eigen::Vector3f>
 RestingFit judgeFit(const DetectionView& view, const ModelSet& models, const RefineIndex& refine,
                     int object, const Eigen::Isometry3d& pose,
                     const std::vector<Eigen::Vector3f>& points, const RestingFitParams& params);
+
+// The poses that put the model's box (SiftIndex::faceLows: `lows`) where `pose` puts it: `pose`
+// first, then turned half round about each of the box's axes through its centre (which keeps a
+// box resting on a face resting on it), and, when the box's two sides across `up` (the plane's
+// normal, camera frame) are as long within `square` (a share of the longer), the quarter turns
+// about the upright axis with them.
+std::vector<Eigen::Isometry3d> boxTwins(const Eigen::Isometry3d& pose,
+                                        const std::array<double, 6>& lows,
+                                        const Eigen::Vector3d& up, double square = 0.1);
+
+// Of `fit` and those of its box twins whose score is within params.twinMargin of its own (and
+// that meet minExplained and maxSeenThrough), the one `appearance` rates highest (the fit's own
+// pose on a tie): the shape cannot tell them apart, what the object looks like can.
+RestingFit turnedByAppearance(const RestingFit& fit, const DetectionView& view,
+                              const std::vector<Eigen::Vector3f>& points, const SiftIndex& index,
+                              const RefineIndex& refine, const Eigen::Vector3d& up,
+                              const RestingFitParams& params,
+                              const std::function<double(const Eigen::Isometry3d&)>& appearance);
 
 // Per object, its best resting fit to the cluster (`points`: restingFitSample's) that meets
 // minExplained and maxSeenThrough, best first. Needs the cluster's plane; none without it. Throws

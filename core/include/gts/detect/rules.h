@@ -59,6 +59,10 @@ struct RuleParams {
   // the half-of-scores rule turned down (5: never). On the default dataset 3 found 27 more
   // objects for 11 more false positives (Willow-Vis F 0.709 -> 0.716, imposters 43 -> 44).
   int leadOverRatio = 3;
+  // A candidate is first in a score when no other scores more than this share above it. The
+  // SIFT and shape verification scores count the cluster's features a pose confirms, nearly all
+  // of them for any pose that covers the cluster: one or two features apart is noise.
+  double scoreTie = 0.05;
   // With blending: the blended score a cluster's best candidate needs to be declared.
   double blendThreshold = 0.0;
 };
