@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <unordered_map>
 
 namespace gts::detect {
@@ -106,7 +107,7 @@ RestingFit turnedByAppearance(const RestingFit& fit, const DetectionView& view,
                               const std::function<double(const Eigen::Isometry3d&)>& appearance) {
   if (!params.twins) return fit;
   RestingFit best = fit;
-  double bestLook = appearance(fit.pose);
+  std::optional<double> bestLook;  // the fit's own, asked for once a twin competes
   const std::vector<Eigen::Isometry3d> twins = boxTwins(fit.pose, index.faceLows(fit.object), up);
   for (std::size_t i = 1; i < twins.size(); ++i) {
     const RestingFit twin =
@@ -114,8 +115,9 @@ RestingFit turnedByAppearance(const RestingFit& fit, const DetectionView& view,
     if (twin.score() < fit.score() - params.twinMargin || twin.explained < params.minExplained ||
         twin.seenThrough > params.maxSeenThrough)
       continue;
+    if (!bestLook) bestLook = appearance(fit.pose);
     const double look = appearance(twin.pose);
-    if (look > bestLook) best = twin, bestLook = look;
+    if (look > *bestLook) best = twin, bestLook = look;
   }
   return best;
 }

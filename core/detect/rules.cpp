@@ -121,7 +121,7 @@ RuleDecision applyRules(const std::vector<CandidateScores>& candidates, int colo
   const bool rival = byRansac.size() > 1 && colorRatio(*byRansac[1]) > p.rColor;
   const int second = rival ? byRansac[1]->ransac : 0;
   d.ratio = second > 0 ? double(best.ransac) / second : std::numeric_limits<double>::infinity();
-  // First in a score: no other candidate scores higher (ties count for each).
+  // First in a score: no other candidate scores more than score_tie higher.
   d.firstIn = firstPlaces(candidates, best, p.scoreTie);
 
   if (!(d.colorRatio > p.rColor)) {
