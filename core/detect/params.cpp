@@ -81,7 +81,8 @@ std::vector<Section> sectionsOf(DetectorParams& p) {
         {"max_seen_through", &p.restingFit.maxSeenThrough, 0, 1},
         {"margin", &p.restingFit.margin, 0},
         {"twins", &p.restingFit.twins, 0, 1},
-        {"twin_margin", &p.restingFit.twinMargin, 0, 1}}},
+        {"twin_margin", &p.restingFit.twinMargin, 0, 1},
+        {"round_turns", &p.restingFit.roundTurns, 0, 72}}},
       {"split",
        {{"max_objects", &p.split.maxObjects, 1},
         {"radius", &p.split.radius, 1e-4},
@@ -150,10 +151,11 @@ void assign(const Field& f, const nlohmann::json& v, const std::filesystem::path
 
 DetectorParams storedRunParams(const std::string& text, const std::filesystem::path& source) {
   DetectorParams before;
-  before.rules.leadOverRatio = 5;  // runs made before the rule existed
-  before.restingFit.enabled = 0;   // and before the resting fits
-  before.restingFit.twins = 0;     // and their twins
-  before.rules.scoreTie = 0;       // and before scores a few features apart tied
+  before.rules.leadOverRatio = 5;    // runs made before the rule existed
+  before.restingFit.enabled = 0;     // and before the resting fits
+  before.restingFit.twins = 0;       // and their twins
+  before.restingFit.roundTurns = 0;  // and before a can's turns about its axis
+  before.rules.scoreTie = 0;         // and before scores a few features apart tied
   return parseDetectorParams(text, source, before);
 }
 

@@ -26,7 +26,34 @@ struct SiftIndex::Impl {
   // Per object and face: how far its model cloud reaches below its origin along the face's
   // axis (found once here, not per cluster).
   std::vector<std::array<double, 6>> faceLows;
+  std::vector<std::array<bool, 3>> roundAxes;
 };
+
+namespace {
+
+// Whether the model cloud is round about each of its axes (through its box's centre): square
+// across the axis within 10 %, and no point farther from the axis than 1.1 half-widths (a
+// square's corners are 1.41 away).
+std::array<bool, 3> roundAxesOf(const std::vector<Eigen::Vector3f>& cloud) {
+  std::array<bool, 3> round{};
+  if (cloud.empty()) return round;
+  Eigen::Vector3f lo = cloud.front(), hi = cloud.front();
+  for (const Eigen::Vector3f& p : cloud)
+    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Eigen::Vector3f centre = (lo + hi) / 2, half = (hi - lo) / 2;
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    const float r = std::max(half[b], half[c]);
+    if (!(r > 0) || std::fabs(half[b] - half[c]) > 0.1f * r) continue;
+    float farthest = 0;
+    for (const Eigen::Vector3f& p : cloud)
+      farthest = std::max(farthest, std::hypot(p[b] - centre[b], p[c] - centre[c]));
+    round[std::size_t(a)] = farthest <= 1.1f * r;
+  }
+  return round;
+}
+
+}  // namespace
 
 SiftIndex::SiftIndex(const ModelSet& models, const PoseParams& params)
     : models_(models), params_(params), impl_(std::make_unique<Impl>()) {
@@ -39,6 +66,7 @@ SiftIndex::SiftIndex(const ModelSet& models, const PoseParams& params)
       lows[std::size_t(k)] = std::isfinite(low) ? low : 0.0;
     }
     impl_->faceLows.push_back(lows);
+    impl_->roundAxes.push_back(roundAxesOf(object.cloud));
   }
   for (std::size_t o = 0; o < models.objects.size(); ++o) {
     const Features& f = models.objects[o].of(Modality::Sift);
@@ -68,6 +96,10 @@ SiftIndex::~SiftIndex() = default;
 
 const std::array<double, 6>& SiftIndex::faceLows(int object) const {
   return impl_->faceLows.at(std::size_t(object));
+}
+
+const std::array<bool, 3>& SiftIndex::roundAxes(int object) const {
+  return impl_->roundAxes.at(std::size_t(object));
 }
 
 std::vector<std::vector<SiftIndex::Match>> SiftIndex::match(const Features& test,

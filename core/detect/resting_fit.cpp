@@ -67,7 +67,8 @@ RestingFit judgeFit(const DetectionView& view, const ModelSet& models, const Ref
 
 std::vector<Eigen::Isometry3d> boxTwins(const Eigen::Isometry3d& pose,
                                         const std::array<double, 6>& lows,
-                                        const Eigen::Vector3d& up, double square) {
+                                        const std::array<bool, 3>& round, const Eigen::Vector3d& up,
+                                        int roundTurns, double square) {
   const Box box = boxOf(lows);
   // A turn `turn` (model frame) about the box's centre: pose * (centre) turn (-centre).
   auto about = [&](const Eigen::Matrix3d& turn) {
@@ -76,24 +77,41 @@ std::vector<Eigen::Isometry3d> boxTwins(const Eigen::Isometry3d& pose,
     twin.translation() = pose * box.centre - twin.linear() * box.centre;
     return twin;
   };
+  // Half round about each axis: upside down, or turned half round about the upright one.
   std::vector<Eigen::Matrix3d> turns{Eigen::Matrix3d::Identity()};
   for (int a = 0; a < 3; ++a) {
     Eigen::Vector3d flip = -Eigen::Vector3d::Ones();
-    flip[a] = 1;  // half round about axis a
+    flip[a] = 1;
     turns.push_back(flip.asDiagonal());
   }
-  // The model axis most nearly upright, and whether the box is square across it.
+  auto withTurnsAbout = [&](int axis, int steps) {
+    for (std::size_t i = 0, n = turns.size(); i < n; ++i)
+      for (int k = 1; k < steps; ++k)
+        turns.push_back(
+            Eigen::AngleAxisd(2 * kPi * k / steps, Eigen::Vector3d::Unit(axis)).toRotationMatrix() *
+            turns[i]);
+  };
+  // The model axis most nearly upright, and whether the box is square across it: then its
+  // quarter turns too.
   int upright = 0;
   for (int a = 1; a < 3; ++a)
     if (std::fabs(pose.linear().col(a).dot(up)) > std::fabs(pose.linear().col(upright).dot(up)))
       upright = a;
   const double u = box.half[(upright + 1) % 3], v = box.half[(upright + 2) % 3];
-  if (std::fabs(u - v) <= square * std::max(u, v)) {
-    const Eigen::Matrix3d quarter =
-        Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::Unit(upright)).toRotationMatrix();
-    for (std::size_t i = 0, n = turns.size(); i < n; ++i)
-      turns.push_back(quarter * turns[i]);
-  }
+  const auto isRound = [&](int a) { return roundTurns >= 2 && round[std::size_t(a)]; };
+  if (std::fabs(u - v) <= square * std::max(u, v) && !isRound(upright)) withTurnsAbout(upright, 4);
+  // A round object (a can, standing or lying) looks alike to the shape at every turn about its
+  // axis, and keeps resting on the plane at each: every 360 / roundTurns degrees.
+  for (int a = 0; a < 3; ++a)
+    if (isRound(a)) withTurnsAbout(a, roundTurns);
+  // Each turn once (a half turn about the axis is among its steps too).
+  std::vector<Eigen::Matrix3d> distinct;
+  for (const Eigen::Matrix3d& t : turns)
+    if (std::none_of(distinct.begin(), distinct.end(), [&](const Eigen::Matrix3d& d) {
+          return Eigen::AngleAxisd(d.transpose() * t).angle() < 1e-3;
+        }))
+      distinct.push_back(t);
+  turns = std::move(distinct);
   std::vector<Eigen::Isometry3d> out;
   for (const Eigen::Matrix3d& t : turns)
     out.push_back(about(t));
@@ -108,7 +126,8 @@ RestingFit turnedByAppearance(const RestingFit& fit, const DetectionView& view,
   if (!params.twins) return fit;
   RestingFit best = fit;
   std::optional<double> bestLook;  // the fit's own, asked for once a twin competes
-  const std::vector<Eigen::Isometry3d> twins = boxTwins(fit.pose, index.faceLows(fit.object), up);
+  const std::vector<Eigen::Isometry3d> twins = boxTwins(
+      fit.pose, index.faceLows(fit.object), index.roundAxes(fit.object), up, params.roundTurns);
   for (std::size_t i = 1; i < twins.size(); ++i) {
     const RestingFit twin =
         judgeFit(view, index.models(), refine, fit.object, twins[i], points, params);

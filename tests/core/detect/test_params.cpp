@@ -136,6 +136,12 @@ TEST(DetectorParams, AStoredRunWithoutARuleOfLaterVersionsHasItOff) {
   // And the fits' twins and the tied scores: an older run is decided again as it was made.
   const DetectorParams old = storedRunParams(R"({"rules": {"r_nn": 1.5}})", "old run");
   EXPECT_EQ(old.restingFit.twins, 0);
+  EXPECT_EQ(old.restingFit.roundTurns, 0);
+  EXPECT_EQ(storedRunParams(now, "run").restingFit.roundTurns,
+            DetectorParams{}.restingFit.roundTurns);
+  EXPECT_GT(DetectorParams{}.restingFit.roundTurns, 1);
+  // A can's turns are judged one by one, and a Cancel waits for them: bounded.
+  EXPECT_THROW(parseDetectorParams(R"({"resting_fit": {"round_turns": 360}})", "P.json"), Error);
   EXPECT_EQ(old.rules.scoreTie, 0.0);
   EXPECT_EQ(storedRunParams(now, "run").restingFit.twins, DetectorParams{}.restingFit.twins);
   EXPECT_EQ(storedRunParams(now, "run").rules.scoreTie, DetectorParams{}.rules.scoreTie);

@@ -5,6 +5,7 @@
 // undeclared.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -195,7 +196,7 @@ TEST(RestingFit, BoxTwinsPutTheBoxWhereItIsEachTurnedOtherwise) {
   for (const bool square : {false, true}) {
     const Eigen::Vector3d lo(-0.03, square ? -0.03 : -0.05, 0.0);
     const Eigen::Vector3d hi(0.03, square ? 0.031 : 0.05, 0.14);
-    const std::vector<Eigen::Isometry3d> twins = boxTwins(pose, lows(lo, hi), up);
+    const std::vector<Eigen::Isometry3d> twins = boxTwins(pose, lows(lo, hi), {}, up);
     ASSERT_EQ(twins.size(), square ? 8u : 4u);
     EXPECT_TRUE(twins[0].isApprox(pose));
     std::vector<Eigen::Vector3d> corners;
@@ -220,9 +221,58 @@ TEST(RestingFit, BoxTwinsPutTheBoxWhereItIsEachTurnedOtherwise) {
   }
 }
 
-// A fit that put an object upside down, or turned half or a quarter round, is turned back by
-// what the view's SIFT and colour features confirm: the object's shape explains the cluster
-// about as well at each of those turns.
+// A can's twins, standing or lying: its turns about its own axis, every 30 degrees, with it
+// upside down too. Each keeps the can's axis and centre where they were and is a turn of its
+// own; the round axis found from a model cloud is the can's, and a box has none.
+TEST(RestingFit, ACanIsTurnedAboutItsAxisAtEveryStep) {
+  const Eigen::Vector3d up = Eigen::Vector3d(0.1, -0.8, 0.6).normalized();
+  const Eigen::Vector3d lo(-0.034, -0.034, 0.0), hi(0.034, 0.034, 0.143);
+  const std::array<double, 6> lows{lo.x(), -hi.x(), lo.y(), -hi.y(), lo.z(), -hi.z()};
+  const Eigen::Vector3d centre = (lo + hi) / 2;
+  for (const bool lying : {false, true}) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    // Standing: its axis (z) along the normal; lying: the model's x along it, z across.
+    const Eigen::Vector3d along = lying ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+    pose.linear() = Eigen::Quaterniond::FromTwoVectors(along, up).toRotationMatrix() *
+                    Eigen::AngleAxisd(0.4, along).toRotationMatrix();
+    pose.translation() = Eigen::Vector3d(0.1, 0.05, 0.9);
+    const std::vector<Eigen::Isometry3d> twins = boxTwins(pose, lows, {false, false, true}, up, 12);
+    ASSERT_EQ(twins.size(), 24u) << (lying ? "lying" : "standing");
+    const Eigen::Vector3d axis = pose.linear().col(2);
+    for (std::size_t i = 0; i < twins.size(); ++i) {
+      EXPECT_LT((twins[i] * centre - pose * centre).norm(), 1e-9) << "twin " << i;
+      EXPECT_GT(std::fabs(twins[i].linear().col(2).dot(axis)), 1 - 1e-9) << "twin " << i;
+      for (std::size_t j = 0; j < i; ++j)
+        EXPECT_GT(Eigen::AngleAxisd(twins[i].linear().transpose() * twins[j].linear()).angle(),
+                  29.9 * M_PI / 180)
+            << "twins " << i << " and " << j;
+    }
+    // Without the steps a standing can is a square box: its quarter turns.
+    EXPECT_EQ(boxTwins(pose, lows, {false, false, true}, up, 0).size(), lying ? 4u : 8u);
+  }
+  // The round axes of model clouds: a can's surface, and a box's.
+  ModelSet set;
+  for (const bool can : {true, false}) {
+    TrainedObject object;
+    for (int k = 0; k < 72; ++k)
+      for (int h = 0; h <= 10; ++h) {
+        const double a = 2 * M_PI * k / 72, z = 0.143 * h / 10;
+        const Eigen::Vector3d p =
+            can ? Eigen::Vector3d(0.034 * std::cos(a), 0.034 * std::sin(a), z)
+                : Eigen::Vector3d(std::clamp(0.05 * std::cos(a), -0.034, 0.034),
+                                  std::clamp(0.05 * std::sin(a), -0.034, 0.034), z);
+        object.cloud.push_back(p.cast<float>());
+      }
+    set.objects.push_back(std::move(object));
+  }
+  const SiftIndex index(set);
+  EXPECT_EQ(index.roundAxes(0), (std::array<bool, 3>{false, false, true}));
+  EXPECT_EQ(index.roundAxes(1), (std::array<bool, 3>{false, false, false}));
+}
+
+// A fit that put an object upside down, or turned half or a quarter round, or a can turned
+// about its axis, is turned back by what the view's SIFT and colour features confirm: the
+// object's shape explains the cluster about as well at each of those turns.
 TEST(RestingFit, AFitTurnedOverIsTurnedBackByWhatTheObjectLooksLike) {
   const FitView v;
   const SiftIndex index(models());
@@ -248,8 +298,8 @@ TEST(RestingFit, AFitTurnedOverIsTurnedBackByWhatTheObjectLooksLike) {
     const auto points = restingFitSample(pointsOf(v.in, *a.cluster), on().points);
     const RestingFit truth =
         judgeFit(v.in, models(), refine, a.object, a.instance.pose, points, on());
-    const std::vector<Eigen::Isometry3d> twins =
-        boxTwins(a.instance.pose, index.faceLows(a.object), up);
+    const std::vector<Eigen::Isometry3d> twins = boxTwins(
+        a.instance.pose, index.faceLows(a.object), index.roundAxes(a.object), up, on().roundTurns);
     for (std::size_t i = 1; i < twins.size(); ++i) {
       const RestingFit turned = judgeFit(v.in, models(), refine, a.object, twins[i], points, on());
       if (turned.score() < truth.score() - on().twinMargin) continue;  // the shape tells already

@@ -75,6 +75,9 @@ class SiftIndex {
   // Per face (model axis +x, -x, +y, -y, +z, -z), how far object `object`'s model cloud reaches
   // below its origin along that axis: what rests on a plane when it lies on that face.
   const std::array<double, 6>& faceLows(int object) const;
+  // Per model axis, whether object `object`'s model cloud is round about it (a can about its
+  // own axis): its turns about that axis look alike to the shape.
+  const std::array<bool, 3>& roundAxes(int object) const;
 
  private:
   struct Impl;
