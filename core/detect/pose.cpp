@@ -32,23 +32,32 @@ struct SiftIndex::Impl {
 namespace {
 
 // Whether the model cloud is round about each of its axes (through its box's centre): square
-// across the axis within 10 %, and no point farther from the axis than 1.1 half-widths (a
-// square's corners are 1.41 away).
+// across the axis within 10 %, and at most 10 % of its points farther from the axis than 1.1
+// half-widths (a square's sides are, over half their length). A trained cloud is measured
+// through the sensor: its box is taken between the 1st and 99th percentiles, which a few
+// stray points do not move.
 std::array<bool, 3> roundAxesOf(const std::vector<Eigen::Vector3f>& cloud) {
   std::array<bool, 3> round{};
-  if (cloud.empty()) return round;
-  Eigen::Vector3f lo = cloud.front(), hi = cloud.front();
-  for (const Eigen::Vector3f& p : cloud)
-    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  if (cloud.size() < 20) return round;
+  Eigen::Vector3f lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<float> v;
+    v.reserve(cloud.size());
+    for (const Eigen::Vector3f& p : cloud)
+      v.push_back(p[a]);
+    std::sort(v.begin(), v.end());
+    lo[a] = v[v.size() / 100];
+    hi[a] = v[v.size() - 1 - v.size() / 100];
+  }
   const Eigen::Vector3f centre = (lo + hi) / 2, half = (hi - lo) / 2;
   for (int a = 0; a < 3; ++a) {
     const int b = (a + 1) % 3, c = (a + 2) % 3;
     const float r = std::max(half[b], half[c]);
     if (!(r > 0) || std::fabs(half[b] - half[c]) > 0.1f * r) continue;
-    float farthest = 0;
+    std::size_t beyond = 0;
     for (const Eigen::Vector3f& p : cloud)
-      farthest = std::max(farthest, std::hypot(p[b] - centre[b], p[c] - centre[c]));
-    round[std::size_t(a)] = farthest <= 1.1f * r;
+      beyond += std::hypot(p[b] - centre[b], p[c] - centre[c]) > 1.1f * r;
+    round[std::size_t(a)] = double(beyond) <= 0.1 * double(cloud.size());
   }
   return round;
 }

@@ -250,19 +250,23 @@ TEST(RestingFit, ACanIsTurnedAboutItsAxisAtEveryStep) {
     // Without the steps a standing can is a square box: its quarter turns.
     EXPECT_EQ(boxTwins(pose, lows, {false, false, true}, up, 0).size(), lying ? 4u : 8u);
   }
-  // The round axes of model clouds: a can's surface, and a box's.
+  // The round axes of model clouds: a can's surface, and a box's, each as the sensor measures
+  // it (a few millimetres of noise, a few stray points).
   ModelSet set;
   for (const bool can : {true, false}) {
     TrainedObject object;
     for (int k = 0; k < 72; ++k)
       for (int h = 0; h <= 10; ++h) {
         const double a = 2 * M_PI * k / 72, z = 0.143 * h / 10;
+        const double noise = 0.003 * std::sin(7.0 * k + 3.0 * h);
         const Eigen::Vector3d p =
-            can ? Eigen::Vector3d(0.034 * std::cos(a), 0.034 * std::sin(a), z)
-                : Eigen::Vector3d(std::clamp(0.05 * std::cos(a), -0.034, 0.034),
+            can ? Eigen::Vector3d((0.034 + noise) * std::cos(a), (0.034 + noise) * std::sin(a), z)
+                : Eigen::Vector3d(std::clamp(0.05 * std::cos(a), -0.034, 0.034) + noise,
                                   std::clamp(0.05 * std::sin(a), -0.034, 0.034), z);
         object.cloud.push_back(p.cast<float>());
       }
+    for (int k = 0; k < 4; ++k)
+      object.cloud.emplace_back(0.07f * float(k % 2 ? 1 : -1), 0.0f, 0.05f);
     set.objects.push_back(std::move(object));
   }
   const SiftIndex index(set);
