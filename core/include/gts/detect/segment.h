@@ -35,14 +35,15 @@ struct SegmentParams {
   double maxHeight = 0.45;          // objects on a table are shorter than this
   double clusterTolerance = 0.012;  // Euclidean clustering distance, metres
   double clusterVoxel = 0.004;      // clustered on one point per voxel of this side, metres
-  // Smaller clusters are dropped. An object mostly hidden shows a few hundred pixels: at 300,
-  // 16 of the 55 objects at least partly visible that no cluster held in a quarter of the
-  // default dataset had 150-300; at 200, 6 more were found for 3 more false positives there.
-  int minClusterPoints = 200;
+  // Smaller clusters are dropped. An object mostly hidden shows a few hundred pixels (16 of
+  // the 55 objects at least partly visible that no cluster held in a quarter of the default
+  // dataset had 150-300), but at 200 the clusters of objects the models do not know gave
+  // bench_detect more wrong declarations than it allows (7 of 27 with 10 objects).
+  int minClusterPoints = 300;
   // Largest side of a cluster's box, metres: an object's, or two touching objects' (the split
   // declares them one by one). At 0.45, two large boxes side by side close to the camera were
   // dropped as one cluster too big.
-  double maxClusterExtent = 0.6;
+  double maxClusterExtent = 0.45;
   // Clusters whose centre is farther from the camera are the room's clutter (a Kinect's depth
   // there is too coarse to recognise a tabletop object anyway; the real milk scene's chairs
   // stand 1.65 m away, the generator's objects at most 1.55 m).
