@@ -40,10 +40,7 @@ struct SegmentParams {
   // dataset had 150-300), but at 200 the clusters of objects the models do not know gave
   // bench_detect more wrong declarations than it allows (7 of 27 with 10 objects).
   int minClusterPoints = 300;
-  // Largest side of a cluster's box, metres: an object's, or two touching objects' (the split
-  // declares them one by one). At 0.45, two large boxes side by side close to the camera were
-  // dropped as one cluster too big.
-  double maxClusterExtent = 0.45;
+  double maxClusterExtent = 0.45;  // largest side of an object's box, metres
   // Clusters whose centre is farther from the camera are the room's clutter (a Kinect's depth
   // there is too coarse to recognise a tabletop object anyway; the real milk scene's chairs
   // stand 1.65 m away, the generator's objects at most 1.55 m).
