@@ -98,12 +98,16 @@ std::vector<Eigen::Isometry3d> boxTwins(const Eigen::Isometry3d& pose,
     if (std::fabs(pose.linear().col(a).dot(up)) > std::fabs(pose.linear().col(upright).dot(up)))
       upright = a;
   const double u = box.half[(upright + 1) % 3], v = box.half[(upright + 2) % 3];
-  const auto isRound = [&](int a) { return roundTurns >= 2 && round[std::size_t(a)]; };
-  if (std::fabs(u - v) <= square * std::max(u, v) && !isRound(upright)) withTurnsAbout(upright, 4);
   // A round object (a can, standing or lying) looks alike to the shape at every turn about its
-  // axis, and keeps resting on the plane at each: every 360 / roundTurns degrees.
-  for (int a = 0; a < 3; ++a)
-    if (isRound(a)) withTurnsAbout(a, roundTurns);
+  // axis, and keeps resting on the plane at each: every 360 / roundTurns degrees. One axis only
+  // (the upright one first): a model round about all three, a ball, would otherwise multiply
+  // its turns to thousands, each judged.
+  int roundAxis = -1;
+  for (const int a : {upright, (upright + 1) % 3, (upright + 2) % 3})
+    if (roundAxis < 0 && roundTurns >= 2 && round[std::size_t(a)]) roundAxis = a;
+  if (std::fabs(u - v) <= square * std::max(u, v) && roundAxis != upright)
+    withTurnsAbout(upright, 4);
+  if (roundAxis >= 0) withTurnsAbout(roundAxis, roundTurns);
   // Each turn once (a half turn about the axis is among its steps too).
   std::vector<Eigen::Matrix3d> distinct;
   for (const Eigen::Matrix3d& t : turns)

@@ -69,13 +69,14 @@ RestingFit judgeFit(const DetectionView& view, const ModelSet& models, const Ref
 // first, then turned half round about each of the box's axes through its centre (which keeps a
 // box resting on a face resting on it), and, when the box's two sides across `up` (the plane's
 // normal, camera frame) are as long within `square` (a share of the longer), the quarter turns
-// about the upright axis with them; and about each model axis the object is `round` about
-// (SiftIndex::roundAxes), its turns in steps of 360 / roundTurns degrees. Each pose once: 4 for
-// an oblong box, 8 for a square one, 2 x roundTurns for a can.
+// about the upright axis with them; and about a model axis the object is `round` about
+// (SiftIndex::roundAxes; the upright one first), its turns in steps of 360 / roundTurns degrees.
+// Each pose once: 4 for an oblong box, 8 for a square one, 2 x roundTurns for a can.
 std::vector<Eigen::Isometry3d> boxTwins(const Eigen::Isometry3d& pose,
                                         const std::array<double, 6>& lows,
                                         const std::array<bool, 3>& round, const Eigen::Vector3d& up,
-                                        int roundTurns = 12, double square = 0.1);
+                                        int roundTurns = RestingFitParams{}.roundTurns,
+                                        double square = 0.1);
 
 // Of `fit` and those of its box twins whose score is within params.twinMargin of its own (and
 // that meet minExplained and maxSeenThrough), the one `appearance` rates highest (the fit's own
