@@ -35,7 +35,7 @@ gts_core_module(visibility PUBLIC_DEPS gts_render gts_dataset)
 # generator's camera rings and sensor model render training views for objects with a mesh only,
 # and the simulated occlusions blending learns from; liblinear solves blending's ranking SVM;
 # Bullet, in physics.cpp alone, settles the global verification's hypotheses; nanoflann answers
-# the single-point nearest-neighbour queries of refine.cpp.
+# the single-point nearest-neighbour queries of refine.cpp and verify.cpp (point_tree.h).
 gts_core_module(detect PUBLIC_DEPS gts_dataset gts_io opencv_core
   PRIVATE_DEPS gts_pcl gts_synth opencv_imgproc opencv_features2d opencv_flann
   nlohmann_json::nlohmann_json gts_liblinear gts_bullet nanoflann::nanoflann)

@@ -154,6 +154,7 @@ json viewJson(int sceneId, int viewId, const ViewDetections& d) {
            {{"segmentation", d.times.segmentation},
             {"features", d.times.features},
             {"pose", d.times.pose},
+            {"resting_fits", d.times.restingFits},
             {"verification", d.times.verification},
             {"total", d.times.total}}},
           {"verification", verificationJson(d.verification)},
@@ -204,7 +205,9 @@ ViewDetections viewFrom(const json& v) {
   const json& t = v.at("seconds");
   d.times = {t.at("segmentation").get<double>(), t.at("features").get<double>(),
              t.at("pose").get<double>(), t.at("verification").get<double>(),
-             t.at("total").get<double>()};
+             t.at("total").get<double>(),
+             // Part of pose; runs written before it was timed apart have none.
+             t.value("resting_fits", 0.0)};
   // Runs written before the global verification existed have none.
   if (v.contains("verification") && !v["verification"].is_null()) {
     const json& g = v["verification"];

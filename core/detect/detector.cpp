@@ -271,8 +271,9 @@ bool Detector::withRestingFits(const DetectionView& view, const Cluster& cluster
   const std::vector<PoseCandidate> ranked =
       bestOverOrientations(*sift_, perSet, view.camera, params_.pose);
   // What the object looks like at a pose: the upright SIFT and the colour features Algorithm 2
-  // confirms there (the shape's own score is the fit's).
-  const std::array<const Features*, kModalities> test{&sift[0], &f[1], &f[2]};
+  // confirms there. Not the shape features: the shape's own score is the fit's, and verifying
+  // them at every twin of every fit was a third of the resting fits' time.
+  const std::array<const Features*, kModalities> test{&sift[0], &f[1], nullptr};
   const Eigen::Vector3d up = cluster.plane.head<3>().normalized();
   bool changed = false;
   for (const RestingFit& shaped : fits) {
@@ -310,7 +311,9 @@ bool Detector::withRestingFits(const DetectionView& view, const Cluster& cluster
     same->fitSeenThrough = fit.seenThrough;
     changed = true;
   }
-  times.pose += since(t);
+  const double seconds = since(t);
+  times.pose += seconds;
+  times.restingFits += seconds;
   return changed;
 }
 

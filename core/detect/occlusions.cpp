@@ -258,6 +258,7 @@ OcclusionRun simulateOcclusions(const MeshOf& meshOf, const Detector& detector,
     run.detectSeconds += timings[k].detect;
     run.stages.features += timings[k].stages.features;
     run.stages.pose += timings[k].stages.pose;
+    run.stages.restingFits += timings[k].stages.restingFits;
     run.stages.verification += timings[k].stages.verification;
   }
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

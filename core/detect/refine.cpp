@@ -6,44 +6,23 @@
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
 #include <pcl/search/kdtree.h>
-#include <nanoflann.hpp>
+
+#include "point_tree.h"
 
 namespace gts::detect {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using Tree = pcl::search::KdTree<pcl::PointXYZ>;
 
-namespace {
-
-// An object's model cloud as nanoflann reads it.
-struct ModelPoints {
-  const std::vector<Eigen::Vector3f>* points;
-  std::size_t kdtree_get_point_count() const { return points->size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*points)[i][Eigen::Index(d)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-using PointTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, ModelPoints>,
-                                        ModelPoints, 3>;
-
-}  // namespace
-
 // PCL's kd-trees serve its ICP; the single-point queries of nearModel and alignOnPlane go to
-// nanoflann's: PCL's (FLANN's) enters an OpenMP parallel region for every query, and a cluster's
-// resting fits make hundreds of thousands of them.
+// point_tree.h's: a cluster's resting fits make hundreds of thousands of them.
 struct RefineIndex::Impl {
   std::vector<Cloud::Ptr> clouds;
   std::vector<Tree::Ptr> trees;
-  std::vector<std::vector<Eigen::Vector3f>> clouds3;  // the model clouds, for nanoflann
-  std::vector<ModelPoints> points;
-  std::vector<std::unique_ptr<PointTree>> pointTrees;
+  std::vector<PointTree> pointTrees;
   // The nearest model point to q (model frame) and its squared distance; false when none.
   bool nearest(std::size_t o, const Eigen::Vector3f& q, std::uint32_t& index, float& d2) const {
-    if (!pointTrees[o] || !q.allFinite()) return false;
-    return pointTrees[o]->knnSearch(q.data(), 1, &index, &d2) == 1;
+    return pointTrees[o].nearest(q, index, d2);
   }
 };
 
@@ -59,13 +38,8 @@ RefineIndex::RefineIndex(const ModelSet& models) : impl_(std::make_unique<Impl>(
     }
     impl_->clouds.push_back(c);
     impl_->trees.push_back(tree);
-    impl_->clouds3.push_back(o.cloud);
+    impl_->pointTrees.emplace_back(o.cloud);
   }
-  // After the loop: the clouds' and adaptors' addresses are final once they stop growing.
-  for (const std::vector<Eigen::Vector3f>& c : impl_->clouds3)
-    impl_->points.push_back({&c});
-  for (const ModelPoints& p : impl_->points)
-    impl_->pointTrees.push_back(p.points->empty() ? nullptr : std::make_unique<PointTree>(3, p));
 }
 
 RefineIndex::~RefineIndex() = default;
@@ -130,7 +104,7 @@ Eigen::Isometry3d RefineIndex::alignOnPlane(int object, const Eigen::Isometry3d&
   if (o >= impl_->trees.size() || !impl_->trees[o] || points.size() < 3) return pose;
   const Eigen::Vector3d n = normal.normalized();
   const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
-  const std::vector<Eigen::Vector3f>& model = *impl_->points[o].points;
+  const std::vector<Eigen::Vector3f>& model = impl_->pointTrees[o].points();
   const float r2 = float(params.maxDistance * params.maxDistance);
   Eigen::Isometry3d now = pose;
   for (int it = 0; it < params.iterations; ++it) {

@@ -3,28 +3,20 @@
 #include <algorithm>
 #include <cmath>
 
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_types.h>
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+
+#include "point_tree.h"
 
 namespace gts::detect {
 
 namespace {
 
-using Tree = pcl::KdTreeFLANN<pcl::PointXYZ>;
+using Near = std::vector<std::pair<std::uint32_t, float>>;
 
-std::unique_ptr<Tree> treeOf(const Features& f) {
+std::unique_ptr<PointTree> treeOf(const Features& f) {
   if (f.size() == 0) return nullptr;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  cloud->reserve(std::size_t(f.size()));
-  for (const Eigen::Vector3f& p : f.points)
-    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-  // Unsorted: every use takes any neighbour within the radius (or the best by descriptor), so
-  // ordering them by distance would be wasted work in the detector's innermost loop.
-  auto tree = std::make_unique<Tree>(false);
-  tree->setInputCloud(cloud);
-  return tree;
+  return std::make_unique<PointTree>(f.points);
 }
 
 // Row i of a against row j of b (both CV_32F, as wide). On raw rows rather than cv::norm of
@@ -45,7 +37,7 @@ double colorShare(int confirmed, int onSurface, int features) {
 
 struct VerifyIndex::Impl {
   const ModelSet& models;
-  std::vector<std::array<std::unique_ptr<Tree>, kModalities>> trees;
+  std::vector<std::array<std::unique_ptr<PointTree>, kModalities>> trees;
 };
 
 VerifyIndex::VerifyIndex(const ModelSet& models) : impl_(new Impl{models, {}}) {
@@ -69,19 +61,18 @@ Tolerances VerifyIndex::learnTolerances(double radius) const {
       apart.clear();
       for (std::size_t oi = 0; oi < models.objects.size(); ++oi) {
         const Features& f = models.objects[oi].features[std::size_t(m)];
-        const Tree* tree = impl_->trees[oi][std::size_t(m)].get();
+        const PointTree* tree = impl_->trees[oi][std::size_t(m)].get();
         if (!tree) continue;
         // A sample of each object's features is plenty.
         const int step = std::max(1, f.size() / 2000);
-        std::vector<int> idx;
-        std::vector<float> d2;
+        Near near;
         for (int i = 0; i < f.size(); i += step) {
           const Eigen::Vector3f& p = f.points[std::size_t(i)];
-          if (tree->radiusSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), r, idx, d2) > 1) {
+          if (tree->within(p, float(r), near).size() > 1) {
             float best = 1e30f;
-            for (int j : idx)
-              if (j != i)
-                best = std::min(best, descriptorDistance(f.descriptors, i, f.descriptors, j));
+            for (const auto& [j, d2] : near)
+              if (int(j) != i)
+                best = std::min(best, descriptorDistance(f.descriptors, i, f.descriptors, int(j)));
             same.push_back(best);
           }
           // A deterministic partner far away: the first one at least 5 cm off, from a stride.
@@ -118,19 +109,17 @@ std::array<int, kModalities> VerifyIndex::verify(
   if (onSurface) onSurface->fill(0);
   const Eigen::Isometry3f toModel = pose.inverse().cast<float>();
   const TrainedObject& o = impl_->models.objects.at(std::size_t(object));
-  std::vector<int> idx;
-  std::vector<float> d2;
+  Near near;
   for (int m = 0; m < kModalities; ++m) {
-    const Tree* tree = impl_->trees[std::size_t(object)][std::size_t(m)].get();
+    const PointTree* tree = impl_->trees[std::size_t(object)][std::size_t(m)].get();
     const Features* f = test[std::size_t(m)];
     if (!tree || !f) continue;
     const Features& model = o.features[std::size_t(m)];
     for (int j = 0; j < f->size(); ++j) {
-      const Eigen::Vector3f p = toModel * f->points[std::size_t(j)];
-      if (tree->radiusSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), eps3d, idx, d2) <= 0) continue;
+      if (tree->within(toModel * f->points[std::size_t(j)], float(eps3d), near).empty()) continue;
       if (onSurface) ++(*onSurface)[std::size_t(m)];
-      for (int k : idx)
-        if (descriptorDistance(f->descriptors, j, model.descriptors, k) <
+      for (const auto& [k, d2] : near)
+        if (descriptorDistance(f->descriptors, j, model.descriptors, int(k)) <
             tolerances[std::size_t(m)]) {
           ++scores[std::size_t(m)];
           break;
@@ -146,17 +135,16 @@ double VerifyIndex::learnColorRatio(double eps3d, float colorTolerance, double f
   // The share of `view`'s features confirmed by object `o`'s colour model, leaving out its rows
   // [skipBegin, skipEnd).
   auto share = [&](const Features& view, std::size_t o, int skipBegin, int skipEnd) {
-    const Tree* tree = impl_->trees[o][std::size_t(color)].get();
+    const PointTree* tree = impl_->trees[o][std::size_t(color)].get();
     if (!tree) return 0.0;
     const Features& model = models.objects[o].features[std::size_t(color)];
-    std::vector<int> idx;
-    std::vector<float> d2;
+    Near within;
     int confirmed = 0, near = 0;
     for (int j = 0; j < view.size(); ++j) {
-      const Eigen::Vector3f& p = view.points[std::size_t(j)];
-      tree->radiusSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), eps3d, idx, d2);
+      tree->within(view.points[std::size_t(j)], float(eps3d), within);
       bool anyNear = false;
-      confirmed += std::any_of(idx.begin(), idx.end(), [&](int k) {
+      confirmed += std::any_of(within.begin(), within.end(), [&](const auto& kd) {
+        const int k = int(kd.first);
         if (k >= skipBegin && k < skipEnd) return false;
         anyNear = true;
         return descriptorDistance(view.descriptors, j, model.descriptors, k) < colorTolerance;

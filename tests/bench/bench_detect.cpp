@@ -134,6 +134,7 @@ void BM_DetectPerView(benchmark::State& state) {
     sum.features += d.times.features;
     sum.pose += d.times.pose;
     sum.verification += d.times.verification;
+    sum.restingFits += d.times.restingFits;
     sum.total += d.times.total;
   }
   const double views = double(out.size());
@@ -142,6 +143,7 @@ void BM_DetectPerView(benchmark::State& state) {
   state.counters["segmentation_s"] = sum.segmentation / views;
   state.counters["features_s"] = sum.features / views;
   state.counters["pose_s"] = sum.pose / views;
+  state.counters["resting_fits_s"] = sum.restingFits / views;  // part of pose_s
   state.counters["verification_s"] = sum.verification / views;
   state.counters["one_view_s"] = sum.total / views;  // one view alone, start to end
   state.counters["longest_uncancellable_s"] = watch.longest();

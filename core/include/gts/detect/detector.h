@@ -86,6 +86,9 @@ struct ClusterResult {
 // Seconds per stage of one view, as the paper's Table VIII lists them.
 struct StageTimes {
   double segmentation = 0, features = 0, pose = 0, verification = 0, total = 0;
+  // Of `pose`: the resting fits (resting_fit.h), which grow with the number of models whose
+  // face heights match a cluster, where RANSAC's matching grows with their descriptors.
+  double restingFits = 0;
 };
 
 // Metafeatures 1 and 2 of Table II: properties of the whole test image.
