@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -224,6 +225,11 @@ void Detector::verifyCandidates(ClusterResult& r, const std::vector<PoseCandidat
                                 const ImageMetafeatures& image, StageTimes& times,
                                 const ProgressSink* cancel) const {
   const auto t = Clock::now();
+  // A cluster is verified again after the turned descriptors or the resting fits; a candidate
+  // they left where it was (same object, pose and descriptor set) keeps its scores, which the
+  // same input would give again. Most of them are: without this, the second pass verified all
+  // 16 again, and with 35 models that was a fifth of the verification.
+  const std::vector<CandidateResult> before = std::move(r.candidates);
   r.candidates.clear();
   for (const PoseCandidate& p : poses) {
     if (cancel) cancel->throwIfCancelled();
@@ -233,11 +239,20 @@ void Detector::verifyCandidates(ClusterResult& r, const std::vector<PoseCandidat
     c.objectId = models_.objects[std::size_t(p.object)].objectId;
     c.ransac = p.score;
     c.pose = c.ransacPose = p.pose;
-    std::array<int, kModalities> onSurface{};
-    c.verification =
-        verify_->verify(p.object, p.pose, test, params_.pose.eps3d, tolerances_, &onSurface);
-    c.colorOnSurface = onSurface[1];
     c.siftAngle = 360.0 * p.orientation / double(sift.size());
+    const auto known = std::find_if(before.begin(), before.end(), [&](const CandidateResult& b) {
+      return b.objectId == c.objectId && b.siftAngle == c.siftAngle &&
+             b.ransacPose.matrix() == p.pose.matrix();
+    });
+    if (known != before.end()) {
+      c.verification = known->verification;
+      c.colorOnSurface = known->colorOnSurface;
+    } else {
+      std::array<int, kModalities> onSurface{};
+      c.verification =
+          verify_->verify(p.object, p.pose, test, params_.pose.eps3d, tolerances_, &onSurface);
+      c.colorOnSurface = onSurface[1];
+    }
     c.fitExplained = p.fitExplained;
     c.fitSeenThrough = p.fitSeenThrough;
     const Features& model = models_.objects[std::size_t(p.object)].of(Modality::Sift);
@@ -278,19 +293,25 @@ bool Detector::withRestingFits(const DetectionView& view, const Cluster& cluster
   bool changed = false;
   for (const RestingFit& shaped : fits) {
     if (cancel) cancel->throwIfCancelled();
-    const RestingFit fit =
-        turnedByAppearance(shaped, view, sample, *sift_, *refine_, up, params_.restingFit,
-                           [&](const Eigen::Isometry3d& pose) {
-                             const std::array<int, kModalities> v = verify_->verify(
-                                 shaped.object, pose, test, params_.pose.eps3d, tolerances_);
-                             return double(v[0] + v[1]);
-                           });
     auto same = std::find_if(poses.begin(), poses.end(),
-                             [&](const PoseCandidate& p) { return p.object == fit.object; });
+                             [&](const PoseCandidate& p) { return p.object == shaped.object; });
+    // A candidate of the same object keeps its pose unless the fit scores `margin` more.
+    double mustBeat = -std::numeric_limits<double>::infinity();
+    if (same != poses.end())
+      mustBeat =
+          judgeFit(view, models_, *refine_, same->object, same->pose, sample, params_.restingFit)
+              .score() +
+          params_.restingFit.margin;
+    const RestingFit fit = turnedByAppearance(
+        shaped, view, sample, *sift_, *refine_, up, params_.restingFit,
+        [&](const Eigen::Isometry3d& pose) {
+          const std::array<int, kModalities> v =
+              verify_->verify(shaped.object, pose, test, params_.pose.eps3d, tolerances_);
+          return double(v[0] + v[1]);
+        },
+        mustBeat);
     if (same != poses.end()) {
-      const RestingFit now =
-          judgeFit(view, models_, *refine_, same->object, same->pose, sample, params_.restingFit);
-      if (!(fit.score() > now.score() + params_.restingFit.margin)) continue;
+      if (!(fit.score() > mustBeat)) continue;
     } else {
       // Left out of the ranking: its RANSAC score stays what Algorithm 1 gave it.
       const auto ranking = std::find_if(ranked.begin(), ranked.end(), [&](const PoseCandidate& p) {

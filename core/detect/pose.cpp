@@ -227,17 +227,26 @@ std::vector<PoseCandidate> estimatePoses(const SiftIndex& index, const Features&
     const std::vector<Eigen::Vector3f>& modelPts = models.objects[o].of(Modality::Sift).points;
     std::mt19937 rng(params.seed + unsigned(o));
     std::uniform_int_distribution<std::size_t> pick(0, c.size() - 1);
+    // Both sides of the correspondences side by side, column i for c[i]: every hypothesis is
+    // counted over all of them, and 35 objects' 3000 draws each made this loop's scattered
+    // look-ups the part of RANSAC that grew with the number of models.
+    Eigen::Matrix3Xd modelSide(3, Eigen::Index(c.size())), testSide(3, Eigen::Index(c.size()));
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      modelSide.col(Eigen::Index(i)) = modelPts[std::size_t(c[i].second)].cast<double>();
+      testSide.col(Eigen::Index(i)) = test.points[std::size_t(c[i].first)].cast<double>();
+    }
     // The correspondences (indices into c) that pose t brings within eps3d.
+    Eigen::Matrix3Xd offset(3, modelSide.cols());  // reused: no allocation per hypothesis
     auto countInliers = [&](const Eigen::Isometry3d& t, std::vector<std::size_t>* inliers) {
+      offset.noalias() = t.linear() * modelSide;
+      offset.colwise() += t.translation();
+      offset -= testSide;
       int n = 0;
-      for (std::size_t i = 0; i < c.size(); ++i) {
-        const Eigen::Vector3d d = t * modelPts[std::size_t(c[i].second)].cast<double>() -
-                                  test.points[std::size_t(c[i].first)].cast<double>();
-        if (d.squaredNorm() < eps2) {
+      for (Eigen::Index i = 0; i < offset.cols(); ++i)
+        if (offset.col(i).squaredNorm() < eps2) {
           ++n;
-          if (inliers) inliers->push_back(i);
+          if (inliers) inliers->push_back(std::size_t(i));
         }
-      }
       return n;
     };
     PoseCandidate best;

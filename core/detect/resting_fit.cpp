@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <unordered_map>
 
 namespace gts::detect {
@@ -126,21 +125,30 @@ RestingFit turnedByAppearance(const RestingFit& fit, const DetectionView& view,
                               const std::vector<Eigen::Vector3f>& points, const SiftIndex& index,
                               const RefineIndex& refine, const Eigen::Vector3d& up,
                               const RestingFitParams& params,
-                              const std::function<double(const Eigen::Isometry3d&)>& appearance) {
+                              const std::function<double(const Eigen::Isometry3d&)>& appearance,
+                              double mustBeat) {
   if (!params.twins) return fit;
-  RestingFit best = fit;
-  std::optional<double> bestLook;  // the fit's own, asked for once a twin competes
-  const std::vector<Eigen::Isometry3d> twins = boxTwins(
+  const std::vector<Eigen::Isometry3d> poses = boxTwins(
       fit.pose, index.faceLows(fit.object), index.roundAxes(fit.object), up, params.roundTurns);
-  for (std::size_t i = 1; i < twins.size(); ++i) {
+  // The shape first, for every twin: appearance costs more (a can has 23 twins), and it is
+  // asked only when some pose could still be kept.
+  std::vector<RestingFit> twins;
+  bool anyAbove = fit.score() > mustBeat;
+  for (std::size_t i = 1; i < poses.size(); ++i) {
     const RestingFit twin =
-        judgeFit(view, index.models(), refine, fit.object, twins[i], points, params);
+        judgeFit(view, index.models(), refine, fit.object, poses[i], points, params);
     if (twin.score() < fit.score() - params.twinMargin || twin.explained < params.minExplained ||
         twin.seenThrough > params.maxSeenThrough)
       continue;
-    if (!bestLook) bestLook = appearance(fit.pose);
+    anyAbove = anyAbove || twin.score() > mustBeat;
+    twins.push_back(twin);
+  }
+  if (twins.empty() || !anyAbove) return fit;
+  RestingFit best = fit;
+  double bestLook = appearance(fit.pose);
+  for (const RestingFit& twin : twins) {
     const double look = appearance(twin.pose);
-    if (look > *bestLook) best = twin, bestLook = look;
+    if (look > bestLook) best = twin, bestLook = look;
   }
   return best;
 }

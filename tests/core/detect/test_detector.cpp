@@ -2,6 +2,7 @@
 // metafeatures and decision; a view without table or objects gives nothing and no error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -14,6 +15,7 @@
 #include "gts/detect/global_verify.h"
 #include "gts/detect/run.h"
 #include "gts/detect/training.h"
+#include "gts/detect/verify.h"
 
 namespace gts::detect {
 namespace {
@@ -88,6 +90,40 @@ TEST(Detector, ClusterWithoutRefinementKeepsRansacPoseAndTheSameScores) {
           a.candidates[std::size_t(a.decision.object)].ransacPose);
   }
   EXPECT_GT(refined, 0) << "no best pose was refined by default";
+}
+
+// A cluster is verified again after the turned descriptors and the resting fits, and the
+// candidates they left in place keep their earlier scores: every candidate's scores are still
+// what verifying its pose afresh gives, with the descriptors of its own orientation.
+TEST(Detector, ACandidateVerifiedAgainHasTheScoresItsPoseGives) {
+  const Detector detector(models());
+  const SegmentedView v;
+  const VerifyIndex verifier(models());
+  const FeatureParams fp = sampledAs(models().params.features, detector.params().features);
+  int checked = 0;
+  for (const Cluster& cluster : v.seg.clusters) {
+    StageTimes times;
+    const ClusterResult r = detector.detectCluster(v.in, cluster, v.image, times);
+    const FeatureInput in{v.in.color, v.in.cloud, cluster.mask, v.in.camera};
+    const Features color = computeFeatures(Modality::Color, in, fp);
+    const Features shape = computeFeatures(Modality::Shape, in, fp);
+    for (const CandidateResult& c : r.candidates) {
+      const Features sift = c.siftAngle == 0 ? computeFeatures(Modality::Sift, in, fp)
+                                             : siftFeaturesAt(in, fp, {c.siftAngle}).front();
+      const int object =
+          int(std::find_if(models().objects.begin(), models().objects.end(),
+                           [&](const TrainedObject& o) { return o.objectId == c.objectId; }) -
+              models().objects.begin());
+      std::array<int, kModalities> onSurface{};
+      EXPECT_EQ(c.verification,
+                verifier.verify(object, c.ransacPose, {&sift, &color, &shape},
+                                detector.params().pose.eps3d, detector.tolerances(), &onSurface))
+          << "object " << c.objectId << " at " << c.siftAngle << " degrees";
+      EXPECT_EQ(c.colorOnSurface, onSurface[1]);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 0);
 }
 
 // Two objects standing together make one cluster; once the first is declared, the rest of the

@@ -323,6 +323,22 @@ TEST(RestingFit, AFitTurnedOverIsTurnedBackByWhatTheObjectLooksLike) {
       off.twins = 0;
       EXPECT_TRUE(turnedByAppearance(turned, v.in, points, index, refine, up, off, appearance)
                       .pose.isApprox(turned.pose));
+      // What no twin can make worth keeping is not looked at: with every score below what
+      // the caller asks for, appearance is never asked and the fit comes back as it was.
+      int asked = 0;
+      const auto counted = [&](const Eigen::Isometry3d& pose) {
+        ++asked;
+        return appearance(pose);
+      };
+      EXPECT_TRUE(turnedByAppearance(turned, v.in, points, index, refine, up, on(), counted,
+                                     truth.score() + 1.0)
+                      .pose.isApprox(turned.pose));
+      EXPECT_EQ(asked, 0);
+      // Asked for less than the fit scores, it is turned back as without the bound.
+      EXPECT_TRUE(turnedByAppearance(turned, v.in, points, index, refine, up, on(), counted,
+                                     turned.score() - 1e-6)
+                      .pose.isApprox(back.pose));
+      EXPECT_GT(asked, 0);
     }
   }
   EXPECT_GT(sameShape, 0) << "no object of view 0 has a twin its shape cannot tell";

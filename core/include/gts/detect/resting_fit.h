@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "gts/common/progress.h"
@@ -80,12 +81,15 @@ std::vector<Eigen::Isometry3d> boxTwins(const Eigen::Isometry3d& pose,
 
 // Of `fit` and those of its box twins whose score is within params.twinMargin of its own (and
 // that meet minExplained and maxSeenThrough), the one `appearance` rates highest (the fit's own
-// pose on a tie): the shape cannot tell them apart, what the object looks like can.
+// pose on a tie): the shape cannot tell them apart, what the object looks like can. When neither
+// the fit nor any such twin scores above `mustBeat` (what the caller would keep it for), the
+// fit is returned without asking `appearance`: its answer could not change what the caller does.
 RestingFit turnedByAppearance(const RestingFit& fit, const DetectionView& view,
                               const std::vector<Eigen::Vector3f>& points, const SiftIndex& index,
                               const RefineIndex& refine, const Eigen::Vector3d& up,
                               const RestingFitParams& params,
-                              const std::function<double(const Eigen::Isometry3d&)>& appearance);
+                              const std::function<double(const Eigen::Isometry3d&)>& appearance,
+                              double mustBeat = -std::numeric_limits<double>::infinity());
 
 // Per object, its best resting fit to the cluster (`points`: restingFitSample's) that meets
 // minExplained and maxSeenThrough, best first. Needs the cluster's plane; none without it. Throws
