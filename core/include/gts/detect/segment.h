@@ -40,7 +40,10 @@ struct SegmentParams {
   // dataset had 150-300), but at 200 the clusters of objects the models do not know gave
   // bench_detect more wrong declarations than it allows (7 of 27 with 10 objects).
   int minClusterPoints = 300;
-  double maxClusterExtent = 0.45;  // largest side of an object's box, metres
+  // Largest side of a cluster's box, metres. Two large boxes side by side near the camera make
+  // one cluster wider than 45 cm (the default dataset's scene 13, view 2); with 60 cm the first
+  // dataset's run found 4 more objects and no more false ones.
+  double maxClusterExtent = 0.6;
   // Clusters whose centre is farther from the camera are the room's clutter (a Kinect's depth
   // there is too coarse to recognise a tabletop object anyway; the real milk scene's chairs
   // stand 1.65 m away, the generator's objects at most 1.55 m).
