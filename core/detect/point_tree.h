@@ -21,7 +21,9 @@ class PointTree {
     if (!points_->p.empty()) tree_ = std::make_unique<Tree>(3, *points_);
   }
 
-  bool empty() const { return !tree_; }
+  // Points within a radius, with their squared distances (within's answer and scratch).
+  using Neighbours = std::vector<std::pair<std::uint32_t, float>>;
+
   const std::vector<Eigen::Vector3f>& points() const { return points_->p; }
 
   // The nearest point to q and its squared distance; false when there is none.
@@ -32,9 +34,7 @@ class PointTree {
 
   // The indices of the points within `radius` of q, in no particular order (every use takes
   // any of them, so sorting them would be wasted); `scratch` is reused between calls.
-  const std::vector<std::pair<std::uint32_t, float>>& within(
-      const Eigen::Vector3f& q, float radius,
-      std::vector<std::pair<std::uint32_t, float>>& scratch) const {
+  const Neighbours& within(const Eigen::Vector3f& q, float radius, Neighbours& scratch) const {
     scratch.clear();
     if (tree_ && q.allFinite()) {
       nanoflann::SearchParams params;

@@ -12,7 +12,7 @@ namespace gts::detect {
 
 namespace {
 
-using Near = std::vector<std::pair<std::uint32_t, float>>;
+using Near = PointTree::Neighbours;
 
 std::unique_ptr<PointTree> treeOf(const Features& f) {
   if (f.size() == 0) return nullptr;
